@@ -1,0 +1,56 @@
+// Procedural height functions phi(u, v) with exact first derivatives, and the CPU bake of a
+// tangent-space normal map from a height (the lecture's rgb = 0.5 n + 0.5).
+#pragma once
+
+#include <string_view>
+
+#include <glm/glm.hpp>
+
+#include "error.h"
+#include "image_data.h"
+
+namespace wrinkle {
+
+struct HeightSample {
+  float h = 0.0f;
+  float dhdu = 0.0f;
+  float dhdv = 0.0f;
+};
+
+enum class HeightFunction {
+  Sines,     // sum of three sines, smooth everywhere
+  Bumps,     // grid of Gaussian bumps
+};
+
+struct HeightDesc {
+  HeightFunction function = HeightFunction::Sines;
+  float amplitude = 0.02f;  // in surface units (metres of the shape), before normal-map strength
+  float frequency = 4.0f;   // features per unit of uv
+};
+
+Result<HeightFunction> parseHeightFunction(std::string_view name);
+const char* heightFunctionName(HeightFunction function);
+
+/// phi and its exact derivatives at uv (uv in texture units; the functions tile over [0,1]^2
+/// when frequency is a whole number).
+HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv);
+
+/// The tangent-space normal of a flat patch displaced by phi, when one unit of u spans `uSize`
+/// surface units and one unit of v spans `vSize`:
+/// n = normalize(-dphi/dx, -dphi/dy, 1) with x = u * uSize and y = -v * vSize (image-up, glTF).
+glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize);
+
+enum class NormalMapFormat {
+  Rgb8,    // RGBA8 texels (alpha 255): rgb = round(255 * (0.5 n + 0.5))
+  Rgb16,   // RGBA16 texels: rgb = round(65535 * (0.5 n + 0.5))
+};
+
+/// Bakes an width x height tangent-space normal map of the height at texel centres
+/// ((x + 0.5) / width, (y + 0.5) / height), row 0 at v = 0. Four channels, alpha = 1.
+ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
+                        NormalMapFormat format);
+
+/// A normal map where every texel holds the same encoded rgb (for tests and the flat control).
+ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format);
+
+}  // namespace wrinkle

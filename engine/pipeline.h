@@ -1,0 +1,60 @@
+// Graphics pipelines on dynamic rendering, described by a plain value struct.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace wrinkle {
+
+class Context;
+
+/// One non-interleaved vertex stream: its own buffer binding holding one attribute.
+struct VertexStream {
+  std::uint32_t location = 0;
+  VkFormat format = VK_FORMAT_R32G32B32_SFLOAT;
+  std::uint32_t stride = 12;
+};
+
+struct GraphicsPipelineDesc {
+  const std::vector<std::uint32_t>* vertexSpirv = nullptr;
+  const std::vector<std::uint32_t>* fragmentSpirv = nullptr;
+  std::vector<VertexStream> vertexStreams;  // binding i holds vertexStreams[i]
+  std::vector<VkFormat> colorFormats;
+  VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
+  VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // glTF's front faces
+  // Front face set per draw with vkCmdSetFrontFace (core 1.3), so one pipeline draws both
+  // mirrored and unmirrored transforms; frontFace is then ignored.
+  bool dynamicFrontFace = false;
+  VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
+  bool depthTest = true;
+  bool depthWrite = true;
+  std::vector<VkDescriptorSetLayout> setLayouts;
+  std::uint32_t pushConstantSize = 0;  // bytes, visible to vertex and fragment stages
+  std::string name;
+};
+
+/// Owns the pipeline and its layout. Viewport and scissor are dynamic state.
+class Pipeline {
+ public:
+  Pipeline() = default;
+  Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc);
+  ~Pipeline();
+  Pipeline(Pipeline&& other) noexcept;
+  Pipeline& operator=(Pipeline&& other) noexcept;
+
+  VkPipeline handle() const { return pipeline_; }
+  VkPipelineLayout layout() const { return layout_; }
+
+ private:
+  void release();
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+};
+
+}  // namespace wrinkle

@@ -1,0 +1,37 @@
+// The built-in scenes: a procedural plane or sphere with a bump method, a normal map baked from a
+// procedural height (or read from a file), one light and a camera. Front ends (CLI, viewer) build
+// their default scene here so they all render the same thing.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "error.h"
+#include "height.h"
+#include "scene.h"
+#include "shapes.h"
+
+namespace wrinkle {
+
+enum class ShapeKind { Plane, Sphere };
+Result<ShapeKind> parseShape(std::string_view name);
+const char* shapeName(ShapeKind shape);
+
+struct ProceduralSceneDesc {
+  ShapeKind shape = ShapeKind::Sphere;
+  BumpMethod method = BumpMethod::NormalMap;
+  HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 8.0f};
+  int normalMapSize = 512;  // texels per side of the baked map
+  NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
+  std::filesystem::path normalMapFile;  // when set: read instead of baked
+  float aspect = 1.0f;                  // of the target, for the camera
+  SphereDesc sphere{.radius = 1.0f, .segmentsU = 128, .segmentsV = 64};
+  PlaneDesc plane{.width = 2.0f, .height = 2.0f, .segmentsU = 1, .segmentsV = 1};
+};
+
+/// The camera each built-in shape is shown with by default (perspective, from the front-right).
+Camera defaultCamera(ShapeKind shape, float aspect);
+
+Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc);
+
+}  // namespace wrinkle

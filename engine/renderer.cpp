@@ -1,0 +1,233 @@
+#include "renderer.h"
+
+#include <cstddef>
+#include <cstring>
+
+#include "context.h"
+#include "offscreen.h"
+#include "vk_check.h"
+#include "wrinkle_shared.h"
+
+namespace wrinkle {
+namespace {
+
+// The shared header's structs must have the layout GLSL gives them (std140 / std430).
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 6 * 16);
+static_assert(offsetof(gpu::FrameUniforms, lightPositionView) == 64);
+static_assert(offsetof(gpu::FrameUniforms, options) == 64 + 5 * 16);
+static_assert(sizeof(gpu::DrawConstants) == 128, "lavapipe's maxPushConstantsSize is 128");
+static_assert(offsetof(gpu::DrawConstants, normalFromModel0) == 64);
+static_assert(offsetof(gpu::DrawConstants, params) == 112);
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+template <class T>
+std::span<const std::byte> bytesOf(const std::vector<T>& v) {
+  return std::as_bytes(std::span(v));
+}
+
+struct Variant {
+  std::vector<ShaderDefine> vertexDefines;
+  std::vector<ShaderDefine> fragmentDefines;
+  std::vector<VertexStream> streams;
+  std::string key;
+};
+
+// Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
+Variant variantFor(const DrawRequirements& req, bool normalAov) {
+  Variant v;
+  v.streams.push_back({WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12});
+  v.streams.push_back({WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12});
+  if (req.uvs) {
+    v.vertexDefines.push_back({"WRINKLE_UVS", ""});
+    v.streams.push_back({WRINKLE_LOCATION_UV, VK_FORMAT_R32G32_SFLOAT, 8});
+  }
+  if (req.tangents) {
+    v.vertexDefines.push_back({"WRINKLE_TANGENTS", ""});
+    v.streams.push_back({WRINKLE_LOCATION_TANGENT, VK_FORMAT_R32G32B32A32_SFLOAT, 16});
+  }
+  v.fragmentDefines = v.vertexDefines;
+  if (req.normalMap) v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP", ""});
+  if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
+  for (const auto& d : v.fragmentDefines) v.key += (v.key.empty() ? "" : "+") + d.name;
+  if (v.key.empty()) v.key = "flat";
+  return v;
+}
+
+}  // namespace
+
+Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
+  if (width == 0 || height == 0) return Error{"the image size must be at least 1x1"};
+  if (width > kMaxTargetSize || height > kMaxTargetSize)
+    return Error{"image size " + std::to_string(width) + "x" + std::to_string(height) +
+                 " exceeds the limit of " + std::to_string(kMaxTargetSize) + " pixels per side"};
+  return {};
+}
+
+Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
+                                                   const Scene& scene, const TargetFormats& formats) {
+  std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
+  const bool normalAov = formats.color.size() > 1;
+  const std::filesystem::path dir = defaultShaderDir();
+  const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
+  gs->pool_ = DescriptorPool(ctx, pool, 2, "scene.descriptorPool");
+
+  for (const SceneObject& obj : scene.objects) {
+    const Material& m = obj.material;
+    DrawRequirements req = requirementsOf(m);
+    Variant variant = variantFor(req, normalAov);
+    const std::string where = "object '" + obj.name + "'";
+    if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
+    if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
+      return Error{where + ": the material needs tangents but the mesh has none"};
+    if (req.uvs && obj.mesh.uvs.size() != obj.mesh.vertexCount())
+      return Error{where + ": the material needs UVs but the mesh has none"};
+    if (obj.mesh.normals.size() != obj.mesh.vertexCount() || obj.mesh.indices.empty())
+      return Error{where + ": the mesh needs positions, normals and indices"};
+
+    // Shader variant and pipeline, once per distinct variant.
+    if (!gs->pipelines_.count(variant.key)) {
+      auto t0 = Clock::now();
+      auto vs = compiler.compileFile(dir / "mesh.vert", ShaderStage::Vertex, variant.vertexDefines);
+      if (!vs) return vs.error();
+      auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
+      if (!fs) return fs.error();
+      gs->times_.shaderCompileMs += msSince(t0);
+      for (const auto* s : {&*vs, &*fs}) (s->fromCache ? gs->times_.shadersCached : gs->times_.shadersCompiled)++;
+
+      t0 = Clock::now();
+      std::vector<DescriptorBinding> bindings = {
+          {WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+      if (req.normalMap)
+        bindings.push_back({WRINKLE_BINDING_NORMAL_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
+      auto& layout = gs->setLayouts_[variant.key] =
+          DescriptorSetLayout(ctx, bindings, "setLayout." + variant.key);
+      gs->pipelines_.emplace(variant.key,
+                             Pipeline(ctx, {.vertexSpirv = &vs->spirv,
+                                            .fragmentSpirv = &fs->spirv,
+                                            .vertexStreams = variant.streams,
+                                            .colorFormats = formats.color,
+                                            .depthFormat = formats.depth,
+                                            .dynamicFrontFace = true,
+                                            .setLayouts = {layout.handle()},
+                                            .pushConstantSize = sizeof(gpu::DrawConstants),
+                                            .name = "pipeline." + variant.key}));
+      gs->times_.pipelineMs += msSince(t0);
+    }
+
+    auto t0 = Clock::now();
+    GpuDraw d;
+    const MeshData& mesh = obj.mesh;
+    const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
+    d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.positions), vb, obj.name + ".positions"));
+    d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.normals), vb, obj.name + ".normals"));
+    if (req.uvs) d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.uvs), vb, obj.name + ".uvs"));
+    if (req.tangents) d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
+    d.indices = uploadBuffer(ctx, bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
+    d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
+    if (req.normalMap) {
+      auto tex = Texture::create(ctx, *m.normalMap,
+                                 {.format = m.normalMapFormat,
+                                  .mipmaps = m.normalMipmaps,
+                                  .sampler = m.normalSampler,
+                                  .name = obj.name + ".normalMap"});
+      if (!tex) return tex.error();
+      d.normalMap = std::move(*tex);
+    }
+    d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                        MemoryUsage::Upload, obj.name + ".uniforms");
+    d.set = gs->pool_.allocate(gs->setLayouts_.at(variant.key));
+    writeUniformBuffer(ctx.device(), d.set, WRINKLE_BINDING_FRAME, d.uniforms.handle(), sizeof(gpu::FrameUniforms));
+    if (req.normalMap)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_NORMAL_MAP,
+                                d.normalMap.image().view(), d.normalMap.sampler());
+    d.pipeline = &gs->pipelines_.at(variant.key);
+    d.model = obj.model;
+    d.material = m;
+    gs->times_.uploadMs += msSince(t0);
+    gs->draws_.push_back(std::move(d));
+    gs->info_.push_back({obj.name, req, variant.fragmentDefines, variant.streams, variant.key});
+  }
+  gs->updateUniforms(scene.camera, scene.light);
+  return gs;
+}
+
+void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
+  view_ = camera.view;
+  for (GpuDraw& d : draws_) {
+    const Material& m = d.material;
+    gpu::FrameUniforms u{};
+    u.clipFromView = camera.projection;
+    // Positions move with the view matrix; a direction (w = 0) only rotates.
+    const float w = light.directional ? 0.0f : 1.0f;
+    glm::vec4 l = camera.view * glm::vec4(light.position, w);
+    u.lightPositionView = glm::vec4(glm::vec3(l), w);
+    u.lightColor = glm::vec4(light.color, 0.0f);
+    u.ambientColor = glm::vec4(light.ambient, 0.0f);
+    u.baseColor = glm::vec4(m.baseColor, 1.0f);
+    u.phong = {m.ka, m.kd, m.ks, m.shininess};
+    u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, 0.0f, 0.0f};
+    std::memcpy(d.uniforms.mapped(), &u, sizeof(u));
+  }
+}
+
+void GpuScene::record(VkCommandBuffer cmd) const {
+  for (const GpuDraw& d : draws_) {
+    const glm::mat4 viewFromModel = view_ * d.model;
+    const glm::mat3 normalFromModel = glm::transpose(glm::inverse(glm::mat3(viewFromModel)));
+    const bool mirrored = glm::determinant(glm::mat3(viewFromModel)) < 0.0f;
+    gpu::DrawConstants pc{.viewFromModel = viewFromModel,
+                          .normalFromModel0 = glm::vec4(normalFromModel[0], 0.0f),
+                          .normalFromModel1 = glm::vec4(normalFromModel[1], 0.0f),
+                          .normalFromModel2 = glm::vec4(normalFromModel[2], 0.0f),
+                          .params = {mirrored ? -1.0f : 1.0f, 0.0f, 0.0f, 0.0f}};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->handle());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->layout(), 0, 1, &d.set, 0, nullptr);
+    vkCmdPushConstants(cmd, d.pipeline->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(pc), &pc);
+    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    std::vector<VkBuffer> buffers;
+    std::vector<VkDeviceSize> offsets(d.streams.size(), 0);
+    for (const Buffer& b : d.streams) buffers.push_back(b.handle());
+    vkCmdBindVertexBuffers(cmd, 0, static_cast<std::uint32_t>(buffers.size()), buffers.data(), offsets.data());
+    vkCmdBindIndexBuffer(cmd, d.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, d.indexCount, 1, 0, 0, 0);
+  }
+}
+
+Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
+                                     const RenderOptions& options) {
+  if (Status s = checkTargetSize(options.width, options.height); !s) return s.error();
+  OffscreenTarget target(ctx, {options.width, options.height, options.normalAov});
+  auto gpuScene = GpuScene::create(ctx, compiler, scene, {target.colorFormats(), kDepthFormat});
+  if (!gpuScene) return gpuScene.error();
+  GpuScene& gs = **gpuScene;
+
+  RenderResult result;
+  result.times = gs.buildTimes();
+  result.draws = gs.draws();
+  auto t0 = Clock::now();
+  Status s = ctx.submitAndWait(
+      [&](VkCommandBuffer cmd) {
+        target.beginRendering(cmd, scene.background);
+        gs.record(cmd);
+        target.endRenderingAndCopy(cmd);
+      },
+      options.timeout);
+  if (!s) return s.error();
+  result.times.drawMs = msSince(t0);
+
+  t0 = Clock::now();
+  result.color = target.readColor();
+  result.normals = target.readNormals();
+  result.times.readbackMs = msSince(t0);
+  return result;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,1 @@
+# The windowed viewer and the shader playground arrive with their own issue.

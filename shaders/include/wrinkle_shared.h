@@ -1,0 +1,46 @@
+// One header read by both C++ and GLSL: the uniform and push-constant layouts and the binding
+// numbers. Only vec4 and mat4 members, so std140/std430 and C++ lay them out identically (checked
+// with static_assert in renderer.cpp).
+#ifndef WRINKLE_SHARED_H
+#define WRINKLE_SHARED_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace wrinkle::gpu {
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+#endif
+
+#define WRINKLE_SET_FRAME 0
+#define WRINKLE_BINDING_FRAME 0       // FrameUniforms
+#define WRINKLE_BINDING_NORMAL_MAP 1  // combined image sampler, only in normal-map variants
+
+// Vertex attribute locations; a stream exists only when the variant needs it.
+#define WRINKLE_LOCATION_POSITION 0
+#define WRINKLE_LOCATION_NORMAL 1
+#define WRINKLE_LOCATION_UV 2
+#define WRINKLE_LOCATION_TANGENT 3
+
+struct FrameUniforms {
+  mat4 clipFromView;       // projection (Vulkan depth 0..1; +Y up, flipped by the viewport)
+  vec4 lightPositionView;  // eye space: xyz position (w = 1) or direction towards the light (w = 0)
+  vec4 lightColor;         // Il, rgb
+  vec4 ambientColor;       // Ia, rgb
+  vec4 baseColor;          // diffuse (and ambient) reflectance colour, linear rgb
+  vec4 phong;              // x = ka, y = kd, z = ks, w = shininess s
+  vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale
+};
+
+// Per draw, 128 bytes: lavapipe's maxPushConstantsSize.
+struct DrawConstants {
+  mat4 viewFromModel;    // model-view: positions, and T and B as tangent vectors
+  vec4 normalFromModel0; // columns of the inverse transpose of the model-view 3x3: N
+  vec4 normalFromModel1;
+  vec4 normalFromModel2;
+  vec4 params;           // x = sign of det(model-view): a mirroring transform flips handedness
+};
+
+#ifdef __cplusplus
+}  // namespace wrinkle::gpu
+#endif
+#endif

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Each bad invocation must print one line on stderr, exit with code 2, and leave no file behind.
+set -u
+wrinkle=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+
+expect_refused() {
+  local what=$1; shift
+  local err
+  err=$("$wrinkle" "$@" 2>&1 >/dev/null)
+  local rc=$?
+  local lines
+  lines=$(printf '%s' "$err" | grep -c '^wrinkle: error:')
+  if [ "$rc" -ne 2 ]; then
+    echo "FAIL $what: exit code $rc, expected 2 ($err)"; failures=$((failures + 1)); return
+  fi
+  if [ "$lines" -ne 1 ]; then
+    echo "FAIL $what: expected one 'wrinkle: error:' line, got: $err"; failures=$((failures + 1)); return
+  fi
+  if [ -n "$(ls -A "$work")" ]; then
+    echo "FAIL $what: left files behind: $(ls -A "$work")"; failures=$((failures + 1)); rm -rf "${work:?}"/*; return
+  fi
+  printf 'ok   %-28s %s\n' "$what" "$err"
+}
+
+expect_refused "unknown option"        render --frobnicate --out a.png
+expect_refused "no subcommand"         --out a.png
+expect_refused "zero size"             render --size 0x512 --out a.png
+expect_refused "negative size"         render --size -5x512 --out a.png
+expect_refused "absurd size"           render --size 100000x100000 --out a.png
+expect_refused "huge digits"           render --size 99999999999x1 --out a.png
+expect_refused "malformed size"        render --size 512 --out a.png
+expect_refused "unknown shape"         render --shape teapot --out a.png
+expect_refused "unknown method"        render --method parallax --out a.png
+expect_refused "unknown height"        render --height fractal --out a.png
+expect_refused "missing folder"        render --out no/such/dir/a.png
+expect_refused "wrong extension"       render --out a.jpg
+expect_refused "normals not exr"       render --out a.png --normals-out n.png
+expect_refused "normals missing dir"   render --out a.png --normals-out nope/n.exr
+expect_refused "glTF not yet"          render --scene model.gltf --out a.png
+expect_refused "bad vector"            render --eye 1,2 --out a.png
+expect_refused "missing normal map"    render --normal-map missing.png --out a.png
+expect_refused "bad device"            render --device no-such-gpu --out a.png
+expect_refused "bad fov"               render --fov 0 --out a.png
+
+# --help is not an error.
+if ! "$wrinkle" render --help | grep -q -- '--normals-out'; then
+  echo "FAIL render --help does not describe --normals-out"; failures=$((failures + 1))
+fi
+
+echo "$failures failed"
+[ "$failures" -eq 0 ]

@@ -1,0 +1,115 @@
+// The offscreen target: what is cleared reads back exactly; a known triangle covers exactly the
+// pixels whose centres the rasterization rules put inside it.
+#include <array>
+#include <cmath>
+
+#include "gpu_test.h"
+#include "offscreen.h"
+#include "oracle.h"
+#include "pipeline.h"
+
+namespace wrinkle::test {
+namespace {
+
+class Readback : public GpuTest {};
+
+TEST_F(Readback, ClearedTargetReadsBackTheClearColourExactly) {
+  // Clear values chosen as the exact sRGB decodings of these codes, so the sRGB attachment must
+  // store exactly these bytes (a conversion off by one code shows up here).
+  const std::array<std::uint8_t, 3> codes = {10, 128, 201};
+  const glm::vec4 clear(srgbDecode(codes[0]), srgbDecode(codes[1]), srgbDecode(codes[2]), 1.0f);
+  OffscreenTarget target(gpu(), {.width = 37, .height = 23, .normalAov = true});
+  ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    target.beginRendering(cmd, clear);
+    target.endRenderingAndCopy(cmd);
+  }));
+  ImageData color = target.readColor();
+  ImageData normals = target.readNormals();
+  ASSERT_EQ(color.width, 37);
+  ASSERT_EQ(color.height, 23);
+  int wrong = 0;
+  for (int y = 0; y < color.height; ++y)
+    for (int x = 0; x < color.width; ++x) {
+      const auto* p = color.data<std::uint8_t>() + (y * color.width + x) * 4;
+      if (p[0] != codes[0] || p[1] != codes[1] || p[2] != codes[2] || p[3] != 255) ++wrong;
+      const glm::vec4 n = pixelNormal(normals, x, y);
+      if (n != glm::vec4(0.0f)) ++wrong;
+    }
+  EXPECT_EQ(wrong, 0);
+}
+
+// Whether the centre of pixel (x, y) lies inside the triangle, with its signed distance to the
+// nearest edge in pixels (negative outside).
+double centreInside(const std::array<glm::dvec2, 3>& v, int x, int y) {
+  const glm::dvec2 c(x + 0.5, y + 0.5);
+  double dmin = 1e9;
+  // The triangle is counter-clockwise on screen with y down, i.e. clockwise in these coordinates;
+  // take the orientation from the area so the test holds for either.
+  const double area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+  for (int i = 0; i < 3; ++i) {
+    const glm::dvec2 a = v[i], b = v[(i + 1) % 3];
+    const double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    dmin = std::min(dmin, (area > 0 ? cross : -cross) / glm::length(b - a));
+  }
+  return dmin;
+}
+
+TEST_F(Readback, TriangleCoversExactlyThePixelsWhoseCentresAreInside) {
+  const int w = 24, h = 16;
+  // Vertices on lavapipe's 1/256 sub-pixel grid (no snapping), with no pixel centre on an edge.
+  const std::array<glm::dvec2, 3> v = {glm::dvec2(2.25, 1.75), glm::dvec2(5.5, 14.125), glm::dvec2(21.0625, 6.5)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      ASSERT_GT(std::abs(centreInside(v, x, y)), 1e-3) << "pixel centre on an edge: choose other vertices";
+
+  auto vs = compiler().compileFile(WRINKLE_TEST_DATA_DIR "/shaders/gpu/triangle.vert", ShaderStage::Vertex);
+  auto fs = compiler().compileFile(WRINKLE_TEST_DATA_DIR "/shaders/gpu/constant.frag", ShaderStage::Fragment);
+  ASSERT_TRUE(vs) << vs.error().message;
+  ASSERT_TRUE(fs) << fs.error().message;
+  OffscreenTarget target(gpu(), {.width = w, .height = h});
+  Pipeline pipeline(gpu(), {.vertexSpirv = &vs->spirv,
+                            .fragmentSpirv = &fs->spirv,
+                            .colorFormats = target.colorFormats(),
+                            .depthFormat = kDepthFormat,
+                            .cullMode = VK_CULL_MODE_NONE,
+                            .depthTest = false,
+                            .depthWrite = false,
+                            .pushConstantSize = 32,
+                            .name = "test.triangle"});
+  const float pc[8] = {float(v[0].x), float(v[0].y), float(v[1].x), float(v[1].y),
+                       float(v[2].x), float(v[2].y), float(w), float(h)};
+  ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    target.beginRendering(cmd, glm::vec4(0, 0, 0, 1));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
+    vkCmdPushConstants(cmd, pipeline.layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(pc), pc);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    target.endRenderingAndCopy(cmd);
+  }));
+  ImageData img = target.readColor();
+
+  int covered = 0, mismatches = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool expected = centreInside(v, x, y) > 0;
+      const bool drawn = img.data<std::uint8_t>()[(y * w + x) * 4] == 255;
+      covered += expected;
+      if (expected != drawn) {
+        ++mismatches;
+        ADD_FAILURE() << "pixel (" << x << "," << y << "): expected " << (expected ? "covered" : "empty");
+      }
+    }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(covered, 50);  // the triangle is not trivially small
+  // A few pixels worked out by hand: the vertex corners' neighbours and the orientation (row 0 top).
+  auto at = [&](int x, int y) { return img.data<std::uint8_t>()[(y * w + x) * 4] == 255; };
+  EXPECT_TRUE(at(2, 2));    // centre (2.5, 2.5) just right of vertex 0's steep edge
+  EXPECT_FALSE(at(1, 1));   // above-left of vertex 0
+  EXPECT_TRUE(at(5, 13));   // near the bottom vertex: the bottom of the image is row 15
+  EXPECT_FALSE(at(5, 1));   // centre (5.5, 1.5) is above the upper edge (y = 2.57 there)
+  EXPECT_TRUE(at(20, 6));   // just left of the right vertex
+  EXPECT_FALSE(at(22, 6));  // beyond it
+}
+
+}  // namespace
+}  // namespace wrinkle::test
