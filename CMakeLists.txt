@@ -18,8 +18,10 @@ option(WRINKLE_BUILD_SAMPLES "Build the windowed samples (GLFW)" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
                     -Wno-missing-field-initializers)
 if(WRINKLE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # vptr checks need RTTI, which Debian's glslang is built without (link fails on its typeinfo).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 # Debian 12 traps (NOTES-debian12.md): glslang's config needs Threads first; OpenImageIO's

@@ -5,6 +5,9 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
+
+#include "error.h"
 
 #include <vulkan/vulkan.h>
 
@@ -44,6 +47,46 @@ class Buffer {
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
   bool coherent_ = true;
+};
+
+/// Collects uploads into device-local buffers and images and submits them together: one staging
+/// buffer per upload, one submit for all (a submit and fence wait per buffer costs more than the
+/// copies on lavapipe).
+class UploadBatch {
+ public:
+  explicit UploadBatch(Context& ctx) : ctx_(ctx) {}
+
+  /// A device-local buffer that holds `bytes` once submit() has returned.
+  Buffer buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage, const std::string& name);
+
+  struct ImageRegion {
+    VkDeviceSize offset;  // into `bytes`
+    std::uint32_t mipLevel, width, height;
+  };
+  /// Copies `bytes` into the given mip levels of `image` (UNDEFINED before, SHADER_READ_ONLY after).
+  void image(VkImage image, std::uint32_t mipLevels, std::span<const std::byte> bytes,
+             std::vector<ImageRegion> regions, const std::string& name);
+
+  /// Records every copy into one command buffer, submits it and waits. Staging is freed after.
+  Status submit();
+
+ private:
+  struct PendingImage {
+    VkImage image;
+    std::uint32_t mipLevels;
+    std::size_t staging;  // index into staging_
+    std::vector<ImageRegion> regions;
+  };
+  struct PendingBuffer {
+    VkBuffer buffer;
+    std::size_t staging;
+    VkDeviceSize size;
+  };
+  Buffer& stage(std::span<const std::byte> bytes, const std::string& name);
+  Context& ctx_;
+  std::vector<Buffer> staging_;
+  std::vector<PendingBuffer> buffers_;
+  std::vector<PendingImage> images_;
 };
 
 /// A device-local buffer filled with `bytes` through a staging buffer (one submit, waited on).

@@ -74,6 +74,7 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
   const std::filesystem::path dir = defaultShaderDir();
   const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
   gs->pool_ = DescriptorPool(ctx, pool, 2, "scene.descriptorPool");
+  UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
 
   for (const SceneObject& obj : scene.objects) {
     const Material& m = obj.material;
@@ -124,16 +125,17 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     GpuDraw d;
     const MeshData& mesh = obj.mesh;
     const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-    d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.positions), vb, obj.name + ".positions"));
-    d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.normals), vb, obj.name + ".normals"));
-    if (req.uvs) d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.uvs), vb, obj.name + ".uvs"));
-    if (req.tangents) d.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
-    d.indices = uploadBuffer(ctx, bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
+    d.streams.push_back(upload.buffer(bytesOf(mesh.positions), vb, obj.name + ".positions"));
+    d.streams.push_back(upload.buffer(bytesOf(mesh.normals), vb, obj.name + ".normals"));
+    if (req.uvs) d.streams.push_back(upload.buffer(bytesOf(mesh.uvs), vb, obj.name + ".uvs"));
+    if (req.tangents) d.streams.push_back(upload.buffer(bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
+    d.indices = upload.buffer(bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
     d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
     if (req.normalMap) {
-      auto tex = Texture::create(ctx, *m.normalMap,
+      auto tex = Texture::create(upload, ctx, *m.normalMap,
                                  {.format = m.normalMapFormat,
                                   .mipmaps = m.normalMipmaps,
+                                  .mipFilter = MipFilter::NormalMap,
                                   .sampler = m.normalSampler,
                                   .name = obj.name + ".normalMap"});
       if (!tex) return tex.error();
@@ -153,6 +155,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     gs->draws_.push_back(std::move(d));
     gs->info_.push_back({obj.name, req, variant.fragmentDefines, variant.streams, variant.key});
   }
+  auto t0 = Clock::now();
+  if (Status s = upload.submit(); !s) return Error{"scene upload: " + s.error().message};
+  gs->times_.uploadMs += msSince(t0);
   gs->updateUniforms(scene.camera, scene.light);
   return gs;
 }

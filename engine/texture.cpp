@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <utility>
 
@@ -183,7 +184,81 @@ Texture::~Texture() {
   if (device_) vkDestroySampler(device_, sampler_, nullptr);
 }
 
+namespace {
+
+// Level `level` of the chain: halves each side (at least 1). Odd sides drop their last row or
+// column into the clamped neighbour, which is what a 2x2 box does at the border.
+struct Level {
+  std::uint32_t width, height;
+  std::vector<float> texels;  // channels x width x height, linear values
+};
+
+float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+float linearToSrgb(float l) {
+  return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+}
+
+Level downsample(const Level& src, int channels, MipFilter filter) {
+  Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), {}};
+  dst.texels.resize(std::size_t(dst.width) * dst.height * channels);
+  for (std::uint32_t y = 0; y < dst.height; ++y)
+    for (std::uint32_t x = 0; x < dst.width; ++x) {
+      const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
+      const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
+      float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
+      for (int c = 0; c < channels; ++c) {
+        float sum = 0;
+        for (auto sy : ys)
+          for (auto sx : xs) sum += src.texels[(std::size_t(sy) * src.width + sx) * channels + c];
+        out[c] = sum * 0.25f;
+      }
+      if (filter == MipFilter::NormalMap && channels >= 3) {
+        // Values are encoded 0.5 n + 0.5: decode, renormalize, re-encode. An average with no
+        // direction (texels that were already "no normal", or opposite normals cancelling) is
+        // left short, so the shader's decode falls back to the geometric normal as it does for
+        // level 0 (the threshold is kMinDecodedLength in shaders/include/normal_decode.glsl).
+        glm::vec3 n(2 * out[0] - 1, 2 * out[1] - 1, 2 * out[2] - 1);
+        const float len = glm::length(n);
+        if (len > 0.03f)
+          for (int c = 0; c < 3; ++c) out[c] = 0.5f * n[c] / len + 0.5f;
+      }
+    }
+  return dst;
+}
+
+// Quantizes linear level values into the format's texel bytes.
+void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vector<std::byte>& out) {
+  const std::size_t count = std::size_t(level.width) * level.height * fi.channels;
+  const std::size_t start = out.size();
+  out.resize(start + count * (fi.bytesPerTexel / fi.channels));
+  for (std::size_t i = 0; i < count; ++i) {
+    float v = level.texels[i];
+    if (srgb && (i % 4) != 3) v = linearToSrgb(v);
+    std::byte* dst = out.data() + start + i * (fi.bytesPerTexel / fi.channels);
+    if (fi.type == PixelType::U8) {
+      *dst = std::byte(static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
+    } else if (fi.type == PixelType::U16) {
+      auto u = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
+      std::memcpy(dst, &u, 2);
+    } else {
+      std::uint16_t h = glm::packHalf1x16(v);
+      std::memcpy(dst, &h, 2);
+    }
+  }
+}
+
+}  // namespace
+
 Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const TextureDesc& desc) {
+  UploadBatch batch(ctx);
+  auto tex = create(batch, ctx, pixels, desc);
+  if (!tex) return tex;
+  if (Status s = batch.submit(); !s) return Error{desc.name + ": upload: " + s.error().message};
+  return tex;
+}
+
+Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
+                                const TextureDesc& desc) {
   FormatInfo fi;
   if (!formatInfo(desc.format, fi))
     return Error{desc.name + ": texture format " + std::to_string(desc.format) + " is not supported"};
@@ -193,18 +268,33 @@ Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const Tex
                  pixelTypeName(pixels.type) + " pixels do not fit the texture format " +
                  std::to_string(desc.format)};
   if (pixels.width <= 0 || pixels.height <= 0) return Error{desc.name + ": empty image"};
+  if (pixels.pixels.size() < pixels.byteSize()) return Error{desc.name + ": pixel data is truncated"};
 
   const auto width = static_cast<std::uint32_t>(pixels.width);
   const auto height = static_cast<std::uint32_t>(pixels.height);
-  std::uint32_t mips = desc.mipmaps ? std::bit_width(std::max(width, height)) : 1;
+  const std::uint32_t mips = desc.mipmaps ? std::bit_width(std::max(width, height)) : 1;
+  const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
+
+  // Level 0 is the source as stored (bit-exact); lower levels are computed in float.
+  std::vector<std::byte> bytes = texelBytes(pixels, fi);
+  std::vector<UploadBatch::ImageRegion> regions = {{0, 0, width, height}};
   if (mips > 1) {
-    VkFormatProperties props;
-    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), desc.format, &props);
-    const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
-                                      VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
-    if ((props.optimalTilingFeatures & need) != need)
-      return Error{desc.name + ": the device cannot blit format " + std::to_string(desc.format) +
-                   " with linear filtering to build mip levels; use --no-mipmaps"};
+    Level level{width, height, {}};
+    level.texels.resize(std::size_t(width) * height * fi.channels);
+    for (std::uint32_t y = 0; y < height; ++y)
+      for (std::uint32_t x = 0; x < width; ++x)
+        for (int c = 0; c < fi.channels; ++c) {
+          float v = c < pixels.channels ? pixels.at(int(x), int(y), c) : 1.0f;
+          if (srgb && c != 3) v = srgbToLinear(v);
+          level.texels[(std::size_t(y) * width + x) * fi.channels + c] = v;
+        }
+    for (std::uint32_t m = 1; m < mips; ++m) {
+      level = downsample(level, fi.channels, desc.mipFilter);
+      // Vulkan wants buffer offsets aligned to the texel size (and 4 bytes).
+      while (bytes.size() % 8) bytes.push_back(std::byte{0});
+      regions.push_back({bytes.size(), m, level.width, level.height});
+      encodeLevel(level, fi, srgb, bytes);
+    }
   }
 
   Texture tex;
@@ -212,53 +302,10 @@ Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const Tex
   tex.image_ = Image(ctx, {.width = width,
                            .height = height,
                            .format = desc.format,
-                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                                    VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                            .mipLevels = mips,
                            .name = desc.name});
-  std::vector<std::byte> bytes = texelBytes(pixels, fi);
-  Buffer staging(ctx, bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload,
-                 desc.name + ".staging");
-  std::memcpy(staging.mapped(), bytes.data(), bytes.size());
-
-  VkImage img = tex.image_.handle();
-  const auto color = VK_IMAGE_ASPECT_COLOR_BIT;
-  Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    transitionImage(cmd, img, color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy copy{.imageSubresource = {color, 0, 0, 1}, .imageExtent = {width, height, 1}};
-    vkCmdCopyBufferToImage(cmd, staging.handle(), img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-    // Each level is a linear-filtered 2x2 box of the one above. (Normal maps want renormalized
-    // mips; that is the bake tool's job, which can upload its own levels.)
-    std::int32_t w = static_cast<std::int32_t>(width), h = static_cast<std::int32_t>(height);
-    for (std::uint32_t level = 1; level < mips; ++level) {
-      transitionImage(cmd, img, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                      VK_ACCESS_2_TRANSFER_READ_BIT, level - 1, 1);
-      std::int32_t nw = std::max(1, w / 2), nh = std::max(1, h / 2);
-      VkImageBlit blit{.srcSubresource = {color, level - 1, 0, 1},
-                       .srcOffsets = {{0, 0, 0}, {w, h, 1}},
-                       .dstSubresource = {color, level, 0, 1},
-                       .dstOffsets = {{0, 0, 0}, {nw, nh, 1}}};
-      vkCmdBlitImage(cmd, img, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img,
-                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
-      w = nw;
-      h = nh;
-    }
-    // Levels 0..mips-2 are now TRANSFER_SRC, the last one TRANSFER_DST.
-    if (mips > 1)
-      transitionImage(cmd, img, color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                      VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, 0, mips - 1);
-    transitionImage(cmd, img, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, mips - 1, 1);
-  });
-  if (!s) return Error{desc.name + ": upload: " + s.error().message};
+  batch.image(tex.image_.handle(), mips, bytes, std::move(regions), desc.name);
 
   const SamplerDesc& sd = desc.sampler;
   VkSamplerCreateInfo info{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,

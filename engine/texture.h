@@ -13,6 +13,7 @@
 namespace wrinkle {
 
 class Context;
+class UploadBatch;
 
 struct ImageDesc {
   std::uint32_t width = 0;
@@ -67,9 +68,15 @@ struct SamplerDesc {
   float maxAnisotropy = 1.0f;  // > 1 only where Capabilities::samplerAnisotropy
 };
 
+enum class MipFilter {
+  Box,        // 2x2 average (in linear light for sRGB formats)
+  NormalMap,  // decode n = 2 rgb - 1, average, renormalize, encode: each level holds unit normals
+};
+
 struct TextureDesc {
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;  // see textureFormatSupported()
   bool mipmaps = true;
+  MipFilter mipFilter = MipFilter::Box;
   SamplerDesc sampler;
   std::string name;
 };
@@ -86,8 +93,13 @@ class Texture {
   ~Texture();
 
   /// Uploads `pixels` (channels and type must fit the format: U8 for 8-bit formats, U16 for
-  /// R16/RGBA16, F32 for RGBA16F; 3 channels are widened to 4 with alpha = 1) and blits the mip
-  /// chain. An unsupported combination is an Error naming both.
+  /// R16/RGBA16, F32 for RGBA16F; 3 channels are widened to 4 with alpha = 1) with its mip chain,
+  /// built on the CPU (exact level 0, rounded box or renormalized levels below). An unsupported
+  /// combination is an Error naming both. The texel copies are recorded into `batch`: the texture
+  /// is ready once batch.submit() has returned.
+  static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
+                                const TextureDesc& desc);
+  /// The same, submitted and waited on at once.
   static Result<Texture> create(Context& ctx, const ImageData& pixels, const TextureDesc& desc);
 
   const Image& image() const { return image_; }

@@ -17,6 +17,7 @@ echo "$ninfo" | grep -q "256 x  192, 4 channel, float openexr"
 # No temporary files next to the outputs.
 [ "$(ls "$work" | sort | tr '\n' ' ')" = "cache log.txt normals.exr out.png " ]
 # A second run is served by the SPIR-V cache: glslang is not run.
-"$wrinkle" render --validation --size 256x192 --cache-dir "$work/cache" --out "$work/out2.png" | tee "$work/log2.txt"
+"$wrinkle" render --validation --size 256x192 --cache-dir "$work/cache" --out "$work/out2.png" \
+  --normals-out "$work/normals2.exr" | tee "$work/log2.txt"
 grep -q "(0 compiled, 2 cached)" "$work/log2.txt"
 cmp "$work/out.png" "$work/out2.png"

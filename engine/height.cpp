@@ -1,0 +1,154 @@
+// Procedural heights with exact derivatives, and the CPU normal-map bake.
+#include "height.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+
+namespace wrinkle {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Bump width in cells. At a cell border (0.5 cell from the centre) the Gaussian is
+// exp(-0.125 / sigma^2) = 3.7e-6 of its peak and its slope 3.1e-5 of the peak slope, so the
+// per-cell evaluation below is continuous to that accuracy. (sigma = 0.15 would leave 3.9e-3.)
+constexpr double kBumpSigma = 0.1;
+
+constexpr std::array kAllFunctions = {HeightFunction::Sines, HeightFunction::Bumps};
+
+double fract(double x) { return x - std::floor(x); }
+
+// sin(2 pi x) with the argument reduced first: exact periodicity in x, and full precision for
+// large u (which a float 2 pi f u would lose).
+double sinTurns(double x) { return std::sin(kTwoPi * fract(x)); }
+double cosTurns(double x) { return std::cos(kTwoPi * fract(x)); }
+
+HeightSample evaluateSines(double a, double f, double u, double v) {
+  // h = a/3 (sin 2pi f u + sin 2pi f v + sin 2pi f (u + v)): three directions, |h| <= a, tiles over
+  // [0,1]^2 for whole f. The same function is in the analytic-bump shader; keep them in step.
+  const double k = a / 3.0;
+  const double w = kTwoPi * f;
+  const double cu = cosTurns(f * u);
+  const double cv = cosTurns(f * v);
+  const double cuv = cosTurns(f * (u + v));
+  HeightSample s;
+  s.h = static_cast<float>(k * (sinTurns(f * u) + sinTurns(f * v) + sinTurns(f * (u + v))));
+  s.dhdu = static_cast<float>(k * w * (cu + cuv));
+  s.dhdv = static_cast<float>(k * w * (cv + cuv));
+  return s;
+}
+
+HeightSample evaluateBumps(double a, double f, double u, double v) {
+  // One Gaussian per cell of size 1/f, centred in the cell; x, y in cells from that centre.
+  const double x = fract(f * u) - 0.5;
+  const double y = fract(f * v) - 0.5;
+  const double s2 = kBumpSigma * kBumpSigma;
+  const double h = a * std::exp(-(x * x + y * y) / (2.0 * s2));
+  HeightSample s;
+  s.h = static_cast<float>(h);
+  s.dhdu = static_cast<float>(-h * x / s2 * f);  // chain rule: dx/du = f
+  s.dhdv = static_cast<float>(-h * y / s2 * f);
+  return s;
+}
+
+std::uint16_t encodeUnorm(float component, float maxValue) {
+  const float e = std::round(maxValue * (0.5f * component + 0.5f));
+  return static_cast<std::uint16_t>(std::clamp(e, 0.0f, maxValue));
+}
+
+template <class T>
+void storeTexel(ImageData& image, int x, int y, glm::u16vec3 rgb, std::uint16_t alpha) {
+  T* texel = image.data<T>() + (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 4;
+  texel[0] = static_cast<T>(rgb.r);
+  texel[1] = static_cast<T>(rgb.g);
+  texel[2] = static_cast<T>(rgb.b);
+  texel[3] = static_cast<T>(alpha);
+}
+
+// Shared by both bakes: four channels, alpha at the format's maximum, rgb from rgbAt(x, y).
+template <class F>
+ImageData fillNormalMap(int width, int height, NormalMapFormat format, F&& rgbAt) {
+  const bool eight = format == NormalMapFormat::Rgb8;
+  ImageData image = ImageData::make(width, height, 4, eight ? PixelType::U8 : PixelType::U16);
+  const std::uint16_t alpha = eight ? 255 : 65535;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::u16vec3 rgb = rgbAt(x, y, static_cast<float>(alpha));
+      if (eight) {
+        storeTexel<std::uint8_t>(image, x, y, rgb, alpha);
+      } else {
+        storeTexel<std::uint16_t>(image, x, y, rgb, alpha);
+      }
+    }
+  }
+  return image;
+}
+
+}  // namespace
+
+Result<HeightFunction> parseHeightFunction(std::string_view name) {
+  std::string valid;
+  for (HeightFunction function : kAllFunctions) {
+    if (name == heightFunctionName(function)) return function;
+    valid += valid.empty() ? "" : ", ";
+    valid += heightFunctionName(function);
+  }
+  std::string message = "unknown height function '";
+  message.append(name).append("' (valid: ").append(valid).append(")");
+  return Error{message};
+}
+
+const char* heightFunctionName(HeightFunction function) {
+  switch (function) {
+    case HeightFunction::Sines:
+      return "sines";
+    case HeightFunction::Bumps:
+      return "bumps";
+  }
+  return "unknown";
+}
+
+HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
+  const double a = desc.amplitude;
+  const double f = desc.frequency;
+  switch (desc.function) {
+    case HeightFunction::Sines:
+      return evaluateSines(a, f, uv.x, uv.y);
+    case HeightFunction::Bumps:
+      return evaluateBumps(a, f, uv.x, uv.y);
+  }
+  return {};
+}
+
+glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize) {
+  // The height field z = phi(x, y) over the tangent plane has tangents (1, 0, phi_x) and
+  // (0, 1, phi_y), whose cross product is (-phi_x, -phi_y, 1); Blinn's (1978) D reduces to this on
+  // a plane. x = u uSize gives phi_x = phi_u / uSize; y = -v vSize (image-up, glTF) gives
+  // phi_y = -phi_v / vSize.
+  return glm::normalize(glm::vec3(-s.dhdu / uSize, s.dhdv / vSize, 1.0f));
+}
+
+ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
+                        NormalMapFormat format) {
+  return fillNormalMap(width, height, format, [&](int x, int y, float maxValue) {
+    const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+                       (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
+    const glm::vec3 n = tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize);
+    // rgb = 0.5 n + 0.5 (the glTF normal-texture encoding), rounded to the nearest code.
+    return glm::u16vec3(encodeUnorm(n.x, maxValue), encodeUnorm(n.y, maxValue),
+                        encodeUnorm(n.z, maxValue));
+  });
+}
+
+ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format) {
+  return fillNormalMap(width, height, format, [rgb](int, int, float maxValue) {
+    const auto m = static_cast<std::uint16_t>(maxValue);
+    return glm::u16vec3(std::min(rgb.r, m), std::min(rgb.g, m), std::min(rgb.b, m));
+  });
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,5 @@
+// Test data: line 4 uses an undeclared identifier.
+
+vec3 brokenHelper() {
+  return vec3(undeclaredInHelper);
+}

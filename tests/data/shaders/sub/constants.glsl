@@ -1,0 +1,1 @@
+const float kHelperRed = 0.75;

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine (as root) to a result:
+#   tools/quickstart.sh render   installs what is missing, builds Release, renders the default scene
+#   tools/quickstart.sh test     installs what is missing, builds Release, runs the whole test suite
+# Either way the CLI ends up at build/bin/wrinkle.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-render}
+case "$mode" in render|test) ;; *) echo "usage: tools/quickstart.sh render|test" >&2; exit 2 ;; esac
+
+bash tools/setup-debian12.sh
+cmake --preset release
+cmake --build --preset release
+
+case "$mode" in
+  render)
+    LP_NUM_THREADS=${LP_NUM_THREADS:-2} build/bin/wrinkle render --size 1024x1024 --out build/wrinkle.png
+    ;;
+  test)
+    ctest --test-dir build --output-on-failure --timeout 900
+    ;;
+esac
