@@ -34,6 +34,12 @@ struct Material {
   float ks = 0.4f;
   float shininess = 32.0f;
   bool blinnPhong = false;
+  // Base colour texture (glTF baseColorTexture, sRGB), multiplied with baseColor; none: white.
+  std::shared_ptr<const ImageData> baseColorTexture;
+  SamplerDesc baseColorSampler;
+  // glTF doubleSided: back faces are drawn, with the whole frame flipped so a back face is lit
+  // as seen from its own side. Single-sided materials cull back faces.
+  bool doubleSided = false;
   // Normal map (BumpMethod::NormalMap only).
   std::shared_ptr<const ImageData> normalMap;
   VkFormat normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
