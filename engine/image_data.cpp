@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <system_error>
 #include <utility>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 namespace wrinkle {
@@ -134,18 +136,11 @@ float ImageData::at(int x, int y, int c) const {
   return 0.0f;
 }
 
-Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Error{name + ": no such file"};
+namespace {
 
-  OIIO::ImageSpec config;
-  // Without this hint OIIO multiplies colour by alpha on read (NOTES-debian12.md, Images).
-  if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, &config);
-  if (!in) return Error{name + ": cannot open image: " + oiioError({})};
-
-  const OIIO::ImageSpec& spec = in->spec();
+// Reads all pixels of an opened image; `name` is what errors call it.
+Result<ImageData> readOpened(OIIO::ImageInput& in, const std::string& name) {
+  const OIIO::ImageSpec& spec = in.spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || spec.nchannels <= 0) {
     return Error{name + ": unsupported image layout (" + std::to_string(spec.width) + "x" +
                  std::to_string(spec.height) + "x" + std::to_string(spec.depth) + ", " +
@@ -156,11 +151,58 @@ Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   if (spec.format.basetype == OIIO::TypeDesc::UINT16) type = PixelType::U16;
 
   ImageData image = ImageData::make(spec.width, spec.height, spec.nchannels, type);
-  if (!in->read_image(0, 0, 0, spec.nchannels, toTypeDesc(type), image.pixels.data())) {
-    return Error{name + ": cannot read pixels: " + oiioError(in->geterror())};
+  if (!in.read_image(0, 0, 0, spec.nchannels, toTypeDesc(type), image.pixels.data())) {
+    return Error{name + ": cannot read pixels: " + oiioError(in.geterror())};
   }
-  if (!in->close()) return Error{name + ": cannot read image: " + oiioError(in->geterror())};
+  if (!in.close()) return Error{name + ": cannot read image: " + oiioError(in.geterror())};
   return image;
+}
+
+// A file name whose extension matches the bytes' signature; "memory" (no extension) otherwise.
+std::string signatureName(std::span<const std::byte> bytes) {
+  auto starts = [&](std::initializer_list<unsigned char> magic) {
+    if (bytes.size() < magic.size()) return false;
+    std::size_t i = 0;
+    for (unsigned char m : magic) {
+      if (std::to_integer<unsigned char>(bytes[i++]) != m) return false;
+    }
+    return true;
+  };
+  if (starts({0x89, 'P', 'N', 'G'})) return "memory.png";
+  if (starts({0xFF, 0xD8, 0xFF})) return "memory.jpg";
+  if (starts({'B', 'M'})) return "memory.bmp";
+  if (starts({'G', 'I', 'F'})) return "memory.gif";
+  return "memory";
+}
+
+}  // namespace
+
+Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Error{name + ": no such file"};
+
+  OIIO::ImageSpec config;
+  // Without this hint OIIO multiplies colour by alpha on read (NOTES-debian12.md, Images).
+  if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, &config);
+  if (!in) return Error{name + ": cannot open image: " + oiioError({})};
+  return readOpened(*in, name);
+}
+
+Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
+                                      const std::string& nameForErrors,
+                                      ImageReadOptions options) {
+  if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
+  OIIO::ImageSpec config;
+  if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
+  // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
+  // the name handed to it is made from the file signature (glTF allows PNG and JPEG).
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  std::unique_ptr<OIIO::ImageInput> in =
+      OIIO::ImageInput::open(signatureName(bytes), &config, &proxy);
+  if (!in) return Error{nameForErrors + ": cannot decode image: " + oiioError({})};
+  return readOpened(*in, nameForErrors);
 }
 
 Status writeImage(const fs::path& path, const ImageData& image) {
@@ -197,6 +239,9 @@ Status writeImage(const fs::path& path, const ImageData& image) {
   // ImageData holds values as stored. Without this, OIIO assumes premultiplied input and divides
   // colour by alpha before writing an (always unassociated) PNG.
   spec.attribute("oiio:UnassociatedAlpha", 1);
+  // zlib level 6 (the default) spends 2-3x the time of level 3 on renders for ~20% smaller files;
+  // renders are written far more often than they are archived.
+  spec.attribute("png:compressionLevel", 3);
   if (!out->open(temp.path().string(), spec)) {
     return Error{name + ": cannot create file: " + oiioError(out->geterror())};
   }

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "error.h"
@@ -43,6 +45,12 @@ struct ImageReadOptions {
 
 /// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});
+
+/// The same from encoded bytes in memory (a glTF data URI or bufferView image). The format is
+/// found from the bytes; `nameForErrors` (e.g. "scene.glb: images[2]") starts every message.
+Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
+                                      const std::string& nameForErrors,
+                                      ImageReadOptions options = {});
 
 /// Writes by extension (.png for U8/U16, .exr for F32, others as OpenImageIO allows). The data goes
 /// to a temporary name in the same folder first, then is renamed, so a failure never leaves a

@@ -51,6 +51,8 @@ Variant variantFor(const DrawRequirements& req, bool normalAov) {
   }
   v.fragmentDefines = v.vertexDefines;
   if (req.normalMap) v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP", ""});
+  if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
+  if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
   if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
   for (const auto& d : v.fragmentDefines) v.key += (v.key.empty() ? "" : "+") + d.name;
   if (v.key.empty()) v.key = "flat";
@@ -106,6 +108,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
       if (req.normalMap)
         bindings.push_back({WRINKLE_BINDING_NORMAL_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                             VK_SHADER_STAGE_FRAGMENT_BIT});
+      if (req.baseColorTexture)
+        bindings.push_back({WRINKLE_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
       auto& layout = gs->setLayouts_[variant.key] =
           DescriptorSetLayout(ctx, bindings, "setLayout." + variant.key);
       gs->pipelines_.emplace(variant.key,
@@ -114,6 +119,8 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
                                             .vertexStreams = variant.streams,
                                             .colorFormats = formats.color,
                                             .depthFormat = formats.depth,
+                                            .cullMode = req.doubleSided ? VK_CULL_MODE_NONE
+                                                                        : VK_CULL_MODE_BACK_BIT,
                                             .dynamicFrontFace = true,
                                             .setLayouts = {layout.handle()},
                                             .pushConstantSize = sizeof(gpu::DrawConstants),
@@ -141,6 +148,15 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
       if (!tex) return tex.error();
       d.normalMap = std::move(*tex);
     }
+    if (req.baseColorTexture) {
+      const ImageData& img = *m.baseColorTexture;
+      auto tex = Texture::create(upload, ctx, img,
+                                 {.format = VK_FORMAT_R8G8B8A8_SRGB,  // 8-bit RGB(A) colour only
+                                  .sampler = m.baseColorSampler,
+                                  .name = obj.name + ".baseColor"});
+      if (!tex) return tex.error();
+      d.baseColor = std::move(*tex);
+    }
     d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                         MemoryUsage::Upload, obj.name + ".uniforms");
     d.set = gs->pool_.allocate(gs->setLayouts_.at(variant.key));
@@ -148,6 +164,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.normalMap)
       writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_NORMAL_MAP,
                                 d.normalMap.image().view(), d.normalMap.sampler());
+    if (req.baseColorTexture)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_BASE_COLOR,
+                                d.baseColor.image().view(), d.baseColor.sampler());
     d.pipeline = &gs->pipelines_.at(variant.key);
     d.model = obj.model;
     d.material = m;

@@ -68,6 +68,7 @@ class GpuScene {
     Buffer indices;
     std::uint32_t indexCount = 0;
     Texture normalMap;
+    Texture baseColor;
     Buffer uniforms;  // FrameUniforms, host-visible
     VkDescriptorSet set = VK_NULL_HANDLE;
     const Pipeline* pipeline = nullptr;

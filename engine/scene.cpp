@@ -39,6 +39,11 @@ DrawRequirements requirementsOf(const Material& material) {
     r.tangents = true;
     r.normalMap = true;
   }
+  if (material.baseColorTexture) {
+    r.uvs = true;
+    r.baseColorTexture = true;
+  }
+  r.doubleSided = material.doubleSided;
   return r;
 }
 

@@ -86,6 +86,8 @@ struct DrawRequirements {
   bool uvs = false;
   bool tangents = false;
   bool normalMap = false;
+  bool baseColorTexture = false;
+  bool doubleSided = false;
 };
 
 DrawRequirements requirementsOf(const Material& material);

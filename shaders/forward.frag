@@ -1,7 +1,8 @@
 #version 460
 // Fragment stage of the forward pass: shading normal by the variant's bump method, then Phong.
 // Defines (set by the engine from what the material needs): WRINKLE_UVS, WRINKLE_TANGENTS,
-// WRINKLE_METHOD_NORMAL_MAP (needs both), WRINKLE_NORMAL_AOV.
+// WRINKLE_METHOD_NORMAL_MAP (needs both), WRINKLE_BASE_COLOR_TEXTURE (needs UVs),
+// WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV.
 #include "wrinkle_shared.h"
 #include "lighting.glsl"
 #include "tangent_frame.glsl"
@@ -14,6 +15,9 @@ layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_FRAME, std140) uniform
 };
 #ifdef WRINKLE_METHOD_NORMAL_MAP
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_NORMAL_MAP) uniform sampler2D normalMap;
+#endif
+#ifdef WRINKLE_BASE_COLOR_TEXTURE
+layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_BASE_COLOR) uniform sampler2D baseColorMap;
 #endif
 
 layout(location = 0) in vec3 vPositionView;
@@ -42,9 +46,21 @@ void main() {
     N = normalize(TBN * nTangent);
 #endif
 
+#ifdef WRINKLE_DOUBLE_SIDED
+  // A back face is lit as seen from its own side: the whole frame flips, so the perturbed normal
+  // is negated (glTF 2.0, material.doubleSided). gl_FrontFacing already accounts for mirroring
+  // transforms, whose front face the renderer sets per draw.
+  if (!gl_FrontFacing) N = -N;
+#endif
+
+  vec3 baseColor = frame.baseColor.rgb;
+#ifdef WRINKLE_BASE_COLOR_TEXTURE
+  baseColor *= texture(baseColorMap, vUv).rgb;  // sRGB view: sampled in linear light
+#endif
+
   vec3 L = frame.lightPositionView.w > 0.5 ? normalize(frame.lightPositionView.xyz - vPositionView)
                                            : normalize(frame.lightPositionView.xyz);
-  vec3 color = phongLighting(N, V, L, frame.baseColor.rgb, frame.ambientColor.rgb,
+  vec3 color = phongLighting(N, V, L, baseColor, frame.ambientColor.rgb,
                              frame.lightColor.rgb, frame.phong, frame.options.x > 0.5);
   outColor = vec4(color, 1.0);
 #ifdef WRINKLE_NORMAL_AOV

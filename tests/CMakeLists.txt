@@ -20,6 +20,7 @@ add_executable(wrinkle-gpu-tests
   gpu/test_readback.cpp
   gpu/test_oracle.cpp
   gpu/test_normal_map.cpp
+  gpu/test_requirements.cpp
 )
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE

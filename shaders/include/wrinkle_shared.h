@@ -14,6 +14,7 @@ using mat4 = glm::mat4;
 #define WRINKLE_SET_FRAME 0
 #define WRINKLE_BINDING_FRAME 0       // FrameUniforms
 #define WRINKLE_BINDING_NORMAL_MAP 1  // combined image sampler, only in normal-map variants
+#define WRINKLE_BINDING_BASE_COLOR 2  // combined image sampler (sRGB), only with a base colour texture
 
 // Vertex attribute locations; a stream exists only when the variant needs it.
 #define WRINKLE_LOCATION_POSITION 0

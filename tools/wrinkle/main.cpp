@@ -110,7 +110,8 @@ struct RenderArgs {
 };
 
 int runRender(const RenderArgs& a) {
-  auto t0 = Clock::now();
+  const auto start = Clock::now();
+  auto t0 = start;
   // Everything the user typed is checked before Vulkan starts.
   if (!a.scene.empty())
     return fail("--scene '" + a.scene + "': glTF scenes are not supported yet (use --shape plane|sphere)");
@@ -217,6 +218,7 @@ int runRender(const RenderArgs& a) {
     std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
     std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
     std::printf("  %-22s %8.2f ms\n", "file write", writeMs);
+    std::printf("  %-22s %8.2f ms  (process start-up and exit not included)\n", "total", msSince(start));
     std::printf("wrote %s\n", fs::absolute(a.out).c_str());
     if (!a.normalsOut.empty()) std::printf("wrote %s\n", fs::absolute(a.normalsOut).c_str());
   }

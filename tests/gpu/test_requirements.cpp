@@ -1,0 +1,89 @@
+// "Model only what a scene requires": the material decides the vertex streams and the shader
+// variant; and double-sided materials light back faces from their own side.
+#include <algorithm>
+
+#include "gpu_test.h"
+#include "oracle.h"
+#include "procedural_scene.h"
+#include "renderer.h"
+
+namespace wrinkle::test {
+namespace {
+
+// SPIR-V opcodes (SPIR-V specification, section 3.49): an image sample or sampled-image type
+// exists only where a texture is read.
+constexpr std::uint32_t kOpTypeSampledImage = 27;
+constexpr std::uint32_t kOpImageSampleImplicitLod = 87;
+
+bool hasOpcode(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode) {
+  for (std::size_t i = 5; i < spirv.size();) {
+    const std::uint32_t words = spirv[i] >> 16;
+    if ((spirv[i] & 0xffff) == opcode) return true;
+    i += std::max<std::uint32_t>(words, 1);
+  }
+  return false;
+}
+
+bool hasDefine(const DrawInfo& d, const std::string& name) {
+  return std::any_of(d.defines.begin(), d.defines.end(), [&](const ShaderDefine& x) { return x.name == name; });
+}
+bool hasStream(const DrawInfo& d, std::uint32_t location) {
+  return std::any_of(d.vertexStreams.begin(), d.vertexStreams.end(),
+                     [&](const VertexStream& s) { return s.location == location; });
+}
+
+class Requirements : public GpuTest {};
+
+TEST_F(Requirements, FlatSceneBuildsNoTangentStreamAndNoNormalMapCode) {
+  for (BumpMethod method : {BumpMethod::Flat, BumpMethod::NormalMap}) {
+    auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = method, .normalMapSize = 16});
+    ASSERT_TRUE(scene);
+    const bool wantsMap = method == BumpMethod::NormalMap;
+    EXPECT_EQ(scene->objects[0].mesh.tangents.empty(), !wantsMap) << "tangents generated for nothing";
+    auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = 32, .height = 32});
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_EQ(r->draws.size(), 1u);
+    const DrawInfo& d = r->draws[0];
+    EXPECT_EQ(hasStream(d, 3), wantsMap) << bumpMethodName(method);  // tangent location
+    EXPECT_EQ(hasStream(d, 2), wantsMap) << bumpMethodName(method);  // UVs
+    EXPECT_EQ(hasDefine(d, "WRINKLE_METHOD_NORMAL_MAP"), wantsMap);
+    EXPECT_EQ(hasDefine(d, "WRINKLE_TANGENTS"), wantsMap);
+    // The compiled variant itself: no texture access at all in the flat one.
+    auto fs = compiler().compileFile(defaultShaderDir() / "forward.frag", ShaderStage::Fragment, d.defines);
+    ASSERT_TRUE(fs) << fs.error().message;
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpTypeSampledImage), wantsMap) << bumpMethodName(method);
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpImageSampleImplicitLod), wantsMap) << bumpMethodName(method);
+  }
+}
+
+// A plane seen from behind: single-sided it is culled; double-sided it is drawn with normals
+// facing the viewer (eye-space z > 0).
+TEST_F(Requirements, DoubleSidedBackFacesFaceTheViewerAndSingleSidedOnesAreCulled) {
+  for (bool doubleSided : {false, true}) {
+    for (BumpMethod method : {BumpMethod::Flat, BumpMethod::NormalMap}) {
+      auto scene = makeProceduralScene({.shape = ShapeKind::Plane, .method = method, .normalMapSize = 64});
+      ASSERT_TRUE(scene);
+      scene->objects[0].material.doubleSided = doubleSided;
+      scene->camera = perspectiveCamera({0.3f, 0.2f, -2.5f}, {0, 0, 0}, 45.0f, 1.0f);
+      auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = 48, .height = 48, .normalAov = true});
+      ASSERT_TRUE(r) << r.error().message;
+      int covered = 0, facingAway = 0;
+      for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+          glm::vec4 n = pixelNormal(r->normals, x, y);
+          if (n.w < 0.5f) continue;
+          ++covered;
+          if (n.z <= 0.0f) ++facingAway;
+        }
+      if (doubleSided) {
+        EXPECT_GT(covered, 48 * 48 / 2) << bumpMethodName(method);
+        EXPECT_EQ(facingAway, 0) << bumpMethodName(method);
+      } else {
+        EXPECT_EQ(covered, 0) << bumpMethodName(method);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wrinkle::test
