@@ -20,7 +20,7 @@ const char* shapeName(ShapeKind shape);
 struct ProceduralSceneDesc {
   ShapeKind shape = ShapeKind::Sphere;
   BumpMethod method = BumpMethod::NormalMap;
-  HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 8.0f};
+  HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 12.0f};
   int normalMapSize = 512;  // texels per side of the baked map
   NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
   std::filesystem::path normalMapFile;  // when set: read instead of baked

@@ -88,10 +88,10 @@ struct RenderArgs {
   std::string scene;
   std::string method = "normal-map";
   std::string height = "bumps";
-  float amplitude = 0.03f;
-  float frequency = 8.0f;
+  float amplitude = ProceduralSceneDesc{}.height.amplitude;
+  float frequency = ProceduralSceneDesc{}.height.frequency;
   std::string normalMapFile;
-  int normalMapSize = 512;
+  int normalMapSize = ProceduralSceneDesc{}.normalMapSize;
   std::string normalMapFormat = "rgb8";
   std::string size = "1024x1024";
   std::string out = "wrinkle.png";
