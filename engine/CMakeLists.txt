@@ -3,6 +3,10 @@ add_library(wrinkle_engine STATIC
   scene.cpp
   context.cpp
   descriptors.cpp
+  gltf_export.cpp
+  gltf_import.cpp
+  gltf_primitive.cpp
+  gltf_source.cpp
   height.cpp
   image_data.cpp
   offscreen.cpp
@@ -11,6 +15,7 @@ add_library(wrinkle_engine STATIC
   renderer.cpp
   shader_compiler.cpp
   shapes.cpp
+  tangents.cpp
   texture.cpp
   vk_check.cpp
 )

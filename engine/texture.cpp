@@ -194,8 +194,24 @@ struct Level {
 };
 
 float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float l) {
-  return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+
+// 8-bit sRGB both ways without a pow per texel (2048^2 colour maps have 12M channels): the 256
+// decoded values, and the linear values halfway between consecutive codes, so that encoding is
+// round(255 * srgb(l)) found by binary search.
+struct SrgbTables {
+  float decode[256];
+  float threshold[255];
+  SrgbTables() {
+    for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
+    for (int i = 0; i < 255; ++i) threshold[i] = srgbToLinear((float(i) + 0.5f) / 255.0f);
+  }
+  std::uint8_t encode(float linear) const {
+    return static_cast<std::uint8_t>(std::upper_bound(threshold, threshold + 255, linear) - threshold);
+  }
+};
+const SrgbTables& srgbTables() {
+  static const SrgbTables tables;
+  return tables;
 }
 
 Level downsample(const Level& src, int channels, MipFilter filter) {
@@ -232,10 +248,11 @@ void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vecto
   const std::size_t start = out.size();
   out.resize(start + count * (fi.bytesPerTexel / fi.channels));
   for (std::size_t i = 0; i < count; ++i) {
-    float v = level.texels[i];
-    if (srgb && (i % 4) != 3) v = linearToSrgb(v);
+    const float v = level.texels[i];
     std::byte* dst = out.data() + start + i * (fi.bytesPerTexel / fi.channels);
-    if (fi.type == PixelType::U8) {
+    if (srgb && (i % 4) != 3) {
+      *dst = std::byte(srgbTables().encode(v));
+    } else if (fi.type == PixelType::U8) {
       *dst = std::byte(static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
     } else if (fi.type == PixelType::U16) {
       auto u = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
@@ -281,13 +298,23 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
   if (mips > 1) {
     Level level{width, height, {}};
     level.texels.resize(std::size_t(width) * height * fi.channels);
-    for (std::uint32_t y = 0; y < height; ++y)
-      for (std::uint32_t x = 0; x < width; ++x)
-        for (int c = 0; c < fi.channels; ++c) {
-          float v = c < pixels.channels ? pixels.at(int(x), int(y), c) : 1.0f;
-          if (srgb && c != 3) v = srgbToLinear(v);
-          level.texels[(std::size_t(y) * width + x) * fi.channels + c] = v;
+    const std::size_t count = std::size_t(width) * height;
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < fi.channels; ++c) {
+        float v = 1.0f;  // a missing alpha
+        if (c < pixels.channels) {
+          const std::size_t k = i * pixels.channels + c;
+          if (pixels.type == PixelType::U8) {
+            const std::uint8_t b = pixels.data<std::uint8_t>()[k];
+            v = srgb && c != 3 ? srgbTables().decode[b] : float(b) / 255.0f;
+          } else if (pixels.type == PixelType::U16) {
+            v = float(pixels.data<std::uint16_t>()[k]) / 65535.0f;
+          } else {
+            v = pixels.data<float>()[k];
+          }
         }
+        level.texels[i * fi.channels + c] = v;
+      }
     for (std::uint32_t m = 1; m < mips; ++m) {
       level = downsample(level, fi.channels, desc.mipFilter);
       // Vulkan wants buffer offsets aligned to the texel size (and 4 bytes).

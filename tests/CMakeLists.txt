@@ -1,6 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Environment of every test that creates a Vulkan device.
+set(WRINKLE_GPU_TEST_ENV "LP_NUM_THREADS=2")
+if(WRINKLE_SANITIZE)
+  # lavapipe keeps a little global state (two 56-byte blocks) that the loader's dlclose at
+  # vkDestroyInstance turns into an unreachable "leak" in an unknown module. Preloading the ICD keeps
+  # it mapped, so LeakSanitizer still checks everything else. ASan's runtime must come first.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE WRINKLE_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_file(WRINKLE_LVP_ICD libvulkan_lvp.so PATHS /usr/lib/x86_64-linux-gnu REQUIRED)
+  set(WRINKLE_GPU_PRELOAD "${WRINKLE_LIBASAN}:${WRINKLE_LVP_ICD}")
+endif()
+
 set(WRINKLE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Third-party test assets")
 
 add_executable(wrinkle-cpu-tests
@@ -8,10 +20,14 @@ add_executable(wrinkle-cpu-tests
   cpu/test_shapes.cpp
   cpu/test_height.cpp
   cpu/test_image_data.cpp
+  cpu/test_gltf_import.cpp
+  cpu/test_tangents.cpp
 )
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WRINKLE_ORACLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/oracle"
+  WRINKLE_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/validator"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 
@@ -28,6 +44,7 @@ target_compile_definitions(wrinkle-gpu-tests PRIVATE
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 # One process (one instance and device) for all GPU tests: lavapipe start-up is not free.
 add_test(NAME gpu.all COMMAND wrinkle-gpu-tests)
-set_tests_properties(gpu.all PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+set_tests_properties(gpu.all PROPERTIES ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};LD_PRELOAD=${WRINKLE_GPU_PRELOAD}")
 
 add_subdirectory(e2e)
+add_subdirectory(window)

@@ -1,5 +1,11 @@
-add_executable(wrinkle wrinkle/main.cpp)
+add_executable(wrinkle wrinkle/main.cpp wrinkle/render_command.cpp wrinkle/tangents_command.cpp)
 target_link_libraries(wrinkle PRIVATE wrinkle::engine CLI11::CLI11)
 if(WRINKLE_VALIDATION_DEFAULT)
   target_compile_definitions(wrinkle PRIVATE WRINKLE_VALIDATION_DEFAULT=1)
 endif()
+
+# Benchmarks: tools that print numbers (never run as tests).
+add_executable(wrinkle-bench-tangents bench_tangents.cpp)
+target_link_libraries(wrinkle-bench-tangents PRIVATE wrinkle::engine)
+target_compile_definitions(wrinkle-bench-tangents PRIVATE WRINKLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(wrinkle-bench-tangents wrinkle)

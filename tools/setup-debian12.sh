@@ -7,9 +7,9 @@ packages=(
   build-essential cmake pkg-config ninja-build
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-validationlayers-dev vulkan-tools
   glslang-dev glslang-tools spirv-tools
-  libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
+  libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools
   libcli11-dev libfmt-dev libgtest-dev
-  libglfw3-dev libimgui-dev xvfb
+  libglfw3-dev libimgui-dev xvfb x11-apps xdotool
 )
 
 missing=()
@@ -18,6 +18,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+# Node.js runs the npm test oracles. A machine may already have a Node.js that bundles npm (not
+# Debian's packages); only a missing command is installed, from Debian.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} Debian packages are installed"

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Each bad invocation must print one line on stderr, exit with code 2, and leave no file behind.
 set -u
-wrinkle=$1
+# The binary under test; in sanitizer builds it gets the preload of tests/CMakeLists.txt (the
+# other tools of this script are not instrumented and must not).
+wrinkle_bin=$1
+wrinkle() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@"; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
@@ -10,7 +13,7 @@ failures=0
 expect_refused() {
   local what=$1; shift
   local err
-  err=$("$wrinkle" "$@" 2>&1 >/dev/null)
+  err=$(wrinkle "$@" 2>&1 >/dev/null)
   local rc=$?
   local lines
   lines=$(printf '%s' "$err" | grep -c '^wrinkle: error:')
@@ -40,14 +43,14 @@ expect_refused "missing folder"        render --out no/such/dir/a.png
 expect_refused "wrong extension"       render --out a.jpg
 expect_refused "normals not exr"       render --out a.png --normals-out n.png
 expect_refused "normals missing dir"   render --out a.png --normals-out nope/n.exr
-expect_refused "glTF not yet"          render --scene model.gltf --out a.png
+expect_refused "missing scene"         render --scene model.gltf --out a.png
 expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png
 expect_refused "bad fov"               render --fov 0 --out a.png
 
 # --help is not an error.
-if ! "$wrinkle" render --help | grep -q -- '--normals-out'; then
+if ! wrinkle render --help | grep -q -- '--normals-out'; then
   echo "FAIL render --help does not describe --normals-out"; failures=$((failures + 1))
 fi
 

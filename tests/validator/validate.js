@@ -2,8 +2,9 @@
 // Usage: node validate.js FILE [--json]
 // Runs Khronos glTF-Validator on FILE (.gltf or .glb, external buffers and images resolved next to
 // it) and prints the report's issues.numErrors on one line (with --json: the whole report).
-// Exits 0 whenever a report was produced, whatever it says; 2 on a usage error or when the
-// validator itself throws (a file it cannot read at all).
+// Exits 0 whenever the file was judged, whatever the verdict; 2 on a usage error or an unreadable
+// file. Bytes the validator refuses outright (not glTF at all: it throws instead of reporting)
+// count as 1 error, with its reason on stderr.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -19,15 +20,22 @@ async function main() {
   }
   const file = path.resolve(files[0]);
   const bytes = new Uint8Array(fs.readFileSync(file));
-  const report = await validator.validateBytes(bytes, {
-    uri: path.basename(file),
-    maxIssues: 0,  // no limit
-    externalResourceFunction: (uri) =>
-      new Promise((resolve, reject) => {
-        const resource = path.resolve(path.dirname(file), decodeURIComponent(uri));
-        fs.readFile(resource, (err, data) => (err ? reject(err.toString()) : resolve(data)));
-      }),
-  });
+  let report;
+  try {
+    report = await validator.validateBytes(bytes, {
+      uri: path.basename(file),
+      maxIssues: 0,  // no limit
+      externalResourceFunction: (uri) =>
+        new Promise((resolve, reject) => {
+          const resource = path.resolve(path.dirname(file), decodeURIComponent(uri));
+          fs.readFile(resource, (err, data) => (err ? reject(err.toString()) : resolve(data)));
+        }),
+    });
+  } catch (err) {
+    console.error(`validate.js: ${files[0]}: the validator refused it: ${err}`);
+    console.log(json ? JSON.stringify({refused: String(err)}) : 1);
+    return 0;
+  }
   if (json) {
     console.log(JSON.stringify(report, null, 2));
   } else {

@@ -1,0 +1,34 @@
+// Option parsing and small helpers both windowed front ends share with the `wrinkle` CLI's
+// conventions (same spellings, same messages), so a command line moves between them unchanged.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "error.h"
+
+namespace wrinkle::samples {
+
+/// "1024x768" -> (1024, 768), checked against the engine's target size limit.
+Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string& option,
+                                                          const std::string& text);
+/// "1,2,3" -> (1, 2, 3); finite numbers only.
+Result<glm::vec3> parseVec3(const std::string& option, const std::string& text);
+
+/// The bump method names parseBumpMethod() accepts today, in the ladder's order (DESIGN.md):
+/// the panel lists exactly these, so methods that land in the engine appear without a change here.
+std::vector<std::string> availableBumpMethods();
+
+/// The on-disk SPIR-V cache folder `wrinkle render` uses (~/.cache/wrinkle or $XDG_CACHE_HOME).
+std::filesystem::path defaultCacheDir();
+
+/// Milliseconds on the steady clock since `start`.
+double msSince(std::chrono::steady_clock::time_point start);
+
+}  // namespace wrinkle::samples

@@ -1,0 +1,320 @@
+#include "presenter.h"
+
+#include <cstring>
+#include <string>
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include "context.h"
+#include "vk_check.h"
+
+namespace wrinkle::samples {
+namespace {
+
+void checkImguiVk(VkResult result) {
+  if (result != VK_SUCCESS) throwVulkanError(result, "ImGui Vulkan backend", __FILE__, __LINE__);
+}
+
+constexpr VkPipelineStageFlags2 kTransfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+
+// The UI pass loads what the blit left and leaves the image ready to present.
+VkRenderPass makeUiPass(VkDevice device, VkFormat format) {
+  VkAttachmentDescription color{.format = format,
+                                .samples = VK_SAMPLE_COUNT_1_BIT,
+                                .loadOp = VK_ATTACHMENT_LOAD_OP_LOAD,
+                                .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+                                .stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+                                .stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                .initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                .finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR};
+  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription subpass{.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS,
+                               .colorAttachmentCount = 1,
+                               .pColorAttachments = &ref};
+  // The barrier before the pass already orders the blit's writes; this makes the pass's own
+  // attachment access wait for it too, as the spec's implicit external dependency does not.
+  VkSubpassDependency dep{
+      .srcSubpass = VK_SUBPASS_EXTERNAL,
+      .dstSubpass = 0,
+      .srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+      .dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+      .srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+      .dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT};
+  VkRenderPassCreateInfo info{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO,
+                              .attachmentCount = 1,
+                              .pAttachments = &color,
+                              .subpassCount = 1,
+                              .pSubpasses = &subpass,
+                              .dependencyCount = 1,
+                              .pDependencies = &dep};
+  VkRenderPass pass = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateRenderPass(device, &info, nullptr, &pass));
+  return pass;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* window,
+                                                     VkSurfaceKHR surface,
+                                                     const PresenterOptions& options) {
+  std::unique_ptr<Presenter> p(new Presenter(ctx, window, surface, options.vsync));
+  VkDevice device = ctx.device();
+  VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                   .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                   .queueFamilyIndex = ctx.queueFamily()};
+  VK_CHECK(vkCreateCommandPool(device, &poolInfo, nullptr, &p->commandPool_));
+  for (std::size_t i = 0; i < kFramesInFlight; ++i) {
+    FrameResources& f = p->frames_[i];
+    VkCommandBufferAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+                                      .commandPool = p->commandPool_,
+                                      .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
+                                      .commandBufferCount = 1};
+    VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &f.cmd));
+    VkFenceCreateInfo fence{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO,
+                            .flags = VK_FENCE_CREATE_SIGNALED_BIT};
+    VK_CHECK(vkCreateFence(device, &fence, nullptr, &f.fence));
+    VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VK_CHECK(vkCreateSemaphore(device, &sem, nullptr, &f.imageAvailable));
+    const std::string name = "window.frame" + std::to_string(i);
+    ctx.setName(f.cmd, VK_OBJECT_TYPE_COMMAND_BUFFER, name + ".cmd");
+    ctx.setName(f.fence, VK_OBJECT_TYPE_FENCE, name + ".fence");
+    ctx.setName(f.imageAvailable, VK_OBJECT_TYPE_SEMAPHORE, name + ".imageAvailable");
+  }
+  if (Status s = p->recreateSwapchain(); !s) return s.error();
+  p->uiPass_ = makeUiPass(device, p->swapchain_.format());
+  ctx.setName(p->uiPass_, VK_OBJECT_TYPE_RENDER_PASS, "window.uiPass");
+  if (Status s = p->recreateSwapchain(); !s) return s.error();  // now with framebuffers
+
+  // The backend allocates one combined image sampler (its font atlas).
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
+  VkDescriptorPoolCreateInfo dpInfo{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+                                    .flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT,
+                                    .maxSets = 4,
+                                    .poolSizeCount = 1,
+                                    .pPoolSizes = &size};
+  VK_CHECK(vkCreateDescriptorPool(device, &dpInfo, nullptr, &p->imguiPool_));
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working folder
+  ImGui::StyleColorsDark();
+  p->imguiGlfw_ = ImGui_ImplGlfw_InitForVulkan(window, true);
+  ImGui_ImplVulkan_InitInfo init{};
+  init.Instance = ctx.instance();
+  init.PhysicalDevice = ctx.physicalDevice();
+  init.Device = device;
+  init.QueueFamily = ctx.queueFamily();
+  init.Queue = ctx.queue();
+  init.DescriptorPool = p->imguiPool_;
+  init.MinImageCount = p->swapchain_.minImageCount();
+  init.ImageCount = static_cast<std::uint32_t>(p->swapchain_.images().size());
+  init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  init.CheckVkResultFn = checkImguiVk;
+  p->imguiVulkan_ = ImGui_ImplVulkan_Init(&init, p->uiPass_);
+  if (!p->imguiGlfw_ || !p->imguiVulkan_) return Error{"Dear ImGui could not start its backends"};
+  if (Status s =
+          ctx.submitAndWait([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+      !s)
+    return s.error();
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+  return p;
+}
+
+Presenter::~Presenter() {
+  VkDevice device = ctx_.device();
+  vkDeviceWaitIdle(device);
+  if (imguiVulkan_) ImGui_ImplVulkan_Shutdown();
+  if (imguiGlfw_) ImGui_ImplGlfw_Shutdown();
+  if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
+  destroySwapchainResources();
+  for (FrameResources& f : frames_) {
+    vkDestroyFence(device, f.fence, nullptr);
+    vkDestroySemaphore(device, f.imageAvailable, nullptr);
+  }
+  vkDestroyCommandPool(device, commandPool_, nullptr);
+  vkDestroyDescriptorPool(device, imguiPool_, nullptr);
+  vkDestroyRenderPass(device, uiPass_, nullptr);
+}
+
+VkExtent2D Presenter::framebufferSize() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return {static_cast<std::uint32_t>(std::max(w, 0)), static_cast<std::uint32_t>(std::max(h, 0))};
+}
+
+void Presenter::destroySwapchainResources() {
+  for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(ctx_.device(), fb, nullptr);
+  for (VkSemaphore s : renderFinished_) vkDestroySemaphore(ctx_.device(), s, nullptr);
+  framebuffers_.clear();
+  renderFinished_.clear();
+}
+
+Status Presenter::recreateSwapchain() {
+  const VkExtent2D size = framebufferSize();
+  if (size.width == 0 || size.height == 0) return Error{"minimized"};
+  // Every frame in flight may still use the old images, framebuffers and semaphores.
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  destroySwapchainResources();
+  if (Status s = swapchain_.recreate(size.width, size.height); !s) return s;
+  ++recreations_;
+  VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  for (std::size_t i = 0; i < swapchain_.images().size(); ++i) {
+    VkSemaphore s = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSemaphore(ctx_.device(), &sem, nullptr, &s));
+    ctx_.setName(s, VK_OBJECT_TYPE_SEMAPHORE, "window.renderFinished" + std::to_string(i));
+    renderFinished_.push_back(s);
+    if (uiPass_ == VK_NULL_HANDLE) continue;
+    VkImageView view = swapchain_.views()[i];
+    VkFramebufferCreateInfo fb{.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
+                               .renderPass = uiPass_,
+                               .attachmentCount = 1,
+                               .pAttachments = &view,
+                               .width = swapchain_.extent().width,
+                               .height = swapchain_.extent().height,
+                               .layers = 1};
+    VkFramebuffer handle = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateFramebuffer(ctx_.device(), &fb, nullptr, &handle));
+    framebuffers_.push_back(handle);
+  }
+  if (imguiVulkan_) ImGui_ImplVulkan_SetMinImageCount(swapchain_.minImageCount());
+  return {};
+}
+
+Result<Presenter::Frame> Presenter::present(const ImageData& pixels, ImDrawData* ui) {
+  if (pixels.channels != 4 || pixels.type != PixelType::U8 || pixels.width <= 0 ||
+      pixels.height <= 0)
+    return Error{"the presenter shows 4-channel 8-bit images only"};
+  const VkExtent2D size = framebufferSize();
+  if (size.width == 0 || size.height == 0) return Frame::Skipped;  // minimized: nothing to show
+  if (size.width != swapchain_.extent().width || size.height != swapchain_.extent().height) {
+    if (Status s = recreateSwapchain(); !s) return Frame::Skipped;
+  }
+
+  FrameResources& f = frames_[frameIndex_];
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &f.fence, VK_TRUE, UINT64_MAX));
+  std::uint32_t imageIndex = 0;
+  VkResult acquired = vkAcquireNextImageKHR(ctx_.device(), swapchain_.handle(), UINT64_MAX,
+                                            f.imageAvailable, VK_NULL_HANDLE, &imageIndex);
+  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+    (void)recreateSwapchain();  // the semaphore was not signalled: the frame's state is unchanged
+    return Frame::Skipped;
+  }
+  if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &f.fence));
+
+  // The fence above means this frame's staging buffer and source image are free to reuse.
+  const auto w = static_cast<std::uint32_t>(pixels.width),
+             h = static_cast<std::uint32_t>(pixels.height);
+  if (f.staging.size() < pixels.byteSize())
+    f.staging =
+        Buffer(ctx_, pixels.byteSize(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload,
+               "window.frame" + std::to_string(frameIndex_) + ".staging");
+  if (f.source.width() != w || f.source.height() != h)
+    f.source = Image(ctx_, {.width = w,
+                            .height = h,
+                            .format = VK_FORMAT_R8G8B8A8_SRGB,
+                            // SAMPLED only because the engine's Image always makes a view,
+                            // which needs one usage a view can have.
+                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                                     VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                            .name = "window.frame" + std::to_string(frameIndex_) + ".source"});
+  std::memcpy(f.staging.mapped(), pixels.pixels.data(), pixels.byteSize());
+  record(f, pixels, imageIndex, ui);
+
+  VkSemaphoreSubmitInfo wait{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
+                             .semaphore = f.imageAvailable,
+                             .stageMask = kTransfer};
+  VkSemaphoreSubmitInfo signal{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
+                               .semaphore = renderFinished_[imageIndex],
+                               .stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT};
+  VkCommandBufferSubmitInfo cmdInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                    .commandBuffer = f.cmd};
+  VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                       .waitSemaphoreInfoCount = 1,
+                       .pWaitSemaphoreInfos = &wait,
+                       .commandBufferInfoCount = 1,
+                       .pCommandBufferInfos = &cmdInfo,
+                       .signalSemaphoreInfoCount = 1,
+                       .pSignalSemaphoreInfos = &signal};
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &submit, f.fence));
+
+  VkSwapchainKHR sc = swapchain_.handle();
+  VkPresentInfoKHR presentInfo{.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR,
+                               .waitSemaphoreCount = 1,
+                               .pWaitSemaphores = &renderFinished_[imageIndex],
+                               .swapchainCount = 1,
+                               .pSwapchains = &sc,
+                               .pImageIndices = &imageIndex};
+  VkResult presented = vkQueuePresentKHR(ctx_.queue(), &presentInfo);
+  frameIndex_ = (frameIndex_ + 1) % kFramesInFlight;
+  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR ||
+      acquired == VK_SUBOPTIMAL_KHR) {
+    (void)recreateSwapchain();  // the frame was still shown (or dropped): next one fits
+  } else {
+    VK_CHECK(presented);
+  }
+  return Frame::Presented;
+}
+
+void Presenter::record(FrameResources& f, const ImageData& pixels, std::uint32_t imageIndex,
+                       ImDrawData* ui) {
+  VkCommandBuffer cmd = f.cmd;
+  VK_CHECK(vkResetCommandBuffer(cmd, 0));
+  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  const auto w = static_cast<std::uint32_t>(pixels.width),
+             h = static_cast<std::uint32_t>(pixels.height);
+  const VkExtent2D ext = swapchain_.extent();
+  VkImage target = swapchain_.images()[imageIndex];
+  constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
+
+  transitionImage(cmd, f.source.handle(), kColor, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                  kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkBufferImageCopy region{.imageSubresource = {kColor, 0, 0, 1}, .imageExtent = {w, h, 1}};
+  vkCmdCopyBufferToImage(cmd, f.staging.handle(), f.source.handle(),
+                         VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  transitionImage(cmd, f.source.handle(), kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  kTransfer, VK_ACCESS_2_TRANSFER_READ_BIT);
+  // The source scope is the acquire semaphore's wait stage, so the layout change happens after
+  // the presentation engine has let go of the image.
+  transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE, kTransfer,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  if (w != ext.width || h != ext.height) {
+    // A frame rendered for the previous size (one frame during a resize): scaled to fill.
+    VkClearColorValue black{};
+    VkImageSubresourceRange range{kColor, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &range);
+    transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  }
+  VkImageBlit blit{.srcSubresource = {kColor, 0, 0, 1},
+                   .srcOffsets = {{0, 0, 0}, {int(w), int(h), 1}},
+                   .dstSubresource = {kColor, 0, 0, 1},
+                   .dstOffsets = {{0, 0, 0}, {int(ext.width), int(ext.height), 1}}};
+  // Nearest and the same size: every byte arrives unchanged (sRGB decode and re-encode of 8-bit
+  // values is exact), so the window shows exactly what `wrinkle render` writes.
+  vkCmdBlitImage(cmd, f.source.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
+  transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kTransfer,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+
+  VkRenderPassBeginInfo rp{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
+                           .renderPass = uiPass_,
+                           .framebuffer = framebuffers_[imageIndex],
+                           .renderArea = {{0, 0}, ext}};
+  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+  if (ui) ImGui_ImplVulkan_RenderDrawData(ui, cmd);
+  vkCmdEndRenderPass(cmd);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+}
+
+}  // namespace wrinkle::samples

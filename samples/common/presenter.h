@@ -1,0 +1,90 @@
+// Shows CPU pixels in the window: each frame copies an RGBA8 sRGB image (the engine's offscreen
+// readback, or the playground worker's pixels) into a staging buffer, blits it onto the swapchain
+// image (nearest, 1:1 when the sizes match), draws the Dear ImGui panel over it in a small render
+// pass (the ImGui 1.86 Vulkan backend has no dynamic rendering) and presents.
+//
+// Two frames in flight, each with its own command buffer, fence, acquire semaphore, staging
+// buffer and source image; one "render finished" semaphore per swapchain image, because a
+// present may still wait on it after the next frame's fence has signalled.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "buffer.h"
+#include "error.h"
+#include "image_data.h"
+#include "swapchain.h"
+#include "texture.h"
+
+struct ImDrawData;
+
+namespace wrinkle {
+class Context;
+}
+
+namespace wrinkle::samples {
+
+struct PresenterOptions {
+  bool vsync = true;
+};
+
+class Presenter {
+ public:
+  /// Creates the swapchain, the UI render pass and the ImGui context with its GLFW and Vulkan
+  /// backends (installing ImGui's GLFW callbacks, which chain to any the caller set before).
+  static Result<std::unique_ptr<Presenter>> create(Context& ctx, GLFWwindow* window,
+                                                   VkSurfaceKHR surface,
+                                                   const PresenterOptions& options);
+  ~Presenter();
+  Presenter(const Presenter&) = delete;
+  Presenter& operator=(const Presenter&) = delete;
+
+  enum class Frame { Presented, Skipped };
+  /// Presents `pixels` (4 x U8, sRGB-encoded) with `ui` drawn over it (nullptr: no UI). Skipped
+  /// when the window is 0x0 (minimized) or the swapchain had to be recreated first; the caller
+  /// simply tries again next frame.
+  Result<Frame> present(const ImageData& pixels, ImDrawData* ui);
+
+  /// The size a frame should be rendered at to be shown 1:1 (the window's framebuffer size).
+  VkExtent2D framebufferSize() const;
+  const Swapchain& swapchain() const { return swapchain_; }
+  int recreations() const { return recreations_; }
+
+ private:
+  static constexpr std::size_t kFramesInFlight = 2;
+  struct FrameResources {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkSemaphore imageAvailable = VK_NULL_HANDLE;
+    Buffer staging;
+    Image source;  // RGBA8 sRGB, the blit's source
+  };
+
+  Presenter(Context& ctx, GLFWwindow* window, VkSurfaceKHR surface, bool vsync)
+      : ctx_(ctx), window_(window), swapchain_(ctx, surface, vsync) {}
+  Status recreateSwapchain();
+  void destroySwapchainResources();
+  void record(FrameResources& f, const ImageData& pixels, std::uint32_t imageIndex, ImDrawData* ui);
+
+  Context& ctx_;
+  GLFWwindow* window_;
+  Swapchain swapchain_;
+  VkRenderPass uiPass_ = VK_NULL_HANDLE;
+  VkDescriptorPool imguiPool_ = VK_NULL_HANDLE;
+  VkCommandPool commandPool_ = VK_NULL_HANDLE;
+  std::array<FrameResources, kFramesInFlight> frames_;
+  std::vector<VkFramebuffer> framebuffers_;  // per swapchain image
+  std::vector<VkSemaphore> renderFinished_;  // per swapchain image
+  std::size_t frameIndex_ = 0;
+  bool imguiVulkan_ = false, imguiGlfw_ = false;
+  int recreations_ = 0;
+};
+
+}  // namespace wrinkle::samples

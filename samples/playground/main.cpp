@@ -1,0 +1,113 @@
+// wrinkle-playground: write `float height(vec2 uv)` in a GLSL file and see it bump a plane or a
+// sphere, lit like the engine's forward pass. The window redraws on every save; a compile error
+// keeps the last good image and names FILE:LINE; a shader that never finishes is killed at a
+// deadline (it renders in a worker process). `--once --out FILE` does one render, no window.
+//
+// Exit codes: 0 success; 1 a render failed or timed out (or validation messages); 2 a compile
+// error, bad options or no display.
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "image_data.h"
+#include "playground.h"
+#include "window.h"
+
+using namespace wrinkle;
+using namespace wrinkle::playground;
+
+namespace {
+
+int runOnce(const Args& a, const RenderRequest& request) {
+  ShaderBuilder builder(a.file);
+  if (Status s = builder.build(); !s) {
+    std::fprintf(stderr, "%s\n", s.error().message.c_str());
+    return kExitCompileError;
+  }
+  WorkerClient worker({.deadline = std::chrono::milliseconds(a.deadlineMs),
+                       .validation = a.validation,
+                       .device = a.device});
+  RenderOutcome outcome = worker.render(request, builder.vertexSpirv(), builder.fragmentSpirv());
+  if (outcome.kind == RenderOutcome::Kind::TimedOut) {
+    report("timeout: " + outcome.message + "; killed worker pid " +
+           std::to_string(outcome.killedPid));
+    return kExitRenderFailed;
+  }
+  if (outcome.kind == RenderOutcome::Kind::Failed) {
+    std::fprintf(stderr, "wrinkle-playground: render failed: %s\n", outcome.message.c_str());
+    return kExitRenderFailed;
+  }
+  if (Status s = writeImage(a.out, outcome.pixels); !s) {
+    std::fprintf(stderr, "wrinkle-playground: %s\n", s.error().message.c_str());
+    return kExitRenderFailed;
+  }
+  char line[160];
+  std::snprintf(line, sizeof(line), "rendered 1 (%ux%u, %.1f ms in the worker)", request.width,
+                request.height, outcome.renderMs);
+  report(line);
+  if (worker.validationMessages() > 0) {
+    std::fprintf(stderr, "wrinkle-playground: %u validation messages\n",
+                 worker.validationMessages());
+    return kExitRenderFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "wrinkle-playground: a height function in GLSL, bump-mapped live.\n"
+      "FILE defines `float height(vec2 uv)` (surface units); it may #define\n"
+      "PLAYGROUND_BASE_COLOR and define `vec3 baseColor(vec2 uv)` (linear rgb)."};
+  Args a;
+  app.add_option("file", a.file, "The GLSL file to watch");
+  app.add_option("--shape", a.shape, "plane or sphere")->capture_default_str();
+  app.add_option("--size", a.size, "Render and window size WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--eye", a.eye, "Camera position x,y,z (default: the shape's default camera)");
+  app.add_option("--light", a.light, "Point light position x,y,z");
+  app.add_option("--deadline-ms", a.deadlineMs, "Kill a render that takes longer")
+      ->capture_default_str();
+  app.add_flag("--once", a.once, "Render once without a window (needs --out)");
+  app.add_option("--out", a.out, "With --once: the PNG to write");
+  app.add_option("--watch-out", a.watchOut, "Window: write each new image to this PNG");
+  app.add_option("--frames", a.frames, "Window: exit after this many frames (0: until closed)");
+  app.add_flag("--validation", a.validation, "Vulkan validation in the window and the worker");
+  app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
+  app.add_option("--device", a.device, "Vulkan device by index or part of its name");
+  app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
+      ->group("");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitCompileError;
+  }
+  try {
+    if (a.worker) return runWorker(3, 4, a.validation, a.device);
+    if (a.file.empty()) {
+      std::fprintf(stderr, "wrinkle-playground: error: give the GLSL file to watch (see --help)\n");
+      return kExitCompileError;
+    }
+    auto request = makeRequest(a);
+    if (!request) {
+      std::fprintf(stderr, "wrinkle-playground: error: %s\n", request.error().message.c_str());
+      return kExitCompileError;
+    }
+    if (a.once) {
+      if (a.out.empty()) {
+        std::fprintf(stderr, "wrinkle-playground: error: --once needs --out FILE.png\n");
+        return kExitCompileError;
+      }
+      return runOnce(a, *request);
+    }
+    if (!samples::initGlfwOrExplain("wrinkle-playground",
+                                    "wrinkle-playground FILE --once --out FILE.png"))
+      return samples::kExitNoDisplay;
+    const int code = runWindow(a, *request);
+    glfwTerminate();
+    return code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wrinkle-playground: internal error: %s\n", e.what());
+    return kExitRenderFailed;
+  }
+}

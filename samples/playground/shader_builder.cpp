@@ -1,0 +1,99 @@
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "options.h"
+#include "playground.h"
+
+namespace wrinkle::playground {
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kPlaygroundDir = WRINKLE_PLAYGROUND_DIR;
+constexpr const char* kMarker = "#include \"PLAYGROUND_USER_FILE\"";
+
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+  if (from.empty()) return text;
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+ShaderBuilder::ShaderBuilder(fs::path userFile)
+    : userFile_(std::move(userFile)),
+      compiler_(ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir()}) {}
+
+Status ShaderBuilder::build() {
+  if (vertex_.empty()) {
+    auto vs = compiler_.compileFile(defaultShaderDir() / "mesh.vert", ShaderStage::Vertex,
+                                    {{"WRINKLE_UVS", ""}, {"WRINKLE_TANGENTS", ""}});
+    if (!vs) return vs.error();
+    vertex_ = vs->spirv;
+  }
+  std::ifstream in(kPlaygroundDir / "playground.frag");
+  if (!in)
+    return Error{(kPlaygroundDir / "playground.frag").string() +
+                 ": cannot read the wrapper shader"};
+  std::stringstream text;
+  text << in.rdbuf();
+  std::error_code ec;
+  if (!fs::is_regular_file(userFile_, ec)) return Error{userFile_.string() + ": no such file"};
+  // The user's file stays a real file behind an #include: glslang then reports its own path and
+  // lines (the engine names included files by their resolved path), one line for one line.
+  const std::string absolute = fs::absolute(userFile_).lexically_normal().string();
+  std::string source = text.str();
+  if (source.find(kMarker) == std::string::npos)
+    return Error{"playground.frag lost its include marker"};
+  source = replaceAll(source, kMarker, "#include \"" + absolute + "\"");
+  auto frag = compiler_.compileSource(source, (kPlaygroundDir / "playground.frag").string(),
+                                      ShaderStage::Fragment);
+  if (!frag) {
+    // Name the file as the user typed it, and mark every line as an error for the terminal.
+    std::string message = replaceAll(frag.error().message, absolute, userFile_.string());
+    std::istringstream lines(message);
+    std::string out;
+    for (std::string line; std::getline(lines, line);) {
+      if (!out.empty()) out += '\n';
+      out.append("error: ").append(line);
+    }
+    return Error{out};
+  }
+  fragment_ = frag->spirv;
+  return {};
+}
+
+void report(const std::string& line) {
+  std::fputs((line + "\n").c_str(), stdout);
+  std::fflush(stdout);
+}
+
+Result<RenderRequest> makeRequest(const Args& a) {
+  RenderRequest r;
+  auto size = samples::parseSize("--size", a.size);
+  if (!size) return size.error();
+  r.width = size->first;
+  r.height = size->second;
+  if (a.shape != "plane" && a.shape != "sphere")
+    return Error{"--shape '" + a.shape + "': choose plane or sphere"};
+  r.sphere = a.shape == "sphere" ? 1 : 0;
+  if (!a.eye.empty()) {
+    auto eye = samples::parseVec3("--eye", a.eye);
+    if (!eye) return eye.error();
+    r.hasEye = 1;
+    r.eye[0] = eye->x, r.eye[1] = eye->y, r.eye[2] = eye->z;
+  }
+  if (!a.light.empty()) {
+    auto light = samples::parseVec3("--light", a.light);
+    if (!light) return light.error();
+    r.light[0] = light->x, r.light[1] = light->y, r.light[2] = light->z;
+  }
+  if (a.deadlineMs < 10 || a.deadlineMs > 600000)
+    return Error{"--deadline-ms must be 10 to 600000"};
+  return r;
+}
+
+}  // namespace wrinkle::playground

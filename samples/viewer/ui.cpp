@@ -1,0 +1,62 @@
+// The viewer's Dear ImGui panel: scene, bump method, height function and normal-map format on
+// the left; device, present mode and times below. Edits go into SceneSettings; the viewer
+// rebuilds the GpuScene when they differ from what it built.
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "viewer.h"
+
+namespace wrinkle::samples {
+
+bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
+  const SceneSettings before = s;
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(390, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("wrinkle");
+
+  int source = static_cast<int>(s.source);
+  const char* sources[] = {"plane", "sphere", "glTF file"};
+  const int sourceCount = s.gltfPath.empty() ? 2 : 3;
+  if (ImGui::Combo("scene", &source, sources, sourceCount))
+    s.source = static_cast<SceneSettings::Source>(source);
+  if (s.source == SceneSettings::Source::Gltf) {
+    ImGui::TextWrapped("%s", s.gltfPath.c_str());
+  } else if (s.gltfPath.empty()) {
+    ImGui::TextDisabled("drop a .gltf/.glb on the window%s",
+                        info.gltfAvailable ? "" : " (glTF import not available yet)");
+  }
+
+  if (s.source != SceneSettings::Source::Gltf) {
+    if (ImGui::BeginCombo("method", s.method.c_str())) {
+      for (const std::string& m : info.methods)
+        if (ImGui::Selectable(m.c_str(), m == s.method)) s.method = m;
+      ImGui::EndCombo();
+    }
+    int height = static_cast<int>(s.height);
+    const char* heights[] = {"sines", "bumps"};
+    if (ImGui::Combo("height", &height, heights, 2)) s.height = static_cast<HeightFunction>(height);
+    ImGui::SliderFloat("amplitude", &s.amplitude, 0.0f, 0.1f, "%.4f");
+    ImGui::SliderFloat("frequency", &s.frequency, 1.0f, 32.0f, "%.1f");
+    int format = static_cast<int>(s.normalMapFormat);
+    const char* formats[] = {"rgb8", "rgb16"};
+    if (ImGui::Combo("normal map", &format, formats, 2))
+      s.normalMapFormat = static_cast<NormalMapFormat>(format);
+  }
+  ImGui::DragFloat3("light", &light.x, 0.05f);
+
+  ImGui::Separator();
+  ImGui::Text("%s", info.deviceName.c_str());
+  ImGui::Text("present: %s", info.presentMode.c_str());
+  ImGui::Text("frame %.2f ms, offscreen render %.2f ms", info.frameMs, info.renderMs);
+  if (info.validationMessages > 0)
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%zu validation messages",
+                       info.validationMessages);
+  if (!info.message.empty()) ImGui::TextWrapped("%s", info.message.c_str());
+  ImGui::TextDisabled("drag: orbit, wheel: zoom, right-drag/arrows: light");
+  ImGui::TextDisabled("H: hide panel, P/F12: screenshot, Esc: quit");
+  ImGui::End();
+  return !(s == before);
+}
+
+}  // namespace wrinkle::samples

@@ -1,0 +1,378 @@
+#include "viewer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include "options.h"
+#include "swapchain.h"
+#ifdef WRINKLE_HAVE_GLTF
+#include "gltf_import.h"
+#endif
+
+namespace wrinkle::samples {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double mean(const std::deque<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0 : sum / double(v.size());
+}
+
+}  // namespace
+
+Result<std::vector<ScriptStep>> parseScript(const std::string& text) {
+  std::vector<ScriptStep> steps;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto colon = item.find(':');
+    const Error bad{"--script '" + item + "': expected FRAME:WxH, FRAME:iconify or FRAME:restore"};
+    if (colon == std::string::npos || colon == 0) return bad;
+    ScriptStep step;
+    try {
+      step.frame = std::stoi(item.substr(0, colon));
+    } catch (const std::exception&) {
+      return bad;
+    }
+    const std::string what = item.substr(colon + 1);
+    if (what == "iconify") {
+      step.action = ScriptStep::Action::Iconify;
+    } else if (what == "restore") {
+      step.action = ScriptStep::Action::Restore;
+    } else {
+      auto size = parseSize("--script", what);
+      if (!size) return size.error();
+      step.width = int(size->first);
+      step.height = int(size->second);
+    }
+    steps.push_back(step);
+  }
+  return steps;
+}
+
+void OrbitCamera::orbit(float dYaw, float dPitch) {
+  const glm::vec3 d = eye - target;
+  const float r = glm::length(d);
+  float yaw = std::atan2(d.x, d.z);
+  float pitch = std::asin(std::clamp(d.y / r, -1.0f, 1.0f));
+  yaw += dYaw;
+  pitch = std::clamp(pitch + dPitch, -1.5f, 1.5f);  // short of the poles, where up is undefined
+  eye = target + r * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                               std::cos(pitch) * std::cos(yaw));
+}
+
+void OrbitCamera::zoom(float factor) {
+  const glm::vec3 d = eye - target;
+  const float r = std::clamp(glm::length(d) * factor, 0.2f, 50.0f);
+  eye = target + glm::normalize(d) * r;
+}
+
+Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
+    : window_(window),
+      presenter_(presenter),
+      options_(std::move(options)),
+      compiler_(ShaderCompilerOptions{.diskCacheDir = defaultCacheDir()}),
+      uiVisible_(options_.showUi) {
+  info_.deviceName = window.context().deviceSummary().name;
+  info_.presentMode = presentModeName(presenter.swapchain().presentMode());
+  info_.methods = availableBumpMethods();
+#ifdef WRINKLE_HAVE_GLTF
+  info_.gltfAvailable = true;
+#endif
+  if (options_.eye || options_.target) {
+    // As `wrinkle render` does with --eye/--target: a perspective camera with --fov.
+    camera_.explicitEye = true;
+    camera_.eye = options_.eye.value_or(glm::vec3(0.0f, 0.0f, 3.2f));
+    camera_.target = options_.target.value_or(glm::vec3(0.0f));
+    camera_.fov = options_.fov;
+  }
+}
+
+Camera Viewer::currentCamera(float aspect) const {
+  if (camera_.explicitEye)
+    return perspectiveCamera(camera_.eye, camera_.target, camera_.fov, aspect);
+  if (built_.source == SceneSettings::Source::Plane) return defaultCamera(ShapeKind::Plane, aspect);
+  if (built_.source == SceneSettings::Source::Sphere)
+    return defaultCamera(ShapeKind::Sphere, aspect);
+  return scene_ ? scene_->camera : defaultCamera(ShapeKind::Sphere, aspect);
+}
+
+Status Viewer::rebuildScene() {
+  const SceneSettings& s = options_.scene;
+  const VkExtent2D size = presenter_.framebufferSize();
+  const float aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
+  Result<Scene> scene = Error{""};
+  if (s.source == SceneSettings::Source::Gltf) {
+#ifdef WRINKLE_HAVE_GLTF
+    scene = loadGltf(s.gltfPath, {.aspect = aspect});
+#else
+    return Error{"glTF import not available yet (" + s.gltfPath + ")"};
+#endif
+  } else {
+    auto method = parseBumpMethod(s.method);
+    if (!method) return method.error();
+    ProceduralSceneDesc desc;
+    desc.shape = s.source == SceneSettings::Source::Plane ? ShapeKind::Plane : ShapeKind::Sphere;
+    desc.method = *method;
+    desc.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
+    desc.normalMapFormat = s.normalMapFormat;
+    desc.aspect = aspect;
+    scene = makeProceduralScene(desc);
+  }
+  if (!scene) return scene.error();
+  if (!target_)
+    target_ = std::make_unique<OffscreenTarget>(window_.context(),
+                                                OffscreenDesc{size.width, size.height});
+  auto gs = GpuScene::create(window_.context(), compiler_, *scene,
+                             {target_->colorFormats(), kDepthFormat});
+  if (!gs) return gs.error();
+  const bool firstScene = !scene_;
+  scene_ = std::make_unique<Scene>(std::move(*scene));
+  gpuScene_ = std::move(*gs);
+  built_ = s;
+  if (firstScene) light_ = options_.light.value_or(scene_->light.position);
+  if (s.source == SceneSettings::Source::Gltf && !camera_.explicitEye) {
+    // Orbit around a point in front of the file's camera, as far away as the camera's origin.
+    const glm::mat4 world = glm::inverse(scene_->camera.view);
+    camera_.eye = glm::vec3(world[3]);
+    camera_.target = camera_.eye - glm::vec3(world[2]) * std::max(glm::length(camera_.eye), 1.0f);
+    camera_.fov = glm::degrees(2.0f * std::atan(1.0f / scene_->camera.projection[1][1]));
+    camera_.explicitEye = true;
+  }
+  return {};
+}
+
+Status Viewer::renderFrame(VkExtent2D size) {
+  Context& ctx = window_.context();
+  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height)
+    target_ = std::make_unique<OffscreenTarget>(ctx, OffscreenDesc{size.width, size.height});
+  const float aspect = float(size.width) / float(size.height);
+  Scene& scene = *scene_;
+  Light light = scene.light;
+  light.position = light_;
+  gpuScene_->updateUniforms(currentCamera(aspect), light);
+  // The offscreen pass is waited on here, so the uniforms and the target are never in use when
+  // the next frame writes them; the present that follows overlaps with the next render.
+  Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    target_->beginRendering(cmd, scene.background);
+    gpuScene_->record(cmd);
+    target_->endRenderingAndCopy(cmd);
+  });
+  if (!s) return s;
+  pixels_ = target_->readColor();
+  return {};
+}
+
+void Viewer::makeCameraExplicit() {
+  if (camera_.explicitEye) return;
+  // Start from the default camera: its eye is the view matrix's inverse translation, its field
+  // of view is in the projection's [1][1] = 1 / tan(fov / 2). Both shapes look at the origin.
+  const VkExtent2D size = presenter_.framebufferSize();
+  const Camera c = currentCamera(float(size.width) / float(std::max(size.height, 1u)));
+  camera_.eye = glm::vec3(glm::inverse(c.view)[3]);
+  camera_.target = glm::vec3(0.0f);
+  camera_.fov = glm::degrees(2.0f * std::atan(1.0f / c.projection[1][1]));
+  camera_.explicitEye = true;
+}
+
+void Viewer::handleMouse() {
+  double x = 0, y = 0;
+  glfwGetCursorPos(window_.handle(), &x, &y);
+  const float dx = float(x - lastX_), dy = float(y - lastY_);
+  lastX_ = x;
+  lastY_ = y;
+  if (uiVisible_ && ImGui::GetIO().WantCaptureMouse) return;
+  if (glfwGetMouseButton(window_.handle(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS &&
+      (dx != 0 || dy != 0)) {
+    makeCameraExplicit();
+    camera_.orbit(-dx * 0.01f, dy * 0.01f);
+  }
+  if (glfwGetMouseButton(window_.handle(), GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS &&
+      (dx != 0 || dy != 0)) {
+    OrbitCamera l{.eye = light_};  // the light orbits the origin the same way
+    l.orbit(-dx * 0.01f, dy * 0.01f);
+    light_ = l.eye;
+  }
+}
+
+void Viewer::onScroll(double dy) {
+  if (uiVisible_ && ImGui::GetIO().WantCaptureMouse) return;
+  makeCameraExplicit();
+  camera_.zoom(std::pow(0.9f, float(dy)));
+}
+
+void Viewer::onKey(int key, int action) {
+  if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  if (uiVisible_ && ImGui::GetIO().WantCaptureKeyboard) return;
+  OrbitCamera l{.eye = light_};
+  switch (key) {
+    case GLFW_KEY_F12:
+    case GLFW_KEY_P:
+      screenshotRequested_ = true;
+      break;
+    case GLFW_KEY_H:
+    case GLFW_KEY_F1:
+      uiVisible_ = !uiVisible_;
+      break;
+    case GLFW_KEY_ESCAPE:
+      glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+      break;
+    case GLFW_KEY_LEFT:
+      l.orbit(-0.1f, 0.0f);
+      break;
+    case GLFW_KEY_RIGHT:
+      l.orbit(0.1f, 0.0f);
+      break;
+    case GLFW_KEY_UP:
+      l.orbit(0.0f, 0.1f);
+      break;
+    case GLFW_KEY_DOWN:
+      l.orbit(0.0f, -0.1f);
+      break;
+    default:
+      break;
+  }
+  light_ = l.eye;
+}
+
+void Viewer::onDrop(const std::string& path) {
+  options_.scene.source = SceneSettings::Source::Gltf;
+  options_.scene.gltfPath = path;
+}
+
+void Viewer::saveScreenshot(const std::string& path) {
+  if (Status s = writeImage(path, pixels_); !s) {
+    info_.message = s.error().message;
+    std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
+    return;
+  }
+  info_.message = "saved " + path;
+  std::printf("wrinkle-viewer: wrote %s (%dx%d)\n", path.c_str(), pixels_.width, pixels_.height);
+}
+
+void Viewer::runScript() {
+  for (const ScriptStep& step : options_.script) {
+    if (step.frame != frame_) continue;
+    switch (step.action) {
+      case ScriptStep::Action::Resize:
+        glfwSetWindowSize(window_.handle(), step.width, step.height);
+        break;
+      case ScriptStep::Action::Iconify:
+        glfwIconifyWindow(window_.handle());
+        break;
+      case ScriptStep::Action::Restore:
+        glfwRestoreWindow(window_.handle());
+        break;
+    }
+  }
+}
+
+int Viewer::run() {
+  if (Status s = rebuildScene(); !s && options_.scene.source == SceneSettings::Source::Gltf) {
+    // A file that cannot be shown is reported in the panel; the viewer starts on the sphere.
+    info_.message = s.error().message;
+    std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
+    options_.scene.source = SceneSettings::Source::Sphere;
+  }
+  if (!scene_) {
+    if (Status s = rebuildScene(); !s) {
+      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+      return 2;
+    }
+  }
+  GLFWwindow* w = window_.handle();
+  int idle = 0;  // loop turns without a frame, to end a scripted run whose window never shows
+  auto frameStart = Clock::now();
+  while (!glfwWindowShouldClose(w)) {
+    glfwPollEvents();
+    runScript();
+    const VkExtent2D size = presenter_.framebufferSize();
+    if (size.width == 0 || size.height == 0) {
+      // Minimized: nothing to render or present until the window comes back.
+      glfwWaitEventsTimeout(0.05);
+      if (options_.frames > 0 && ++idle > 200) break;
+      if (options_.frames > 0 && idle % 20 == 0) ++frame_;  // let a script restore the window
+      continue;
+    }
+    handleMouse();
+    if (!(options_.scene == built_)) {
+      if (Status s = rebuildScene(); !s) {
+        info_.message = s.error().message;
+        std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
+        options_.scene = built_;  // keep showing what was there
+      } else {
+        info_.message.clear();
+      }
+    }
+    const auto renderStart = Clock::now();
+    if (Status s = renderFrame(size); !s) {
+      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+      return 1;
+    }
+    const double renderMs = msSince(renderStart);
+
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (uiVisible_) {
+      info_.renderMs = mean(renderTimes_);
+      info_.frameMs = mean(frameTimes_);
+      info_.validationMessages = window_.context().validationMessageCount();
+      glm::vec3 light = light_;
+      drawPanel(options_.scene, light, info_);
+      light_ = light;
+    }
+    ImGui::Render();
+    auto shown = presenter_.present(pixels_, uiVisible_ ? ImGui::GetDrawData() : nullptr);
+    if (!shown) {
+      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", shown.error().message.c_str());
+      return 1;
+    }
+    if (screenshotRequested_) {
+      screenshotRequested_ = false;
+      char name[64];
+      std::snprintf(name, sizeof(name), "wrinkle-viewer-%03d.png", screenshotCount_++);
+      saveScreenshot(name);
+    }
+    const double frameMs = msSince(frameStart);
+    frameStart = Clock::now();
+    for (auto [list, all, value] : {std::tuple{&frameTimes_, &allFrameTimes_, frameMs},
+                                    std::tuple{&renderTimes_, &allRenderTimes_, renderMs}}) {
+      list->push_back(value);
+      if (list->size() > 30) list->pop_front();
+      all->push_back(value);
+    }
+    ++frame_;
+    idle = 0;
+    if (options_.frames > 0 && frame_ >= options_.frames) break;
+  }
+  vkDeviceWaitIdle(window_.context().device());
+  if (!options_.screenshot.empty()) saveScreenshot(options_.screenshot);
+  const VkExtent2D size = presenter_.framebufferSize();
+  std::printf(
+      "wrinkle-viewer: %d frames at %ux%u on %s, %s; median frame %.2f ms, offscreen render "
+      "%.2f ms; %d swapchain (re)creations\n",
+      frame_, size.width, size.height, info_.deviceName.c_str(), info_.presentMode.c_str(),
+      median(allFrameTimes_), median(allRenderTimes_), presenter_.recreations());
+  const std::size_t messages = window_.context().validationMessageCount();
+  if (messages > 0) {
+    std::fprintf(stderr, "wrinkle-viewer: %zu validation messages (see above)\n", messages);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace wrinkle::samples

@@ -1,0 +1,121 @@
+// wrinkle-viewer: the engine's scene in a window. Every frame is rendered by the engine into its
+// OffscreenTarget (the same RGBA8 sRGB target `wrinkle render` writes) and shown 1:1 by the
+// Presenter, so a screenshot of the window is byte for byte the offscreen render.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "height.h"
+#include "offscreen.h"
+#include "presenter.h"
+#include "procedural_scene.h"
+#include "renderer.h"
+#include "shader_compiler.h"
+#include "window.h"
+
+namespace wrinkle::samples {
+
+/// What the panel edits; a change rebuilds the GpuScene.
+struct SceneSettings {
+  enum class Source { Plane, Sphere, Gltf };
+  Source source = Source::Sphere;
+  std::string gltfPath;
+  std::string method = "normal-map";
+  HeightFunction height = HeightFunction::Bumps;
+  float amplitude = ProceduralSceneDesc{}.height.amplitude;
+  float frequency = ProceduralSceneDesc{}.height.frequency;
+  NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
+  bool operator==(const SceneSettings&) const = default;
+};
+
+/// One scripted step for tests: at frame `frame`, resize the window or (de)iconify it.
+struct ScriptStep {
+  int frame = 0;
+  enum class Action { Resize, Iconify, Restore } action = Action::Resize;
+  int width = 0, height = 0;
+};
+Result<std::vector<ScriptStep>> parseScript(const std::string& text);
+
+struct ViewerOptions {
+  SceneSettings scene;
+  std::optional<glm::vec3> eye, target, light;
+  float fov = 40.0f;  // `wrinkle render --fov`'s default, used with --eye
+  int frames = 0;     // 0: until the window closes
+  std::string screenshot;
+  std::vector<ScriptStep> script;
+  bool showUi = true;
+};
+
+/// The orbit camera: the eye moves on a sphere around the target. Until the user moves it, the
+/// shape's default camera (the one `wrinkle render` uses) is shown unchanged.
+struct OrbitCamera {
+  bool explicitEye = false;
+  glm::vec3 eye{0.0f, 0.0f, 3.2f};
+  glm::vec3 target{0.0f};
+  float fov = 40.0f;
+  void orbit(float dYaw, float dPitch);
+  void zoom(float factor);
+};
+
+/// What the panel shows besides the settings.
+struct PanelInfo {
+  std::string deviceName;
+  std::string presentMode;
+  std::vector<std::string> methods;
+  double frameMs = 0, renderMs = 0;
+  std::size_t validationMessages = 0;
+  std::string message;  // the last error or notice
+  bool gltfAvailable = false;
+};
+
+/// Draws the panel; returns true when `settings` changed. `light` may be dragged too.
+bool drawPanel(SceneSettings& settings, glm::vec3& light, const PanelInfo& info);
+
+class Viewer {
+ public:
+  Viewer(Window& window, Presenter& presenter, ViewerOptions options);
+  /// Runs until the window closes or the scripted frames are done; returns the exit code.
+  int run();
+  /// Called from GLFW callbacks.
+  void onScroll(double dy);
+  void onKey(int key, int action);
+  void onDrop(const std::string& path);
+
+ private:
+  Status rebuildScene();
+  Status renderFrame(VkExtent2D size);
+  void handleMouse();
+  void makeCameraExplicit();
+  void runScript();
+  Camera currentCamera(float aspect) const;
+  void saveScreenshot(const std::string& path);
+
+  Window& window_;
+  Presenter& presenter_;
+  ViewerOptions options_;
+  ShaderCompiler compiler_;
+  SceneSettings built_;  // what gpuScene_ was built from
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<GpuScene> gpuScene_;
+  std::unique_ptr<OffscreenTarget> target_;
+  ImageData pixels_;  // the last frame, as read back
+  OrbitCamera camera_;
+  glm::vec3 light_{0.0f};
+  PanelInfo info_;
+  bool uiVisible_ = true;
+  bool screenshotRequested_ = false;
+  int screenshotCount_ = 0;
+  int frame_ = 0;
+  double lastX_ = 0, lastY_ = 0;
+  std::deque<double> frameTimes_, renderTimes_;
+  std::vector<double> allFrameTimes_, allRenderTimes_;
+};
+
+}  // namespace wrinkle::samples

@@ -1,0 +1,23 @@
+# The windowed samples on a private Xvfb: each script starts its own server and ends everything
+# it started. They need Xvfb, xdotool and xwd (tools/setup-debian12.sh installs them).
+set(_window_env "LP_NUM_THREADS=2")
+set(_here ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME window.no_display
+         COMMAND bash ${_here}/no_display.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle-playground>)
+add_test(NAME window.viewer_matches_offscreen
+         COMMAND bash ${_here}/viewer_matches_offscreen.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle>)
+add_test(NAME window.viewer_resize
+         COMMAND bash ${_here}/viewer_resize.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle>)
+add_test(NAME window.viewer_outside_screenshot
+         COMMAND bash ${_here}/viewer_outside_screenshot.sh $<TARGET_FILE:wrinkle-viewer>)
+add_test(NAME window.playground_once
+         COMMAND bash ${_here}/playground_once.sh $<TARGET_FILE:wrinkle-playground>)
+add_test(NAME window.playground_watch
+         COMMAND bash ${_here}/playground_watch.sh $<TARGET_FILE:wrinkle-playground>)
+set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_resize
+                     window.viewer_outside_screenshot window.playground_once window.playground_watch
+                     PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)

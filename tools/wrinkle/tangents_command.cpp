@@ -1,0 +1,53 @@
+// wrinkle tangents IN OUT: a copy of a glTF asset with generated TANGENT accessors, so users can
+// bake with the same (MikkTSpace-compatible) frame wrinkle renders with.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "gltf_import.h"
+
+namespace fs = std::filesystem;
+
+namespace wrinkle::cli {
+namespace {
+
+struct TangentsArgs {
+  std::string in;
+  std::string out;
+  bool quiet = false;
+};
+
+int runTangents(const TangentsArgs& a) {
+  if (!fs::is_regular_file(a.in)) return fail("'" + a.in + "': no such file");
+  const fs::path out(a.out);
+  if (out.extension() != ".gltf" && out.extension() != ".glb")
+    return fail("'" + a.out + "': the output must end in .gltf or .glb");
+  if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
+    return fail("'" + a.out + "': folder '" + out.parent_path().string() + "' does not exist");
+  if (fs::exists(out) && fs::equivalent(out, a.in)) return fail("'" + a.out + "': would overwrite the input");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Status s = writeGltfWithTangents(a.in, a.out);
+  if (!s) return fail(s.error().message, kExitFailure);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.quiet) std::printf("wrote %s in %.1f ms (load, generate, write)\n", fs::absolute(out).c_str(), ms);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addTangentsCommand(CLI::App& app) {
+  auto a = std::make_shared<TangentsArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "tangents", "Write a copy of a glTF asset with generated (MikkTSpace-compatible) TANGENTs");
+  cmd->footer("\nExample:\n  wrinkle tangents model.gltf model-with-tangents.glb");
+  cmd->add_option("IN", a->in, "Input .gltf or .glb")->required();
+  cmd->add_option("OUT", a->out, "Output .gltf (with a .bin beside it) or .glb")->required();
+  cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
+  return {cmd, [a] { return runTangents(*a); }};
+}
+
+}  // namespace wrinkle::cli
