@@ -22,6 +22,7 @@ add_executable(wrinkle-cpu-tests
   cpu/test_image_data.cpp
   cpu/test_gltf_import.cpp
   cpu/test_tangents.cpp
+  cpu/test_bake.cpp
 )
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
@@ -37,6 +38,7 @@ add_executable(wrinkle-gpu-tests
   gpu/test_oracle.cpp
   gpu/test_normal_map.cpp
   gpu/test_requirements.cpp
+  gpu/test_gltf_frames.cpp
 )
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE
