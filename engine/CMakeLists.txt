@@ -1,4 +1,5 @@
 add_library(wrinkle_engine STATIC
+  bake.cpp
   buffer.cpp
   scene.cpp
   context.cpp
@@ -26,4 +27,24 @@ target_compile_definitions(wrinkle_engine
   PRIVATE WRINKLE_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
 target_link_libraries(wrinkle_engine
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits PkgConfig::OIIO Threads::Threads)
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
+
+# OpenImageIO, loaded on first use (image_data.cpp, image_io_module.h): linked into the executables
+# it would cost each of them ~0.4 s of start-up (the loader resolving the ~250 libraries OIIO
+# pulls in), also `wrinkle --help`. Built as <build>/lib/libwrinkle-oiio.so, which image_data.cpp
+# finds from /proc/self/exe (<build>/bin/../lib), else at the path it was built at, or where
+# WRINKLE_OIIO_MODULE says.
+add_library(wrinkle_oiio MODULE image_io_oiio.cpp)
+set_target_properties(wrinkle_oiio PROPERTIES
+  OUTPUT_NAME wrinkle-oiio
+  PREFIX lib
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(wrinkle_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wrinkle_oiio PRIVATE PkgConfig::OIIO)
+target_link_options(wrinkle_oiio PRIVATE -Wl,--no-undefined)
+# Everything that links the engine can read images, so building it builds the module.
+add_dependencies(wrinkle_engine wrinkle_oiio)
+set_source_files_properties(image_data.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WRINKLE_OIIO_MODULE_BUILD_PATH=\"$<TARGET_FILE:wrinkle_oiio>\"")

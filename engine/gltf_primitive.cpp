@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gltf_internal.h"
+#include "huge_pages.h"
 
 namespace wrinkle {
 namespace gltf {
@@ -138,7 +139,17 @@ Result<AccessorView> viewAttribute(const Source& s, const tinygltf::Primitive& p
                     " elements but POSITION has " + std::to_string(vertexCount));
   }
   if (isFloat && v->data) {
-    for (std::size_t i = 0; i < v->count; ++i) {
+    // One pass over the raw floats first (fast); the message's loop only runs when one fails.
+    bool allFinite = true;
+    for (std::size_t i = 0; i < v->count && allFinite; ++i) {
+      const unsigned char* e = v->data + i * v->stride;
+      for (int c = 0; c < v->components; ++c) {
+        float x;
+        std::memcpy(&x, e + 4 * c, 4);
+        allFinite &= std::isfinite(x);
+      }
+    }
+    for (std::size_t i = 0; i < v->count && !allFinite; ++i) {
       for (int c = 0; c < v->components; ++c) {
         if (!std::isfinite(component(*v, i, c))) {
           return fail(s, accessorPath(accessor),
@@ -149,6 +160,32 @@ Result<AccessorView> viewAttribute(const Source& s, const tinygltf::Primitive& p
     }
   }
   return v;
+}
+
+// Element i of a float accessor as a glm vector (N components), without the per-component switch.
+template <int N>
+glm::vec<N, float> floatElement(const AccessorView& v, std::size_t i) {
+  glm::vec<N, float> out;
+  std::memcpy(&out, v.data + i * v.stride, sizeof out);
+  return out;
+}
+
+// Copies a VEC<N> attribute (float, or normalized integers) into `out`, on huge pages.
+template <int N>
+void readVectors(const AccessorView& v, std::vector<glm::vec<N, float>>& out) {
+  reserveHuge(out, v.count);
+  out.resize(v.count);
+  if (v.data && v.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+    if (v.stride == sizeof(glm::vec<N, float>)) {
+      std::memcpy(out.data(), v.data, v.count * v.stride);
+    } else {
+      for (std::size_t i = 0; i < v.count; ++i) out[i] = floatElement<N>(v, i);
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < v.count; ++i) {
+    for (int c = 0; c < N; ++c) out[i][c] = component(v, i, c);
+  }
 }
 
 }  // namespace
@@ -241,20 +278,16 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
       viewAttribute(s, prim, "POSITION", path, {3, true, false, "VEC3 of FLOAT"}, 0);
   if (!pos) return pos.error();
   const std::size_t n = pos->count;
-  mesh.positions.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    mesh.positions[i] = {component(*pos, i, 0), component(*pos, i, 1), component(*pos, i, 2)};
-  }
+  readVectors(*pos, mesh.positions);
   out.hadNormals = prim.attributes.count("NORMAL") != 0;
   if (out.hadNormals) {
     Result<AccessorView> nor =
         viewAttribute(s, prim, "NORMAL", path, {3, true, false, "VEC3 of FLOAT"}, n);
     if (!nor) return nor.error();
-    mesh.normals.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const glm::vec3 v{component(*nor, i, 0), component(*nor, i, 1), component(*nor, i, 2)};
-      const float len = glm::length(v);
-      mesh.normals[i] = len > 1e-20f ? v / len : glm::vec3(0, 0, 1);
+    readVectors(*nor, mesh.normals);
+    for (glm::vec3& normal : mesh.normals) {
+      const float len = glm::length(normal);
+      normal = len > 1e-20f ? normal / len : glm::vec3(0, 0, 1);
     }
   }
   const std::string uvName = "TEXCOORD_" + std::to_string(uvSet);
@@ -263,8 +296,7 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
         viewAttribute(s, prim, uvName, path,
                       {2, true, true, "VEC2 of FLOAT or normalized UNSIGNED_BYTE/SHORT"}, n);
     if (!uv) return uv.error();
-    mesh.uvs.resize(n);
-    for (std::size_t i = 0; i < n; ++i) mesh.uvs[i] = {component(*uv, i, 0), component(*uv, i, 1)};
+    readVectors(*uv, mesh.uvs);
   }
   out.hadTangents = readTangents && out.hadNormals && prim.attributes.count("TANGENT");
   if (out.hadTangents) {
@@ -294,9 +326,16 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
                       componentName(idx->componentType) +
                       "; indices must be SCALAR of UNSIGNED_BYTE, SHORT or INT");
     }
+    reserveHuge(raw, idx->count);
     raw.resize(idx->count);
-    for (std::size_t i = 0; i < idx->count; ++i) {
-      raw[i] = indexValue(*idx, i);
+    if (idx->data && idx->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && idx->stride == 4) {
+      std::memcpy(raw.data(), idx->data, 4 * idx->count);
+    } else {
+      for (std::size_t i = 0; i < idx->count; ++i) raw[i] = indexValue(*idx, i);
+    }
+    std::uint32_t largest = 0;
+    for (std::uint32_t index : raw) largest = std::max(largest, index);
+    for (std::size_t i = 0; i < idx->count && largest >= n; ++i) {
       if (raw[i] >= n) {
         return fail(s, ip,
                     "index " + std::to_string(raw[i]) + " (element " + std::to_string(i) + " of " +
@@ -305,6 +344,7 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
       }
     }
   } else {
+    reserveHuge(raw, n);
     raw.resize(n);
     for (std::size_t i = 0; i < n; ++i) raw[i] = std::uint32_t(i);
   }

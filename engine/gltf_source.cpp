@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -21,6 +22,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "huge_pages.h"
 
 namespace wrinkle {
 namespace gltf {
@@ -487,6 +490,29 @@ bool keepImageBytes(tinygltf::Image*, const int index, std::string*, std::string
   return true;
 }
 
+// tinygltf's ReadWholeFile, for external buffers, with the bytes on huge pages: a 1M-triangle
+// .bin is ~30 MB, which in fresh 4 KiB pages costs more than the rest of the load.
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void*) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  std::FILE* file = ec ? nullptr : std::fopen(path.c_str(), "rb");
+  if (!file) {
+    if (err) *err += "File open error : " + path + "\n";
+    return false;
+  }
+  out->clear();
+  reserveHuge(*out, size);
+  out->resize(size);
+  const std::size_t done = size ? std::fread(out->data(), 1, size, file) : 0;
+  std::fclose(file);
+  if (done != size) {
+    if (err) *err += "File read error : " + path + "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Error fail(const Source& source, const std::string& jsonPath, const std::string& what) {
@@ -526,7 +552,9 @@ Result<Source> loadSource(const fs::path& path) {
   const std::uint64_t fileSize = fs::file_size(path, ec);
   if (ec) return Error{path.string() + ": cannot read: " + ec.message()};
   if (fileSize > kMaxFileBytes) return Error{source.name + ": file is larger than 2 GiB"};
-  std::vector<std::byte> bytes(fileSize);
+  std::vector<std::byte> bytes;
+  reserveHuge(bytes, fileSize);
+  bytes.resize(fileSize);
   std::ifstream in(path, std::ios::binary);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(fileSize))) {
     return Error{path.string() + ": cannot read the file"};
@@ -558,6 +586,8 @@ Result<Source> loadSource(const fs::path& path) {
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keepImageBytes, &source.embeddedImages);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readWholeFile,
+                         &tinygltf::WriteWholeFile, nullptr});
   std::string err, warn;
   const std::string base = source.dir.string();
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <utility>
 
 namespace wrinkle {
 namespace {
@@ -18,7 +19,14 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // per-cell evaluation below is continuous to that accuracy. (sigma = 0.15 would leave 3.9e-3.)
 constexpr double kBumpSigma = 0.1;
 
-constexpr std::array kAllFunctions = {HeightFunction::Sines, HeightFunction::Bumps};
+// Bricks, in units of one brick height (a row): the flat mortar bottom reaches kMortarHalf from the
+// joint line, then the edge rounds up to the brick face over kBevel. Joints 0.1 row wide at the
+// bottom, 0.3 row between brick faces.
+constexpr double kMortarHalf = 0.05;
+constexpr double kBevel = 0.1;
+
+constexpr std::array kAllFunctions = {HeightFunction::Sines, HeightFunction::Bumps,
+                                      HeightFunction::Bricks};
 
 double fract(double x) { return x - std::floor(x); }
 
@@ -52,6 +60,51 @@ HeightSample evaluateBumps(double a, double f, double u, double v) {
   s.h = static_cast<float>(h);
   s.dhdu = static_cast<float>(-h * x / s2 * f);  // chain rule: dx/du = f
   s.dhdv = static_cast<float>(-h * y / s2 * f);
+  return s;
+}
+
+// Quintic smootherstep 6t^5 - 15t^4 + 10t^3 on [0, 1], clamped, and its derivative: S' and S''
+// vanish at both ends, so a profile built from it is C2 where it meets the flat parts.
+double smootherstep(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * t * (t * (6.0 * t - 15.0) + 10.0);
+}
+double smootherstepSlope(double t) {
+  if (t <= 0.0 || t >= 1.0) return 0.0;
+  return 30.0 * t * t * (t - 1.0) * (t - 1.0);
+}
+
+// The profile across one joint: 0 in the mortar, 1 on the brick, d = distance from the joint line
+// in rows. Returns the value and d/dd.
+std::pair<double, double> jointProfile(double d) {
+  const double t = (d - kMortarHalf) / kBevel;
+  return {smootherstep(t), smootherstepSlope(t) / kBevel};
+}
+
+HeightSample evaluateBricks(double a, double f, double u, double v) {
+  // Running bond: 2f rows per unit v (so whole f tiles: an even number of rows keeps the offset
+  // pattern), each brick 1/f wide in u and 1/(2f) high in v, i.e. 2:1 on a square texture; odd rows
+  // shift by half a brick. In one brick, x in [0, 2) and y in [0, 1) are measured in rows.
+  const double rowCoord = 2.0 * f * v;
+  const double row = std::floor(rowCoord);
+  const double odd = row - 2.0 * std::floor(0.5 * row);  // 0 or 1, also for negative rows
+  const double x = 2.0 * fract(f * u + 0.5 * odd);
+  const double y = rowCoord - row;
+  // Distance to the nearer vertical and horizontal joint. min() has a kink mid-brick, but there the
+  // profile is flat (1) to all orders, as long as kMortarHalf + kBevel <= 0.5.
+  const double dx = std::min(x, 2.0 - x);
+  const double dy = std::min(y, 1.0 - y);
+  const double sx = x < 1.0 ? 1.0 : -1.0;  // d(dx)/dx
+  const double sy = y < 0.5 ? 1.0 : -1.0;
+  const auto [px, dpx] = jointProfile(dx);
+  const auto [py, dpy] = jointProfile(dy);
+  // h = a P(dx) P(dy). The vertical joints jump by half a brick from row to row, but at a row
+  // border P(dy), P'(dy) and P''(dy) are all 0, so h is C2 across it whatever P(dx) does.
+  // Chain rule: dx/du = 2f (x in rows, 2 rows per brick, f bricks per unit), dy/dv = 2f.
+  HeightSample s;
+  s.h = static_cast<float>(a * px * py);
+  s.dhdu = static_cast<float>(a * dpx * sx * 2.0 * f * py);
+  s.dhdv = static_cast<float>(a * px * dpy * sy * 2.0 * f);
   return s;
 }
 
@@ -108,6 +161,8 @@ const char* heightFunctionName(HeightFunction function) {
       return "sines";
     case HeightFunction::Bumps:
       return "bumps";
+    case HeightFunction::Bricks:
+      return "bricks";
   }
   return "unknown";
 }
@@ -120,6 +175,8 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
       return evaluateSines(a, f, uv.x, uv.y);
     case HeightFunction::Bumps:
       return evaluateBumps(a, f, uv.x, uv.y);
+    case HeightFunction::Bricks:
+      return evaluateBricks(a, f, uv.x, uv.y);
   }
   return {};
 }
@@ -130,6 +187,26 @@ glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize) {
   // a plane. x = u uSize gives phi_x = phi_u / uSize; y = -v vSize (image-up, glTF) gives
   // phi_y = -phi_v / vSize.
   return glm::normalize(glm::vec3(-s.dhdu / uSize, s.dhdv / vSize, 1.0f));
+}
+
+glm::vec3 displacedNormal(const SurfacePoint& s, const HeightSample& h) {
+  // f~ = f + phi n  =>  f~_u = f_u + phi_u n + phi n_u,  f~_v = f_v + phi_v n + phi n_v.
+  const glm::vec3 fu = s.dPdu + h.dhdu * s.normal + h.h * s.dNdu;
+  const glm::vec3 fv = s.dPdv + h.dhdv * s.normal + h.h * s.dNdv;
+  const glm::vec3 n = glm::cross(fv, fu);
+  const float length = glm::length(n);
+  return length > 0.0f ? n / length : s.normal;
+}
+
+glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
+  // Expanding (f_v + phi_v n) x (f_u + phi_u n), i.e. the exact product without phi n_u, phi n_v:
+  // f_v x f_u + phi_u (f_v x n) + phi_v (n x f_u) + phi_u phi_v (n x n), and n x n = 0.
+  // (The lecture writes N = f_u x f_v and D = phi_v (f_u x n) + phi_u (n x f_v): both negated.)
+  const glm::vec3 n0 = glm::cross(s.dPdv, s.dPdu);
+  const glm::vec3 d = h.dhdu * glm::cross(s.dPdv, s.normal) + h.dhdv * glm::cross(s.normal, s.dPdu);
+  const glm::vec3 n = n0 + d;
+  const float length = glm::length(n);
+  return length > 0.0f ? n / length : s.normal;
 }
 
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,

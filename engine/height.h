@@ -8,6 +8,7 @@
 
 #include "error.h"
 #include "image_data.h"
+#include "shapes.h"
 
 namespace wrinkle {
 
@@ -20,12 +21,13 @@ struct HeightSample {
 enum class HeightFunction {
   Sines,     // sum of three sines, smooth everywhere
   Bumps,     // grid of Gaussian bumps
+  Bricks,    // running-bond bricks with rounded mortar joints, C2 everywhere
 };
 
 struct HeightDesc {
   HeightFunction function = HeightFunction::Sines;
   float amplitude = 0.02f;  // in surface units (metres of the shape), before normal-map strength
-  float frequency = 4.0f;   // features per unit of uv
+  float frequency = 4.0f;   // features per unit of uv (bricks: bricks per unit u, 2x rows per v)
 };
 
 Result<HeightFunction> parseHeightFunction(std::string_view name);
@@ -39,6 +41,17 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv);
 /// surface units and one unit of v spans `vSize`:
 /// n = normalize(-dphi/dx, -dphi/dy, 1) with x = u * uSize and y = -v * vSize (image-up, glTF).
 glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize);
+
+/// The exact unit normal of the displaced surface f~ = f + phi n at s: with
+/// f~_u = f_u + phi_u n + phi n_u and f~_v likewise, normalize(f~_v x f~_u) (wrinkle's
+/// orientation, shapes.cpp). Falls back to s.normal where f~_v x f~_u vanishes.
+glm::vec3 displacedNormal(const SurfacePoint& s, const HeightSample& h);
+
+/// Blinn's (1978) approximation of the same normal: N~ = N + D with N = f_v x f_u and
+/// D = phi_u (f_v x n) + phi_v (n x f_u), i.e. the exact cross product without the phi n_u and
+/// phi n_v terms; normalized. Equal to displacedNormal on a plane; off by about
+/// tilt * phi * curvature on a curved surface.
+glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h);
 
 enum class NormalMapFormat {
   Rgb8,    // RGBA8 texels (alpha 255): rgb = round(255 * (0.5 n + 0.5))

@@ -1,36 +1,31 @@
-// Image files through OpenImageIO 2.4.
+// Image files through OpenImageIO 2.4, loaded on first use: the calls into OIIO live in a module
+// (image_io_oiio.cpp, build/lib/libwrinkle-oiio.so) that this file dlopens, so that executables do
+// not pay OIIO's ~0.4 s of dynamic linking at start-up. The checks of arguments, temporary names
+// and renames stay here.
 #include "image_data.h"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cstdlib>
 #include <initializer_list>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
+#include <vector>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include "image_io_module.h"
 
 namespace wrinkle {
 namespace {
 
 namespace fs = std::filesystem;
-
-OIIO::TypeDesc toTypeDesc(PixelType type) {
-  switch (type) {
-    case PixelType::U8:
-      return OIIO::TypeDesc::UINT8;
-    case PixelType::U16:
-      return OIIO::TypeDesc::UINT16;
-    case PixelType::F32:
-      return OIIO::TypeDesc::FLOAT;
-  }
-  return OIIO::TypeDesc::UNKNOWN;
-}
 
 const char* pixelTypeName(PixelType type) {
   switch (type) {
@@ -42,12 +37,6 @@ const char* pixelTypeName(PixelType type) {
       return "32-bit float";
   }
   return "unknown";
-}
-
-// OIIO keeps the reason of a failed open/create in a global, per-thread message.
-std::string oiioError(const std::string& local) {
-  std::string message = local.empty() ? OIIO::geterror() : local;
-  return message.empty() ? "unknown OpenImageIO error" : message;
 }
 
 std::string lowerExtension(const fs::path& path) {
@@ -99,28 +88,6 @@ fs::path temporaryName(const fs::path& path) {
 
 }  // namespace
 
-std::size_t pixelTypeSize(PixelType type) {
-  switch (type) {
-    case PixelType::U8:
-      return 1;
-    case PixelType::U16:
-      return 2;
-    case PixelType::F32:
-      return 4;
-  }
-  return 0;
-}
-
-ImageData ImageData::make(int width, int height, int channels, PixelType type) {
-  ImageData image;
-  image.width = width;
-  image.height = height;
-  image.channels = channels;
-  image.type = type;
-  image.pixels.assign(image.byteSize(), std::byte{0});
-  return image;
-}
-
 float ImageData::at(int x, int y, int c) const {
   const std::size_t i =
       (std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) +
@@ -138,24 +105,78 @@ float ImageData::at(int x, int y, int c) const {
 
 namespace {
 
-// Reads all pixels of an opened image; `name` is what errors call it.
-Result<ImageData> readOpened(OIIO::ImageInput& in, const std::string& name) {
-  const OIIO::ImageSpec& spec = in.spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || spec.nchannels <= 0) {
-    return Error{name + ": unsupported image layout (" + std::to_string(spec.width) + "x" +
-                 std::to_string(spec.height) + "x" + std::to_string(spec.depth) + ", " +
-                 std::to_string(spec.nchannels) + " channels)"};
-  }
-  PixelType type = PixelType::F32;
-  if (spec.format.basetype == OIIO::TypeDesc::UINT8) type = PixelType::U8;
-  if (spec.format.basetype == OIIO::TypeDesc::UINT16) type = PixelType::U16;
+// The module, loaded once. Leaked on purpose: a preload thread may still be loading it when the
+// process exits, and must not find it destroyed.
+struct Module {
+  WrinkleOiioReadFn* read = nullptr;
+  WrinkleOiioWriteFn* write = nullptr;
+  std::string error;  // why it could not be loaded, when read == nullptr
+};
 
-  ImageData image = ImageData::make(spec.width, spec.height, spec.nchannels, type);
-  if (!in.read_image(0, 0, 0, spec.nchannels, toTypeDesc(type), image.pixels.data())) {
-    return Error{name + ": cannot read pixels: " + oiioError(in.geterror())};
+Module& moduleState() {
+  static Module* const state = new Module;
+  return *state;
+}
+
+std::once_flag& loadOnce() {
+  static std::once_flag flag;
+  return flag;
+}
+
+// Where the module may be: $WRINKLE_OIIO_MODULE alone when set; else <exe dir>/../lib (the build
+// tree's and an install's layout: bin/ beside lib/), then the path it was built at.
+std::vector<std::string> moduleCandidates() {
+  if (const char* env = std::getenv("WRINKLE_OIIO_MODULE"); env && *env) return {env};
+  std::vector<std::string> out;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    out.push_back((exe.parent_path().parent_path() / "lib" / WRINKLE_OIIO_MODULE_NAME).string());
   }
-  if (!in.close()) return Error{name + ": cannot read image: " + oiioError(in.geterror())};
-  return image;
+#ifdef WRINKLE_OIIO_MODULE_BUILD_PATH
+  if (std::find(out.begin(), out.end(), WRINKLE_OIIO_MODULE_BUILD_PATH) == out.end()) {
+    out.push_back(WRINKLE_OIIO_MODULE_BUILD_PATH);
+  }
+#endif
+  return out;
+}
+
+void loadModule(Module& m) {
+  std::string tried;
+  for (const std::string& path : moduleCandidates()) {
+    if (!tried.empty()) tried += "; ";
+    tried += "'" + path + "': ";
+    // Never closed: OIIO keeps threads and global state.
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      tried += why ? why : "dlopen failed";
+      continue;
+    }
+    auto* abi = reinterpret_cast<WrinkleOiioAbiFn*>(::dlsym(handle, "wrinkle_oiio_abi"));
+    auto* read = reinterpret_cast<WrinkleOiioReadFn*>(::dlsym(handle, "wrinkle_oiio_read"));
+    auto* write = reinterpret_cast<WrinkleOiioWriteFn*>(::dlsym(handle, "wrinkle_oiio_write"));
+    if (!abi || !read || !write) {
+      const char* why = ::dlerror();
+      tried += std::string("not a wrinkle OpenImageIO module: ") + (why ? why : "missing symbols");
+      continue;
+    }
+    if (abi() != kWrinkleOiioAbi) {
+      tried += "built from another version of wrinkle (rebuild the target wrinkle_oiio)";
+      continue;
+    }
+    m.read = read;
+    m.write = write;
+    return;
+  }
+  m.error = "cannot load the OpenImageIO module " WRINKLE_OIIO_MODULE_NAME " (" + tried +
+            "); set WRINKLE_OIIO_MODULE to its path";
+}
+
+const Module& module() {
+  Module& m = moduleState();
+  std::call_once(loadOnce(), [&m] { loadModule(m); });
+  return m;
 }
 
 // A file name whose extension matches the bytes' signature; "memory" (no extension) otherwise.
@@ -177,32 +198,41 @@ std::string signatureName(std::span<const std::byte> bytes) {
 
 }  // namespace
 
+void preloadImageIo() {
+  static std::once_flag started;
+  // Detached: image calls wait on the load through loadOnce(), not on the thread.
+  std::call_once(started, [] { std::thread([] { (void)module(); }).detach(); });
+}
+
 Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   const std::string name = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{name + ": no such file"};
-
-  OIIO::ImageSpec config;
-  // Without this hint OIIO multiplies colour by alpha on read (NOTES-debian12.md, Images).
-  if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, &config);
-  if (!in) return Error{name + ": cannot open image: " + oiioError({})};
-  return readOpened(*in, name);
+  const Module& m = module();
+  if (!m.read) return Error{name + ": " + m.error};
+  ImageData image;
+  std::string error;
+  if (!m.read(name.c_str(), nullptr, 0, options.unassociatedAlpha ? 1 : 0, &image, &error)) {
+    return Error{name + ": " + error};
+  }
+  return image;
 }
 
 Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options) {
   if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
-  OIIO::ImageSpec config;
-  if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
+  const Module& m = module();
+  if (!m.read) return Error{nameForErrors + ": " + m.error};
   // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
   // the name handed to it is made from the file signature (glTF allows PNG and JPEG).
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-  std::unique_ptr<OIIO::ImageInput> in =
-      OIIO::ImageInput::open(signatureName(bytes), &config, &proxy);
-  if (!in) return Error{nameForErrors + ": cannot decode image: " + oiioError({})};
-  return readOpened(*in, nameForErrors);
+  ImageData image;
+  std::string error;
+  if (!m.read(signatureName(bytes).c_str(), bytes.data(), bytes.size(),
+              options.unassociatedAlpha ? 1 : 0, &image, &error)) {
+    return Error{nameForErrors + ": " + error};
+  }
+  return image;
 }
 
 Status writeImage(const fs::path& path, const ImageData& image) {
@@ -227,28 +257,13 @@ Status writeImage(const fs::path& path, const ImageData& image) {
     return Error{name + ": PNG holds at most 4 channels, not " + std::to_string(image.channels)};
   }
 
+  const Module& m = module();
+  if (!m.write) return Error{name + ": " + m.error};
   TempFile temp(temporaryName(path));
-  // The writer comes from the real name, so its errors name that; only open() sees the temporary.
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(name);
-  if (!out) return Error{name + ": no writer for '" + ext + "': " + oiioError({})};
-
-  const OIIO::TypeDesc type = toTypeDesc(image.type);
-  // The file's pixel type is the buffer's: F32 goes to EXR as FLOAT, never as half (which would
-  // silently round normals and error images to 11 bits).
-  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
-  // ImageData holds values as stored. Without this, OIIO assumes premultiplied input and divides
-  // colour by alpha before writing an (always unassociated) PNG.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  // zlib level 6 (the default) spends 2-3x the time of level 3 on renders for ~20% smaller files;
-  // renders are written far more often than they are archived.
-  spec.attribute("png:compressionLevel", 3);
-  if (!out->open(temp.path().string(), spec)) {
-    return Error{name + ": cannot create file: " + oiioError(out->geterror())};
+  std::string error;
+  if (!m.write(name.c_str(), temp.path().c_str(), &image, &error)) {
+    return Error{name + ": " + error};
   }
-  const bool written = out->write_image(type, image.pixels.data());
-  const bool closed = out->close();
-  if (!written || !closed) return Error{name + ": cannot write: " + oiioError(out->geterror())};
-  out.reset();
 
   fs::rename(temp.path(), path, ec);
   if (ec) return Error{name + ": cannot rename the temporary file into place: " + ec.message()};

@@ -1,4 +1,4 @@
-// CPU-side pixel data and image files (OpenImageIO).
+// CPU-side pixel data and image files (OpenImageIO, loaded on first use: image_io_module.h).
 #pragma once
 
 #include <cstddef>
@@ -14,7 +14,19 @@ namespace wrinkle {
 
 enum class PixelType { U8, U16, F32 };
 
-std::size_t pixelTypeSize(PixelType type);
+// Inline, as is ImageData::make: the OpenImageIO module (image_io_oiio.cpp) uses them and must need
+// no symbol from the executable that loads it.
+inline std::size_t pixelTypeSize(PixelType type) {
+  switch (type) {
+    case PixelType::U8:
+      return 1;
+    case PixelType::U16:
+      return 2;
+    case PixelType::F32:
+      return 4;
+  }
+  return 0;
+}
 
 /// Tightly packed pixels, row 0 at the top of the image, channels interleaved.
 struct ImageData {
@@ -27,7 +39,15 @@ struct ImageData {
   std::size_t rowBytes() const { return std::size_t(width) * channels * pixelTypeSize(type); }
   std::size_t byteSize() const { return rowBytes() * std::size_t(height); }
   /// Allocates zeroed pixels.
-  static ImageData make(int width, int height, int channels, PixelType type);
+  static ImageData make(int width, int height, int channels, PixelType type) {
+    ImageData image;
+    image.width = width;
+    image.height = height;
+    image.channels = channels;
+    image.type = type;
+    image.pixels.assign(image.byteSize(), std::byte{0});
+    return image;
+  }
 
   template <class T>
   T* data() { return reinterpret_cast<T*>(pixels.data()); }
@@ -42,6 +62,14 @@ struct ImageReadOptions {
   // textures that pack values in alpha must be read unassociated. Default: keep values as stored.
   bool unassociatedAlpha = true;
 };
+
+/// OpenImageIO is not linked into the engine: its ~250 libraries cost ~0.4 s of process start-up.
+/// The first image call loads it (build/lib/libwrinkle-oiio.so, found from the executable's path or
+/// named by WRINKLE_OIIO_MODULE) and returns an Error naming the file if it cannot.
+/// preloadImageIo() starts that load on a background thread now, so that it overlaps other work;
+/// image calls wait for it. Call it after the Vulkan instance exists (glibc serializes dlopen, and
+/// the Vulkan loader's own dlopen of the driver should not queue behind OpenImageIO's).
+void preloadImageIo();
 
 /// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});

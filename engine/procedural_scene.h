@@ -13,7 +13,7 @@
 
 namespace wrinkle {
 
-enum class ShapeKind { Plane, Sphere };
+enum class ShapeKind { Plane, Sphere, Torus };
 Result<ShapeKind> parseShape(std::string_view name);
 const char* shapeName(ShapeKind shape);
 
@@ -27,6 +27,11 @@ struct ProceduralSceneDesc {
   float aspect = 1.0f;                  // of the target, for the camera
   SphereDesc sphere{.radius = 1.0f, .segmentsU = 128, .segmentsV = 64};
   PlaneDesc plane{.width = 2.0f, .height = 2.0f, .segmentsU = 1, .segmentsV = 1};
+  // The displaced method (and displaceMesh): segments per side of the dense mesh moved by phi n.
+  int displacedSegments = 256;
+  bool displaceMesh = false;  // displace the mesh whatever the method (the exact normal of it)
+  HeightFilter heightFilter = HeightFilter::Central;
+  TorusDesc torus{.majorRadius = 1.0f, .minorRadius = 0.4f, .segmentsU = 128, .segmentsV = 64};
 };
 
 /// The camera each built-in shape is shown with by default (perspective, from the front-right).

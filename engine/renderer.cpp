@@ -12,7 +12,7 @@ namespace wrinkle {
 namespace {
 
 // The shared header's structs must have the layout GLSL gives them (std140 / std430).
-static_assert(sizeof(gpu::FrameUniforms) == 64 + 6 * 16);
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 9 * 16);
 static_assert(offsetof(gpu::FrameUniforms, lightPositionView) == 64);
 static_assert(offsetof(gpu::FrameUniforms, options) == 64 + 5 * 16);
 static_assert(sizeof(gpu::DrawConstants) == 128, "lavapipe's maxPushConstantsSize is 128");
@@ -37,7 +37,7 @@ struct Variant {
 };
 
 // Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
-Variant variantFor(const DrawRequirements& req, bool normalAov) {
+Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter filter, bool flipScreenY) {
   Variant v;
   v.streams.push_back({WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12});
   v.streams.push_back({WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12});
@@ -50,7 +50,18 @@ Variant variantFor(const DrawRequirements& req, bool normalAov) {
     v.streams.push_back({WRINKLE_LOCATION_TANGENT, VK_FORMAT_R32G32B32A32_SFLOAT, 16});
   }
   v.fragmentDefines = v.vertexDefines;
-  if (req.normalMap) v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP", ""});
+  if (req.normalMap && req.tangents) v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP", ""});
+  if (req.normalMap) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP", ""});
+  if (req.method == BumpMethod::BlinnAnalytic) v.fragmentDefines.push_back({"WRINKLE_METHOD_BLINN_ANALYTIC", ""});
+  if (req.method == BumpMethod::Exact) v.fragmentDefines.push_back({"WRINKLE_METHOD_EXACT", ""});
+  if (req.method == BumpMethod::BlinnHeight)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_BLINN_HEIGHT", std::to_string(int(filter))});
+  if (req.method == BumpMethod::NormalMapCotangent)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP_COTANGENT", ""});
+  if (req.method == BumpMethod::SurfaceGradient)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_SURFACE_GRADIENT", ""});
+  if (req.heightMap) v.fragmentDefines.push_back({"WRINKLE_HEIGHT_MAP", ""});
+  if (flipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
   if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
@@ -75,17 +86,20 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
   const bool normalAov = formats.color.size() > 1;
   const std::filesystem::path dir = defaultShaderDir();
   const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
-  gs->pool_ = DescriptorPool(ctx, pool, 2, "scene.descriptorPool");
+  gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
   UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
 
   for (const SceneObject& obj : scene.objects) {
     const Material& m = obj.material;
     DrawRequirements req = requirementsOf(m);
-    Variant variant = variantFor(req, normalAov);
+    Variant variant = variantFor(req, normalAov, m.heightFilter, m.debugFlipScreenY);
     const std::string where = "object '" + obj.name + "'";
     if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
     if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
       return Error{where + ": the material needs tangents but the mesh has none"};
+    if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
+      return Error{where + ": " + bumpMethodName(m.method) +
+                   " needs the exact surface under the mesh: use a procedural shape"};
     if (req.uvs && obj.mesh.uvs.size() != obj.mesh.vertexCount())
       return Error{where + ": the material needs UVs but the mesh has none"};
     if (obj.mesh.normals.size() != obj.mesh.vertexCount() || obj.mesh.indices.empty())
@@ -110,6 +124,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
                             VK_SHADER_STAGE_FRAGMENT_BIT});
       if (req.baseColorTexture)
         bindings.push_back({WRINKLE_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
+      if (req.heightMap)
+        bindings.push_back({WRINKLE_BINDING_HEIGHT_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                             VK_SHADER_STAGE_FRAGMENT_BIT});
       auto& layout = gs->setLayouts_[variant.key] =
           DescriptorSetLayout(ctx, bindings, "setLayout." + variant.key);
@@ -148,6 +165,16 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
       if (!tex) return tex.error();
       d.normalMap = std::move(*tex);
     }
+    if (req.heightMap) {
+      if (!m.heightMap) return Error{where + ": " + std::string(bumpMethodName(m.method)) + " needs a height map"};
+      const ImageData& img = *m.heightMap;
+      auto tex = Texture::create(upload, ctx, img,
+                                 {.format = img.type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
+                                  .sampler = m.normalSampler,
+                                  .name = obj.name + ".heightMap"});
+      if (!tex) return tex.error();
+      d.heightMap = std::move(*tex);
+    }
     if (req.baseColorTexture) {
       const ImageData& img = *m.baseColorTexture;
       auto tex = Texture::create(upload, ctx, img,
@@ -164,6 +191,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.normalMap)
       writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_NORMAL_MAP,
                                 d.normalMap.image().view(), d.normalMap.sampler());
+    if (req.heightMap)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_HEIGHT_MAP,
+                                d.heightMap.image().view(), d.heightMap.sampler());
     if (req.baseColorTexture)
       writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_BASE_COLOR,
                                 d.baseColor.image().view(), d.baseColor.sampler());
@@ -196,6 +226,11 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
     u.baseColor = glm::vec4(m.baseColor, 1.0f);
     u.phong = {m.ka, m.kd, m.ks, m.shininess};
     u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, 0.0f, 0.0f};
+    u.height = {float(int(m.height.function)), m.height.amplitude, m.height.frequency, 0.0f};
+    u.surface = {float(int(m.surface.kind)) - 1.0f, m.surface.params.x, m.surface.params.y, 0.0f};
+    if (m.heightMap)
+      u.heightMap = {m.heightScale, m.heightOffset, 1.0f / float(m.heightMap->width),
+                     1.0f / float(m.heightMap->height)};
     std::memcpy(d.uniforms.mapped(), &u, sizeof(u));
   }
 }
@@ -236,18 +271,49 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
   RenderResult result;
   result.times = gs.buildTimes();
   result.draws = gs.draws();
-  auto t0 = Clock::now();
-  Status s = ctx.submitAndWait(
-      [&](VkCommandBuffer cmd) {
-        target.beginRendering(cmd, scene.background);
-        gs.record(cmd);
-        target.endRenderingAndCopy(cmd);
-      },
-      options.timeout);
-  if (!s) return s.error();
-  result.times.drawMs = msSince(t0);
+  // Timestamps around the pass; a query pool only when frames are timed.
+  VkQueryPool queries = VK_NULL_HANDLE;
+  const bool timestamps = options.timedFrames > 0 && ctx.capabilities().timestamps;
+  if (timestamps) {
+    VkQueryPoolCreateInfo qi{.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                             .queryType = VK_QUERY_TYPE_TIMESTAMP,
+                             .queryCount = 2};
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries));
+  }
+  const int frames = 1 + std::max(0, options.warmupFrames) + std::max(0, options.timedFrames);
+  for (int frame = 0; frame < frames; ++frame) {
+    const bool timed = frame > options.warmupFrames && options.timedFrames > 0;
+    auto t0 = Clock::now();
+    Status s = ctx.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          if (timed && timestamps) {
+            vkCmdResetQueryPool(cmd, queries, 0, 2);
+            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, 0);
+          }
+          target.beginRendering(cmd, scene.background);
+          gs.record(cmd);
+          target.endRenderingAndCopy(cmd);
+          if (timed && timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries, 1);
+        },
+        options.timeout);
+    if (!s) {
+      if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+      return s.error();
+    }
+    const double wall = msSince(t0);
+    if (frame == 0) result.times.drawMs = wall;  // the first draw: includes the driver's shader compile
+    if (!timed) continue;
+    result.wallMs.push_back(wall);
+    if (timestamps) {
+      std::uint64_t ticks[2] = {};
+      VK_CHECK(vkGetQueryPoolResults(ctx.device(), queries, 0, 2, sizeof(ticks), ticks, sizeof(std::uint64_t),
+                                     VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+      result.gpuMs.push_back(double(ticks[1] - ticks[0]) * ctx.capabilities().timestampPeriodNs * 1e-6);
+    }
+  }
+  if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
 
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   result.color = target.readColor();
   result.normals = target.readNormals();
   result.times.readbackMs = msSince(t0);

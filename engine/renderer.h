@@ -69,6 +69,7 @@ class GpuScene {
     std::uint32_t indexCount = 0;
     Texture normalMap;
     Texture baseColor;
+    Texture heightMap;
     Buffer uniforms;  // FrameUniforms, host-visible
     VkDescriptorSet set = VK_NULL_HANDLE;
     const Pipeline* pipeline = nullptr;
@@ -92,6 +93,11 @@ struct RenderOptions {
   std::uint32_t height = 512;
   bool normalAov = false;
   std::chrono::milliseconds timeout = std::chrono::seconds(60);
+  // Timing: the scene is drawn warmupFrames + timedFrames times (one submit each, waited on); each
+  // timed frame records GPU timestamps around the pass (top of pipe before, bottom after) and its
+  // wall time. The image read back is the last frame's.
+  int warmupFrames = 0;
+  int timedFrames = 0;
 };
 
 struct RenderResult {
@@ -99,6 +105,8 @@ struct RenderResult {
   ImageData normals;  // RGBA32F eye-space unit normal, alpha = coverage; empty without the AOV
   StageTimes times;
   std::vector<DrawInfo> draws;
+  std::vector<double> gpuMs;   // per timed frame, from timestamps (empty without timestamp support)
+  std::vector<double> wallMs;  // per timed frame: record, submit, wait
 };
 
 /// The size limits of a target, checked before anything is allocated.

@@ -7,13 +7,43 @@ namespace wrinkle {
 Result<BumpMethod> parseBumpMethod(std::string_view name) {
   if (name == "flat") return BumpMethod::Flat;
   if (name == "normal-map") return BumpMethod::NormalMap;
-  return Error{"unknown bump method '" + std::string(name) + "' (choose flat or normal-map)"};
+  if (name == "blinn-analytic") return BumpMethod::BlinnAnalytic;
+  if (name == "blinn-height") return BumpMethod::BlinnHeight;
+  if (name == "normal-map-cotangent") return BumpMethod::NormalMapCotangent;
+  if (name == "surface-gradient") return BumpMethod::SurfaceGradient;
+  if (name == "displaced") return BumpMethod::Displaced;
+  if (name == "exact") return BumpMethod::Exact;
+  return Error{"unknown bump method '" + std::string(name) +
+               "' (choose flat, blinn-analytic, blinn-height, normal-map, normal-map-cotangent, "
+               "surface-gradient, displaced, or exact)"};
 }
 
 const char* bumpMethodName(BumpMethod method) {
   switch (method) {
     case BumpMethod::Flat: return "flat";
     case BumpMethod::NormalMap: return "normal-map";
+    case BumpMethod::BlinnAnalytic: return "blinn-analytic";
+    case BumpMethod::BlinnHeight: return "blinn-height";
+    case BumpMethod::NormalMapCotangent: return "normal-map-cotangent";
+    case BumpMethod::SurfaceGradient: return "surface-gradient";
+    case BumpMethod::Displaced: return "displaced";
+    case BumpMethod::Exact: return "exact";
+  }
+  return "?";
+}
+
+Result<HeightFilter> parseHeightFilter(std::string_view name) {
+  if (name == "forward") return HeightFilter::Forward;
+  if (name == "central") return HeightFilter::Central;
+  if (name == "sobel") return HeightFilter::Sobel;
+  return Error{"unknown height filter '" + std::string(name) + "' (choose forward, central or sobel)"};
+}
+
+const char* heightFilterName(HeightFilter filter) {
+  switch (filter) {
+    case HeightFilter::Forward: return "forward";
+    case HeightFilter::Central: return "central";
+    case HeightFilter::Sobel: return "sobel";
   }
   return "?";
 }
@@ -34,9 +64,27 @@ Camera orthographicCamera(glm::vec3 eye, glm::vec3 target, float halfHeight, flo
 
 DrawRequirements requirementsOf(const Material& material) {
   DrawRequirements r;
+  r.method = material.method;
+  if (material.method == BumpMethod::BlinnAnalytic || material.method == BumpMethod::Exact) {
+    r.uvs = true;
+    r.analyticSurface = true;
+  }
+  if (material.method == BumpMethod::BlinnHeight) {
+    r.uvs = true;
+    r.analyticSurface = true;
+    r.heightMap = true;
+  }
+  if (material.method == BumpMethod::SurfaceGradient) {
+    r.uvs = true;
+    r.heightMap = true;
+  }
   if (material.method == BumpMethod::NormalMap) {
     r.uvs = true;
     r.tangents = true;
+    r.normalMap = true;
+  }
+  if (material.method == BumpMethod::NormalMapCotangent) {
+    r.uvs = true;
     r.normalMap = true;
   }
   if (material.baseColorTexture) {

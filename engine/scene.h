@@ -11,6 +11,7 @@
 #include <vulkan/vulkan.h>
 
 #include "error.h"
+#include "height.h"
 #include "image_data.h"
 #include "mesh_data.h"
 #include "texture.h"
@@ -19,8 +20,26 @@ namespace wrinkle {
 
 /// How the shading normal is made (the ladder of DESIGN.md; more arrive with the bump-method issue).
 enum class BumpMethod {
-  Flat,       // the interpolated vertex normal
-  NormalMap,  // tangent-space normal map decoded in the vertex tangent frame
+  Flat,           // the interpolated vertex normal
+  NormalMap,      // tangent-space normal map decoded in the vertex tangent frame
+  BlinnAnalytic,  // Blinn 1978, N~ = N + D, with phi and its exact derivatives in GLSL
+  BlinnHeight,    // the same N + D, phi from a height texture, derivatives by finite differences
+  NormalMapCotangent,  // normal map in a per-pixel frame from screen-space derivatives (no tangents)
+  SurfaceGradient,     // height-map bump from screen-space derivatives (Mikkelsen 2010), no tangents
+  Displaced,      // the real thing: a dense mesh moved by phi n, with exact vertex normals
+  Exact,          // not a bump method: the exact normal of f + phi n, the ground truth
+};
+
+/// Finite differences of blinn-height, on the texel grid: forward (3 taps), central (4), Sobel (9).
+enum class HeightFilter { Forward, Central, Sobel };
+Result<HeightFilter> parseHeightFilter(std::string_view name);
+const char* heightFilterName(HeightFilter filter);
+
+/// The exact parametric surface under a procedural mesh (shapes.h), for the methods that need its
+/// derivatives at the pixel's (u, v). None for meshes from files.
+struct AnalyticSurface {
+  enum Kind { None, Plane, Sphere, Torus } kind = None;
+  glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius
 };
 
 Result<BumpMethod> parseBumpMethod(std::string_view name);
@@ -40,12 +59,23 @@ struct Material {
   // glTF doubleSided: back faces are drawn, with the whole frame flipped so a back face is lit
   // as seen from its own side. Single-sided materials cull back faces.
   bool doubleSided = false;
+  // The analytic height and surface (BlinnAnalytic, BlinnHeight's f_u and f_v, and Exact).
+  HeightDesc height;
+  AnalyticSurface surface;
+  // Height texture (BlinnHeight, SurfaceGradient): one channel, phi = heightOffset + heightScale * t.
+  std::shared_ptr<const ImageData> heightMap;
+  float heightScale = 1.0f;
+  float heightOffset = 0.0f;
+  HeightFilter heightFilter = HeightFilter::Central;
   // Normal map (BumpMethod::NormalMap only).
   std::shared_ptr<const ImageData> normalMap;
   VkFormat normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
   float normalScale = 1.0f;  // glTF normalTexture.scale
   SamplerDesc normalSampler;
   bool normalMipmaps = true;
+  // Test switch: the wrong sign for Vulkan's screen-space Y in the derivative-based methods (a
+  // test shows it fails).
+  bool debugFlipScreenY = false;
 };
 
 struct Light {
@@ -88,6 +118,9 @@ struct DrawRequirements {
   bool normalMap = false;
   bool baseColorTexture = false;
   bool doubleSided = false;
+  bool analyticSurface = false;  // the shader evaluates the surface (and maybe the height) at uv
+  bool heightMap = false;
+  BumpMethod method = BumpMethod::Flat;
 };
 
 DrawRequirements requirementsOf(const Material& material);

@@ -49,6 +49,7 @@ SurfacePoint evaluatePlane(const PlaneDesc& desc, glm::vec2 uv) {
   p.dPdv = {0.0f, -desc.height, 0.0f};
   p.normal = {0.0f, 0.0f, 1.0f};  // normalize(f_v x f_u) = +Z for positive width and height
   p.tangent = {1.0f, 0.0f, 0.0f, 1.0f};
+  // dNdu = dNdv = 0 (the default): a plane does not bend, so Blinn's approximation is exact here.
   return p;
 }
 
@@ -78,6 +79,40 @@ SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
   // f_u / |f_u| does not depend on theta, so its limit at the poles is the same finite direction:
   // the frame stays defined where N = f_u x f_v vanishes (DESIGN.md, "needs N != 0").
   p.tangent = glm::vec4(toVec3(cosPhi, 0.0, -sinPhi), 1.0f);
+  // n = P / r, so n_u = f_u / r and n_v = f_v / r (both principal curvatures 1/r).
+  p.dNdu = p.dPdu / desc.radius;
+  p.dNdv = p.dPdv / desc.radius;
+  return p;
+}
+
+SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv) {
+  const double bigR = desc.majorRadius;
+  const double r = desc.minorRadius;
+  const double phi = 2.0 * kPi * uv.x;    // around the axis, 0 on +Z, growing towards +X
+  const double theta = 2.0 * kPi * uv.y;  // around the tube, 0 on the outer equator
+  const double sinPhi = std::sin(phi), cosPhi = std::cos(phi);
+  const double sinTheta = std::sin(theta), cosTheta = std::cos(theta);
+  // e = outward direction from the axis, e' = de/dphi (the +u direction), Y the axis. The tube
+  // turns with -sin(theta) Y so that f_v points down on the outside (v down, as on the sphere):
+  // then e x e' = Y and Y x e' = -e give f_v x f_u along +n (outward), and cross(n, e') =
+  // -f_v/|f_v|.
+  const glm::dvec3 e(sinPhi, 0.0, cosPhi);
+  const glm::dvec3 ePrime(cosPhi, 0.0, -sinPhi);
+  const glm::dvec3 y(0.0, 1.0, 0.0);
+  const double ring = bigR + r * cosTheta;  // distance from the axis
+  const glm::dvec3 n = cosTheta * e - sinTheta * y;
+  const glm::dvec3 dndv = 2.0 * kPi * (-sinTheta * e - cosTheta * y);
+
+  SurfacePoint p;
+  p.position = glm::vec3(ring * e - r * sinTheta * y);
+  p.normal = glm::vec3(n);
+  p.dPdu = glm::vec3(2.0 * kPi * ring * ePrime);
+  p.dPdv = glm::vec3(r * dndv);  // the tube's circle: f_v = r n_v
+  p.tangent = glm::vec4(glm::vec3(ePrime), 1.0f);
+  // n_u = 2 pi cos(theta) e': the curvature along u is cos(theta) / ring, positive outside and
+  // negative inside (where n turns against f_u), so K = cos(theta) / (r ring) changes sign.
+  p.dNdu = glm::vec3(2.0 * kPi * cosTheta * ePrime);
+  p.dNdv = glm::vec3(dndv);
   return p;
 }
 
@@ -155,6 +190,32 @@ MeshData makeSphere(const SphereDesc& desc, bool withTangents) {
   for (int i = 0; i < nu; ++i) {
     // The pole is below: top-left -> pole -> top-right.
     appendTriangle(mesh, ring(i, nv - 1), southPole(i), ring(i + 1, nv - 1));
+  }
+  return mesh;
+}
+
+MeshData makeTorus(const TorusDesc& desc, bool withTangents) {
+  const int nu = std::max(desc.segmentsU, 3);
+  const int nv = std::max(desc.segmentsV, 3);
+  MeshData mesh;
+  const std::size_t vertexCount = std::size_t(nu + 1) * std::size_t(nv + 1);
+  mesh.positions.reserve(vertexCount);
+  mesh.normals.reserve(vertexCount);
+  mesh.uvs.reserve(vertexCount);
+  if (withTangents) mesh.tangents.reserve(vertexCount);
+  mesh.indices.reserve(std::size_t(nu) * std::size_t(nv) * 6);
+  for (int j = 0; j <= nv; ++j) {
+    for (int i = 0; i <= nu; ++i) {
+      const glm::vec2 uv(toFloat(i, nu), toFloat(j, nv));
+      appendVertex(mesh, evaluateTorus(desc, uv), uv, withTangents);
+    }
+  }
+  // u right and v down seen from outside, as on the plane: the same quad order is CCW there.
+  const auto index = [nu](int i, int j) { return static_cast<std::uint32_t>(j * (nu + 1) + i); };
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      appendQuad(mesh, index(i, j), index(i + 1, j), index(i, j + 1), index(i + 1, j + 1));
+    }
   }
   return mesh;
 }

@@ -23,6 +23,9 @@
 // say the same), so w = orientation-preserving ? -1 : +1.
 #include "tangents.h"
 
+#include "huge_pages.h"
+#include "tangents_internal.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -30,6 +33,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace wrinkle {
@@ -61,12 +65,12 @@ std::uint32_t floatBits(float x) {
 
 // Step 1: canonical[v] = the first input vertex whose position, normal and uv compare equal to v's.
 // An open-addressing hash table: welding is a linear pass, not a sort.
-std::vector<std::uint32_t> weldVertices(const MeshData& mesh) {
+HugeVector<std::uint32_t> weldVertices(const MeshData& mesh) {
   const std::size_t count = mesh.vertexCount();
   std::size_t capacity = 16;
   while (capacity < 2 * count) capacity *= 2;
-  std::vector<std::uint32_t> table(capacity, kNone);
-  std::vector<std::uint32_t> canonical(count);
+  HugeVector<std::uint32_t> table(capacity, kNone);
+  HugeVector<std::uint32_t> canonical(count);
   const auto same = [&mesh](std::uint32_t a, std::uint32_t b) {
     return mesh.positions[a] == mesh.positions[b] && mesh.normals[a] == mesh.normals[b] &&
            mesh.uvs[a] == mesh.uvs[b];
@@ -91,8 +95,8 @@ std::vector<std::uint32_t> weldVertices(const MeshData& mesh) {
   return canonical;
 }
 
-// Recomputed where needed rather than stored: on a 1M-triangle mesh the 28 MB of a stored copy
-// cost more in fresh pages than the arithmetic does.
+// Computed once per triangle and stored (on huge pages: 28 MB for 1M triangles cost less than
+// recomputing it at each of the triangle's corners).
 struct Triangle {
   glm::vec3 dPdu{0.0f};  // unit, or zero (MikkTSpace's vOs)
   glm::vec3 dPdv{0.0f};  // unit, or zero (vOt; MikkTSpace's v up, so -dP/dv for glTF's v)
@@ -136,7 +140,7 @@ int cornerOf(const std::uint32_t* corners, std::uint32_t vertex) {
 class TangentGenerator {
  public:
   explicit TangentGenerator(const MeshData& mesh) : mesh_(mesh) {}
-  MeshData run(TangentStats* stats);
+  TangentFrames run(TangentStats* stats);
 
  private:
   void weld();
@@ -145,33 +149,41 @@ class TangentGenerator {
   void growGroup(std::uint32_t group, std::uint32_t vertex, bool orientPreserving,
                  std::uint32_t left, std::uint32_t right);
   void buildGroups();
-  void evaluateGroup(std::uint32_t group, std::uint32_t vertex, bool orientPreserving);
-  void copyToDegenerateCorners();
-  MeshData reindex();
-
-  const MeshData& mesh_;
-  const std::uint32_t* welded_ = nullptr;     // per corner: canonical vertex
-  std::vector<std::uint32_t> weldedStorage_;  // empty when the input has no duplicate vertices
-  std::size_t corners_ = 0;
-  std::vector<std::uint8_t> flags_;         // per triangle
-  std::vector<std::uint32_t> vertexFirst_;  // CSR: healthy triangles around each welded vertex,
-  std::vector<std::uint32_t> vertexTris_;   // in increasing triangle order
-  std::vector<std::uint32_t> neighbour_;    // per corner i: triangle across edge (i, i + 1)
-  std::vector<std::uint32_t> cornerGroup_;  // per corner: index into groupFrame_, or kNone
-  std::vector<glm::vec4> groupFrame_;       // final glTF frame of each group
-  std::vector<std::uint32_t> groupFaces_;   // scratch: the faces of the group being built
-  std::vector<std::uint32_t> stack_;
   struct Member {
     glm::vec3 os, ot;
     float angle;
     bool any;
   };
-  std::vector<Member> members_;
+  struct Split {  // a corner of a group that gets a frame of its own
+    std::uint32_t corner;
+    glm::vec4 frame;
+  };
+  void evaluateGroups(std::uint32_t first, std::uint32_t last, std::vector<Split>& splits);
+  glm::vec4 evaluateGroup(std::uint32_t group, HugeVector<Member>& members,
+                          std::vector<Split>& splits) const;
+  void copyToDegenerateCorners();
+  TangentFrames reindex();
+
+  const MeshData& mesh_;
+  const std::uint32_t* welded_ = nullptr;     // per corner: canonical vertex
+  HugeVector<std::uint32_t> weldedStorage_;  // empty when the input has no duplicate vertices
+  std::size_t corners_ = 0;
+  HugeVector<std::uint8_t> flags_;         // per triangle
+  HugeVector<glm::vec3> dPdu_, dPdv_;       // per triangle: Triangle::dPdu, dPdv
+  HugeVector<std::uint32_t> vertexFirst_;  // CSR: healthy triangles around each welded vertex,
+  HugeVector<std::uint32_t> vertexTris_;   // in increasing triangle order
+  HugeVector<std::uint32_t> neighbour_;    // per corner i: triangle across edge (i, i + 1)
+  HugeVector<std::uint32_t> cornerGroup_;  // per corner: index into groupFrame_, or kNone
+  HugeVector<glm::vec4> groupFrame_;       // final glTF frame of each group
+  HugeVector<std::uint32_t> groupFaces_;   // CSR: the faces of each group, in the order found,
+  HugeVector<std::uint32_t> groupFirst_;   // groupFaces_[groupFirst_[g] .. groupFirst_[g + 1])
+  HugeVector<std::uint32_t> groupVertex_;  // per group: its welded vertex; bit 31: orientation
+  HugeVector<std::uint32_t> stack_;
 };
 
 // Step 1 on the indexed input; the corners then refer to canonical vertices only.
 void TangentGenerator::weld() {
-  const std::vector<std::uint32_t> canonical = weldVertices(mesh_);
+  const HugeVector<std::uint32_t> canonical = weldVertices(mesh_);
   bool identity = true;
   for (std::size_t v = 0; v < canonical.size() && identity; ++v) identity = canonical[v] == v;
   if (identity) {
@@ -192,7 +204,7 @@ void TangentGenerator::buildVertexTriangles() {
   }
   for (std::size_t v = 0; v < vertices; ++v) vertexFirst_[v + 1] += vertexFirst_[v];
   vertexTris_.resize(vertexFirst_[vertices]);
-  std::vector<std::uint32_t> fill(vertexFirst_.begin(), vertexFirst_.end() - 1);
+  HugeVector<std::uint32_t> fill(vertexFirst_.begin(), vertexFirst_.end() - 1);
   for (std::uint32_t f = 0; f < tris; ++f) {
     if (flags_[f] & kDegenerate) continue;
     for (int i = 0; i < 3; ++i) vertexTris_[fill[welded_[3 * f + i]]++] = f;
@@ -251,28 +263,61 @@ void TangentGenerator::growGroup(std::uint32_t group, std::uint32_t vertex, bool
   }
 }
 
-// Steps 5 and 6. A group's frame depends only on its own triangles, so it is evaluated as soon as
-// it is complete and only its frame is kept.
+// Steps 5 and 6. The groups are found first, in triangle order (the order decides which group a
+// group-with-any triangle joins); then each group's frame, which depends only on its own
+// triangles, so that the groups can be evaluated on two threads with the same result.
 void TangentGenerator::buildGroups() {
   cornerGroup_.assign(corners_, kNone);
-  groupFrame_.reserve(mesh_.vertexCount() + mesh_.vertexCount() / 8);
+  const std::size_t expected = mesh_.vertexCount() + mesh_.vertexCount() / 8 + 1;
+  groupFirst_.reserve(expected);
+  groupVertex_.reserve(expected);
+  groupFaces_.reserve(corners_);
   for (std::uint32_t f = 0; f < flags_.size(); ++f) {
     // Group-with-any and degenerate triangles never seed a group; they only join one.
     if (flags_[f] & (kGroupWithAny | kDegenerate)) continue;
     for (int i = 0; i < 3; ++i) {
       if (cornerGroup_[3 * f + i] != kNone) continue;
-      const auto group = static_cast<std::uint32_t>(groupFrame_.size());
+      const auto group = static_cast<std::uint32_t>(groupVertex_.size());
       const std::uint32_t vertex = welded_[3 * f + i];
       const bool orientPreserving = (flags_[f] & kOrientPreserving) != 0;
-      groupFrame_.emplace_back();
+      groupVertex_.push_back(vertex | (orientPreserving ? 0x80000000u : 0u));
+      groupFirst_.push_back(static_cast<std::uint32_t>(groupFaces_.size()));
       cornerGroup_[3 * f + i] = group;
-      groupFaces_.clear();
       groupFaces_.push_back(f);
       growGroup(group, vertex, orientPreserving, neighbour_[3 * f + i],
                 neighbour_[3 * f + (i + 2) % 3]);
-      evaluateGroup(group, vertex, orientPreserving);
     }
   }
+  const auto groups = static_cast<std::uint32_t>(groupVertex_.size());
+  groupFirst_.push_back(static_cast<std::uint32_t>(groupFaces_.size()));
+  groupFrame_.resize(groups);
+
+  // Two halves of about equal work; the second on its own thread when there is enough of it.
+  std::vector<Split> splits, splitsSecond;
+  const auto half = static_cast<std::uint32_t>(groupFaces_.size() / 2);
+  const auto middle = static_cast<std::uint32_t>(
+      std::upper_bound(groupFirst_.begin(), groupFirst_.begin() + groups, half) -
+      groupFirst_.begin());
+  if (groupFaces_.size() >= 60000 && middle > 0 && middle < groups) {
+    std::thread second([&] { evaluateGroups(middle, groups, splitsSecond); });
+    evaluateGroups(0, middle, splits);
+    second.join();
+  } else {
+    evaluateGroups(0, groups, splits);
+  }
+  // In group order, as if evaluated one after the other: the new frames go after the groups'.
+  splits.insert(splits.end(), splitsSecond.begin(), splitsSecond.end());
+  for (const Split& split : splits) {
+    cornerGroup_[split.corner] = static_cast<std::uint32_t>(groupFrame_.size());
+    groupFrame_.push_back(split.frame);
+  }
+}
+
+// Each thread writes only the frames of its own groups.
+void TangentGenerator::evaluateGroups(std::uint32_t first, std::uint32_t last,
+                                      std::vector<Split>& splits) {
+  HugeVector<Member> members;
+  for (std::uint32_t g = first; g < last; ++g) groupFrame_[g] = evaluateGroup(g, members, splits);
 }
 
 // Where the reference has no frame (an isolated degenerate or zero-uv-area triangle, or a corner
@@ -298,19 +343,23 @@ glm::vec4 finalFrame(glm::vec3 tangent, bool orientPreserving, glm::vec3 normal)
 // default angular threshold is 180 degrees). That is the whole group unless two triangles are
 // antiparallel; when every direction lies well inside one half-space none can be, and one sum
 // serves the whole group.
-void TangentGenerator::evaluateGroup(std::uint32_t group, std::uint32_t vertex,
-                                     bool orientPreserving) {
+glm::vec4 TangentGenerator::evaluateGroup(std::uint32_t group, HugeVector<Member>& members,
+                                          std::vector<Split>& splits) const {
+  const std::uint32_t vertex = groupVertex_[group] & 0x7FFFFFFFu;
+  const bool orientPreserving = (groupVertex_[group] & 0x80000000u) != 0;
+  const std::uint32_t* faces = &groupFaces_[groupFirst_[group]];
+  const std::uint32_t faceCount = groupFirst_[group + 1] - groupFirst_[group];
   const glm::vec3 n = mesh_.normals[vertex];  // the reference projects with it as given
-  members_.clear();
+  members.clear();
   glm::vec3 sumS(0.0f), sumT(0.0f);
-  for (std::uint32_t f : groupFaces_) {
+  for (std::uint32_t k = 0; k < faceCount; ++k) {
+    const std::uint32_t f = faces[k];
     Member m{glm::vec3(0.0f), glm::vec3(0.0f), 0.0f, (flags_[f] & kGroupWithAny) != 0};
     if (!m.any) {
       const std::uint32_t* c = &welded_[3 * f];
-      const Triangle tri = analyzeTriangle(mesh_, c);
       const int i = cornerOf(c, vertex);
-      m.os = normalizeIfNotZero(projectOntoPlane(tri.dPdu, n));
-      m.ot = normalizeIfNotZero(projectOntoPlane(tri.dPdv, n));
+      m.os = normalizeIfNotZero(projectOntoPlane(dPdu_[f], n));
+      m.ot = normalizeIfNotZero(projectOntoPlane(dPdv_[f], n));
       // Angle of the triangle at this corner, measured in the tangent plane.
       const glm::vec3 p1 = mesh_.positions[vertex];
       const glm::vec3 e0 =
@@ -321,11 +370,11 @@ void TangentGenerator::evaluateGroup(std::uint32_t group, std::uint32_t vertex,
       sumS += m.os;
       sumT += m.ot;
     }
-    members_.push_back(m);
+    members.push_back(m);
   }
   const float marginS = 0.01f * glm::length(sumS), marginT = 0.01f * glm::length(sumT);
   bool oneSubgroup = true;
-  for (const Member& m : members_) {
+  for (const Member& m : members) {
     if (!m.any && (glm::dot(m.os, sumS) <= marginS || glm::dot(m.ot, sumT) <= marginT)) {
       oneSubgroup = false;
       break;
@@ -333,30 +382,29 @@ void TangentGenerator::evaluateGroup(std::uint32_t group, std::uint32_t vertex,
   }
   if (oneSubgroup) {
     glm::vec3 tangent(0.0f);
-    for (const Member& m : members_) tangent += m.angle * m.os;
-    groupFrame_[group] = finalFrame(normalizeIfNotZero(tangent), orientPreserving, n);
-    return;
+    for (const Member& m : members) tangent += m.angle * m.os;
+    return finalFrame(normalizeIfNotZero(tangent), orientPreserving, n);
   }
   // Rare: a corner whose subset differs from the first corner's gets a frame of its own.
-  for (std::size_t k = 0; k < members_.size(); ++k) {
-    const Member& self = members_[k];
+  glm::vec4 groupFrame(0.0f);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const Member& self = members[k];
     glm::vec3 tangent(0.0f);
-    for (std::size_t j = 0; j < members_.size(); ++j) {
-      const Member& m = members_[j];
+    for (std::size_t j = 0; j < members.size(); ++j) {
+      const Member& m = members[j];
       const bool together = j == k || self.any || m.any ||
                             (glm::dot(self.os, m.os) > -1.0f && glm::dot(self.ot, m.ot) > -1.0f);
       if (together) tangent += m.angle * m.os;  // group-with-any members add nothing
     }
     const glm::vec4 frame = finalFrame(normalizeIfNotZero(tangent), orientPreserving, n);
-    const std::uint32_t f = groupFaces_[k];
+    const std::uint32_t f = faces[k];
     if (k == 0) {
-      groupFrame_[group] = frame;
-    } else if (frame != groupFrame_[group]) {
-      cornerGroup_[3 * f + cornerOf(&welded_[3 * f], vertex)] =
-          static_cast<std::uint32_t>(groupFrame_.size());
-      groupFrame_.push_back(frame);
+      groupFrame = frame;
+    } else if (frame != groupFrame) {
+      splits.push_back({3 * f + std::uint32_t(cornerOf(&welded_[3 * f], vertex)), frame});
     }
   }
+  return groupFrame;
 }
 
 // Step 7: the first healthy corner at the same welded vertex, in triangle order, lends its frame.
@@ -374,13 +422,13 @@ void TangentGenerator::copyToDegenerateCorners() {
 
 // Corners with the same welded vertex and the same frame share an output vertex; a vertex on a
 // mirror seam or with several groups is split. Each welded vertex keeps a short list of its copies.
-MeshData TangentGenerator::reindex() {
-  MeshData out;
+TangentFrames TangentGenerator::reindex() {
+  TangentFrames out;
   out.indices.resize(corners_);
   out.tangents.reserve(groupFrame_.size());
-  std::vector<std::uint32_t> source, next, head(mesh_.vertexCount(), kNone);
-  std::vector<std::uint32_t> groupOut(groupFrame_.size(), kNone);
-  source.reserve(groupFrame_.size());
+  out.source.reserve(groupFrame_.size());
+  HugeVector<std::uint32_t> next, head(mesh_.vertexCount(), kNone);
+  HugeVector<std::uint32_t> groupOut(groupFrame_.size(), kNone);
   next.reserve(groupFrame_.size());
   for (std::size_t c = 0; c < corners_; ++c) {
     const std::uint32_t group = cornerGroup_[c], v = welded_[c];
@@ -394,25 +442,17 @@ MeshData TangentGenerator::reindex() {
     if (o == kNone) {
       o = static_cast<std::uint32_t>(out.tangents.size());
       out.tangents.push_back(frame);
-      source.push_back(v);
+      out.source.push_back(v);
       next.push_back(head[v]);
       head[v] = o;
     }
     if (group != kNone) groupOut[group] = o;
     out.indices[c] = o;
   }
-  out.positions.resize(source.size());
-  out.normals.resize(source.size());
-  out.uvs.resize(source.size());
-  for (std::size_t o = 0; o < source.size(); ++o) {
-    out.positions[o] = mesh_.positions[source[o]];
-    out.normals[o] = mesh_.normals[source[o]];
-    out.uvs[o] = mesh_.uvs[source[o]];
-  }
   return out;
 }
 
-MeshData TangentGenerator::run(TangentStats* stats) {
+TangentFrames TangentGenerator::run(TangentStats* stats) {
   const std::size_t vertices = mesh_.vertexCount();
   if (mesh_.normals.size() != vertices || mesh_.uvs.size() != vertices ||
       mesh_.indices.size() % 3 != 0 || vertices >= kNone || mesh_.indices.size() >= kNone) {
@@ -432,29 +472,71 @@ MeshData TangentGenerator::run(TangentStats* stats) {
   corners_ = mesh_.indices.size();
   weld();
   flags_.resize(mesh_.triangleCount());
+  dPdu_.resize(flags_.size());
+  dPdv_.resize(flags_.size());
+  // Independent per triangle: two halves, the second on its own thread when there is enough work.
+  const auto analyze = [this](std::size_t first, std::size_t last) {
+    std::size_t zero = 0;
+    for (std::size_t f = first; f < last; ++f) {
+      const Triangle tri = analyzeTriangle(mesh_, &welded_[3 * f]);
+      flags_[f] = tri.flags;
+      dPdu_[f] = tri.dPdu;
+      dPdv_[f] = tri.dPdv;
+      if (tri.flags & kZeroArea) ++zero;
+    }
+    return zero;
+  };
+  const std::size_t tris = flags_.size(), middle = tris / 2;
   std::size_t zeroArea = 0;
-  for (std::size_t f = 0; f < flags_.size(); ++f) {
-    flags_[f] = analyzeTriangle(mesh_, &welded_[3 * f]).flags;
-    if (flags_[f] & kZeroArea) ++zeroArea;
+  if (tris >= 20000) {
+    std::size_t zeroSecond = 0;
+    std::thread second([&] { zeroSecond = analyze(middle, tris); });
+    zeroArea = analyze(0, middle);
+    second.join();
+    zeroArea += zeroSecond;
+  } else {
+    zeroArea = analyze(0, tris);
   }
   buildVertexTriangles();
   linkNeighbours();
   buildGroups();
   copyToDegenerateCorners();
-  MeshData out = reindex();
+  TangentFrames out = reindex();
   if (stats) {
     stats->triangles = flags_.size();
     stats->degenerateTriangles = zeroArea;
     stats->verticesIn = vertices;
-    stats->verticesOut = out.vertexCount();
+    stats->verticesOut = out.source.size();
   }
   return out;
 }
 
 }  // namespace
 
-MeshData generateTangents(const MeshData& mesh, TangentStats* stats) {
+TangentFrames generateTangentFrames(const MeshData& mesh, TangentStats* stats) {
   return TangentGenerator(mesh).run(stats);
+}
+
+MeshData generateTangents(const MeshData& mesh, TangentStats* stats) {
+  const TangentFrames frames = generateTangentFrames(mesh, stats);
+  const std::size_t n = frames.source.size();
+  MeshData out;  // std::vectors (MeshData's), so their pages are advised by hand
+  reserveHuge(out.positions, n);
+  reserveHuge(out.normals, n);
+  reserveHuge(out.uvs, n);
+  reserveHuge(out.tangents, n);
+  reserveHuge(out.indices, frames.indices.size());
+  out.positions.resize(n);
+  out.normals.resize(n);
+  out.uvs.resize(n);
+  for (std::size_t o = 0; o < n; ++o) {
+    out.positions[o] = mesh.positions[frames.source[o]];
+    out.normals[o] = mesh.normals[frames.source[o]];
+    out.uvs[o] = mesh.uvs[frames.source[o]];
+  }
+  out.tangents.assign(frames.tangents.begin(), frames.tangents.end());
+  out.indices.assign(frames.indices.begin(), frames.indices.end());
+  return out;
 }
 
 }  // namespace wrinkle

@@ -39,6 +39,7 @@ add_executable(wrinkle-gpu-tests
   gpu/test_normal_map.cpp
   gpu/test_requirements.cpp
   gpu/test_gltf_frames.cpp
+  gpu/test_bump_methods.cpp
 )
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE

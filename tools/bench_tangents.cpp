@@ -1,7 +1,7 @@
 // wrinkle-bench-tangents: tangent generation throughput against the reference MikkTSpace (npm),
 // on the same 1M-triangle mesh in the same run. A benchmark that prints numbers, not a test.
 //
-//   build/bin/wrinkle-bench-tangents [--segments U V] [--runs N]
+//   build/bin/wrinkle-bench-tangents [--segments U V] [--runs N] [--keep]
 //
 // It writes a UV sphere as .gltf + .bin, times `wrinkle tangents` on it as a user runs it (process
 // start, load, generate, write .glb), times generateTangents alone in process, and runs the npm
@@ -65,11 +65,13 @@ void writeGltf(const fs::path& gltf, const wrinkle::MeshData& m) {
 
 int main(int argc, char** argv) {
   int segU = 1000, segV = 501, runs = 3;
+  bool keep = false;  // leave the work folder (mesh.gltf, out.glb, ...) for profiling
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--segments" && i + 2 < argc) segU = std::atoi(argv[++i]), segV = std::atoi(argv[++i]);
     else if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
-    else { std::fprintf(stderr, "usage: wrinkle-bench-tangents [--segments U V] [--runs N]\n"); return 2; }
+    else if (a == "--keep") keep = true;
+    else { std::fprintf(stderr, "usage: wrinkle-bench-tangents [--segments U V] [--runs N] [--keep]\n"); return 2; }
   }
   const fs::path self = fs::canonical("/proc/self/exe").parent_path();
   const fs::path oracle = fs::path(WRINKLE_SOURCE_DIR) / "tests" / "oracle";
@@ -119,7 +121,8 @@ int main(int argc, char** argv) {
   } else {
     std::fprintf(stderr, "npm reference failed: run npm ci --prefix tests/oracle\n");
   }
-  fs::remove_all(work);
+  if (keep) std::printf("kept %s\n", work.c_str());
+  else fs::remove_all(work);
 
   auto rate = [&](double ms) { return double(tris) / (ms / 1000.0) / 1e6; };
   std::printf("generateTangents in process (best of %d): %8.1f ms  %6.2f M triangles/s\n", runs, inProcess, rate(inProcess));

@@ -10,6 +10,7 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools
   libcli11-dev libfmt-dev libgtest-dev
   libglfw3-dev libimgui-dev xvfb x11-apps xdotool
+  chromium
 )
 
 missing=()

@@ -34,8 +34,8 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
       ImGui::EndCombo();
     }
     int height = static_cast<int>(s.height);
-    const char* heights[] = {"sines", "bumps"};
-    if (ImGui::Combo("height", &height, heights, 2)) s.height = static_cast<HeightFunction>(height);
+    const char* heights[] = {"sines", "bumps", "bricks"};
+    if (ImGui::Combo("height", &height, heights, 3)) s.height = static_cast<HeightFunction>(height);
     ImGui::SliderFloat("amplitude", &s.amplitude, 0.0f, 0.1f, "%.4f");
     ImGui::SliderFloat("frequency", &s.frequency, 1.0f, 32.0f, "%.1f");
     int format = static_cast<int>(s.normalMapFormat);

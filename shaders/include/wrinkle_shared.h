@@ -15,6 +15,7 @@ using mat4 = glm::mat4;
 #define WRINKLE_BINDING_FRAME 0       // FrameUniforms
 #define WRINKLE_BINDING_NORMAL_MAP 1  // combined image sampler, only in normal-map variants
 #define WRINKLE_BINDING_BASE_COLOR 2  // combined image sampler (sRGB), only with a base colour texture
+#define WRINKLE_BINDING_HEIGHT_MAP 3  // combined image sampler, one channel, only in height-map variants
 
 // Vertex attribute locations; a stream exists only when the variant needs it.
 #define WRINKLE_LOCATION_POSITION 0
@@ -30,6 +31,9 @@ struct FrameUniforms {
   vec4 baseColor;          // diffuse (and ambient) reflectance colour, linear rgb
   vec4 phong;              // x = ka, y = kd, z = ks, w = shininess s
   vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale
+  vec4 height;             // analytic height: x = function (heights.glsl), y = amplitude, z = frequency
+  vec4 surface;            // analytic surface: x = shape (surfaces.glsl), y, z = its parameters
+  vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v
 };
 
 // Per draw, 128 bytes: lavapipe's maxPushConstantsSize.

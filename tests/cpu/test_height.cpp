@@ -13,7 +13,8 @@
 namespace wrinkle {
 namespace {
 
-constexpr HeightFunction kFunctions[] = {HeightFunction::Sines, HeightFunction::Bumps};
+constexpr HeightFunction kFunctions[] = {HeightFunction::Sines, HeightFunction::Bumps,
+                                         HeightFunction::Bricks};
 
 // The largest |dh/du|, |dh/dv| over a fine grid of one period: the scale for slope tolerances.
 float maxSlope(const HeightDesc& desc) {
@@ -32,6 +33,8 @@ TEST(HeightFunctionTest, NamesRoundTrip) {
   EXPECT_EQ(*parseHeightFunction("sines"), HeightFunction::Sines);
   ASSERT_TRUE(parseHeightFunction("bumps").ok());
   EXPECT_EQ(*parseHeightFunction("bumps"), HeightFunction::Bumps);
+  ASSERT_TRUE(parseHeightFunction("bricks").ok());
+  EXPECT_EQ(*parseHeightFunction("bricks"), HeightFunction::Bricks);
   for (HeightFunction f : kFunctions) {
     const Result<HeightFunction> parsed = parseHeightFunction(heightFunctionName(f));
     ASSERT_TRUE(parsed.ok()) << heightFunctionName(f);
@@ -46,6 +49,7 @@ TEST(HeightFunctionTest, UnknownNameListsValidNames) {
   EXPECT_NE(message.find("ripples"), std::string::npos) << message;
   EXPECT_NE(message.find("sines"), std::string::npos) << message;
   EXPECT_NE(message.find("bumps"), std::string::npos) << message;
+  EXPECT_NE(message.find("bricks"), std::string::npos) << message;
   EXPECT_FALSE(parseHeightFunction("").ok());
   EXPECT_FALSE(parseHeightFunction("Sines").ok());
 }
@@ -88,8 +92,9 @@ TEST(HeightFunctionTest, TilesForWholeFrequencies) {
       const HeightSample s = evaluateHeight(desc, uv);
       for (glm::vec2 shift : {glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(-2, 3)}) {
         const HeightSample t = evaluateHeight(desc, uv + shift);
-        // uv + shift rounds to the float grid near the shifted value (ulp 1.2e-7 at 1..2).
-        EXPECT_NEAR(s.h, t.h, 1e-5f) << heightFunctionName(f);
+        // uv + shift rounds to the float grid near the shifted value (half an ulp is 2.4e-7 at
+        // 2..4), which moves h by up to 2 * 2.4e-7 * slope: 9e-5 for the steep brick bevels.
+        EXPECT_NEAR(s.h, t.h, std::max(1e-5f, 5e-7f * slopeScale)) << heightFunctionName(f);
         EXPECT_NEAR(s.dhdu, t.dhdu, 1e-4f * slopeScale) << heightFunctionName(f);
         EXPECT_NEAR(s.dhdv, t.dhdv, 1e-4f * slopeScale) << heightFunctionName(f);
       }
@@ -284,6 +289,158 @@ TEST(ConstantNormalMapTest, EightBitClampsOutOfRangeCodes) {
   EXPECT_EQ(a.data<std::uint8_t>()[0], 255);
   EXPECT_EQ(a.data<std::uint8_t>()[1], 0);
   EXPECT_EQ(a.data<std::uint8_t>()[2], 255);
+}
+
+TEST(HeightFunctionTest, BricksRunningBondLayout) {
+  // f = 4: bricks 0.25 wide in u, rows 0.125 high in v; odd rows shifted by half a brick.
+  const float a = 0.03f;
+  const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = a, .frequency = 4.0f};
+  const auto h = [&](float u, float v) { return evaluateHeight(desc, {u, v}).h; };
+  EXPECT_FLOAT_EQ(h(0.125f, 0.0625f), a);     // centre of the first brick: the brick face
+  EXPECT_FLOAT_EQ(h(0.0f, 0.0625f), 0.0f);    // vertical joint of row 0 at u = 0
+  EXPECT_FLOAT_EQ(h(0.125f, 0.125f), 0.0f);   // horizontal joint between rows 0 and 1
+  EXPECT_FLOAT_EQ(h(0.125f, 0.1875f), 0.0f);  // row 1: its joint is where row 0 has a centre
+  EXPECT_FLOAT_EQ(h(0.0f, 0.1875f), a);       // ... and its brick centre above row 0's joint
+  EXPECT_FLOAT_EQ(h(0.0f, 0.3125f), 0.0f);    // row 2 is like row 0 again
+  // Between mortar and face the height is strictly in between (the rounded edge), and rises
+  // monotonically from the joint to the face.
+  float previous = -1.0f;
+  for (int i = 0; i <= 20; ++i) {
+    const float u = 0.25f * 0.5f * i / 20.0f;  // joint to mid-brick
+    const float value = h(u, 0.0625f);
+    EXPECT_GE(value, previous) << u;
+    previous = value;
+  }
+  const float edge = h(0.25f * 0.5f * 0.1f, 0.0625f);  // 0.1 row from the joint: mid bevel
+  EXPECT_GT(edge, 0.0f);
+  EXPECT_LT(edge, a);
+}
+
+TEST(HeightFunctionTest, BricksAreSmoothAcrossRowBorders) {
+  // At a row border the vertical joints jump by half a brick, but h and its gradient vanish there
+  // on both sides, so h stays C1 (C2 in fact).
+  const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = 1.0f, .frequency = 3.0f};
+  const float border = 1.0f / 6.0f;  // rows are 1/(2f) high
+  for (int i = 0; i < 50; ++i) {
+    const float u = i / 50.0f;
+    for (float v : {std::nextafter(border, 0.0f), std::nextafter(border, 1.0f)}) {
+      const HeightSample s = evaluateHeight(desc, {u, v});
+      EXPECT_LT(std::abs(s.h), 1e-6f) << u << ", " << v;
+      EXPECT_LT(std::abs(s.dhdu), 1e-4f) << u << ", " << v;
+      EXPECT_LT(std::abs(s.dhdv), 1e-4f) << u << ", " << v;
+    }
+  }
+}
+
+// The angle between two unit vectors, accurate also when it is tiny (acos is not).
+float angleBetween(glm::vec3 a, glm::vec3 b) {
+  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+using EvaluateShape = SurfacePoint (*)(glm::vec2);
+
+SurfacePoint unitPlane(glm::vec2 uv) { return evaluatePlane({.width = 2.0f, .height = 1.5f}, uv); }
+SurfacePoint unitSphere(glm::vec2 uv) { return evaluateSphere({.radius = 1.0f}, uv); }
+SurfacePoint defaultTorus(glm::vec2 uv) { return evaluateTorus({}, uv); }
+
+TEST(DisplacedNormalTest, MatchesFiniteDifferencesOfDisplacedSurface) {
+  // g = f + phi n, differentiated numerically (eps = 1e-3; the step actually taken is used).
+  // Error budget per component of g_u: float rounding 1.2e-7 / 2e-3 ~ 6e-5 and truncation
+  // eps^2/6 (|f'''| + |phi'''| + ...) ~ 1e-4, against |g_u|, |g_v| >= 2 pi 0.35 (1 - phi/r) ~ 2 on
+  // the torus: about 1e-4 in the normal; 5e-4 leaves room. Blinn's normal is at least 4x further
+  // off somewhere on the curved shapes (checked below), so the test can tell the two apart.
+  const HeightDesc height{.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 3.0f};
+  const struct {
+    const char* name;
+    EvaluateShape evaluate;
+    float vMin, vMax;
+  } shapes[] = {{"plane", unitPlane, 0.0f, 1.0f},
+                {"sphere", unitSphere, 0.1f, 0.9f},
+                {"torus", defaultTorus, 0.0f, 1.0f}};
+  for (const auto& shape : shapes) {
+    const auto displaced = [&](glm::vec2 uv) {
+      const SurfacePoint p = shape.evaluate(uv);
+      return p.position + evaluateHeight(height, uv).h * p.normal;
+    };
+    std::mt19937 rng(78);
+    std::uniform_real_distribution<float> uDist(0.0f, 1.0f), vDist(shape.vMin, shape.vMax);
+    float largestBlinnError = 0.0f, largestError = 0.0f;
+    for (int i = 0; i < 300; ++i) {
+      const glm::vec2 uv(uDist(rng), vDist(rng));
+      constexpr float kEps = 1e-3f;
+      const glm::vec2 u0 = uv - glm::vec2(kEps, 0), u1 = uv + glm::vec2(kEps, 0);
+      const glm::vec2 v0 = uv - glm::vec2(0, kEps), v1 = uv + glm::vec2(0, kEps);
+      const glm::vec3 gu = (displaced(u1) - displaced(u0)) / (u1.x - u0.x);
+      const glm::vec3 gv = (displaced(v1) - displaced(v0)) / (v1.y - v0.y);
+      const glm::vec3 reference = glm::normalize(glm::cross(gv, gu));
+      const SurfacePoint p = shape.evaluate(uv);
+      const HeightSample h = evaluateHeight(height, uv);
+      const glm::vec3 exact = displacedNormal(p, h);
+      EXPECT_NEAR(glm::length(exact), 1.0f, 1e-6f);
+      EXPECT_LE(glm::length(exact - reference), 5e-4f)
+          << shape.name << " at " << uv.x << ", " << uv.y;
+      largestBlinnError = std::max(largestBlinnError, angleBetween(blinnNormal(p, h), exact));
+      largestError = std::max(largestError, glm::length(exact - reference));
+    }
+    RecordProperty(std::string(shape.name) + "_fd_error", std::to_string(largestError));
+    RecordProperty(std::string(shape.name) + "_blinn_error", std::to_string(largestBlinnError));
+    if (shape.evaluate != unitPlane) {
+      EXPECT_GT(largestBlinnError, 2e-3f) << shape.name;
+    }
+  }
+}
+
+TEST(BlinnNormalTest, EqualsDisplacedNormalOnPlane) {
+  // n_u = n_v = 0 on a plane: the terms Blinn drops are zero, so N + D is exact.
+  for (HeightFunction f : kFunctions) {
+    const HeightDesc height{.function = f, .amplitude = 0.1f, .frequency = 3.0f};
+    std::mt19937 rng(1978);
+    std::uniform_real_distribution<float> dist(0.0f, 1.0f);
+    for (int i = 0; i < 500; ++i) {
+      const glm::vec2 uv(dist(rng), dist(rng));
+      const SurfacePoint p = unitPlane(uv);
+      const HeightSample h = evaluateHeight(height, uv);
+      EXPECT_LE(angleBetween(blinnNormal(p, h), displacedNormal(p, h)), 1e-5f)
+          << heightFunctionName(f) << " at " << uv.x << ", " << uv.y;
+      // And both are the tangent-space normal mapped through (T, B, N) with B = -f_v/|f_v|:
+      // the bake (tangentSpaceNormal) and the analytic bump agree on a plane.
+      const glm::vec3 t = tangentSpaceNormal(h, 2.0f, 1.5f);
+      const glm::vec3 world = t.x * glm::vec3(1, 0, 0) + t.y * glm::vec3(0, 1, 0) + t.z * p.normal;
+      EXPECT_LE(angleBetween(blinnNormal(p, h), world), 1e-5f);
+    }
+  }
+}
+
+TEST(BlinnNormalTest, ErrorOnSphereGrowsWithAmplitude) {
+  // On a sphere of radius r, n_u = f_u / r, so the exact tangents are (1 + phi/r) f_u + phi_u n and
+  // the exact normal is along N + D / (1 + phi/r) while Blinn's is along N + D (D tangent). With
+  // t = |D|/|N| (the tilt) the angle between them is atan(t) - atan(t / (1 + phi/r)) ~ t phi / r:
+  // for phi = a g, both t and phi grow with a, so the angle grows like a^2, and the error relative
+  // to the tilt (the bump itself) grows like a: ratios 4 and 2 per doubling, to first order.
+  // Amplitudes small enough that the next order (t^2, phi/r ~ 1e-2) stays under 10%.
+  const float amplitudes[] = {0.005f, 0.01f, 0.02f};
+  float absolute[3] = {}, relative[3] = {};
+  for (int k = 0; k < 3; ++k) {
+    const HeightDesc height{
+        .function = HeightFunction::Sines, .amplitude = amplitudes[k], .frequency = 4.0f};
+    double sumError = 0.0, sumTilt = 0.0;
+    for (int j = 0; j < 30; ++j) {
+      for (int i = 0; i < 30; ++i) {
+        const glm::vec2 uv((i + 0.5f) / 30.0f, 0.2f + 0.6f * (j + 0.5f) / 30.0f);
+        const SurfacePoint p = unitSphere(uv);
+        const HeightSample h = evaluateHeight(height, uv);
+        const glm::vec3 exact = displacedNormal(p, h);
+        sumError += angleBetween(blinnNormal(p, h), exact);
+        sumTilt += angleBetween(exact, p.normal);
+      }
+    }
+    absolute[k] = static_cast<float>(sumError);
+    relative[k] = static_cast<float>(sumError / sumTilt);
+  }
+  for (int k = 0; k + 1 < 3; ++k) {
+    EXPECT_NEAR(relative[k + 1] / relative[k], 2.0f, 0.2f) << "amplitude " << amplitudes[k];
+    EXPECT_NEAR(absolute[k + 1] / absolute[k], 4.0f, 0.4f) << "amplitude " << amplitudes[k];
+  }
 }
 
 }  // namespace

@@ -234,5 +234,132 @@ TEST(SphereTest, BitangentIsImageUpAtPoles) {
   }
 }
 
+// dN/du, dN/dv are the derivatives of the unit normal: central differences of evaluate().normal.
+// eps = 1e-3: truncation eps^2/6 |n'''| <= (2 pi)^3 1e-6 / 6 ~ 4e-5, float rounding of n
+// ~6e-8 / 2e-3 = 3e-5.
+void expectNormalDerivatives(const Evaluate& evaluate, float vMin, float vMax) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> uDist(0.0f, 1.0f), vDist(vMin, vMax);
+  constexpr float kEps = 1e-3f;
+  for (int i = 0; i < 500; ++i) {
+    const glm::vec2 uv(uDist(rng), vDist(rng));
+    const SurfacePoint p = evaluate(uv);
+    const glm::vec2 du(kEps, 0.0f), dv(0.0f, kEps);
+    const glm::vec3 fdU =
+        (evaluate(uv + du).normal - evaluate(uv - du).normal) / ((uv + du).x - (uv - du).x);
+    const glm::vec3 fdV =
+        (evaluate(uv + dv).normal - evaluate(uv - dv).normal) / ((uv + dv).y - (uv - dv).y);
+    expectNear(p.dNdu, fdU, 3e-4f, "dNdu", i);
+    expectNear(p.dNdv, fdV, 3e-4f, "dNdv", i);
+    // n stays unit, so its derivatives are tangent.
+    EXPECT_NEAR(glm::dot(p.dNdu, p.normal), 0.0f, 1e-5f) << "sample " << i;
+    EXPECT_NEAR(glm::dot(p.dNdv, p.normal), 0.0f, 1e-5f) << "sample " << i;
+  }
+}
+
+// Gaussian curvature K = det(II) / det(I) = dot(n_u x n_v, n) / dot(f_u x f_v, n): the ratio of the
+// areas the Gauss map and the surface sweep, independent of the orientation of (u, v).
+float gaussianCurvature(const SurfacePoint& p) {
+  return glm::dot(glm::cross(p.dNdu, p.dNdv), p.normal) /
+         glm::dot(glm::cross(p.dPdu, p.dPdv), p.normal);
+}
+
+TEST(NormalDerivativeTest, PlaneIsZero) {
+  const PlaneDesc desc{.width = 3.0f, .height = 1.5f};
+  const SurfacePoint p = evaluatePlane(desc, {0.3f, 0.8f});
+  EXPECT_EQ(p.dNdu, glm::vec3(0.0f));
+  EXPECT_EQ(p.dNdv, glm::vec3(0.0f));
+  expectNormalDerivatives([&](glm::vec2 uv) { return evaluatePlane(desc, uv); }, 0.0f, 1.0f);
+}
+
+TEST(NormalDerivativeTest, SphereMatchesFiniteDifferences) {
+  const SphereDesc desc{.radius = 1.25f};
+  const Evaluate evaluate = [&](glm::vec2 uv) { return evaluateSphere(desc, uv); };
+  expectNormalDerivatives(evaluate, 0.02f, 0.98f);
+  EXPECT_NEAR(gaussianCurvature(evaluate({0.2f, 0.3f})), 1.0f / (1.25f * 1.25f), 1e-5f);
+}
+
+TEST(NormalDerivativeTest, TorusMatchesFiniteDifferences) {
+  const TorusDesc desc;
+  expectNormalDerivatives([&](glm::vec2 uv) { return evaluateTorus(desc, uv); }, 0.0f, 1.0f);
+}
+
+TEST(TorusTest, MeshMatchesExactSurface) {
+  const TorusDesc desc{.majorRadius = 1.5f, .minorRadius = 0.5f, .segmentsU = 24, .segmentsV = 12};
+  const MeshData mesh = makeTorus(desc, true);
+  EXPECT_EQ(mesh.vertexCount(), 25u * 13u);
+  EXPECT_EQ(mesh.triangleCount(), 2u * 24u * 12u);
+  const Evaluate evaluate = [&](glm::vec2 uv) { return evaluateTorus(desc, uv); };
+  expectMeshMatches(mesh, evaluate);
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    // Every vertex lies on the tube: distance r from the centre circle of radius R in y = 0.
+    const glm::vec3 q = mesh.positions[i];
+    const float ring = std::sqrt(q.x * q.x + q.z * q.z);
+    EXPECT_NEAR(std::hypot(ring - 1.5f, q.y), 0.5f, 1e-6f) << "vertex " << i;
+  }
+  EXPECT_TRUE(makeTorus(desc, false).tangents.empty());
+}
+
+TEST(TorusTest, DefaultsAndLayout) {
+  const TorusDesc desc;
+  EXPECT_EQ(desc.majorRadius, 1.0f);
+  EXPECT_EQ(desc.minorRadius, 0.35f);
+  EXPECT_EQ(desc.segmentsU, 96);
+  EXPECT_EQ(desc.segmentsV, 48);
+  // u = 0, v = 0: the outer equator on +Z; v = 0.25 is the bottom of the tube (v goes down first).
+  const SurfacePoint p = evaluateTorus(desc, {0.0f, 0.0f});
+  expectNear(p.position, {0.0f, 0.0f, 1.35f}, 1e-6f, "outer equator", 0);
+  expectNear(p.normal, {0.0f, 0.0f, 1.0f}, 1e-6f, "outer normal", 0);
+  expectNear(evaluateTorus(desc, {0.0f, 0.25f}).normal, {0.0f, -1.0f, 0.0f}, 1e-6f, "bottom", 0);
+  expectNear(evaluateTorus(desc, {0.25f, 0.5f}).position, {0.65f, 0.0f, 0.0f}, 1e-6f, "inner", 0);
+  expectNear(evaluateTorus(desc, {0.25f, 0.5f}).normal, {-1.0f, 0.0f, 0.0f}, 1e-6f, "inner n", 0);
+}
+
+TEST(TorusTest, WindingIsCounterClockwiseFromOutside) {
+  const TorusDesc desc{.segmentsU = 32, .segmentsV = 16};
+  expectCounterClockwise(makeTorus(desc, false),
+                         [&](glm::vec2 uv) { return evaluateTorus(desc, uv); });
+}
+
+TEST(TorusTest, FrameMatchesDerivatives) {
+  // eps = 1e-3: truncation eps^2/6 |P'''| <= (2 pi)^3 (R + r) 1e-6 / 6 ~ 6e-5.
+  expectFrameConsistent([](glm::vec2 uv) { return evaluateTorus({}, uv); }, 0.0f, 1.0f, 5e-4f);
+}
+
+TEST(TorusTest, SeamVerticesCoincide) {
+  const TorusDesc desc{.segmentsU = 12, .segmentsV = 6};
+  const MeshData mesh = makeTorus(desc, true);
+  int seams = 0;
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    const glm::vec2 uv = mesh.uvs[i];
+    if (uv.x != 0.0f && uv.y != 0.0f) continue;
+    ++seams;
+    const glm::vec2 other(uv.x == 0.0f ? 1.0f : uv.x, uv.y == 0.0f ? 1.0f : uv.y);
+    const SurfacePoint q = evaluateTorus(desc, other);
+    expectNear(mesh.positions[i], q.position, 1e-6f, "seam position", int(i));
+    expectNear(mesh.normals[i], q.normal, 1e-6f, "seam normal", int(i));
+  }
+  EXPECT_EQ(seams, 13 + 7 - 1);
+}
+
+TEST(TorusTest, GaussianCurvatureHasBothSigns) {
+  const TorusDesc desc;
+  const float bigR = desc.majorRadius, r = desc.minorRadius;
+  EXPECT_GT(gaussianCurvature(evaluateTorus(desc, {0.1f, 0.0f})), 0.0f);  // outer equator
+  EXPECT_LT(gaussianCurvature(evaluateTorus(desc, {0.1f, 0.5f})), 0.0f);  // inner equator
+  // K = cos(theta) / (r (R + r cos theta)), theta = 2 pi v; zero on the top and bottom circles.
+  for (int i = 0; i <= 40; ++i) {
+    const float v = i / 40.0f;
+    const float c = std::cos(2.0f * kPi * v);
+    const float expected = c / (r * (bigR + r * c));
+    EXPECT_NEAR(gaussianCurvature(evaluateTorus(desc, {0.37f, v})), expected, 1e-4f) << "v " << v;
+  }
+  // The outer half bulges like a sphere (n_u along +f_u), the inner half saddles (against it).
+  const SurfacePoint outer = evaluateTorus(desc, {0.3f, 0.1f});
+  const SurfacePoint inner = evaluateTorus(desc, {0.3f, 0.6f});
+  EXPECT_GT(glm::dot(outer.dNdu, outer.dPdu), 0.0f);
+  EXPECT_LT(glm::dot(inner.dNdu, inner.dPdu), 0.0f);
+}
+
 }  // namespace
 }  // namespace wrinkle

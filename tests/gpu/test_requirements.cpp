@@ -34,6 +34,44 @@ bool hasStream(const DrawInfo& d, std::uint32_t location) {
 
 class Requirements : public GpuTest {};
 
+// Every method of the ladder: its variant holds its own code and streams, nothing else.
+TEST_F(Requirements, EachMethodsVariantHoldsOnlyItsOwnCode) {
+  struct Expect {
+    BumpMethod method;
+    bool samples, tangents, uvs;
+    const char* define;  // the method's own define, or nullptr
+  };
+  const Expect cases[] = {
+      {BumpMethod::Flat, false, false, false, nullptr},
+      {BumpMethod::Displaced, false, false, false, nullptr},
+      {BumpMethod::BlinnAnalytic, false, false, true, "WRINKLE_METHOD_BLINN_ANALYTIC"},
+      {BumpMethod::Exact, false, false, true, "WRINKLE_METHOD_EXACT"},
+      {BumpMethod::BlinnHeight, true, false, true, "WRINKLE_METHOD_BLINN_HEIGHT"},
+      {BumpMethod::NormalMap, true, true, true, "WRINKLE_METHOD_NORMAL_MAP"},
+      {BumpMethod::NormalMapCotangent, true, false, true, "WRINKLE_METHOD_NORMAL_MAP_COTANGENT"},
+      {BumpMethod::SurfaceGradient, true, false, true, "WRINKLE_METHOD_SURFACE_GRADIENT"},
+  };
+  const char* methodDefines[] = {"WRINKLE_METHOD_BLINN_ANALYTIC", "WRINKLE_METHOD_EXACT", "WRINKLE_METHOD_BLINN_HEIGHT",
+                                 "WRINKLE_METHOD_NORMAL_MAP", "WRINKLE_METHOD_NORMAL_MAP_COTANGENT",
+                                 "WRINKLE_METHOD_SURFACE_GRADIENT"};
+  for (const Expect& e : cases) {
+    auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = e.method, .normalMapSize = 16,
+                                      .displacedSegments = 16});
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = 32, .height = 32});
+    ASSERT_TRUE(r) << bumpMethodName(e.method) << ": " << r.error().message;
+    const DrawInfo& d = r->draws.at(0);
+    const char* name = bumpMethodName(e.method);
+    EXPECT_EQ(hasStream(d, 3), e.tangents) << name;
+    EXPECT_EQ(hasStream(d, 2), e.uvs) << name;
+    for (const char* def : methodDefines)
+      EXPECT_EQ(hasDefine(d, def), e.define && std::string(def) == e.define) << name << " " << def;
+    auto fs = compiler().compileFile(defaultShaderDir() / "forward.frag", ShaderStage::Fragment, d.defines);
+    ASSERT_TRUE(fs) << fs.error().message;
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpTypeSampledImage), e.samples) << name;
+  }
+}
+
 TEST_F(Requirements, FlatSceneBuildsNoTangentStreamAndNoNormalMapCode) {
   for (BumpMethod method : {BumpMethod::Flat, BumpMethod::NormalMap}) {
     auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = method, .normalMapSize = 16});

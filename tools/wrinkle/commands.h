@@ -24,5 +24,7 @@ int fail(const std::string& message, int code = kExitBadInput);
 
 Command addRenderCommand(CLI::App& app);
 Command addTangentsCommand(CLI::App& app);
+Command addBakeCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
 }  // namespace wrinkle::cli

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   bool listDevices = false;
   app.add_flag("--list-devices", listDevices, "List the Vulkan devices and exit");
-  std::vector<Command> commands = {addRenderCommand(app), addTangentsCommand(app)};
+  std::vector<Command> commands = {addRenderCommand(app), addTangentsCommand(app),
+                                   addBakeCommand(app), addBenchCommand(app)};
 
   try {
     app.parse(argc, argv);

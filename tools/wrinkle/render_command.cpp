@@ -87,6 +87,8 @@ struct RenderArgs {
   std::string normalMapFile;
   int normalMapSize = ProceduralSceneDesc{}.normalMapSize;
   std::string normalMapFormat = "rgb8";
+  std::string heightFilter = "central";
+  int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
   std::string size = "1024x1024";
   std::string out = "wrinkle.png";
   std::string normalsOut;
@@ -123,6 +125,10 @@ int runRender(const RenderArgs& a) {
     if (Status s = checkOutput("--normals-out", a.normalsOut, ".exr"); !s) return fail(s.error().message);
   if (a.normalMapSize < 1 || a.normalMapSize > 8192)
     return fail("--normal-map-size " + std::to_string(a.normalMapSize) + ": must be 1 to 8192");
+  auto heightFilter = parseHeightFilter(a.heightFilter);
+  if (!heightFilter) return fail("--height-filter: " + heightFilter.error().message);
+  if (a.displacedSegments < 1 || a.displacedSegments > 4096)
+    return fail("--displaced-segments " + std::to_string(a.displacedSegments) + ": must be 1 to 4096");
   if (a.normalMapFormat != "rgb8" && a.normalMapFormat != "rgb16")
     return fail("--normal-map-format '" + a.normalMapFormat + "': choose rgb8 or rgb16");
   if (!a.normalMapFile.empty() && !fs::is_regular_file(a.normalMapFile))
@@ -140,6 +146,8 @@ int runRender(const RenderArgs& a) {
   desc.normalMapSize = a.normalMapSize;
   desc.normalMapFormat = a.normalMapFormat == "rgb16" ? NormalMapFormat::Rgb16 : NormalMapFormat::Rgb8;
   desc.normalMapFile = a.normalMapFile;
+  desc.heightFilter = *heightFilter;
+  desc.displacedSegments = a.displacedSegments;
   desc.aspect = float(width) / float(height);
 
   std::optional<glm::vec3> eye, target, light, lightDir;
@@ -190,6 +198,7 @@ int runRender(const RenderArgs& a) {
   ctxOptions.device = a.device;
   auto ctx = Context::create(ctxOptions);
   if (!ctx) return fail(ctx.error().message, a.device.empty() ? kExitFailure : kExitBadInput);
+  preloadImageIo();  // OIIO's dlopen (~0.4 s) overlaps the render; after the driver's dlopen
   const double contextMs = msSince(t0);
 
   ShaderCompilerOptions compilerOptions;
@@ -246,10 +255,10 @@ Command addRenderCommand(CLI::App& app) {
       "  wrinkle render --normals-out normals.exr --light-dir 0,1,1 --out lit.png\n"
       "Conventions: eye space looks down -Z with +Y up; normals are eye-space unit vectors;\n"
       "UV origin top-left (glTF); normal maps are OpenGL-style (+Y up in the image).");
-  render->add_option("--shape", a->shape, "Procedural shape: plane or sphere")->capture_default_str();
+  render->add_option("--shape", a->shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
   render->add_option("--scene", a->scene, "glTF 2.0 scene (.gltf or .glb) instead of a procedural shape");
   CLI::Option* methodOption =
-      render->add_option("--method", a->method, "Bump method: flat or normal-map")->capture_default_str();
+      render->add_option("--method", a->method, "Bump method: flat, normal-map, blinn-analytic, or exact (the ground truth)")->capture_default_str();
   render->add_option("--height", a->height, "Height function baked into the normal map: sines or bumps")
       ->capture_default_str();
   render->add_option("--amplitude", a->amplitude, "Height amplitude, in surface units")->capture_default_str();
@@ -258,6 +267,11 @@ Command addRenderCommand(CLI::App& app) {
   render->add_option("--normal-map-size", a->normalMapSize, "Texels per side of the baked normal map")
       ->capture_default_str();
   render->add_option("--normal-map-format", a->normalMapFormat, "Baked normal map format: rgb8 or rgb16")
+      ->capture_default_str();
+  render->add_option("--height-filter", a->heightFilter, "blinn-height's differences: forward, central or sobel")
+      ->capture_default_str();
+  render->add_option("--displaced-segments", a->displacedSegments,
+                     "Segments per side of the displaced method's dense mesh")
       ->capture_default_str();
   render->add_option("--size", a->size, "Image size WIDTHxHEIGHT (at most 16384 per side)")->capture_default_str();
   render->add_option("--out", a->out, "Output PNG (8-bit sRGB)")->capture_default_str();

@@ -1,0 +1,24 @@
+// Normals of the displaced surface f~ = f + phi n from an analytic height and surface.
+// Both work in object space; the caller moves the result to eye space with the normal matrix.
+#ifndef WRINKLE_BUMP_ANALYTIC_GLSL
+#define WRINKLE_BUMP_ANALYTIC_GLSL
+
+#include "surfaces.glsl"
+
+// Blinn 1978: N~ = N + D with N = f_v x f_u and D = phi_u (f_v x n) + phi_v (n x f_u) (wrinkle's
+// orientation, v downward). It drops the phi n_u, phi n_v terms of the exact tangents, so it is exact
+// on a plane and its error grows with phi times the curvature. h = (phi, phi_u, phi_v).
+vec3 blinnNormal(Surface s, vec3 h) {
+  vec3 N = cross(s.fv, s.fu);
+  vec3 D = h.y * cross(s.fv, s.n) + h.z * cross(s.n, s.fu);
+  return N + D;
+}
+
+// The exact normal: f~_u = f_u + phi_u n + phi n_u (same for v), N~ = f~_v x f~_u.
+vec3 exactDisplacedNormal(Surface s, vec3 h) {
+  vec3 fu = s.fu + h.y * s.n + h.x * s.nu;
+  vec3 fv = s.fv + h.z * s.n + h.x * s.nv;
+  return cross(fv, fu);
+}
+
+#endif

@@ -1,0 +1,50 @@
+// The procedural shapes as exact parametric surfaces f(u, v): the GLSL twin of engine/shapes.cpp.
+// wrinkle's v grows downward (glTF), so the outward unit normal is n = normalize(f_v x f_u).
+#ifndef WRINKLE_SURFACES_GLSL
+#define WRINKLE_SURFACES_GLSL
+
+#ifndef WRINKLE_TWO_PI
+#define WRINKLE_TWO_PI 6.28318530718
+#endif
+
+#define WRINKLE_SHAPE_PLANE 0
+#define WRINKLE_SHAPE_SPHERE 1
+#define WRINKLE_SHAPE_TORUS 2
+
+struct Surface {
+  vec3 fu, fv;  // tangents f_u, f_v (object space)
+  vec3 n;       // unit normal
+  vec3 nu, nv;  // derivatives of the unit normal
+};
+
+// params: plane (width, height), sphere (radius), torus (major R, minor r).
+Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
+  Surface s;
+  if (shape == WRINKLE_SHAPE_SPHERE) {
+    float r = params.x, phi = WRINKLE_TWO_PI * uv.x, theta = 0.5 * WRINKLE_TWO_PI * uv.y;
+    float sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
+    s.n = vec3(st * sp, ct, st * cp);
+    s.fu = WRINKLE_TWO_PI * r * st * vec3(cp, 0.0, -sp);
+    s.fv = 0.5 * WRINKLE_TWO_PI * r * vec3(ct * sp, -st, ct * cp);
+    s.nu = s.fu / r;  // n = P / r
+    s.nv = s.fv / r;
+  } else if (shape == WRINKLE_SHAPE_TORUS) {
+    float R = params.x, r = params.y, phi = WRINKLE_TWO_PI * uv.x, theta = WRINKLE_TWO_PI * uv.y;
+    vec3 e = vec3(sin(phi), 0.0, cos(phi)), e1 = vec3(cos(phi), 0.0, -sin(phi)), y = vec3(0.0, 1.0, 0.0);
+    float st = sin(theta), ct = cos(theta);
+    s.n = ct * e - st * y;
+    s.nv = WRINKLE_TWO_PI * (-st * e - ct * y);
+    s.fu = WRINKLE_TWO_PI * (R + r * ct) * e1;
+    s.fv = r * s.nv;
+    s.nu = WRINKLE_TWO_PI * ct * e1;
+  } else {  // plane: x = (u - 0.5) width, y = (0.5 - v) height
+    s.fu = vec3(params.x, 0.0, 0.0);
+    s.fv = vec3(0.0, -params.y, 0.0);
+    s.n = vec3(0.0, 0.0, 1.0);
+    s.nu = vec3(0.0);
+    s.nv = vec3(0.0);
+  }
+  return s;
+}
+
+#endif

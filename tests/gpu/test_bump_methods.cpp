@@ -1,0 +1,268 @@
+// The ladder of bump methods against the exact normal of the displaced surface f + phi n, per
+// covered pixel of the same view (two renders with the normal AOV, identical coverage).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "gpu_test.h"
+#include "oracle.h"
+#include "procedural_scene.h"
+#include "renderer.h"
+#include "shapes.h"
+
+namespace wrinkle::test {
+namespace {
+
+constexpr int kSize = 192;
+
+struct AngleStats {
+  int pixels = 0;
+  double mean = 0, max = 0, p95 = 0;
+};
+
+AngleStats compare(const RenderResult& a, const RenderResult& b) {
+  std::vector<double> angles;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const glm::vec4 na = pixelNormal(a.normals, x, y), nb = pixelNormal(b.normals, x, y);
+      if (na.w < 0.5f || nb.w < 0.5f) continue;
+      angles.push_back(angleDegrees(glm::vec3(na), glm::vec3(nb)));
+    }
+  AngleStats s;
+  s.pixels = int(angles.size());
+  if (angles.empty()) return s;
+  std::sort(angles.begin(), angles.end());
+  for (double v : angles) s.mean += v;
+  s.mean /= double(angles.size());
+  s.max = angles.back();
+  s.p95 = angles[angles.size() * 95 / 100];
+  return s;
+}
+
+RenderResult render(ProceduralSceneDesc desc, BumpMethod method) {
+  desc.method = method;
+  auto scene = makeProceduralScene(desc);
+  EXPECT_TRUE(scene) << scene.error().message;
+  auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+  EXPECT_TRUE(r) << r.error().message;
+  return std::move(*r);
+}
+
+AngleStats methodError(const ProceduralSceneDesc& desc, BumpMethod method) {
+  return compare(render(desc, method), render(desc, BumpMethod::Exact));
+}
+
+class BumpMethods : public GpuTest {};
+
+// On a plane n_u = n_v = 0: the terms Blinn drops vanish and his N + D is the exact normal.
+TEST_F(BumpMethods, BlinnAnalyticIsExactOnAPlane) {
+  for (HeightFunction f : {HeightFunction::Sines, HeightFunction::Bumps, HeightFunction::Bricks}) {
+    ProceduralSceneDesc desc{.shape = ShapeKind::Plane};
+    desc.height = {.function = f, .amplitude = 0.05f, .frequency = 3.0f};
+    const AngleStats blinn = methodError(desc, BumpMethod::BlinnAnalytic);
+    const AngleStats flat = methodError(desc, BumpMethod::Flat);
+    std::printf("plane, %s: blinn-analytic max %.5f deg; flat mean %.2f max %.2f deg\n",
+                heightFunctionName(f), blinn.max, flat.mean, flat.max);
+    EXPECT_GT(blinn.pixels, kSize * kSize / 2);
+    EXPECT_LE(blinn.max, 0.01) << heightFunctionName(f);
+    EXPECT_GT(flat.max, 5.0) << "the height must actually tilt the normal for the test to mean anything";
+  }
+}
+
+// On a sphere of radius r the dropped terms are phi n_u = phi f_u / r, so the exact tangents are
+// (1 + phi/r) f_u + phi_u n and the exact normal is parallel to (1 + phi/r) N + D where Blinn has
+// N + D. The angle between them is about (phi/r) |D|/|N|: first order in phi times the curvature,
+// times the tilt |D|/|N|, which is itself proportional to the amplitude and (in uv units) to 1/r.
+// So the error is second order: x4 for twice the amplitude, x4 for half the radius.
+TEST_F(BumpMethods, BlinnAnalyticErrorOnASphereGrowsWithAmplitude) {
+  std::vector<double> means;
+  for (float a : {0.01f, 0.02f, 0.04f}) {
+    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+    desc.height = {.function = HeightFunction::Sines, .amplitude = a, .frequency = 4.0f};
+    const AngleStats s = methodError(desc, BumpMethod::BlinnAnalytic);
+    std::printf("sphere, sines, amplitude %.2f: blinn-analytic mean %.4f p95 %.4f max %.4f deg\n", a, s.mean,
+                s.p95, s.max);
+    means.push_back(s.mean);
+  }
+  EXPECT_GT(means[0], 0.001);  // not exact: the curvature is felt
+  for (std::size_t i = 1; i < means.size(); ++i) {
+    EXPECT_GT(means[i] / means[i - 1], 3.4);
+    EXPECT_LT(means[i] / means[i - 1], 4.6);
+  }
+  // Twice the curvature (half the radius) at the same amplitude: about four times the error.
+  ProceduralSceneDesc small{.shape = ShapeKind::Sphere};
+  small.sphere.radius = 0.5f;
+  small.height = {.function = HeightFunction::Sines, .amplitude = 0.02f, .frequency = 4.0f};
+  const AngleStats halfRadius = methodError(small, BumpMethod::BlinnAnalytic);
+  std::printf("sphere r=0.5, amplitude 0.02: blinn-analytic mean %.4f deg (r=1: %.4f)\n", halfRadius.mean, means[1]);
+  EXPECT_GT(halfRadius.mean / means[1], 3.2);
+  EXPECT_LT(halfRadius.mean / means[1], 4.8);
+}
+
+// The torus has curvature of both signs; Blinn's error is there too, and the exact variant agrees
+// with the CPU formula through the normal-map bake of the same height on the plane (below).
+TEST_F(BumpMethods, BlinnAnalyticOnATorusIsCloseButNotExact) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Torus};
+  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 8.0f};
+  const AngleStats s = methodError(desc, BumpMethod::BlinnAnalytic);
+  std::printf("torus, bumps 0.02: blinn-analytic mean %.4f p95 %.4f max %.4f deg\n", s.mean, s.p95, s.max);
+  EXPECT_GT(s.pixels, kSize * kSize / 8);
+  EXPECT_GT(s.max, 0.01);
+  EXPECT_LT(s.mean, 1.0);
+}
+
+// A normal map baked on the CPU from the same height (engine/height.cpp), decoded on the GPU,
+// against the GPU's exact normal from heights.glsl: the two code paths agree to within the 8-bit
+// quantisation bound. Rounding moves each channel by <= 0.5/255, each decoded component by
+// <= 1/255, the vector by <= sqrt(3)/255, so its direction by <= 2 sqrt(3)/255 rad = 0.78 deg;
+// bilinear filtering between texels only averages such errors. Magnified 2048^2 map, no mips.
+TEST_F(BumpMethods, NormalMapBakedFromTheHeightStaysWithinTheEightBitBound) {
+  const double bound = glm::degrees(2.0 * std::sqrt(3.0) / 255.0);
+  ProceduralSceneDesc desc{.shape = ShapeKind::Plane};
+  desc.height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 2.0f};
+  desc.normalMapSize = 2048;
+  desc.normalMapFormat = NormalMapFormat::Rgb8;
+  desc.method = BumpMethod::NormalMap;
+  auto scene = makeProceduralScene(desc);
+  ASSERT_TRUE(scene);
+  scene->objects[0].material.normalMipmaps = false;
+  auto mapped = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+  ASSERT_TRUE(mapped);
+  const AngleStats s = compare(*mapped, render(desc, BumpMethod::Exact));
+  std::printf("plane, sines, RGB8 2048^2 normal map vs exact: mean %.3f p95 %.3f max %.3f deg (bound %.3f)\n",
+              s.mean, s.p95, s.max, bound);
+  EXPECT_GT(s.pixels, kSize * kSize / 2);
+  EXPECT_LE(s.max, bound);
+}
+
+}  // namespace
+}  // namespace wrinkle::test
+
+namespace wrinkle::test {
+namespace {
+
+// The GLSL twins (heights.glsl, surfaces.glsl, bump_analytic.glsl) against the C++ references
+// (height.cpp, shapes.cpp): at sampled pixels, the ray-cast hit's uv gives the CPU's exact and
+// Blinn normals, which the GPU's AOVs must match.
+TEST_F(BumpMethods, GpuExactAndBlinnNormalsMatchTheCppReferences) {
+  for (ShapeKind shape : {ShapeKind::Sphere, ShapeKind::Torus}) {
+    for (HeightFunction f : {HeightFunction::Sines, HeightFunction::Bumps, HeightFunction::Bricks}) {
+      ProceduralSceneDesc desc{.shape = shape};
+      desc.height = {.function = f, .amplitude = 0.03f, .frequency = 4.0f};
+      for (BumpMethod method : {BumpMethod::Exact, BumpMethod::BlinnAnalytic}) {
+        desc.method = method;
+        auto scene = makeProceduralScene(desc);
+        ASSERT_TRUE(scene);
+        auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+        ASSERT_TRUE(r);
+        const SceneObject& obj = scene->objects[0];
+        const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(scene->camera.view * obj.model)));
+        double worst = 0;
+        int n = 0;
+        for (int y = 2; y < kSize; y += 5)
+          for (int x = 2; x < kSize; x += 5) {
+            const glm::vec4 got = pixelNormal(r->normals, x, y);
+            if (got.w < 0.5f) continue;
+            glm::vec3 origin, dir;
+            pixelRay(scene->camera, x, y, kSize, kSize, origin, dir);
+            auto hit = intersect(obj, scene->camera.view, origin, dir);
+            if (!hit || hit->minBarycentric < 1e-3f) continue;
+            const SurfacePoint sp = shape == ShapeKind::Sphere ? evaluateSphere(desc.sphere, hit->uv)
+                                                                : evaluateTorus(desc.torus, hit->uv);
+            // Stay off the sphere's poles, where f_u vanishes and the frame is a limit.
+            if (glm::length(sp.dPdu) < 0.05f) continue;
+            const HeightSample h = evaluateHeight(desc.height, hit->uv);
+            const glm::vec3 cpu = method == BumpMethod::Exact ? displacedNormal(sp, h) : blinnNormal(sp, h);
+            worst = std::max(worst, angleDegrees(glm::vec3(got), nm * cpu));
+            ++n;
+          }
+        std::printf("%s, %s, %s: GPU vs C++ max %.4f deg over %d pixels\n", shapeName(shape),
+                    heightFunctionName(f), bumpMethodName(method), worst, n);
+        EXPECT_GT(n, 200);
+        // The only difference is where the uv comes from (the GPU interpolates it at the pixel
+        // centre, the CPU at the ray hit) and float rounding (measured: <= 0.005 deg).
+        EXPECT_LT(worst, 0.05) << shapeName(shape) << " " << heightFunctionName(f) << " " << bumpMethodName(method);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wrinkle::test
+
+namespace wrinkle::test {
+namespace {
+
+AngleStats between(const ProceduralSceneDesc& base, BumpMethod a, BumpMethod b, bool flipA = false) {
+  ProceduralSceneDesc da = base, db = base;
+  da.method = a;
+  db.method = b;
+  auto sa = makeProceduralScene(da), sb = makeProceduralScene(db);
+  EXPECT_TRUE(sa && sb);
+  sa->objects[0].material.debugFlipScreenY = flipA;
+  auto ra = renderOffscreen(gpu(), compiler(), *sa, {.width = kSize, .height = kSize, .normalAov = true});
+  auto rb = renderOffscreen(gpu(), compiler(), *sb, {.width = kSize, .height = kSize, .normalAov = true});
+  EXPECT_TRUE(ra && rb);
+  return compare(*ra, *rb);
+}
+
+TEST_F(BumpMethods, BlinnHeightWithCentralDifferencesIsCloseToBlinnAnalytic) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+  desc.height = {.function = HeightFunction::Sines, .amplitude = 0.03f, .frequency = 4.0f};
+  desc.normalMapSize = 1024;  // the height texture's size
+  for (HeightFilter f : {HeightFilter::Forward, HeightFilter::Central, HeightFilter::Sobel}) {
+    desc.heightFilter = f;
+    const AngleStats s = between(desc, BumpMethod::BlinnHeight, BumpMethod::BlinnAnalytic);
+    std::printf("sphere, sines, 1024^2 height, %s differences vs blinn-analytic: mean %.3f p95 %.3f max %.3f deg\n",
+                heightFilterName(f), s.mean, s.p95, s.max);
+    EXPECT_GT(s.pixels, kSize * kSize / 4);
+    if (f == HeightFilter::Central) EXPECT_LE(s.mean, 0.5);
+  }
+}
+
+// The cotangent frame must match the vertex tangent frame, and only with the right sign of
+// Vulkan's screen-space y (which grows downward): with the other sign it fails.
+TEST_F(BumpMethods, CotangentFrameMatchesVertexFrameOnlyWithVulkansScreenY) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+  desc.height = {.function = HeightFunction::Sines, .amplitude = 0.03f, .frequency = 3.0f};
+  const AngleStats right = between(desc, BumpMethod::NormalMapCotangent, BumpMethod::NormalMap);
+  const AngleStats wrong = between(desc, BumpMethod::NormalMapCotangent, BumpMethod::NormalMap, true);
+  std::printf("sphere: cotangent vs vertex frame mean %.3f p95 %.3f deg; with the flipped y: mean %.3f deg\n",
+              right.mean, right.p95, wrong.mean);
+  EXPECT_LE(right.mean, 1.0);
+  EXPECT_GT(wrong.mean, 5.0);
+}
+
+TEST_F(BumpMethods, SurfaceGradientMatchesTheExactNormalOnlyWithConsistentScreenY) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Plane};
+  desc.height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 2.0f};
+  desc.normalMapSize = 1024;
+  const AngleStats right = between(desc, BumpMethod::SurfaceGradient, BumpMethod::Exact);
+  const AngleStats wrong = between(desc, BumpMethod::SurfaceGradient, BumpMethod::Exact, true);
+  std::printf("plane: surface gradient vs exact mean %.3f p95 %.3f deg; with the flipped y: mean %.3f deg\n",
+              right.mean, right.p95, wrong.mean);
+  EXPECT_LE(right.mean, 1.0);
+  EXPECT_GT(wrong.mean, 5.0);
+}
+
+// The real geometry converges to the exact normal as the mesh gets denser: the error of its
+// interpolated vertex normals (against the exact normal at the same uv, on the same displaced mesh)
+// falls at every step.
+TEST_F(BumpMethods, DisplacedConvergesToTheExactNormalAsTessellationRises) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+  desc.displaceMesh = true;
+  std::vector<double> means;
+  for (int segments : {16, 32, 64, 128}) {
+    desc.displacedSegments = segments;
+    const AngleStats s = between(desc, BumpMethod::Displaced, BumpMethod::Exact);
+    std::printf("displaced sphere, %3d segments: mean %.3f p95 %.3f max %.3f deg\n", segments, s.mean, s.p95, s.max);
+    means.push_back(s.mean);
+  }
+  for (std::size_t i = 1; i < means.size(); ++i) EXPECT_LT(means[i], means[i - 1]);
+  EXPECT_LT(means.back(), 0.5);
+}
+
+}  // namespace
+}  // namespace wrinkle::test

@@ -1,0 +1,356 @@
+// wrinkle bench: metrics and report writers (bench_report.h).
+#include "bench_report.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace wrinkle::cli {
+namespace {
+
+const std::uint8_t* rgba8(const ImageData& img, int x, int y) {
+  return img.data<std::uint8_t>() + (std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4;
+}
+
+std::vector<double> luma(const ImageData& img) {
+  std::vector<double> out(std::size_t(img.width) * std::size_t(img.height));
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = rgba8(img, x, y);
+      out[std::size_t(y) * std::size_t(img.width) + std::size_t(x)] = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+    }
+  return out;
+}
+
+// Separable Gaussian blur (11 taps, sigma 1.5), clamped at the borders.
+std::vector<double> blur(const std::vector<double>& in, int w, int h) {
+  std::array<double, 11> k{};
+  double sum = 0;
+  for (int i = 0; i < 11; ++i) sum += k[std::size_t(i)] = std::exp(-(i - 5) * (i - 5) / (2 * 1.5 * 1.5));
+  for (double& v : k) v /= sum;
+  std::vector<double> tmp(in.size()), out(in.size());
+  auto at = [w](int x, int y) { return std::size_t(y) * std::size_t(w) + std::size_t(x); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double s = 0;
+      for (int i = 0; i < 11; ++i) s += k[std::size_t(i)] * in[at(std::clamp(x + i - 5, 0, w - 1), y)];
+      tmp[at(x, y)] = s;
+    }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double s = 0;
+      for (int i = 0; i < 11; ++i) s += k[std::size_t(i)] * tmp[at(x, std::clamp(y + i - 5, 0, h - 1))];
+      out[at(x, y)] = s;
+    }
+  return out;
+}
+
+// Numbers for CSV (empty when unknown) and JSON (null when not finite).
+std::string fmt(double v, int precision = 3) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+std::string json(double v, int precision = 4) { return std::isfinite(v) ? fmt(v, precision) : "null"; }
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out + "\"";
+}
+std::string html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string size(const BenchRow& r) { return std::to_string(r.width) + "x" + std::to_string(r.height_px); }
+double timeOf(const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; }
+std::string label(const BenchRow& r) { return r.format == "rgb16" ? r.method + " (rgb16)" : r.method; }
+
+Status writeAtomic(const fs::path& path, const std::string& content) {
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    if (!out.flush()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return Error{"cannot write '" + tmp.string() + "'"};
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Error{"cannot rename to '" + path.string() + "': " + ec.message()};
+  }
+  return {};
+}
+
+Result<std::string> pngDataUri(const fs::path& dir, const ImageData& img) {
+  const fs::path tmp = dir / ".bench-image.png";
+  if (Status s = writeImage(tmp, img); !s) return s.error();
+  std::ifstream in(tmp, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out = "data:image/png;base64,";
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = std::uint32_t(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= std::uint32_t(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= std::uint32_t(static_cast<unsigned char>(bytes[i + 2]));
+    out += abc[(v >> 18) & 63];
+    out += abc[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? abc[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? abc[v & 63] : '=';
+  }
+  return out;
+}
+
+const char* kColumns =
+    "method,surface,height,format,width,height_px,gpu_ms,wall_ms,x_flat,normal_err_mean_deg,"
+    "normal_err_p95_deg,normal_err_max_deg,psnr_db,ssim";
+
+std::string csv(const std::vector<BenchRow>& rows) {
+  std::string out = std::string(kColumns) + "\n";
+  for (const BenchRow& r : rows)
+    out += r.method + "," + r.shape + "," + r.height + "," + r.format + "," + std::to_string(r.width) + "," +
+           std::to_string(r.height_px) + "," + fmt(r.gpuMs) + "," + fmt(r.wallMs) + "," + fmt(r.xFlat, 2) + "," +
+           fmt(r.normalError.mean) + "," + fmt(r.normalError.p95) + "," + fmt(r.normalError.max) + "," +
+           fmt(r.psnr, 2) + "," + fmt(r.ssim, 4) + "\n";
+  return out;
+}
+
+std::string jsonDoc(const BenchMeta& m, const std::vector<BenchRow>& rows) {
+  std::string out = "{\n  \"device\": " + quoted(m.device) + ",\n  \"lp_num_threads\": " + quoted(m.lpThreads) +
+                    ",\n  \"command\": " + quoted(m.command) + ",\n  \"warmup_frames\": " +
+                    std::to_string(m.warmupFrames) + ",\n  \"timed_frames\": " + std::to_string(m.timedFrames) +
+                    ",\n  \"precision\": \"fp32 (fp16 is not implemented in the engine)\",\n  \"cases\": [";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const BenchRow& r = rows[i];
+    out += std::string(i ? "," : "") + "\n    {\"method\": " + quoted(r.method) + ", \"surface\": " + quoted(r.shape) +
+           ", \"height\": " + quoted(r.height) + ", \"format\": " + quoted(r.format) +
+           ", \"width\": " + std::to_string(r.width) + ", \"height_px\": " + std::to_string(r.height_px) +
+           ", \"gpu_ms\": " + json(r.gpuMs) + ", \"wall_ms\": " + json(r.wallMs) + ", \"x_flat\": " + json(r.xFlat) +
+           ", \"normal_error_deg\": {\"mean\": " + json(r.normalError.mean) + ", \"p95\": " +
+           json(r.normalError.p95) + ", \"max\": " + json(r.normalError.max) +
+           ", \"pixels\": " + std::to_string(r.normalError.pixels) + "}, \"psnr_db\": " + json(r.psnr) +
+           ", \"ssim\": " + json(r.ssim) + "}";
+  }
+  return out + "\n  ]\n}\n";
+}
+
+// Time (x, log) against mean normal error (y) for one scene at one size; the Pareto front (no
+// other point both faster and more accurate) is joined by a line.
+std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
+  const double W = 760, H = 420, L = 70, R = 200, T = 40, B = 50;
+  std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return timeOf(*a) < timeOf(*b); });
+  double tmin = 1e300, tmax = 0, emax = 0;
+  for (auto* p : pts) {
+    tmin = std::min(tmin, timeOf(*p));
+    tmax = std::max(tmax, timeOf(*p));
+    emax = std::max(emax, p->normalError.mean);
+  }
+  const double lx0 = std::floor(std::log10(std::max(tmin, 1e-3)) * 4) / 4;
+  const double lx1 = std::max(std::ceil(std::log10(std::max(tmax, 1e-3)) * 4) / 4, lx0 + 0.25);
+  emax = emax > 0 ? emax * 1.1 : 1;
+  auto X = [&](double t) { return L + (std::log10(std::max(t, 1e-3)) - lx0) / (lx1 - lx0) * (W - L - R); };
+  auto Y = [&](double e) { return H - B - e / emax * (H - T - B); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'><rect width='100%' height='100%' fill='white'/>"
+    << "<text x='" << L << "' y='20' font-size='14' font-weight='bold'>" << html(title) << "</text>"
+    << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>"
+    << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>";
+  for (double lt = std::ceil(lx0 * 4) / 4; lt <= lx1 + 1e-9; lt += 0.25) {
+    const double x = X(std::pow(10.0, lt));
+    s << "<line x1='" << x << "' y1='" << T << "' x2='" << x << "' y2='" << H - B << "' stroke='#ddd'/>"
+      << "<text x='" << x << "' y='" << H - B + 16 << "' text-anchor='middle'>" << fmt(std::pow(10.0, lt), 1)
+      << "</text>";
+  }
+  for (int i = 0; i <= 5; ++i) {
+    const double e = emax * i / 5, y = Y(e);
+    s << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/>"
+      << "<text x='" << L - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << fmt(e, 2) << "</text>";
+  }
+  s << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>time per frame, ms (log; GPU "
+    << "timestamps)</text><text transform='translate(16," << (T + H - B) / 2
+    << ") rotate(-90)' text-anchor='middle'>mean normal error, degrees</text>";
+  std::vector<const BenchRow*> front;  // sorted by time: keep each point more accurate than all faster
+  double best = std::numeric_limits<double>::infinity();
+  for (auto* p : pts)
+    if (p->normalError.mean < best) {
+      best = p->normalError.mean;
+      front.push_back(p);
+    }
+  s << "<polyline fill='none' stroke='#d62728' stroke-width='2' points='";
+  for (auto* p : front) s << X(timeOf(*p)) << "," << Y(p->normalError.mean) << " ";
+  s << "'/>";
+  for (auto* p : pts) {
+    const bool onFront = std::find(front.begin(), front.end(), p) != front.end();
+    const double x = X(timeOf(*p)), y = Y(p->normalError.mean);
+    s << "<circle cx='" << x << "' cy='" << y << "' r='5' fill='" << (onFront ? "#d62728" : "#1f77b4") << "'/>"
+      << "<text x='" << x + 8 << "' y='" << y - 6 << "'>" << html(label(*p)) << "</text>";
+  }
+  s << "<circle cx='" << W - R + 20 << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << W - R + 30
+    << "' y='" << T + 14 << "'>Pareto front</text><circle cx='" << W - R + 20 << "' cy='" << T + 30
+    << "' r='5' fill='#1f77b4'/><text x='" << W - R + 30 << "' y='" << T + 34 << "'>dominated</text></svg>";
+  return s.str();
+}
+
+Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::vector<BenchRow>& rows,
+                            const std::vector<BenchImage>& images) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>wrinkle bench</title><style>"
+       "body{font-family:sans-serif;margin:20px}table{border-collapse:collapse;font-size:13px}"
+       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+5){text-align:left}"
+       "th{background:#eee}figure{display:inline-block;margin:6px;text-align:center}"
+       "figure img{width:256px;image-rendering:pixelated;border:1px solid #999}.pair{display:inline-block;margin-right:16px}</style></head><body>"
+    << "<h1>wrinkle bench</h1><p>Device: <b>" << html(m.device) << "</b>; LP_NUM_THREADS: <b>"
+    << html(m.lpThreads) << "</b>; " << m.warmupFrames << " warm-up + " << m.timedFrames
+    << " timed frames per case, medians per frame. Precision: fp32 only (fp16 is not implemented in the "
+       "engine, so it is not swept). Normal error: angle to the exact normal of the displaced surface per "
+       "covered pixel (for <i>displaced</i>: to the exact normal on the same dense mesh). PSNR / SSIM: the lit "
+       "8-bit sRGB image against the <i>displaced</i> render (256 segments).</p><p><code>"
+    << html(m.command) << "</code></p><h2>Results</h2><table><tr><th>method</th><th>surface</th><th>height</th>"
+    << "<th>format</th><th>resolution</th><th>GPU ms</th><th>wall ms</th><th>x flat</th><th>err mean&deg;</th>"
+    << "<th>err p95&deg;</th><th>err max&deg;</th><th>PSNR dB</th><th>SSIM</th></tr>";
+  for (const BenchRow& r : rows)
+    h << "<tr><td>" << html(r.method) << "</td><td>" << r.shape << "</td><td>" << r.height << "</td><td>" << r.format
+      << "</td><td>" << size(r) << "</td><td>" << fmt(r.gpuMs, 2) << "</td><td>" << fmt(r.wallMs, 2) << "</td><td>"
+      << fmt(r.xFlat, 2) << "</td><td>" << fmt(r.normalError.mean) << "</td><td>" << fmt(r.normalError.p95)
+      << "</td><td>" << fmt(r.normalError.max) << "</td><td>" << fmt(r.psnr, 2) << "</td><td>" << fmt(r.ssim, 4)
+      << "</td></tr>";
+  h << "</table><h2>Time against normal error</h2>";
+  std::map<std::string, std::vector<const BenchRow*>> groups;
+  std::vector<std::string> order;
+  for (const BenchRow& r : rows) {
+    const std::string key = r.shape + ", " + r.height + ", " + size(r);
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&r);
+  }
+  for (const std::string& key : order) h << "<div>" << chart(key, groups[key]) << "</div>";
+  h << "<h2>Images and error heat maps</h2><p>Heat map: |luminance difference| to the displaced render, "
+       "black (0) through purple, red and yellow to white (" << kHeatFullScale << "/255 or more).</p>";
+  for (const BenchImage& img : images) {
+    auto color = pngDataUri(dir, img.color);
+    if (!color) return color.error();
+    auto heat = pngDataUri(dir, img.heat);
+    if (!heat) return heat.error();
+    h << "<div class='pair'><h3>" << html(img.label) << "</h3><figure><img src='" << *color << "'><figcaption>image</figcaption>"
+      << "</figure><figure><img src='" << *heat << "'><figcaption>error heat map</figcaption></figure></div>";
+  }
+  h << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+AngleStats normalAngleError(const ImageData& normals, const ImageData& exact) {
+  std::vector<double> angles;
+  const float* a = normals.data<float>();
+  const float* b = exact.data<float>();
+  for (std::size_t i = 0; i < std::size_t(normals.width) * std::size_t(normals.height); ++i) {
+    const float* p = a + i * 4;
+    const float* q = b + i * 4;
+    if (p[3] < 0.5f || q[3] < 0.5f) continue;
+    const double la = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+    const double lb = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]);
+    const double c = (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2]) / (la * lb);
+    angles.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
+  }
+  AngleStats s;
+  s.pixels = long(angles.size());
+  if (angles.empty()) return {0, NAN, NAN, NAN};
+  std::sort(angles.begin(), angles.end());
+  for (double v : angles) s.mean += v;
+  s.mean /= double(angles.size());
+  s.p95 = angles[angles.size() * 95 / 100];
+  s.max = angles.back();
+  return s;
+}
+
+double psnrRgb8(const ImageData& a, const ImageData& b) {
+  double se = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(rgba8(a, x, y)[c]) - double(rgba8(b, x, y)[c]);
+        se += d * d;
+      }
+  const double mse = se / (3.0 * a.width * a.height);
+  return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse);
+}
+
+double ssimLuma8(const ImageData& a, const ImageData& b) {
+  const int w = a.width, h = a.height;
+  const std::vector<double> x = luma(a), y = luma(b);
+  std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    xx[i] = x[i] * x[i];
+    yy[i] = y[i] * y[i];
+    xy[i] = x[i] * y[i];
+  }
+  const auto mx = blur(x, w, h), my = blur(y, w, h), sxx = blur(xx, w, h), syy = blur(yy, w, h), sxy = blur(xy, w, h);
+  const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+  double sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i], cxy = sxy[i] - mx[i] * my[i];
+    sum += (2 * mx[i] * my[i] + c1) * (2 * cxy + c2) /
+           ((mx[i] * mx[i] + my[i] * my[i] + c1) * (vx + vy + c2));
+  }
+  return sum / double(x.size());
+}
+
+ImageData errorHeatMap(const ImageData& a, const ImageData& b) {
+  // A small inferno-like ramp: black, purple, red, yellow, white.
+  static const std::array<std::array<double, 3>, 5> ramp{
+      {{0, 0, 0}, {90, 20, 130}, {220, 50, 40}, {250, 200, 30}, {255, 255, 255}}};
+  ImageData out = ImageData::make(a.width, a.height, 4, PixelType::U8);
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const std::uint8_t *p = rgba8(a, x, y), *q = rgba8(b, x, y);
+      const double d = std::abs((0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]) - (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]));
+      const double t = std::clamp(d / kHeatFullScale, 0.0, 1.0) * 4;
+      const int i = std::min(int(t), 3);
+      const double f = t - i;
+      std::uint8_t* o = out.data<std::uint8_t>() + (std::size_t(y) * std::size_t(a.width) + std::size_t(x)) * 4;
+      for (std::size_t c = 0; c < 3; ++c)
+        o[c] = std::uint8_t(std::lround(ramp[std::size_t(i)][c] * (1 - f) + ramp[std::size_t(i) + 1][c] * f));
+      o[3] = 255;
+    }
+  return out;
+}
+
+Status writeBenchOutputs(const fs::path& dir, const BenchMeta& meta, const std::vector<BenchRow>& rows,
+                         const std::vector<BenchImage>& images) {
+  auto page = htmlDoc(dir, meta, rows, images);
+  if (!page) return page.error();
+  if (Status s = writeAtomic(dir / "results.csv", csv(rows)); !s) return s;
+  if (Status s = writeAtomic(dir / "results.json", jsonDoc(meta, rows)); !s) return s;
+  return writeAtomic(dir / "report.html", *page);
+}
+
+}  // namespace wrinkle::cli

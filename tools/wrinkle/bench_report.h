@@ -1,0 +1,56 @@
+// wrinkle bench, the measuring half that needs no GPU: image metrics (normal angle error, PSNR,
+// SSIM, an error heat map) and the writers of results.csv, results.json and report.html.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "error.h"
+#include "image_data.h"
+
+namespace wrinkle::cli {
+
+/// Angle between two RGBA32F normal AOVs, in degrees, over pixels covered in both (alpha >= 0.5).
+struct AngleStats {
+  long pixels = 0;
+  double mean = 0, p95 = 0, max = 0;
+};
+AngleStats normalAngleError(const ImageData& normals, const ImageData& exact);
+
+/// PSNR in dB over the R, G and B of two RGBA8 images (infinite when they are equal).
+double psnrRgb8(const ImageData& a, const ImageData& b);
+/// Mean SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the
+/// luminance (Rec. 601 weights on the 8-bit sRGB values) of two RGBA8 images.
+double ssimLuma8(const ImageData& a, const ImageData& b);
+/// |luminance difference| per pixel, false coloured (black, purple, red, yellow, white); the scale
+/// saturates at kHeatFullScale levels of 255.
+constexpr double kHeatFullScale = 64.0;
+ImageData errorHeatMap(const ImageData& a, const ImageData& b);
+
+struct BenchRow {
+  std::string method, shape, height, format;  // format "-" for methods without a normal map
+  int width = 0, height_px = 0;
+  double gpuMs = 0, wallMs = 0;  // medians per frame; gpuMs NaN without timestamps
+  double xFlat = 0;              // GPU (or wall) time over flat's in the same scene; NaN without flat
+  AngleStats normalError;
+  double psnr = 0, ssim = 0;
+};
+
+struct BenchMeta {
+  std::string device, lpThreads, command;
+  int warmupFrames = 0, timedFrames = 0;
+};
+
+/// One method's picture for the report: its render and its heat map against the displaced one.
+struct BenchImage {
+  std::string label;
+  ImageData color, heat;
+};
+
+/// Writes results.csv, results.json and report.html into `dir` (each to a temporary name first,
+/// then renamed); the images go into the page as base64 PNG data URIs.
+Status writeBenchOutputs(const std::filesystem::path& dir, const BenchMeta& meta,
+                         const std::vector<BenchRow>& rows, const std::vector<BenchImage>& images);
+
+}  // namespace wrinkle::cli
