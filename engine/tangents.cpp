@@ -31,8 +31,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -131,6 +133,36 @@ Triangle analyzeTriangle(const MeshData& mesh, const std::uint32_t* corner) {
   if (notZero(lengthOt)) tri.dPdv = (sign / lengthOt) * ot;
   if (notZero(lengthOs / absArea) && notZero(lengthOt / absArea)) tri.flags &= ~kGroupWithAny;
   return tri;
+}
+
+// Runs `first` here and `second` on another thread (the machine has two cores; the halves are
+// independent, so the result does not depend on the timing), or both here if no thread starts.
+// An exception from either comes out of this call.
+template <class First, class Second>
+void inParallel(First&& first, Second&& second) {
+  std::exception_ptr error;
+  std::thread thread;
+  try {
+    thread = std::thread([&] {
+      try {
+        second();
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+  } catch (const std::system_error&) {
+    first();
+    second();
+    return;
+  }
+  try {
+    first();
+  } catch (...) {
+    thread.join();
+    throw;
+  }
+  thread.join();
+  if (error) std::rethrow_exception(error);
 }
 
 int cornerOf(const std::uint32_t* corners, std::uint32_t vertex) {
@@ -299,9 +331,8 @@ void TangentGenerator::buildGroups() {
       std::upper_bound(groupFirst_.begin(), groupFirst_.begin() + groups, half) -
       groupFirst_.begin());
   if (groupFaces_.size() >= 60000 && middle > 0 && middle < groups) {
-    std::thread second([&] { evaluateGroups(middle, groups, splitsSecond); });
-    evaluateGroups(0, middle, splits);
-    second.join();
+    inParallel([&] { evaluateGroups(0, middle, splits); },
+               [&] { evaluateGroups(middle, groups, splitsSecond); });
   } else {
     evaluateGroups(0, groups, splits);
   }
@@ -490,9 +521,8 @@ TangentFrames TangentGenerator::run(TangentStats* stats) {
   std::size_t zeroArea = 0;
   if (tris >= 20000) {
     std::size_t zeroSecond = 0;
-    std::thread second([&] { zeroSecond = analyze(middle, tris); });
-    zeroArea = analyze(0, middle);
-    second.join();
+    inParallel([&] { zeroArea = analyze(0, middle); },
+               [&] { zeroSecond = analyze(middle, tris); });
     zeroArea += zeroSecond;
   } else {
     zeroArea = analyze(0, tris);
