@@ -17,6 +17,7 @@ add_library(wrinkle_engine STATIC
   shader_compiler.cpp
   shapes.cpp
   tangents.cpp
+  text_values.cpp
   texture.cpp
   vk_check.cpp
 )

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "error.h"
+#include "text_values.h"
 
 namespace wrinkle::samples {
 
@@ -19,7 +20,7 @@ namespace wrinkle::samples {
 Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string& option,
                                                           const std::string& text);
 /// "1,2,3" -> (1, 2, 3); finite numbers only.
-Result<glm::vec3> parseVec3(const std::string& option, const std::string& text);
+using wrinkle::parseVec3;
 
 /// The bump method names parseBumpMethod() accepts today, in the ladder's order (DESIGN.md):
 /// the panel lists exactly these, so methods that land in the engine appear without a change here.

@@ -15,6 +15,7 @@
 
 #include "bench_report.h"
 #include "commands.h"
+#include "text_values.h"
 #include "context.h"
 #include "procedural_scene.h"
 #include "renderer.h"
@@ -54,17 +55,9 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 Result<Size> parseSize(const std::string& text) {
-  const Error bad{"'" + text + "': expected WIDTHxHEIGHT with positive whole numbers, e.g. 1920x1080"};
-  const std::size_t x = text.find('x');
-  if (x == std::string::npos) return bad;
-  const std::string w = text.substr(0, x), h = text.substr(x + 1);
-  auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 6 && s.find_first_not_of("0123456789") == std::string::npos;
-  };
-  if (!digits(w) || !digits(h)) return bad;
-  const Size s{std::uint32_t(std::stoul(w)), std::uint32_t(std::stoul(h))};
-  if (Status st = checkTargetSize(s.w, s.h); !st) return Error{"'" + text + "': " + st.error().message};
-  return s;
+  auto s = parseImageSize("--sizes", text);
+  if (!s) return s.error();
+  return Size{s->first, s->second};
 }
 
 // Parses a comma-separated list with `parse`, naming the option in any error.

@@ -18,6 +18,7 @@
 #include "procedural_scene.h"
 #include "renderer.h"
 #include "shader_compiler.h"
+#include "text_values.h"
 
 namespace fs = std::filesystem;
 
@@ -29,37 +30,6 @@ double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-// "1024x768" -> (1024, 768); sizes are checked against the engine's limit before allocation.
-Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string& text) {
-  auto bad = Error{"--size '" + text + "': expected WIDTHxHEIGHT with positive whole numbers, e.g. 1024x1024"};
-  auto x = text.find('x');
-  if (x == std::string::npos || x == 0 || x + 1 >= text.size()) return bad;
-  auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos;
-  };
-  std::string w = text.substr(0, x), h = text.substr(x + 1);
-  if (!digits(w) || !digits(h)) {
-    if (w.find_first_not_of("0123456789") == std::string::npos &&
-        h.find_first_not_of("0123456789") == std::string::npos)
-      return Error{"--size '" + text + "' exceeds the limit of " + std::to_string(kMaxTargetSize) +
-                   " pixels per side"};
-    return bad;
-  }
-  auto wv = static_cast<std::uint32_t>(std::stoul(w)), hv = static_cast<std::uint32_t>(std::stoul(h));
-  if (Status s = checkTargetSize(wv, hv); !s) return Error{"--size '" + text + "': " + s.error().message};
-  return std::pair{wv, hv};
-}
-
-Result<glm::vec3> parseVec3(const std::string& option, const std::string& text) {
-  glm::vec3 v;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
-      !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-    return Error{option + " '" + text + "': expected three numbers separated by commas, e.g. 1,2,3"};
-  return v;
-}
-
 // An output path must have the right extension and an existing folder: checked up front, so a
 // bad path costs nothing and leaves nothing behind.
 Status checkOutput(const std::string& option, const fs::path& path, const char* ext) {
@@ -68,12 +38,6 @@ Status checkOutput(const std::string& option, const fs::path& path, const char* 
   fs::path dir = path.parent_path();
   if (!dir.empty() && !fs::is_directory(dir))
     return Error{option + " '" + path.string() + "': folder '" + dir.string() + "' does not exist"};
-  return {};
-}
-
-fs::path defaultCacheDir() {
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "wrinkle";
-  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "wrinkle";
   return {};
 }
 
@@ -118,7 +82,7 @@ int runRender(const RenderArgs& a) {
   if (!method) return fail("--method: " + method.error().message);
   auto heightFn = parseHeightFunction(a.height);
   if (!heightFn) return fail("--height: " + heightFn.error().message);
-  auto size = parseSize(a.size);
+  auto size = parseImageSize("--size", a.size);
   if (!size) return fail(size.error().message);
   if (Status s = checkOutput("--out", a.out, ".png"); !s) return fail(s.error().message);
   if (!a.normalsOut.empty())
@@ -202,7 +166,7 @@ int runRender(const RenderArgs& a) {
   const double contextMs = msSince(t0);
 
   ShaderCompilerOptions compilerOptions;
-  if (!a.noCache) compilerOptions.diskCacheDir = a.cacheDir.empty() ? defaultCacheDir() : fs::path(a.cacheDir);
+  if (!a.noCache) compilerOptions.diskCacheDir = a.cacheDir.empty() ? defaultSpirvCacheDir() : fs::path(a.cacheDir);
   ShaderCompiler compiler(compilerOptions);
 
   auto result = renderOffscreen(**ctx, compiler, sc,
