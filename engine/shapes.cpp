@@ -116,9 +116,11 @@ SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv) {
   return p;
 }
 
-MeshData makePlane(const PlaneDesc& desc, bool withTangents) {
-  const int nu = std::max(desc.segmentsU, 1);
-  const int nv = std::max(desc.segmentsV, 1);
+// A (nu + 1) x (nv + 1) vertex grid over the parameter square, both seams doubled so uv never wraps
+// inside a triangle; texture coordinates are the parameter times uvScale. With u right and v down
+// seen from the front, the quad order of appendQuad is counter-clockwise.
+template <class Evaluate>
+MeshData makeGrid(int nu, int nv, float uvScale, bool withTangents, Evaluate&& evaluate) {
   MeshData mesh;
   const std::size_t vertexCount = std::size_t(nu + 1) * std::size_t(nv + 1);
   mesh.positions.reserve(vertexCount);
@@ -126,12 +128,10 @@ MeshData makePlane(const PlaneDesc& desc, bool withTangents) {
   mesh.uvs.reserve(vertexCount);
   if (withTangents) mesh.tangents.reserve(vertexCount);
   mesh.indices.reserve(std::size_t(nu) * std::size_t(nv) * 6);
-
-  // Positions come from the surface parameter in [0,1]^2; only the texture coordinates repeat.
   for (int j = 0; j <= nv; ++j) {
     for (int i = 0; i <= nu; ++i) {
       const glm::vec2 param(toFloat(i, nu), toFloat(j, nv));
-      appendVertex(mesh, evaluatePlane(desc, param), param * desc.uvScale, withTangents);
+      appendVertex(mesh, evaluate(param), param * uvScale, withTangents);
     }
   }
   const auto index = [nu](int i, int j) { return static_cast<std::uint32_t>(j * (nu + 1) + i); };
@@ -141,6 +141,12 @@ MeshData makePlane(const PlaneDesc& desc, bool withTangents) {
     }
   }
   return mesh;
+}
+
+MeshData makePlane(const PlaneDesc& desc, bool withTangents) {
+  // Positions come from the surface parameter in [0,1]^2; only the texture coordinates repeat.
+  return makeGrid(std::max(desc.segmentsU, 1), std::max(desc.segmentsV, 1), desc.uvScale, withTangents,
+                  [&](glm::vec2 param) { return evaluatePlane(desc, param); });
 }
 
 MeshData makeSphere(const SphereDesc& desc, bool withTangents) {
@@ -195,29 +201,9 @@ MeshData makeSphere(const SphereDesc& desc, bool withTangents) {
 }
 
 MeshData makeTorus(const TorusDesc& desc, bool withTangents) {
-  const int nu = std::max(desc.segmentsU, 3);
-  const int nv = std::max(desc.segmentsV, 3);
-  MeshData mesh;
-  const std::size_t vertexCount = std::size_t(nu + 1) * std::size_t(nv + 1);
-  mesh.positions.reserve(vertexCount);
-  mesh.normals.reserve(vertexCount);
-  mesh.uvs.reserve(vertexCount);
-  if (withTangents) mesh.tangents.reserve(vertexCount);
-  mesh.indices.reserve(std::size_t(nu) * std::size_t(nv) * 6);
-  for (int j = 0; j <= nv; ++j) {
-    for (int i = 0; i <= nu; ++i) {
-      const glm::vec2 uv(toFloat(i, nu), toFloat(j, nv));
-      appendVertex(mesh, evaluateTorus(desc, uv), uv, withTangents);
-    }
-  }
-  // u right and v down seen from outside, as on the plane: the same quad order is CCW there.
-  const auto index = [nu](int i, int j) { return static_cast<std::uint32_t>(j * (nu + 1) + i); };
-  for (int j = 0; j < nv; ++j) {
-    for (int i = 0; i < nu; ++i) {
-      appendQuad(mesh, index(i, j), index(i + 1, j), index(i, j + 1), index(i + 1, j + 1));
-    }
-  }
-  return mesh;
+  // u right and v down seen from outside, as on the plane.
+  return makeGrid(std::max(desc.segmentsU, 3), std::max(desc.segmentsV, 3), 1.0f, withTangents,
+                  [&](glm::vec2 uv) { return evaluateTorus(desc, uv); });
 }
 
 }  // namespace wrinkle
