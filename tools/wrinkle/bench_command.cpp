@@ -33,6 +33,7 @@ struct BenchArgs {
   std::string methods, shapes, heights, sizes, formats;  // empty: the default (or --quick's)
   int frames = 20;
   int warmup = 3;
+  int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
   bool quick = false;
   std::string outDir = "bench-out";
   std::string device;
@@ -212,6 +213,7 @@ int runBench(BenchArgs a) {
         base.shape = shape;
         base.height.function = height;
         base.aspect = float(size.w) / float(size.h);
+        base.displacedSegments = a.displacedSegments;  // the displaced method's mesh (not the image reference's)
         // The references of this scene: the exact normal (on the base mesh and on the displaced
         // one) and the displaced image.
         const std::string where = std::string(shapeName(shape)) + " " + heightFunctionName(height) + " " +
@@ -310,6 +312,10 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--sizes", a->sizes, "Comma-separated resolutions (default 512x512,1024x1024,1920x1080)");
   cmd->add_option("--formats", a->formats, "Normal-map formats for the normal-map methods (default rgb8,rgb16)");
   CLI::Option* frames = cmd->add_option("--frames", a->frames, "Timed frames per case (median)")->capture_default_str();
+  cmd->add_option("--displaced-segments", a->displacedSegments,
+                  "Segments of the displaced method's mesh (the image reference always uses 256)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   CLI::Option* warmup = cmd->add_option("--warmup", a->warmup, "Warm-up frames per case")->capture_default_str();
   cmd->add_flag("--quick", a->quick, "Tiny sweep for CI: each method once, sphere, bumps, 256x256, 3+5 frames");
   cmd->add_option("--out-dir", a->outDir, "Output folder (created; its parent must exist)")->capture_default_str();
