@@ -48,6 +48,11 @@ target_compile_definitions(wrinkle-gpu-tests PRIVATE
 # One process (one instance and device) for all GPU tests: lavapipe start-up is not free.
 add_test(NAME gpu.all COMMAND wrinkle-gpu-tests)
 set_tests_properties(gpu.all PROPERTIES ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};LD_PRELOAD=${WRINKLE_GPU_PRELOAD}")
+if(WRINKLE_SANITIZE)
+  # Under ASan + validation on a CPU rasterizer the GPU suite takes ~25 min (2 cores): past ctest's
+  # default 1500 s.
+  set_tests_properties(gpu.all PROPERTIES TIMEOUT 3600)
+endif()
 
 add_subdirectory(e2e)
 add_subdirectory(window)
