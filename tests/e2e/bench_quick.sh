@@ -14,7 +14,7 @@ start=$(date +%s)
 wrinkle bench --quick --out-dir "$tmp/out"
 echo "bench --quick took $(( $(date +%s) - start )) s"
 out=$tmp/out
-[ "$(ls "$out" | sort | tr '\n' ' ')" = "report.html results.csv results.json " ]
+[ "$(ls "$out" | sort | tr '\n' ' ')" = "chart-sphere-bumps-256x256.svg report.html results.csv results.json " ]
 cat "$out/results.csv"
 num='^-?[0-9]+(\.[0-9]+)?$'
 for m in flat blinn-analytic blinn-height normal-map normal-map-cotangent surface-gradient displaced; do

@@ -220,6 +220,20 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   return s.str();
 }
 
+// One chart per scene (surface, height, size), in the order the rows first name them.
+std::vector<std::pair<std::string, std::string>> charts(const std::vector<BenchRow>& rows) {
+  std::map<std::string, std::vector<const BenchRow*>> groups;
+  std::vector<std::string> order;
+  for (const BenchRow& r : rows) {
+    const std::string key = r.shape + ", " + r.height + ", " + size(r);
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&r);
+  }
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& key : order) out.emplace_back(key, chart(key, groups[key]));
+  return out;
+}
+
 Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::vector<BenchRow>& rows,
                             const std::vector<BenchImage>& images) {
   std::ostringstream h;
@@ -244,14 +258,7 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
       << "</td><td>" << fmt(r.normalError.max) << "</td><td>" << fmt(r.psnr, 2) << "</td><td>" << fmt(r.ssim, 4)
       << "</td></tr>";
   h << "</table><h2>Time against normal error</h2>";
-  std::map<std::string, std::vector<const BenchRow*>> groups;
-  std::vector<std::string> order;
-  for (const BenchRow& r : rows) {
-    const std::string key = r.shape + ", " + r.height + ", " + size(r);
-    if (!groups.count(key)) order.push_back(key);
-    groups[key].push_back(&r);
-  }
-  for (const std::string& key : order) h << "<div>" << chart(key, groups[key]) << "</div>";
+  for (const auto& [key, svg] : charts(rows)) h << "<div>" << svg << "</div>";
   h << "<h2>Images and error heat maps</h2><p>Heat map: |luminance difference| to the displaced render, "
        "black (0) through purple, red and yellow to white (" << kHeatFullScale << "/255 or more).</p>";
   for (const BenchImage& img : images) {
@@ -350,6 +357,13 @@ Status writeBenchOutputs(const fs::path& dir, const BenchMeta& meta, const std::
   if (!page) return page.error();
   if (Status s = writeAtomic(dir / "results.csv", csv(rows)); !s) return s;
   if (Status s = writeAtomic(dir / "results.json", jsonDoc(meta, rows)); !s) return s;
+  // Each chart also as a standalone SVG (chart-sphere-bumps-1920x1080.svg), for the README.
+  for (const auto& [key, svg] : charts(rows)) {
+    std::string name = "chart-";
+    for (char c : key) name += (c == ',' ? '-' : c == ' ' ? '\0' : c);
+    name.erase(std::remove(name.begin(), name.end(), '\0'), name.end());
+    if (Status s = writeAtomic(dir / (name + ".svg"), svg); !s) return s;
+  }
   return writeAtomic(dir / "report.html", *page);
 }
 
