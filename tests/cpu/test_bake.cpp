@@ -10,6 +10,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "temp_dir.h"
 #include <glm/glm.hpp>
 
 #include "bake.h"
@@ -26,24 +28,7 @@ constexpr float kPi = std::numbers::pi_v<float>;
 // |e| = sqrt(3)/255; normalizing moves it by at most |e| more (bake tests in test_height.cpp).
 const float kRgb8Bound = 2.0f * std::sqrt(3.0f) / 255.0f;
 
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("wrinkle-test-bake-" + std::to_string(::getpid()) + "-" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using wrinkle::test::TempDir;
 
 HeightField sampled(const HeightDesc& desc, int size) {
   Result<HeightField> field = sampleHeightField(desc, size);

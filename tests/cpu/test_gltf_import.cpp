@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include "gltf_import.h"
 
 namespace wrinkle {
@@ -34,23 +36,7 @@ bool contains(const std::string& haystack, const std::string& needle) {
 }
 
 // A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("wrinkle-gltf-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using wrinkle::test::TempDir;
 
 Scene loadOrFail(const fs::path& path, GltfLoadReport* report = nullptr,
                  const GltfLoadOptions& options = {}) {
