@@ -27,18 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* pixelTypeName(PixelType type) {
-  switch (type) {
-    case PixelType::U8:
-      return "8-bit";
-    case PixelType::U16:
-      return "16-bit";
-    case PixelType::F32:
-      return "32-bit float";
-  }
-  return "unknown";
-}
-
 std::string lowerExtension(const fs::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -87,6 +75,18 @@ fs::path temporaryName(const fs::path& path) {
 }
 
 }  // namespace
+
+const char* pixelTypeName(PixelType type) {
+  switch (type) {
+    case PixelType::U8:
+      return "8-bit";
+    case PixelType::U16:
+      return "16-bit";
+    case PixelType::F32:
+      return "32-bit float";
+  }
+  return "unknown";
+}
 
 float ImageData::at(int x, int y, int c) const {
   const std::size_t i =

@@ -28,6 +28,9 @@ inline std::size_t pixelTypeSize(PixelType type) {
   return 0;
 }
 
+/// "8-bit", "16-bit" or "32-bit float", for messages.
+const char* pixelTypeName(PixelType type);
+
 /// Tightly packed pixels, row 0 at the top of the image, channels interleaved.
 struct ImageData {
   int width = 0;

@@ -65,7 +65,10 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
   if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
-  for (const auto& d : v.fragmentDefines) v.key += (v.key.empty() ? "" : "+") + d.name;
+  // The key names every define and its value: variants differing only in a value (blinn-height's
+  // filter) must not share a pipeline.
+  for (const auto& d : v.fragmentDefines)
+    v.key += (v.key.empty() ? "" : "+") + d.name + (d.value.empty() ? "" : "=" + d.value);
   if (v.key.empty()) v.key = "flat";
   return v;
 }

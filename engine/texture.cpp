@@ -34,15 +34,6 @@ bool formatInfo(VkFormat format, FormatInfo& out) {
   }
 }
 
-const char* pixelTypeName(PixelType t) {
-  switch (t) {
-    case PixelType::U8: return "8-bit";
-    case PixelType::U16: return "16-bit";
-    case PixelType::F32: return "float";
-  }
-  return "?";
-}
-
 // Texel bytes for `format` from `src`: widens RGB to RGBA (alpha = 1), converts float to half.
 std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
   const std::size_t count = std::size_t(src.width) * src.height;

@@ -64,10 +64,9 @@ int runViewer(const Args& a) {
     return fail("--screenshot needs --frames N (the screenshot is of frame N)");
   if (!a.screenshot.empty() && std::filesystem::path(a.screenshot).extension() != ".png")
     return fail("--screenshot '" + a.screenshot + "': the file name must end in .png");
-  o.scene.source =
-      *shape == ShapeKind::Plane ? SceneSettings::Source::Plane : SceneSettings::Source::Sphere;
+  o.scene.shape = *shape;
   if (!a.gltf.empty()) {
-    o.scene.source = SceneSettings::Source::Gltf;
+    o.scene.showGltf = true;
     o.scene.gltfPath = a.gltf;
   }
   o.scene.method = a.method;
@@ -150,10 +149,10 @@ int main(int argc, char** argv) {
       "H to hide the panel, P or F12 for a screenshot."};
   Args a;
   app.add_option("gltf", a.gltf, "glTF scene file to show (or drop one on the window)");
-  app.add_option("--shape", a.shape, "Procedural shape: plane or sphere")->capture_default_str();
+  app.add_option("--shape", a.shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
   app.add_option("--method", a.method, "Bump method (as `wrinkle render --method`)")
       ->capture_default_str();
-  app.add_option("--height", a.height, "Height function baked into the normal map: sines or bumps")
+  app.add_option("--height", a.height, "Height function: sines, bumps or bricks")
       ->capture_default_str();
   app.add_option("--amplitude", a.amplitude, "Height amplitude, in surface units")
       ->capture_default_str();

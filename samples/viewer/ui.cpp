@@ -15,19 +15,22 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
   ImGui::SetNextWindowSize(ImVec2(390, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("wrinkle");
 
-  int source = static_cast<int>(s.source);
-  const char* sources[] = {"plane", "sphere", "glTF file"};
-  const int sourceCount = s.gltfPath.empty() ? 2 : 3;
-  if (ImGui::Combo("scene", &source, sources, sourceCount))
-    s.source = static_cast<SceneSettings::Source>(source);
-  if (s.source == SceneSettings::Source::Gltf) {
+  // Entries 0-2 are the procedural shapes in ShapeKind's order, the last one the glTF file.
+  const char* sources[] = {"plane", "sphere", "torus", "glTF file"};
+  const int gltfEntry = 3;
+  int source = s.showGltf ? gltfEntry : static_cast<int>(s.shape);
+  if (ImGui::Combo("scene", &source, sources, s.gltfPath.empty() ? gltfEntry : gltfEntry + 1)) {
+    s.showGltf = source == gltfEntry;
+    if (!s.showGltf) s.shape = static_cast<ShapeKind>(source);
+  }
+  if (s.showGltf) {
     ImGui::TextWrapped("%s", s.gltfPath.c_str());
   } else if (s.gltfPath.empty()) {
     ImGui::TextDisabled("drop a .gltf/.glb on the window%s",
                         info.gltfAvailable ? "" : " (glTF import not available yet)");
   }
 
-  if (s.source != SceneSettings::Source::Gltf) {
+  if (!s.showGltf) {
     if (ImGui::BeginCombo("method", s.method.c_str())) {
       for (const std::string& m : info.methods)
         if (ImGui::Selectable(m.c_str(), m == s.method)) s.method = m;

@@ -104,9 +104,7 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
 Camera Viewer::currentCamera(float aspect) const {
   if (camera_.explicitEye)
     return perspectiveCamera(camera_.eye, camera_.target, camera_.fov, aspect);
-  if (built_.source == SceneSettings::Source::Plane) return defaultCamera(ShapeKind::Plane, aspect);
-  if (built_.source == SceneSettings::Source::Sphere)
-    return defaultCamera(ShapeKind::Sphere, aspect);
+  if (!built_.showGltf) return defaultCamera(built_.shape, aspect);
   return scene_ ? scene_->camera : defaultCamera(ShapeKind::Sphere, aspect);
 }
 
@@ -115,7 +113,7 @@ Status Viewer::rebuildScene() {
   const VkExtent2D size = presenter_.framebufferSize();
   const float aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
   Result<Scene> scene = Error{""};
-  if (s.source == SceneSettings::Source::Gltf) {
+  if (s.showGltf) {
 #ifdef WRINKLE_HAVE_GLTF
     scene = loadGltf(s.gltfPath, {.aspect = aspect});
 #else
@@ -125,7 +123,7 @@ Status Viewer::rebuildScene() {
     auto method = parseBumpMethod(s.method);
     if (!method) return method.error();
     ProceduralSceneDesc desc;
-    desc.shape = s.source == SceneSettings::Source::Plane ? ShapeKind::Plane : ShapeKind::Sphere;
+    desc.shape = s.shape;
     desc.method = *method;
     desc.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
     desc.normalMapFormat = s.normalMapFormat;
@@ -144,7 +142,7 @@ Status Viewer::rebuildScene() {
   gpuScene_ = std::move(*gs);
   built_ = s;
   if (firstScene) light_ = options_.light.value_or(scene_->light.position);
-  if (s.source == SceneSettings::Source::Gltf && !camera_.explicitEye) {
+  if (s.showGltf && !camera_.explicitEye) {
     // Orbit around a point in front of the file's camera, as far away as the camera's origin.
     const glm::mat4 world = glm::inverse(scene_->camera.view);
     camera_.eye = glm::vec3(world[3]);
@@ -249,7 +247,7 @@ void Viewer::onKey(int key, int action) {
 }
 
 void Viewer::onDrop(const std::string& path) {
-  options_.scene.source = SceneSettings::Source::Gltf;
+  options_.scene.showGltf = true;
   options_.scene.gltfPath = path;
 }
 
@@ -281,11 +279,11 @@ void Viewer::runScript() {
 }
 
 int Viewer::run() {
-  if (Status s = rebuildScene(); !s && options_.scene.source == SceneSettings::Source::Gltf) {
-    // A file that cannot be shown is reported in the panel; the viewer starts on the sphere.
+  if (Status s = rebuildScene(); !s && options_.scene.showGltf) {
+    // A file that cannot be shown is reported in the panel; the viewer starts on the procedural shape.
     info_.message = s.error().message;
     std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
-    options_.scene.source = SceneSettings::Source::Sphere;
+    options_.scene.showGltf = false;
   }
   if (!scene_) {
     if (Status s = rebuildScene(); !s) {

@@ -24,8 +24,8 @@ namespace wrinkle::samples {
 
 /// What the panel edits; a change rebuilds the GpuScene.
 struct SceneSettings {
-  enum class Source { Plane, Sphere, Gltf };
-  Source source = Source::Sphere;
+  ShapeKind shape = ShapeKind::Sphere;  // the procedural scene, when no glTF file is shown
+  bool showGltf = false;
   std::string gltfPath;
   std::string method = "normal-map";
   HeightFunction height = HeightFunction::Bumps;

@@ -217,7 +217,9 @@ TEST_F(BumpMethods, BlinnHeightWithCentralDifferencesIsCloseToBlinnAnalytic) {
     std::printf("sphere, sines, 1024^2 height, %s differences vs blinn-analytic: mean %.3f p95 %.3f max %.3f deg\n",
                 heightFilterName(f), s.mean, s.p95, s.max);
     EXPECT_GT(s.pixels, kSize * kSize / 4);
-    if (f == HeightFilter::Central) EXPECT_LE(s.mean, 0.5);
+    if (f == HeightFilter::Central) {
+      EXPECT_LE(s.mean, 0.5);
+    }
   }
 }
 

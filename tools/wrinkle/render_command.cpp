@@ -223,7 +223,7 @@ Command addRenderCommand(CLI::App& app) {
   render->add_option("--scene", a->scene, "glTF 2.0 scene (.gltf or .glb) instead of a procedural shape");
   CLI::Option* methodOption =
       render->add_option("--method", a->method, "Bump method: flat, normal-map, blinn-analytic, or exact (the ground truth)")->capture_default_str();
-  render->add_option("--height", a->height, "Height function baked into the normal map: sines or bumps")
+  render->add_option("--height", a->height, "Height function: sines, bumps or bricks")
       ->capture_default_str();
   render->add_option("--amplitude", a->amplitude, "Height amplitude, in surface units")->capture_default_str();
   render->add_option("--frequency", a->frequency, "Height features per unit of UV")->capture_default_str();
