@@ -115,18 +115,22 @@ std::uint16_t encodeUnorm(float component, float maxValue) {
 
 template <class T>
 void storeTexel(ImageData& image, int x, int y, glm::u16vec3 rgb, std::uint16_t alpha) {
-  T* texel = image.data<T>() + (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 4;
+  const auto channels = static_cast<std::size_t>(image.channels);
+  T* texel = image.data<T>() + (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * channels;
   texel[0] = static_cast<T>(rgb.r);
   texel[1] = static_cast<T>(rgb.g);
+  if (channels == 2) return;  // RG: x, y only
   texel[2] = static_cast<T>(rgb.b);
   texel[3] = static_cast<T>(alpha);
 }
 
-// Shared by both bakes: four channels, alpha at the format's maximum, rgb from rgbAt(x, y).
+// Shared by both bakes: four channels with alpha at the format's maximum (two for RG8: x, y),
+// rgb from rgbAt(x, y).
 template <class F>
 ImageData fillNormalMap(int width, int height, NormalMapFormat format, F&& rgbAt) {
-  const bool eight = format == NormalMapFormat::Rgb8;
-  ImageData image = ImageData::make(width, height, 4, eight ? PixelType::U8 : PixelType::U16);
+  const bool eight = format != NormalMapFormat::Rgb16;
+  ImageData image = ImageData::make(width, height, format == NormalMapFormat::Rg8 ? 2 : 4,
+                                    eight ? PixelType::U8 : PixelType::U16);
   const std::uint16_t alpha = eight ? 255 : 65535;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
@@ -179,6 +183,31 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
       return evaluateBricks(a, f, uv.x, uv.y);
   }
   return {};
+}
+
+Result<NormalMapFormat> parseNormalMapFormat(std::string_view name) {
+  if (name == "rgb8") return NormalMapFormat::Rgb8;
+  if (name == "rg8") return NormalMapFormat::Rg8;
+  if (name == "rgb16") return NormalMapFormat::Rgb16;
+  return Error{"unknown normal-map format '" + std::string(name) + "' (choose rgb8, rg8 or rgb16)"};
+}
+
+const char* normalMapFormatName(NormalMapFormat format) {
+  switch (format) {
+    case NormalMapFormat::Rgb8: return "rgb8";
+    case NormalMapFormat::Rg8: return "rg8";
+    case NormalMapFormat::Rgb16: return "rgb16";
+  }
+  return "?";
+}
+
+VkFormat normalMapVkFormat(NormalMapFormat format) {
+  switch (format) {
+    case NormalMapFormat::Rgb8: return VK_FORMAT_R8G8B8A8_UNORM;
+    case NormalMapFormat::Rg8: return VK_FORMAT_R8G8_UNORM;
+    case NormalMapFormat::Rgb16: return VK_FORMAT_R16G16B16A16_UNORM;
+  }
+  return VK_FORMAT_UNDEFINED;
 }
 
 glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize) {

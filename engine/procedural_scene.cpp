@@ -105,6 +105,8 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   obj.material.height = desc.height;
   obj.material.method = desc.method;
   obj.material.heightFilter = desc.heightFilter;
+  obj.material.bumpSampling = desc.bumpSampling;
+  obj.material.precision = desc.precision;
   if (displaced) displace(obj.mesh, desc.height, surface);
   if (req.heightMap)
     obj.material.heightMap = std::make_shared<ImageData>(
@@ -124,9 +126,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
     } else {
       obj.material.normalMap = std::make_shared<ImageData>(bakeNormalMap(
           desc.height, desc.normalMapSize, desc.normalMapSize, uSize, vSize, desc.normalMapFormat));
-      obj.material.normalMapFormat = desc.normalMapFormat == NormalMapFormat::Rgb8
-                                         ? VK_FORMAT_R8G8B8A8_UNORM
-                                         : VK_FORMAT_R16G16B16A16_UNORM;
+      obj.material.normalMapFormat = normalMapVkFormat(desc.normalMapFormat);
     }
   }
   scene.objects.push_back(std::move(obj));

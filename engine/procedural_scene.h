@@ -31,6 +31,8 @@ struct ProceduralSceneDesc {
   int displacedSegments = 256;
   bool displaceMesh = false;  // displace the mesh whatever the method (the exact normal of it)
   HeightFilter heightFilter = HeightFilter::Central;
+  TextureSampling bumpSampling = TextureSampling::Trilinear;
+  ShadingPrecision precision = ShadingPrecision::Fp32;
   TorusDesc torus{.majorRadius = 1.0f, .minorRadius = 0.4f, .segmentsU = 128, .segmentsV = 64};
 };
 

@@ -61,6 +61,9 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
   if (req.method == BumpMethod::SurfaceGradient)
     v.fragmentDefines.push_back({"WRINKLE_METHOD_SURFACE_GRADIENT", ""});
   if (req.heightMap) v.fragmentDefines.push_back({"WRINKLE_HEIGHT_MAP", ""});
+  if (req.normalMapTwoChannel) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP_RG", ""});
+  if (req.bumpSampling != TextureSampling::Trilinear) v.fragmentDefines.push_back({"WRINKLE_SAMPLE_LEVEL0", ""});
+  if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
   if (flipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
@@ -98,6 +101,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     Variant variant = variantFor(req, normalAov, m.heightFilter, m.debugFlipScreenY);
     const std::string where = "object '" + obj.name + "'";
     if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
+    if (req.fp16 && !ctx.capabilities().shaderFloat16)
+      return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
+                   "' lacks"};
     if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
       return Error{where + ": the material needs tangents but the mesh has none"};
     if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
@@ -158,12 +164,19 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.tangents) d.streams.push_back(upload.buffer(bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
     d.indices = upload.buffer(bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
     d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
+    // Level0 and Nearest read the top level only: no mips; Nearest filters nothing.
+    SamplerDesc bumpSampler = m.normalSampler;
+    if (req.bumpSampling == TextureSampling::Nearest) {
+      bumpSampler.magFilter = bumpSampler.minFilter = VK_FILTER_NEAREST;
+      bumpSampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    }
+    const bool bumpMips = req.bumpSampling == TextureSampling::Trilinear;
     if (req.normalMap) {
       auto tex = Texture::create(upload, ctx, *m.normalMap,
                                  {.format = m.normalMapFormat,
-                                  .mipmaps = m.normalMipmaps,
+                                  .mipmaps = m.normalMipmaps && bumpMips,
                                   .mipFilter = MipFilter::NormalMap,
-                                  .sampler = m.normalSampler,
+                                  .sampler = bumpSampler,
                                   .name = obj.name + ".normalMap"});
       if (!tex) return tex.error();
       d.normalMap = std::move(*tex);
@@ -173,7 +186,8 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
       const ImageData& img = *m.heightMap;
       auto tex = Texture::create(upload, ctx, img,
                                  {.format = img.type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
-                                  .sampler = m.normalSampler,
+                                  .mipmaps = bumpMips,
+                                  .sampler = bumpSampler,
                                   .name = obj.name + ".heightMap"});
       if (!tex) return tex.error();
       d.heightMap = std::move(*tex);

@@ -36,7 +36,8 @@ Result<HeightFilter> parseHeightFilter(std::string_view name) {
   if (name == "forward") return HeightFilter::Forward;
   if (name == "central") return HeightFilter::Central;
   if (name == "sobel") return HeightFilter::Sobel;
-  return Error{"unknown height filter '" + std::string(name) + "' (choose forward, central or sobel)"};
+  if (name == "gather") return HeightFilter::Gather;
+  return Error{"unknown height filter '" + std::string(name) + "' (choose forward, central, sobel or gather)"};
 }
 
 const char* heightFilterName(HeightFilter filter) {
@@ -44,8 +45,35 @@ const char* heightFilterName(HeightFilter filter) {
     case HeightFilter::Forward: return "forward";
     case HeightFilter::Central: return "central";
     case HeightFilter::Sobel: return "sobel";
+    case HeightFilter::Gather: return "gather";
   }
   return "?";
+}
+
+Result<TextureSampling> parseTextureSampling(std::string_view name) {
+  if (name == "trilinear") return TextureSampling::Trilinear;
+  if (name == "level0") return TextureSampling::Level0;
+  if (name == "nearest") return TextureSampling::Nearest;
+  return Error{"unknown texture sampling '" + std::string(name) + "' (choose trilinear, level0 or nearest)"};
+}
+
+const char* textureSamplingName(TextureSampling sampling) {
+  switch (sampling) {
+    case TextureSampling::Trilinear: return "trilinear";
+    case TextureSampling::Level0: return "level0";
+    case TextureSampling::Nearest: return "nearest";
+  }
+  return "?";
+}
+
+Result<ShadingPrecision> parseShadingPrecision(std::string_view name) {
+  if (name == "fp32") return ShadingPrecision::Fp32;
+  if (name == "fp16") return ShadingPrecision::Fp16;
+  return Error{"unknown precision '" + std::string(name) + "' (choose fp32 or fp16)"};
+}
+
+const char* shadingPrecisionName(ShadingPrecision precision) {
+  return precision == ShadingPrecision::Fp16 ? "fp16" : "fp32";
 }
 
 Camera perspectiveCamera(glm::vec3 eye, glm::vec3 target, float fovYDegrees, float aspect,
@@ -92,6 +120,9 @@ DrawRequirements requirementsOf(const Material& material) {
     r.baseColorTexture = true;
   }
   r.doubleSided = material.doubleSided;
+  r.normalMapTwoChannel = r.normalMap && material.normalMapFormat == VK_FORMAT_R8G8_UNORM;
+  if (r.normalMap || r.heightMap) r.bumpSampling = material.bumpSampling;
+  r.fp16 = material.precision == ShadingPrecision::Fp16;
   return r;
 }
 

@@ -30,8 +30,9 @@ enum class BumpMethod {
   Exact,          // not a bump method: the exact normal of f + phi n, the ground truth
 };
 
-/// Finite differences of blinn-height, on the texel grid: forward (3 taps), central (4), Sobel (9).
-enum class HeightFilter { Forward, Central, Sobel };
+/// Finite differences of blinn-height, on the texel grid: forward (3 taps), central (4), Sobel (9),
+/// or gather: the exact derivative of the bilinear interpolant from one textureGather (4 texels).
+enum class HeightFilter { Forward, Central, Sobel, Gather };
 Result<HeightFilter> parseHeightFilter(std::string_view name);
 const char* heightFilterName(HeightFilter filter);
 
@@ -41,6 +42,24 @@ struct AnalyticSurface {
   enum Kind { None, Plane, Sphere, Torus } kind = None;
   glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius
 };
+
+/// How the bump texture (normal map or height map) is sampled: the cost side of the study.
+///   Trilinear: texture() with implicit LOD, mips, linear filtering (the default; correct at any
+///     scale).
+///   Level0: textureLod(..., 0.0), bilinear on the top level only. The same result as Trilinear
+///     wherever the map is magnified (LOD < 0), without the per-pixel LOD; aliases where minified.
+///   Nearest: level 0, nearest texel (no filtering at all).
+enum class TextureSampling { Trilinear, Level0, Nearest };
+Result<TextureSampling> parseTextureSampling(std::string_view name);
+const char* textureSamplingName(TextureSampling sampling);
+
+/// The arithmetic precision of the shading stage: the normal's construction from its inputs
+/// (decode, frame, Blinn's N + D, the derivative frames) and Phong. Fp16 uses float16_t
+/// (shaderFloat16); the inputs (interpolated varyings, texels, the analytic height and surface,
+/// whose phase arguments reach 100 radians) stay fp32.
+enum class ShadingPrecision { Fp32, Fp16 };
+Result<ShadingPrecision> parseShadingPrecision(std::string_view name);
+const char* shadingPrecisionName(ShadingPrecision precision);
 
 Result<BumpMethod> parseBumpMethod(std::string_view name);
 const char* bumpMethodName(BumpMethod method);
@@ -67,7 +86,11 @@ struct Material {
   float heightScale = 1.0f;
   float heightOffset = 0.0f;
   HeightFilter heightFilter = HeightFilter::Central;
-  // Normal map (BumpMethod::NormalMap only).
+  // The bump texture's sampling (normal map or height map) and the shading precision.
+  TextureSampling bumpSampling = TextureSampling::Trilinear;
+  ShadingPrecision precision = ShadingPrecision::Fp32;
+  // Normal map (the normal-map methods). VK_FORMAT_R8G8_UNORM holds x, y only: z is rebuilt as
+  // sqrt(1 - x^2 - y^2) in the shader.
   std::shared_ptr<const ImageData> normalMap;
   VkFormat normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
   float normalScale = 1.0f;  // glTF normalTexture.scale
@@ -120,6 +143,9 @@ struct DrawRequirements {
   bool doubleSided = false;
   bool analyticSurface = false;  // the shader evaluates the surface (and maybe the height) at uv
   bool heightMap = false;
+  bool normalMapTwoChannel = false;  // RG normal map: z rebuilt
+  TextureSampling bumpSampling = TextureSampling::Trilinear;  // only with a bump texture
+  bool fp16 = false;
   BumpMethod method = BumpMethod::Flat;
 };
 

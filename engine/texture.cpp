@@ -213,6 +213,22 @@ Level downsample(const Level& src, int channels, MipFilter filter) {
       const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
       const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
       float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
+      if (filter == MipFilter::NormalMap && channels == 2) {
+        // Two-channel normal maps hold x, y of a unit normal with z >= 0: rebuild each z, average
+        // the full vectors, renormalize and keep x, y (the shader rebuilds z the same way).
+        glm::vec3 sum(0.0f);
+        for (auto sy : ys)
+          for (auto sx : xs) {
+            const float* t = &src.texels[(std::size_t(sy) * src.width + sx) * 2];
+            const glm::vec2 xy(2 * t[0] - 1, 2 * t[1] - 1);
+            sum += glm::vec3(xy, std::sqrt(std::max(0.0f, 1.0f - glm::dot(xy, xy))));
+          }
+        const float len = glm::length(sum);
+        const glm::vec3 n = len > 0.0f ? sum / len : glm::vec3(0, 0, 1);
+        out[0] = 0.5f * n.x + 0.5f;
+        out[1] = 0.5f * n.y + 0.5f;
+        continue;
+      }
       for (int c = 0; c < channels; ++c) {
         float sum = 0;
         for (auto sy : ys)

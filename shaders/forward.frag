@@ -1,4 +1,7 @@
 #version 460
+#ifdef WRINKLE_FP16
+#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require
+#endif
 // Fragment stage of the forward pass: shading normal by the variant's bump method, then Phong.
 // Defines (set by the engine from what the material needs): WRINKLE_UVS, WRINKLE_TANGENTS,
 // WRINKLE_NORMAL_MAP (the texture) with WRINKLE_METHOD_NORMAL_MAP (vertex frame, needs tangents) or
@@ -6,8 +9,10 @@
 // with WRINKLE_METHOD_BLINN_HEIGHT (= filter: 0 forward, 1 central, 2 Sobel) or
 // WRINKLE_METHOD_SURFACE_GRADIENT; WRINKLE_METHOD_BLINN_ANALYTIC and WRINKLE_METHOD_EXACT (need UVs);
 // WRINKLE_BASE_COLOR_TEXTURE (needs UVs),
-// WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV.
+// WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV; WRINKLE_NORMAL_MAP_RG (two-channel map, z rebuilt),
+// WRINKLE_SAMPLE_LEVEL0 (the bump texture read at LOD 0), WRINKLE_FP16 (precision.glsl).
 #include "wrinkle_shared.h"
+#include "precision.glsl"
 #include "lighting.glsl"
 #include "tangent_frame.glsl"
 #ifdef WRINKLE_NORMAL_MAP
@@ -27,8 +32,23 @@ layout(push_constant, std430) uniform Push { DrawConstants draw; };
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_FRAME, std140) uniform Frame {
   FrameUniforms frame;
 };
+// The bump texture's sampling: implicit LOD (trilinear), or the top level only.
+#ifdef WRINKLE_SAMPLE_LEVEL0
+#define sampleBump(s, uv) textureLod(s, uv, 0.0)
+#else
+#define sampleBump(s, uv) texture(s, uv)
+#endif
 #ifdef WRINKLE_NORMAL_MAP
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_NORMAL_MAP) uniform sampler2D normalMap;
+// The tangent-space normal at uv; false where the texel holds no direction.
+bool normalMapAt(vec2 uv, out real3 n) {
+#ifdef WRINKLE_NORMAL_MAP_RG
+  n = decodeTangentNormalRg(sampleBump(normalMap, uv).rg, frame.options.y);
+  return true;
+#else
+  return decodeTangentNormal(sampleBump(normalMap, uv).rgb, frame.options.y, n);
+#endif
+}
 #endif
 #ifdef WRINKLE_HEIGHT_MAP
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_HEIGHT_MAP) uniform sampler2D heightMap;
@@ -53,25 +73,27 @@ layout(location = 1) out vec4 outNormal;
 #endif
 
 void main() {
-  vec3 V = safeNormalize(-vPositionView, vec3(0.0, 0.0, 1.0));
+  // Shading runs in `real` (precision.glsl): float, or float16_t in fp16 variants.
+  real3 V = safeNormalize(real3(-vPositionView), real3(0.0, 0.0, 1.0));
   // The geometric (interpolated vertex) normal; if interpolation cancelled it, face the viewer.
-  vec3 N = safeNormalize(vNormalView, V);
+  real3 N = safeNormalize(real3(vNormalView), V);
 
 #ifdef WRINKLE_METHOD_NORMAL_MAP
-  mat3 TBN = tangentFrame(vNormalView, vTangentView, V);
-  vec3 nTangent;
-  if (decodeTangentNormal(texture(normalMap, vUv).rgb, frame.options.y, nTangent))
-    N = normalize(TBN * nTangent);
+  real3x3 TBN = tangentFrame(vNormalView, vTangentView, V);
+  real3 nTangent;
+  if (normalMapAt(vUv, nTangent)) N = normalize(TBN * nTangent);
 #endif
 
 #ifdef WRINKLE_METHOD_NORMAL_MAP_COTANGENT
-  mat3 frameFromDerivatives = cotangentFrame(N, vPositionView, vUv);
-  vec3 nCotangent;
-  if (decodeTangentNormal(texture(normalMap, vUv).rgb, frame.options.y, nCotangent))
-    N = safeNormalize(frameFromDerivatives * nCotangent, N);
+  // Screen-space derivatives in float; the frame is applied in the variant's precision.
+  real3x3 frameFromDerivatives = real3x3(cotangentFrame(vec3(N), vPositionView, vUv));
+  real3 nCotangent;
+  if (normalMapAt(vUv, nCotangent)) N = safeNormalize(frameFromDerivatives * nCotangent, N);
 #endif
 #ifdef WRINKLE_METHOD_SURFACE_GRADIENT
-  N = safeNormalize(surfaceGradientNormal(N, vPositionView, heightAt(vUv)), N);
+  // Normalized in float: the unnormalized result scales with |dp/dx|^2 (about 1e-9 at 1080p),
+  // under fp16's smallest subnormal (6e-8), so converting it first would flush it to zero.
+  N = real3(safeNormalize(surfaceGradientNormal(vec3(N), vPositionView, heightAt(vUv)), vec3(N)));
 #endif
 
 #ifdef WRINKLE_OBJECT_SPACE_BUMP
@@ -82,15 +104,15 @@ void main() {
   vec3 h = evaluateHeight(int(frame.height.x), vUv, frame.height.y, frame.height.z);
 #endif
 #ifdef WRINKLE_METHOD_EXACT
-  vec3 nObject = exactDisplacedNormal(surface, h);
+  vec3 nObject = exactDisplacedNormal(surface, h);  // the ground truth: always float
 #else
-  vec3 nObject = blinnNormal(surface, h);
+  real3 nObject = blinnNormal(surface, h);
 #endif
   // Object to eye space by the inverse transpose; where the surface degenerates (a pole, where
   // f_u = 0), keep the interpolated normal.
-  mat3 normalFromModel = mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz,
-                              draw.normalFromModel2.xyz);
-  N = safeNormalize(normalFromModel * nObject, N);
+  real3x3 normalFromModel = real3x3(mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz,
+                                         draw.normalFromModel2.xyz));
+  N = safeNormalize(normalFromModel * real3(nObject), N);
 #endif
 
 #ifdef WRINKLE_DOUBLE_SIDED
@@ -107,10 +129,10 @@ void main() {
 
   vec3 L = frame.lightPositionView.w > 0.5 ? normalize(frame.lightPositionView.xyz - vPositionView)
                                            : normalize(frame.lightPositionView.xyz);
-  vec3 color = phongLighting(N, V, L, baseColor, frame.ambientColor.rgb,
-                             frame.lightColor.rgb, frame.phong, frame.options.x > 0.5);
-  outColor = vec4(color, 1.0);
+  real3 color = phongLighting(N, V, real3(L), real3(baseColor), real3(frame.ambientColor.rgb),
+                              real3(frame.lightColor.rgb), real4(frame.phong), frame.options.x > 0.5);
+  outColor = vec4(vec3(color), 1.0);
 #ifdef WRINKLE_NORMAL_AOV
-  outNormal = vec4(N, 1.0);
+  outNormal = vec4(vec3(N), 1.0);
 #endif
 }

@@ -23,6 +23,7 @@ add_executable(wrinkle-cpu-tests
   cpu/test_gltf_import.cpp
   cpu/test_tangents.cpp
   cpu/test_bake.cpp
+  cpu/test_scene.cpp
 )
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE

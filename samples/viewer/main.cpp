@@ -52,8 +52,8 @@ int runViewer(const Args& a) {
     return fail("--method: " + parseBumpMethod(a.method).error().message);
   auto height = parseHeightFunction(a.height);
   if (!height) return fail("--height: " + height.error().message);
-  if (a.normalMapFormat != "rgb8" && a.normalMapFormat != "rgb16")
-    return fail("--normal-map-format '" + a.normalMapFormat + "': choose rgb8 or rgb16");
+  auto normalMapFormat = parseNormalMapFormat(a.normalMapFormat);
+  if (!normalMapFormat) return fail("--normal-map-format: " + normalMapFormat.error().message);
   if (!std::isfinite(a.amplitude) || !std::isfinite(a.frequency) || a.frequency <= 0)
     return fail("--amplitude and --frequency must be finite, --frequency above 0");
   if (!(a.fov > 1.0f && a.fov < 179.0f)) return fail("--fov must be between 1 and 179 degrees");
@@ -73,8 +73,7 @@ int runViewer(const Args& a) {
   o.scene.height = *height;
   o.scene.amplitude = a.amplitude;
   o.scene.frequency = a.frequency;
-  o.scene.normalMapFormat =
-      a.normalMapFormat == "rgb16" ? NormalMapFormat::Rgb16 : NormalMapFormat::Rgb8;
+  o.scene.normalMapFormat = *normalMapFormat;
   for (auto [opt, text, dst] :
        {std::tuple{"--eye", &a.eye, &o.eye}, std::tuple{"--target", &a.target, &o.target},
         std::tuple{"--light", &a.light, &o.light}}) {
@@ -158,7 +157,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--frequency", a.frequency, "Height features per unit of UV")
       ->capture_default_str();
-  app.add_option("--normal-map-format", a.normalMapFormat, "Baked normal map format: rgb8 or rgb16")
+  app.add_option("--normal-map-format", a.normalMapFormat, "Baked normal map format: rgb8, rg8 or rgb16")
       ->capture_default_str();
   app.add_option("--size", a.size, "Initial window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option("--eye", a.eye, "Camera position x,y,z (world)");

@@ -42,8 +42,8 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
     ImGui::SliderFloat("amplitude", &s.amplitude, 0.0f, 0.1f, "%.4f");
     ImGui::SliderFloat("frequency", &s.frequency, 1.0f, 32.0f, "%.1f");
     int format = static_cast<int>(s.normalMapFormat);
-    const char* formats[] = {"rgb8", "rgb16"};
-    if (ImGui::Combo("normal map", &format, formats, 2))
+    const char* formats[] = {"rgb8", "rgb16", "rg8"};  // NormalMapFormat's order
+    if (ImGui::Combo("normal map", &format, formats, 3))
       s.normalMapFormat = static_cast<NormalMapFormat>(format);
   }
   ImGui::DragFloat3("light", &light.x, 0.05f);

@@ -3,14 +3,17 @@
 #ifndef WRINKLE_BUMP_ANALYTIC_GLSL
 #define WRINKLE_BUMP_ANALYTIC_GLSL
 
+#include "precision.glsl"
 #include "surfaces.glsl"
 
 // Blinn 1978: N~ = N + D with N = f_v x f_u and D = phi_u (f_v x n) + phi_v (n x f_u) (wrinkle's
 // orientation, v downward). It drops the phi n_u, phi n_v terms of the exact tangents, so it is exact
 // on a plane and its error grows with phi times the curvature. h = (phi, phi_u, phi_v).
-vec3 blinnNormal(Surface s, vec3 h) {
-  vec3 N = cross(s.fv, s.fu);
-  vec3 D = h.y * cross(s.fv, s.n) + h.z * cross(s.n, s.fu);
+// In the variant's precision: the surface and the height arrive as float.
+real3 blinnNormal(Surface s, vec3 h) {
+  real3 fu = real3(s.fu), fv = real3(s.fv), n = real3(s.n);
+  real3 N = cross(fv, fu);
+  real3 D = real(h.y) * cross(fv, n) + real(h.z) * cross(n, fu);
   return N + D;
 }
 

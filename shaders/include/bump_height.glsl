@@ -1,24 +1,41 @@
 // Bumps from a height texture: Blinn's derivatives by finite differences on the texel grid, and
 // Mikkelsen's surface gradient from screen-space derivatives. Include after declaring `frame`
-// (FrameUniforms) and `heightMap` (sampler2D): phi = frame.heightMap.y + frame.heightMap.x * t.
+// (FrameUniforms), `heightMap` (sampler2D) and sampleBump() (forward.frag: the variant's
+// sampling): phi = frame.heightMap.y + frame.heightMap.x * t.
 #ifndef WRINKLE_BUMP_HEIGHT_GLSL
 #define WRINKLE_BUMP_HEIGHT_GLSL
 
-float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * texture(heightMap, uv).r; }
+float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleBump(heightMap, uv).r; }
 
 #ifdef WRINKLE_METHOD_BLINN_HEIGHT
 // (phi, phi_u, phi_v) in uv units: forward differences (3 taps, biased by half a texel), central
-// (4 taps), or Sobel (9 taps, smoothed across the difference direction). The chain rule through the
+// (4 taps; phi itself is a fifth, which Blinn's N + D does not read and the compiler drops), Sobel
+// (8 taps, smoothed across the difference direction), or gather (one textureGather: the exact
+// derivative of the bilinear interpolant of the 2x2 texels around uv). The chain rule through the
 // uv scale is the division by the texel size in uv.
 vec3 heightWithGradient(vec2 uv) {
   vec2 t = frame.heightMap.zw;
+#if WRINKLE_METHOD_BLINN_HEIGHT != 3
   float h = heightAt(uv);
+#endif
 #if WRINKLE_METHOD_BLINN_HEIGHT == 0
   return vec3(h, (heightAt(uv + vec2(t.x, 0.0)) - h) / t.x, (heightAt(uv + vec2(0.0, t.y)) - h) / t.y);
 #elif WRINKLE_METHOD_BLINN_HEIGHT == 1
   float du = heightAt(uv + vec2(t.x, 0.0)) - heightAt(uv - vec2(t.x, 0.0));
   float dv = heightAt(uv + vec2(0.0, t.y)) - heightAt(uv - vec2(0.0, t.y));
   return vec3(h, du / (2.0 * t.x), dv / (2.0 * t.y));
+#elif WRINKLE_METHOD_BLINN_HEIGHT == 3
+  // Texels (i0, j0) .. (i1, j1) around uv, with (a, b) the bilinear weights; the gather's order is
+  // x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0) (Vulkan, "Texel Gathering").
+  // h(a, b) = lerp(lerp(w, z, a), lerp(x, y, a), b), so dh/da = lerp(z - w, y - x, b) and
+  // dh/db = lerp(x - w, y - z, a), per texel; a and b are the sampler's own weights.
+  vec2 size = vec2(textureSize(heightMap, 0));
+  vec2 ab = fract(uv * size - 0.5);
+  vec4 g = frame.heightMap.x * textureGather(heightMap, uv, 0);
+  float dha = mix(g.z - g.w, g.y - g.x, ab.y);
+  float dhb = mix(g.x - g.w, g.y - g.z, ab.x);
+  float hb = frame.heightMap.y + mix(mix(g.w, g.z, ab.x), mix(g.x, g.y, ab.x), ab.y);
+  return vec3(hb, dha * size.x, dhb * size.y);
 #else
   float s[9];
   for (int j = 0; j < 3; ++j)

@@ -6,16 +6,19 @@
 #ifndef WRINKLE_LIGHTING_GLSL
 #define WRINKLE_LIGHTING_GLSL
 
-vec3 phongLighting(vec3 N, vec3 V, vec3 L, vec3 baseColor, vec3 Ia, vec3 Il, vec4 k, bool blinn) {
-  float ndotl = dot(N, L);
-  vec3 color = k.x * Ia * baseColor + k.y * max(ndotl, 0.0) * Il * baseColor;
-  if (ndotl > 0.0) {
-    float spec;
+#include "precision.glsl"
+
+// In the variant's precision (precision.glsl): every vector and coefficient is `real`.
+real3 phongLighting(real3 N, real3 V, real3 L, real3 baseColor, real3 Ia, real3 Il, real4 k, bool blinn) {
+  real ndotl = dot(N, L);
+  real3 color = k.x * Ia * baseColor + k.y * max(ndotl, real(0.0)) * Il * baseColor;
+  if (ndotl > real(0.0)) {
+    real spec;
     if (blinn) {
-      spec = max(dot(N, normalize(L + V)), 0.0);
+      spec = max(dot(N, normalize(L + V)), real(0.0));
     } else {
-      vec3 R = reflect(-L, N);  // = 2 (N.L) N - L
-      spec = max(dot(R, V), 0.0);
+      real3 R = reflect(-L, N);  // = 2 (N.L) N - L
+      spec = max(dot(R, V), real(0.0));
     }
     color += k.z * pow(spec, k.w) * Il;
   }

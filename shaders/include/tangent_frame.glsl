@@ -3,26 +3,36 @@
 #ifndef WRINKLE_TANGENT_FRAME_GLSL
 #define WRINKLE_TANGENT_FRAME_GLSL
 
+#include "precision.glsl"
+
 vec3 safeNormalize(vec3 v, vec3 fallback) {
   float len2 = dot(v, v);
   return len2 > 1e-20 ? v * inversesqrt(len2) : fallback;
 }
+#ifdef WRINKLE_FP16
+f16vec3 safeNormalize(f16vec3 v, f16vec3 fallback) {
+  float16_t len2 = dot(v, v);
+  return len2 > kTinyLength2 ? v * inversesqrt(len2) : fallback;
+}
+#endif
 
 // Any unit vector perpendicular to unit n (for a frame whose tangent vanished).
-vec3 anyPerpendicular(vec3 n) {
-  vec3 a = abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+real3 anyPerpendicular(real3 n) {
+  real3 a = abs(n.x) < real(0.9) ? real3(1.0, 0.0, 0.0) : real3(0.0, 1.0, 0.0);
   return normalize(cross(n, a));
 }
 
 // Interpolation shortens N and T and skews T off N, so both are renormalized here and T is made
 // orthogonal to N (Gram-Schmidt) before B is rebuilt: the frame is orthonormal per pixel. The sign
-// is taken from w's sign because w interpolates between +1 and -1 across a mirror seam.
-mat3 tangentFrame(vec3 nInterp, vec4 tInterp, vec3 nFallback) {
-  vec3 N = safeNormalize(nInterp, nFallback);
-  vec3 T = safeNormalize(tInterp.xyz - N * dot(N, tInterp.xyz), anyPerpendicular(N));
-  float w = tInterp.w < 0.0 ? -1.0 : 1.0;
-  vec3 B = w * cross(N, T);
-  return mat3(T, B, N);
+// is taken from w's sign because w interpolates between +1 and -1 across a mirror seam. The
+// interpolated vectors arrive as float; the frame is built in the variant's precision.
+real3x3 tangentFrame(vec3 nInterp, vec4 tInterp, real3 nFallback) {
+  real3 N = safeNormalize(real3(nInterp), nFallback);
+  real3 t = real3(tInterp.xyz);
+  real3 T = safeNormalize(t - N * dot(N, t), anyPerpendicular(N));
+  real w = tInterp.w < 0.0 ? real(-1.0) : real(1.0);
+  real3 B = w * cross(N, T);
+  return real3x3(T, B, N);
 }
 
 #endif

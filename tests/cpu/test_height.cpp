@@ -291,6 +291,36 @@ TEST(ConstantNormalMapTest, EightBitClampsOutOfRangeCodes) {
   EXPECT_EQ(a.data<std::uint8_t>()[2], 255);
 }
 
+// RG8 keeps the x and y codes of the RGB8 bake (same rounding) and nothing else.
+TEST(BakeNormalMapTest, Rg8HoldsTheRgb8BakesXAndY) {
+  const HeightDesc desc{.function = HeightFunction::Bumps, .amplitude = 0.05f, .frequency = 3.0f};
+  const ImageData rgb = bakeNormalMap(desc, 24, 16, 1.0f, 0.5f, NormalMapFormat::Rgb8);
+  const ImageData rg = bakeNormalMap(desc, 24, 16, 1.0f, 0.5f, NormalMapFormat::Rg8);
+  ASSERT_EQ(rg.channels, 2);
+  ASSERT_EQ(rg.type, PixelType::U8);
+  ASSERT_EQ(rg.pixels.size(), 24u * 16u * 2u);
+  int tilted = 0;
+  for (std::size_t i = 0; i < 24u * 16u; ++i) {
+    EXPECT_EQ(rg.data<std::uint8_t>()[2 * i], rgb.data<std::uint8_t>()[4 * i]);
+    EXPECT_EQ(rg.data<std::uint8_t>()[2 * i + 1], rgb.data<std::uint8_t>()[4 * i + 1]);
+    tilted += rg.data<std::uint8_t>()[2 * i] != 128;
+  }
+  EXPECT_GT(tilted, 0) << "the bumps must tilt some normals";
+}
+
+TEST(NormalMapFormatTest, NamesRoundTripAndMapToVulkanFormats) {
+  for (NormalMapFormat f : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8, NormalMapFormat::Rgb16}) {
+    auto parsed = parseNormalMapFormat(normalMapFormatName(f));
+    ASSERT_TRUE(parsed);
+    EXPECT_EQ(*parsed, f);
+  }
+  EXPECT_EQ(normalMapVkFormat(NormalMapFormat::Rg8), VK_FORMAT_R8G8_UNORM);
+  EXPECT_EQ(normalMapVkFormat(NormalMapFormat::Rgb16), VK_FORMAT_R16G16B16A16_UNORM);
+  auto bad = parseNormalMapFormat("bc5");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("'bc5'"), std::string::npos);
+}
+
 TEST(HeightFunctionTest, BricksRunningBondLayout) {
   // f = 4: bricks 0.25 wide in u, rows 0.125 high in v; odd rows shifted by half a brick.
   const float a = 0.03f;

@@ -17,13 +17,21 @@ out=$tmp/out
 [ "$(ls "$out" | sort | tr '\n' ' ')" = "chart-sphere-bumps-256x256.svg report.html results.csv results.json " ]
 cat "$out/results.csv"
 num='^-?[0-9]+(\.[0-9]+)?$'
-for m in flat blinn-analytic blinn-height normal-map normal-map-cotangent surface-gradient displaced; do
-  row=$(awk -F, -v m="$m" 'NR > 1 && $1 == m { print; exit }' "$out/results.csv")
-  [ -n "$row" ] || { echo "no row for $m" >&2; exit 1; }
-  gpu=$(echo "$row" | cut -d, -f7)
-  err=$(echo "$row" | cut -d, -f10)
-  [[ $gpu =~ $num ]] || { echo "$m: time '$gpu' is not a number" >&2; exit 1; }
-  [[ $err =~ $num ]] || { echo "$m: normal error '$err' is not a number" >&2; exit 1; }
+# Columns by name, so the test follows the header rather than positions.
+col() { head -1 "$out/results.csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+c_method=$(col method) c_precision=$(col precision) c_gpu=$(col gpu_ms) c_aov=$(col gpu_ms_with_aov)
+c_err=$(col normal_err_mean_deg)
+[ -n "$c_method" ] && [ -n "$c_precision" ] && [ -n "$c_gpu" ] && [ -n "$c_aov" ] && [ -n "$c_err" ]
+for p in fp32 fp16; do
+  for m in flat blinn-analytic blinn-height normal-map normal-map-cotangent surface-gradient displaced; do
+    row=$(awk -F, -v m="$m" -v p="$p" -v cm="$c_method" -v cp="$c_precision" \
+      'NR > 1 && $cm == m && $cp == p { print; exit }' "$out/results.csv")
+    [ -n "$row" ] || { echo "no row for $m $p" >&2; exit 1; }
+    for c in "$c_gpu" "$c_aov" "$c_err"; do
+      v=$(echo "$row" | cut -d, -f"$c")
+      [[ $v =~ $num ]] || { echo "$m $p: column $c '$v' is not a number" >&2; exit 1; }
+    done
+  done
 done
 grep -q '<svg' "$out/report.html"
 grep -q 'data:image/png;base64,' "$out/report.html"

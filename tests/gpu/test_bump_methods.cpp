@@ -117,23 +117,39 @@ TEST_F(BumpMethods, BlinnAnalyticOnATorusIsCloseButNotExact) {
 // quantisation bound. Rounding moves each channel by <= 0.5/255, each decoded component by
 // <= 1/255, the vector by <= sqrt(3)/255, so its direction by <= 2 sqrt(3)/255 rad = 0.78 deg;
 // bilinear filtering between texels only averages such errors. Magnified 2048^2 map, no mips.
+// RG8 stores x and y the same way and rebuilds z = sqrt(1 - x^2 - y^2): dz = -(x dx + y dy) / z,
+// so with |x| + |y| <= sqrt(2) sin(theta) and z = cos(theta) at the map's steepest tilt theta,
+// |dz| <= sqrt(2) tan(theta) / 255 and the bound is 2 sqrt(2 + 2 tan^2 theta) / 255 rad.
 TEST_F(BumpMethods, NormalMapBakedFromTheHeightStaysWithinTheEightBitBound) {
-  const double bound = glm::degrees(2.0 * std::sqrt(3.0) / 255.0);
   ProceduralSceneDesc desc{.shape = ShapeKind::Plane};
   desc.height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 2.0f};
   desc.normalMapSize = 2048;
-  desc.normalMapFormat = NormalMapFormat::Rgb8;
   desc.method = BumpMethod::NormalMap;
-  auto scene = makeProceduralScene(desc);
-  ASSERT_TRUE(scene);
-  scene->objects[0].material.normalMipmaps = false;
-  auto mapped = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
-  ASSERT_TRUE(mapped);
-  const AngleStats s = compare(*mapped, render(desc, BumpMethod::Exact));
-  std::printf("plane, sines, RGB8 2048^2 normal map vs exact: mean %.3f p95 %.3f max %.3f deg (bound %.3f)\n",
-              s.mean, s.p95, s.max, bound);
-  EXPECT_GT(s.pixels, kSize * kSize / 2);
-  EXPECT_LE(s.max, bound);
+  // The steepest tilt of the baked normals (the plane is 2 x 2 units: uSize = vSize = 2).
+  double maxTan = 0;
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 512; ++x) {
+      const glm::vec3 n = tangentSpaceNormal(evaluateHeight(desc.height, {(x + 0.5f) / 512, (y + 0.5f) / 512}), 2, 2);
+      maxTan = std::max(maxTan, std::sqrt(double(n.x) * n.x + double(n.y) * n.y) / n.z);
+    }
+  const RenderResult exact = render(desc, BumpMethod::Exact);
+  for (NormalMapFormat format : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8}) {
+    const double bound = format == NormalMapFormat::Rgb8
+                             ? glm::degrees(2.0 * std::sqrt(3.0) / 255.0)
+                             : glm::degrees(2.0 * std::sqrt(2.0 + 2.0 * maxTan * maxTan) / 255.0);
+    desc.normalMapFormat = format;
+    auto scene = makeProceduralScene(desc);
+    ASSERT_TRUE(scene);
+    scene->objects[0].material.normalMipmaps = false;
+    auto mapped = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+    ASSERT_TRUE(mapped) << mapped.error().message;
+    const AngleStats s = compare(*mapped, exact);
+    std::printf("plane, sines, %s 2048^2 normal map vs exact: mean %.3f p95 %.3f max %.3f deg (bound %.3f; "
+                "steepest tilt %.1f deg)\n",
+                normalMapFormatName(format), s.mean, s.p95, s.max, bound, glm::degrees(std::atan(maxTan)));
+    EXPECT_GT(s.pixels, kSize * kSize / 2);
+    EXPECT_LE(s.max, bound) << normalMapFormatName(format);
+  }
 }
 
 }  // namespace
@@ -211,15 +227,126 @@ TEST_F(BumpMethods, BlinnHeightWithCentralDifferencesIsCloseToBlinnAnalytic) {
   ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
   desc.height = {.function = HeightFunction::Sines, .amplitude = 0.03f, .frequency = 4.0f};
   desc.normalMapSize = 1024;  // the height texture's size
-  for (HeightFilter f : {HeightFilter::Forward, HeightFilter::Central, HeightFilter::Sobel}) {
+  for (HeightFilter f : {HeightFilter::Forward, HeightFilter::Central, HeightFilter::Sobel, HeightFilter::Gather}) {
     desc.heightFilter = f;
     const AngleStats s = between(desc, BumpMethod::BlinnHeight, BumpMethod::BlinnAnalytic);
     std::printf("sphere, sines, 1024^2 height, %s differences vs blinn-analytic: mean %.3f p95 %.3f max %.3f deg\n",
                 heightFilterName(f), s.mean, s.p95, s.max);
     EXPECT_GT(s.pixels, kSize * kSize / 4);
-    if (f == HeightFilter::Central) {
-      EXPECT_LE(s.mean, 0.5);
+    // Central differences (the bound) and the gather (the cheap path, also second order
+    // at the quad's centre) stay within half a degree on average.
+    if (f == HeightFilter::Central || f == HeightFilter::Gather) {
+      EXPECT_LE(s.mean, 0.5) << heightFilterName(f);
     }
+  }
+}
+
+// Minified, the mips decide: RG8's levels must average the full vectors (z rebuilt per texel) and
+// renormalize, as RGB8's do. A map whose columns alternate n1 = (sin 60, 0, cos 60) and n2 = (0, 0, 1)
+// is uniform from level 1 down, holding normalize(n1 + n2): 30 degrees of tilt. Averaging x and y
+// alone would store (sin 60 / 2, 0) and rebuild z from it: 25.7 degrees. 2048^2 map over a face-on
+// plane of 192^2 pixels: LOD 3.4, so no pixel reads level 0.
+TEST_F(BumpMethods, Rg8MipsAverageTheFullVectorsAsRgb8MipsDo) {
+  const int n = 2048;
+  auto code = [](double v) { return std::uint8_t(std::lround(255.0 * (0.5 * v + 0.5))); };
+  const glm::dvec3 n1(std::sin(glm::radians(60.0)), 0.0, std::cos(glm::radians(60.0))), n2(0.0, 0.0, 1.0);
+  ImageData rgb = ImageData::make(n, n, 4, PixelType::U8), rg = ImageData::make(n, n, 2, PixelType::U8);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const glm::dvec3 v = x % 2 ? n2 : n1;
+      std::uint8_t* a = rgb.data<std::uint8_t>() + (std::size_t(y) * n + x) * 4;
+      std::uint8_t* b = rg.data<std::uint8_t>() + (std::size_t(y) * n + x) * 2;
+      a[0] = b[0] = code(v.x);
+      a[1] = b[1] = code(v.y);
+      a[2] = code(v.z);
+      a[3] = 255;
+    }
+  ProceduralSceneDesc desc{.shape = ShapeKind::Plane, .method = BumpMethod::NormalMap, .normalMapSize = 4};
+  std::vector<RenderResult> r;
+  for (bool twoChannel : {false, true}) {
+    auto scene = makeProceduralScene(desc);
+    ASSERT_TRUE(scene);
+    scene->camera = orthographicCamera({0, 0, 3}, {0, 0, 0}, 1.0f, 1.0f);
+    Material& m = scene->objects[0].material;
+    m.normalMap = std::make_shared<ImageData>(twoChannel ? rg : rgb);
+    m.normalMapFormat = twoChannel ? VK_FORMAT_R8G8_UNORM : VK_FORMAT_R8G8B8A8_UNORM;
+    auto out = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+    ASSERT_TRUE(out) << out.error().message;
+    r.push_back(std::move(*out));
+  }
+  double tilt = 0;  // mean angle of the RGB8 render's normals to the plane's (eye-space +z)
+  int covered = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+      if (const glm::vec4 p = pixelNormal(r[0].normals, x, y); p.w >= 0.5f) {
+        tilt += angleDegrees(glm::vec3(p), {0, 0, 1});
+        ++covered;
+      }
+  tilt /= std::max(covered, 1);
+  const AngleStats s = compare(r[1], r[0]);
+  std::printf("stripes of 60 and 0 degrees, minified: rgb8 tilt %.2f deg (expect 30); rg8 vs rgb8 mean %.3f max %.3f deg\n",
+              tilt, s.mean, s.max);
+  EXPECT_GT(covered, kSize * kSize / 2);
+  EXPECT_NEAR(tilt, 30.0, 0.5);
+  EXPECT_LE(s.max, 0.5);  // 8-bit rounding of the stored levels; the x, y average would be 4.3 deg off
+}
+
+// Where the bump texture is magnified (LOD < 0 everywhere), trilinear filtering reads level 0
+// bilinearly: the explicit-LOD "level0" path must give the same normals, only cheaper. Nearest
+// must not (it is a different filter), which shows the comparison can fail. Face-on plane, 64^2
+// map over 192^2 pixels: 3 pixels per texel.
+TEST_F(BumpMethods, Level0SamplingEqualsTrilinearWhereTheMapIsMagnified) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Plane};
+  desc.height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 2.0f};
+  desc.normalMapSize = 64;
+  for (BumpMethod method : {BumpMethod::NormalMap, BumpMethod::BlinnHeight}) {
+    desc.method = method;
+    std::vector<RenderResult> r;
+    for (TextureSampling sampling : {TextureSampling::Trilinear, TextureSampling::Level0, TextureSampling::Nearest}) {
+      desc.bumpSampling = sampling;
+      auto scene = makeProceduralScene(desc);
+      ASSERT_TRUE(scene);
+      scene->camera = orthographicCamera({0, 0, 3}, {0, 0, 0}, 1.0f, 1.0f);
+      auto out = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+      ASSERT_TRUE(out) << out.error().message;
+      r.push_back(std::move(*out));
+    }
+    const AngleStats level0 = compare(r[1], r[0]), nearest = compare(r[2], r[0]);
+    std::printf("%s, magnified 3x: level0 vs trilinear max %.5f deg; nearest vs trilinear mean %.3f deg\n",
+                bumpMethodName(method), level0.max, nearest.mean);
+    EXPECT_GT(level0.pixels, kSize * kSize * 9 / 10);
+    EXPECT_LE(level0.max, 0.01) << bumpMethodName(method);
+    EXPECT_GT(nearest.mean, 0.1) << bumpMethodName(method);
+  }
+}
+
+// fp16 shading against fp32, for every method, on the sphere (poles, rim and all). float16_t has a
+// unit roundoff of u = 2^-11 = 4.9e-4. The normal passes through about ten rounded stages (the
+// conversion of its inputs, the decode or N + D, the frame's normalizations and Gram-Schmidt, the
+// matrix product, the last normalization), each moving its direction by at most a few u: 16 u =
+// 0.45 deg bounds the typical (p95) pixel, and the mean must be far below it. A flushed
+// intermediate (as the surface gradient's 1e-9-sized vector would be if converted before its
+// normalization) costs whole degrees and fails.
+TEST_F(BumpMethods, Fp16ShadingStaysWithinItsRoundingBoundOfFp32) {
+  const double u = std::ldexp(1.0, -11), bound = glm::degrees(16 * u);
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+  desc.normalMapSize = 512;
+  desc.displacedSegments = 64;
+  for (BumpMethod method : {BumpMethod::Flat, BumpMethod::BlinnAnalytic, BumpMethod::BlinnHeight, BumpMethod::NormalMap,
+                            BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient, BumpMethod::Displaced}) {
+    desc.method = method;
+    std::vector<RenderResult> r;
+    for (ShadingPrecision p : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
+      desc.precision = p;
+      r.push_back(render(desc, method));
+    }
+    const AngleStats s = compare(r[1], r[0]);
+    std::printf("%-21s fp16 vs fp32: mean %.4f p95 %.4f max %.4f deg (p95 bound %.3f)\n", bumpMethodName(method),
+                s.mean, s.p95, s.max, bound);
+    EXPECT_GT(s.pixels, kSize * kSize / 4);
+    EXPECT_LE(s.p95, bound) << bumpMethodName(method);
+    EXPECT_LE(s.mean, bound / 4) << bumpMethodName(method);
   }
 }
 

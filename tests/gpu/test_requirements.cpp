@@ -14,6 +14,25 @@ namespace {
 // exists only where a texture is read.
 constexpr std::uint32_t kOpTypeSampledImage = 27;
 constexpr std::uint32_t kOpImageSampleImplicitLod = 87;
+constexpr std::uint32_t kOpImageSampleExplicitLod = 88;
+constexpr std::uint32_t kOpImageGather = 96;
+constexpr std::uint32_t kOpCapability = 17;
+constexpr std::uint32_t kCapabilityFloat16 = 9;
+constexpr std::uint32_t kOpVariable = 59;
+constexpr std::uint32_t kStorageClassOutput = 3;
+
+// Instructions with `opcode` whose operand word `operand` (1 = the first after the opcode word)
+// equals `value`.
+int countInstructions(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode, std::size_t operand,
+                      std::uint32_t value) {
+  int n = 0;
+  for (std::size_t i = 5; i < spirv.size();) {
+    const std::uint32_t words = std::max<std::uint32_t>(spirv[i] >> 16, 1);
+    if ((spirv[i] & 0xffff) == opcode && operand < words && spirv[i + operand] == value) ++n;
+    i += words;
+  }
+  return n;
+}
 
 bool hasOpcode(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode) {
   for (std::size_t i = 5; i < spirv.size();) {
@@ -91,6 +110,69 @@ TEST_F(Requirements, FlatSceneBuildsNoTangentStreamAndNoNormalMapCode) {
     ASSERT_TRUE(fs) << fs.error().message;
     EXPECT_EQ(hasOpcode(fs->spirv, kOpTypeSampledImage), wantsMap) << bumpMethodName(method);
     EXPECT_EQ(hasOpcode(fs->spirv, kOpImageSampleImplicitLod), wantsMap) << bumpMethodName(method);
+  }
+}
+
+// The options of a method reach its variant only where the method has them, and change the code as
+// they claim: a two-channel map's decode, explicit-LOD sampling, one gather, float16 arithmetic, and
+// the normal AOV's second output only when it is asked for.
+TEST_F(Requirements, MethodOptionsReachOnlyTheVariantsThatUseThem) {
+  struct Expect {
+    const char* what;
+    ProceduralSceneDesc desc;
+    bool aov;
+    std::vector<const char*> defines, absent;
+    bool implicitLod, explicitLod, gather, float16;
+    int outputs;
+  };
+  const ProceduralSceneDesc sphere{.shape = ShapeKind::Sphere, .normalMapSize = 16};
+  auto with = [&](BumpMethod m, auto change) {
+    ProceduralSceneDesc d = sphere;
+    d.method = m;
+    change(d);
+    return d;
+  };
+  auto none = [](ProceduralSceneDesc&) {};
+  const std::vector<Expect> cases = {
+      // Flat has no bump texture: sampling and format do not apply.
+      {"flat, level0, rg8", with(BumpMethod::Flat, [](auto& d) {
+         d.bumpSampling = TextureSampling::Level0;
+         d.normalMapFormat = NormalMapFormat::Rg8;
+       }), false, {}, {"WRINKLE_SAMPLE_LEVEL0", "WRINKLE_NORMAL_MAP_RG", "WRINKLE_FP16", "WRINKLE_NORMAL_AOV"},
+       false, false, false, false, 1},
+      {"flat with the AOV", with(BumpMethod::Flat, none), true, {"WRINKLE_NORMAL_AOV"}, {}, false, false, false, false, 2},
+      {"normal-map rgb8", with(BumpMethod::NormalMap, none), false, {}, {"WRINKLE_NORMAL_MAP_RG", "WRINKLE_SAMPLE_LEVEL0"},
+       true, false, false, false, 1},
+      {"normal-map rg8 level0", with(BumpMethod::NormalMap, [](auto& d) {
+         d.normalMapFormat = NormalMapFormat::Rg8;
+         d.bumpSampling = TextureSampling::Level0;
+       }), false, {"WRINKLE_NORMAL_MAP_RG", "WRINKLE_SAMPLE_LEVEL0"}, {}, false, true, false, false, 1},
+      {"normal-map fp16", with(BumpMethod::NormalMap, [](auto& d) { d.precision = ShadingPrecision::Fp16; }), false,
+       {"WRINKLE_FP16"}, {}, true, false, false, true, 1},
+      {"blinn-height gather", with(BumpMethod::BlinnHeight, [](auto& d) { d.heightFilter = HeightFilter::Gather; }),
+       false, {}, {"WRINKLE_SAMPLE_LEVEL0"}, false, false, true, false, 1},
+      {"blinn-height central nearest", with(BumpMethod::BlinnHeight, [](auto& d) {
+         d.bumpSampling = TextureSampling::Nearest;
+       }), false, {"WRINKLE_SAMPLE_LEVEL0"}, {}, false, true, false, false, 1},
+      {"blinn-analytic fp16", with(BumpMethod::BlinnAnalytic, [](auto& d) { d.precision = ShadingPrecision::Fp16; }),
+       false, {"WRINKLE_FP16"}, {"WRINKLE_SAMPLE_LEVEL0"}, false, false, false, true, 1},
+  };
+  for (const Expect& e : cases) {
+    auto scene = makeProceduralScene(e.desc);
+    ASSERT_TRUE(scene) << e.what << ": " << scene.error().message;
+    auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = 32, .height = 32, .normalAov = e.aov});
+    ASSERT_TRUE(r) << e.what << ": " << r.error().message;
+    const DrawInfo& d = r->draws.at(0);
+    for (const char* def : e.defines) EXPECT_TRUE(hasDefine(d, def)) << e.what << " lacks " << def;
+    for (const char* def : e.absent) EXPECT_FALSE(hasDefine(d, def)) << e.what << " has " << def;
+    auto fs = compiler().compileFile(defaultShaderDir() / "forward.frag", ShaderStage::Fragment, d.defines);
+    ASSERT_TRUE(fs) << e.what << ": " << fs.error().message;
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpImageSampleImplicitLod), e.implicitLod) << e.what;
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpImageSampleExplicitLod), e.explicitLod) << e.what;
+    EXPECT_EQ(hasOpcode(fs->spirv, kOpImageGather), e.gather) << e.what;
+    EXPECT_EQ(countInstructions(fs->spirv, kOpCapability, 1, kCapabilityFloat16), e.float16 ? 1 : 0) << e.what;
+    // OpVariable: result type, result id, storage class (operand 3).
+    EXPECT_EQ(countInstructions(fs->spirv, kOpVariable, 3, kStorageClassOutput), e.outputs) << e.what;
   }
 }
 

@@ -1,5 +1,6 @@
-// wrinkle bench: sweeps bump methods x height functions x surfaces x resolutions x normal-map
-// formats and measures each case (DESIGN.md, "What is measured, and how"): median GPU and wall
+// wrinkle bench: sweeps bump methods (with their options: normal-map format, bump texture sampling,
+// blinn-height filter, displaced segments) x precision x height functions x surfaces x resolutions
+// and measures each case (DESIGN.md, "What is measured, and how"): median GPU and wall
 // time per frame, the normal error against the exact normal, and the image error against the
 // displaced render. Writes results.csv, results.json and a self-contained report.html.
 #include <algorithm>
@@ -30,10 +31,11 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct BenchArgs {
-  std::string methods, shapes, heights, sizes, formats;  // empty: the default (or --quick's)
+  // Comma-separated lists; empty: the default (or --quick's).
+  std::string methods, shapes, heights, sizes, formats, samplings, filters, segments, precisions;
   int frames = 20;
   int warmup = 3;
-  int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
+  int rounds = 1;
   bool quick = false;
   std::string outDir = "bench-out";
   std::string device;
@@ -73,15 +75,19 @@ Result<std::vector<T>> parseList(const std::string& option, const std::string& t
   return out;
 }
 
-Result<NormalMapFormat> parseFormat(const std::string& name) {
-  if (name == "rgb8") return NormalMapFormat::Rgb8;
-  if (name == "rgb16") return NormalMapFormat::Rgb16;
-  return Error{"unknown normal-map format '" + name + "' (choose rgb8 or rgb16)"};
-}
-const char* formatName(NormalMapFormat f) { return f == NormalMapFormat::Rgb16 ? "rgb16" : "rgb8"; }
 bool usesNormalMap(BumpMethod m) { return m == BumpMethod::NormalMap || m == BumpMethod::NormalMapCotangent; }
+bool usesBumpTexture(BumpMethod m) {
+  return usesNormalMap(m) || m == BumpMethod::BlinnHeight || m == BumpMethod::SurfaceGradient;
+}
+Result<int> parseSegments(const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < 1 || v > 4096) return Error{"'" + text + "': segments must be 1 to 4096"};
+  return int(v);
+}
 
 double median(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return std::isnan(x); });  // no timestamps: NaN
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -94,7 +100,38 @@ struct Sweep {
   std::vector<HeightFunction> heights;
   std::vector<Size> sizes;
   std::vector<NormalMapFormat> formats;
+  std::vector<TextureSampling> samplings;
+  std::vector<HeightFilter> filters;
+  std::vector<int> segments;
+  std::vector<ShadingPrecision> precisions;
 };
+
+// One measured case of a scene: a method with its options.
+struct Case {
+  BumpMethod method;
+  NormalMapFormat format;
+  TextureSampling sampling;
+  HeightFilter filter;
+  int segments;
+  ShadingPrecision precision;
+};
+
+// Each method crossed with the options it has (and only those), then with the precisions.
+std::vector<Case> casesOf(const Sweep& s) {
+  std::vector<Case> out;
+  for (ShadingPrecision precision : s.precisions)
+    for (BumpMethod m : s.methods)
+      for (NormalMapFormat format : usesNormalMap(m) ? s.formats : std::vector{s.formats[0]})
+        for (TextureSampling sampling : usesBumpTexture(m) ? s.samplings : std::vector{s.samplings[0]})
+          for (HeightFilter filter : m == BumpMethod::BlinnHeight ? s.filters : std::vector{s.filters[0]})
+            for (int segments : m == BumpMethod::Displaced ? s.segments : std::vector{s.segments[0]}) {
+              // A gather reads the top level with no filtering: the sampling does not change it.
+              if (m == BumpMethod::BlinnHeight && filter == HeightFilter::Gather && sampling != s.samplings[0])
+                continue;
+              out.push_back({m, format, sampling, filter, segments, precision});
+            }
+  return out;
+}
 
 // Everything the user typed, checked before Vulkan starts; nothing is written on bad input.
 Result<Sweep> parseSweep(BenchArgs& a) {
@@ -103,29 +140,41 @@ Result<Sweep> parseSweep(BenchArgs& a) {
     if (!a.warmupGiven) a.warmup = 3;
   }
   const bool q = a.quick;
-  const std::string methods = !a.methods.empty() ? a.methods
-                              : "flat,blinn-analytic,blinn-height,normal-map,normal-map-cotangent,"
-                                "surface-gradient,displaced";
+  auto pick = [q](const std::string& given, const char* quick, const char* full) {
+    return !given.empty() ? given : q ? quick : full;
+  };
+  const char* allMethods = "flat,blinn-analytic,blinn-height,normal-map,normal-map-cotangent,surface-gradient,displaced";
   Sweep s;
-  auto m = parseList<BumpMethod>("--methods", methods, parseBumpMethod);
+  auto m = parseList<BumpMethod>("--methods", pick(a.methods, allMethods, allMethods), parseBumpMethod);
   if (!m) return m.error();
   s.methods = *m;
-  auto sh = parseList<ShapeKind>("--shapes", !a.shapes.empty() ? a.shapes : q ? "sphere" : "sphere,plane,torus",
-                                 parseShape);
+  auto sh = parseList<ShapeKind>("--shapes", pick(a.shapes, "sphere", "sphere,plane,torus"), parseShape);
   if (!sh) return sh.error();
   s.shapes = *sh;
-  auto he = parseList<HeightFunction>("--heights", !a.heights.empty() ? a.heights : q ? "bumps" : "bumps,sines,bricks",
-                                      parseHeightFunction);
+  auto he = parseList<HeightFunction>("--heights", pick(a.heights, "bumps", "bumps,sines,bricks"), parseHeightFunction);
   if (!he) return he.error();
   s.heights = *he;
-  auto si = parseList<Size>("--sizes", !a.sizes.empty() ? a.sizes : q ? "256x256" : "512x512,1024x1024,1920x1080",
-                            parseSize);
+  auto si = parseList<Size>("--sizes", pick(a.sizes, "256x256", "512x512,1024x1024,1920x1080"), parseSize);
   if (!si) return si.error();
   s.sizes = *si;
-  auto fo = parseList<NormalMapFormat>("--formats", !a.formats.empty() ? a.formats : q ? "rgb8" : "rgb8,rgb16",
-                                       parseFormat);
+  auto fo = parseList<NormalMapFormat>("--formats", pick(a.formats, "rgb8", "rgb8,rg8,rgb16"), parseNormalMapFormat);
   if (!fo) return fo.error();
   s.formats = *fo;
+  auto sa = parseList<TextureSampling>("--samplings", pick(a.samplings, "trilinear", "trilinear"),
+                                       parseTextureSampling);
+  if (!sa) return sa.error();
+  s.samplings = *sa;
+  auto fi = parseList<HeightFilter>("--height-filters", pick(a.filters, "central", "central"), parseHeightFilter);
+  if (!fi) return fi.error();
+  s.filters = *fi;
+  auto se = parseList<int>("--displaced-segments", pick(a.segments, "64", "32,64,128,256"), parseSegments);
+  if (!se) return se.error();
+  s.segments = *se;
+  auto pr = parseList<ShadingPrecision>("--precisions", pick(a.precisions, "fp32,fp16", "fp32,fp16"),
+                                        parseShadingPrecision);
+  if (!pr) return pr.error();
+  s.precisions = *pr;
+  if (a.rounds < 1 || a.rounds > 100) return Error{"--rounds " + std::to_string(a.rounds) + ": must be 1 to 100"};
   if (a.frames < 1 || a.frames > 100000) return Error{"--frames " + std::to_string(a.frames) + ": must be 1 to 100000"};
   if (a.warmup < 0 || a.warmup > 100000) return Error{"--warmup " + std::to_string(a.warmup) + ": must be 0 to 100000"};
   const fs::path dir = fs::path(a.outDir).lexically_normal();
@@ -169,8 +218,11 @@ std::string commandLine(const BenchArgs& a, const Sweep& s) {
   return "wrinkle bench --methods " + join(s.methods, bumpMethodName) + " --shapes " + join(s.shapes, shapeName) +
          " --heights " + join(s.heights, heightFunctionName) + " --sizes " +
          join(s.sizes, [](Size z) { return std::to_string(z.w) + "x" + std::to_string(z.h); }) + " --formats " +
-         join(s.formats, formatName) + " --warmup " + std::to_string(a.warmup) + " --frames " +
-         std::to_string(a.frames) + " --out-dir " + a.outDir;
+         join(s.formats, normalMapFormatName) + " --samplings " + join(s.samplings, textureSamplingName) +
+         " --height-filters " + join(s.filters, heightFilterName) + " --displaced-segments " +
+         join(s.segments, [](int n) { return std::to_string(n); }) + " --precisions " +
+         join(s.precisions, shadingPrecisionName) + " --warmup " + std::to_string(a.warmup) + " --frames " +
+         std::to_string(a.frames) + " --rounds " + std::to_string(a.rounds) + " --out-dir " + a.outDir;
 }
 
 int runBench(BenchArgs a) {
@@ -196,9 +248,8 @@ int runBench(BenchArgs a) {
     return fail(message, kExitFailure);
   };
 
-  int total = 0;
-  for (BumpMethod m : s.methods) total += usesNormalMap(m) ? int(s.formats.size()) : 1;
-  total *= int(s.shapes.size() * s.heights.size() * s.sizes.size());
+  const std::vector<Case> cases = casesOf(s);
+  const int total = int(cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size()) * a.rounds;
 
   const ShapeKind repShape =
       std::find(s.shapes.begin(), s.shapes.end(), ShapeKind::Sphere) != s.shapes.end() ? ShapeKind::Sphere : s.shapes[0];
@@ -213,9 +264,8 @@ int runBench(BenchArgs a) {
         base.shape = shape;
         base.height.function = height;
         base.aspect = float(size.w) / float(size.h);
-        base.displacedSegments = a.displacedSegments;  // the displaced method's mesh (not the image reference's)
-        // The references of this scene: the exact normal (on the base mesh and on the displaced
-        // one) and the displaced image.
+        // The references of this scene: the exact normal (on the base mesh and on each displaced
+        // one) and the displaced image (256 segments).
         const std::string where = std::string(shapeName(shape)) + " " + heightFunctionName(height) + " " +
                                   std::to_string(size.w) + "x" + std::to_string(size.h);
         progress(done, total, "references, " + where, secondsSince(start));
@@ -223,9 +273,14 @@ int runBench(BenchArgs a) {
         d.method = BumpMethod::Exact;
         auto exact = render(d, size, true);
         if (!exact) return failRun("exact reference: " + exact.error().message);
+        std::map<int, RenderResult> exactDisplaced;  // by segments
         d.displaceMesh = true;
-        auto exactDisplaced = render(d, size, true);
-        if (!exactDisplaced) return failRun("exact reference on the displaced mesh: " + exactDisplaced.error().message);
+        for (int segments : s.segments) {
+          d.displacedSegments = segments;
+          auto r = render(d, size, true);
+          if (!r) return failRun("exact reference on the displaced mesh: " + r.error().message);
+          exactDisplaced.emplace(segments, std::move(*r));
+        }
         d = base;
         d.method = BumpMethod::Displaced;
         d.displacedSegments = 256;
@@ -233,44 +288,87 @@ int runBench(BenchArgs a) {
         if (!displaced) return failRun("displaced reference: " + displaced.error().message);
 
         const std::size_t groupStart = rows.size();
-        for (BumpMethod method : s.methods) {
-          std::vector<NormalMapFormat> formats = s.formats;
-          if (!usesNormalMap(method)) formats.resize(1);
-          for (NormalMapFormat format : formats) {
-            progress(done, total, std::string(bumpMethodName(method)) + ", " + where, secondsSince(start));
+        for (const Case& c : cases) {
+          BenchRow r;
+          r.method = bumpMethodName(c.method);
+          if (usesNormalMap(c.method)) r.format = normalMapFormatName(c.format);
+          if (usesBumpTexture(c.method) && !(c.method == BumpMethod::BlinnHeight && c.filter == HeightFilter::Gather))
+            r.sampling = textureSamplingName(c.sampling);
+          if (c.method == BumpMethod::BlinnHeight) r.filter = heightFilterName(c.filter);
+          if (c.method == BumpMethod::Displaced) r.segments = std::to_string(c.segments);
+          r.precision = shadingPrecisionName(c.precision);
+          progress(done, total, benchLabel(r) + ", " + where, secondsSince(start));
+          d = base;
+          d.method = c.method;
+          d.normalMapFormat = c.format;
+          d.bumpSampling = c.sampling;
+          d.heightFilter = c.filter;
+          d.displacedSegments = c.segments;
+          d.precision = c.precision;
+          auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
+          if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
+          auto withAov = render(d, size, true, a.warmup, a.frames);
+          if (!withAov) return failRun(benchLabel(r) + ": " + withAov.error().message);
+          const RenderResult& truth = c.method == BumpMethod::Displaced ? exactDisplaced.at(c.segments) : *exact;
+          r.shape = shapeName(shape);
+          r.height = heightFunctionName(height);
+          r.width = int(size.w);
+          r.height_px = int(size.h);
+          r.gpuMs = median(timed->gpuMs);
+          r.wallMs = median(timed->wallMs);
+          r.gpuMsAov = median(withAov->gpuMs);
+          r.normalError = normalAngleError(withAov->normals, truth.normals);
+          r.psnr = psnrRgb8(timed->color, displaced->color);
+          r.ssim = ssimLuma8(timed->color, displaced->color);
+          // One picture per method: the representative scene, each option at its first value.
+          if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
+              c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
+              c.segments == s.segments[0] && c.precision == s.precisions[0])
+            images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
+          rows.push_back(std::move(r));
+          ++done;
+        }
+        // Further rounds time every case of the scene again, interleaved, so that a slow spell of
+        // the machine spreads over all cases instead of landing on one; each time is the median of
+        // the rounds' medians.
+        std::vector<std::vector<double>> gpu(cases.size()), wall(cases.size()), gpuAov(cases.size());
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+          gpu[i].push_back(rows[groupStart + i].gpuMs);
+          wall[i].push_back(rows[groupStart + i].wallMs);
+          gpuAov[i].push_back(rows[groupStart + i].gpuMsAov);
+        }
+        for (int round = 1; round < a.rounds; ++round)
+          for (std::size_t i = 0; i < cases.size(); ++i) {
+            const Case& c = cases[i];
+            BenchRow& r = rows[groupStart + i];
+            progress(done, total, benchLabel(r) + ", round " + std::to_string(round + 1), secondsSince(start));
             d = base;
-            d.method = method;
-            d.normalMapFormat = format;
-            auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is not timed
-            if (!timed) return failRun(std::string(bumpMethodName(method)) + ": " + timed.error().message);
-            auto withAov = render(d, size, true);
-            if (!withAov) return failRun(std::string(bumpMethodName(method)) + ": " + withAov.error().message);
-            const RenderResult& truth = method == BumpMethod::Displaced ? *exactDisplaced : *exact;
-            BenchRow r;
-            r.method = bumpMethodName(method);
-            r.shape = shapeName(shape);
-            r.height = heightFunctionName(height);
-            r.format = usesNormalMap(method) ? formatName(format) : "-";
-            r.width = int(size.w);
-            r.height_px = int(size.h);
-            r.gpuMs = median(timed->gpuMs);
-            r.wallMs = median(timed->wallMs);
-            r.normalError = normalAngleError(withAov->normals, truth.normals);
-            r.psnr = psnrRgb8(timed->color, displaced->color);
-            r.ssim = ssimLuma8(timed->color, displaced->color);
-            if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
-                format == formats[0])
-              images.push_back({r.method + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
-            rows.push_back(std::move(r));
+            d.method = c.method;
+            d.normalMapFormat = c.format;
+            d.bumpSampling = c.sampling;
+            d.heightFilter = c.filter;
+            d.displacedSegments = c.segments;
+            d.precision = c.precision;
+            for (bool aov : {false, true}) {
+              auto t = render(d, size, aov, a.warmup, a.frames);
+              if (!t) return failRun(benchLabel(r) + ": " + t.error().message);
+              (aov ? gpuAov : gpu)[i].push_back(median(t->gpuMs));
+              if (!aov) wall[i].push_back(median(t->wallMs));
+            }
             ++done;
           }
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+          rows[groupStart + i].gpuMs = median(gpu[i]);
+          rows[groupStart + i].wallMs = median(wall[i]);
+          rows[groupStart + i].gpuMsAov = median(gpuAov[i]);
         }
-        // x flat: each time over flat's in the same scene at the same size.
-        double flat = NAN;
+        // x flat: each time over flat's in the same scene at the same size and precision.
+        std::map<std::string, double> flat;
+        auto timeOf = [](const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; };
         for (std::size_t i = groupStart; i < rows.size(); ++i)
-          if (rows[i].method == "flat") flat = std::isnan(rows[i].gpuMs) ? rows[i].wallMs : rows[i].gpuMs;
+          if (rows[i].method == "flat") flat[rows[i].precision] = timeOf(rows[i]);
         for (std::size_t i = groupStart; i < rows.size(); ++i)
-          rows[i].xFlat = (std::isnan(rows[i].gpuMs) ? rows[i].wallMs : rows[i].gpuMs) / flat;
+          rows[i].xFlat = flat.count(rows[i].precision) ? timeOf(rows[i]) / flat[rows[i].precision] : NAN;
       }
   progress(done, total, "writing the report", secondsSince(start));
   std::fprintf(stderr, "\n");
@@ -283,14 +381,14 @@ int runBench(BenchArgs a) {
                        .timedFrames = a.frames};
   if (Status st = writeBenchOutputs(dir, meta, rows, images); !st) return failRun(st.error().message);
 
-  std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames, fp32 only (fp16 not implemented)\n",
-              meta.device.c_str(), meta.lpThreads.c_str(), a.warmup, a.frames);
-  std::printf("%-21s %-6s %-7s %-5s %-9s %8s %8s %6s %8s %8s %8s %7s %6s\n", "method", "shape", "height", "fmt",
-              "size", "gpu_ms", "wall_ms", "xflat", "err_mean", "err_p95", "err_max", "psnr", "ssim");
+  std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames\n", meta.device.c_str(), meta.lpThreads.c_str(),
+              a.warmup, a.frames);
+  std::printf("%-40s %-6s %-7s %-9s %8s %8s %8s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height", "size",
+              "gpu_ms", "wall_ms", "aov_ms", "xflat", "err_mean", "err_p95", "err_max", "psnr", "ssim");
   for (const BenchRow& r : rows)
-    std::printf("%-21s %-6s %-7s %-5s %4dx%-4d %8.2f %8.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n", r.method.c_str(),
-                r.shape.c_str(), r.height.c_str(), r.format.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs, r.xFlat,
-                r.normalError.mean, r.normalError.p95, r.normalError.max, r.psnr, r.ssim);
+    std::printf("%-40s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
+                benchLabel(r).c_str(), r.shape.c_str(), r.height.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs,
+                r.gpuMsAov, r.xFlat, r.normalError.mean, r.normalError.p95, r.normalError.max, r.psnr, r.ssim);
   std::printf("wrote %s (results.csv, results.json, report.html) in %.1f s\n", fs::absolute(dir).c_str(),
               secondsSince(start));
   return kExitOk;
@@ -305,19 +403,25 @@ Command addBenchCommand(CLI::App& app) {
       "\nExamples:\n"
       "  wrinkle bench --quick --out-dir /tmp/bench\n"
       "  wrinkle bench --shapes sphere --heights bumps --sizes 1920x1080 --frames 20\n"
-      "Precision: fp32 only; fp16 shading is not implemented in the engine.");
+      "  wrinkle bench --methods normal-map,blinn-height --samplings trilinear,level0,nearest \\\n"
+      "                --height-filters central,gather --sizes 1920x1080\n"
+      "Each method is crossed with the options it has: --formats for the normal-map methods, --samplings\n"
+      "for those with a bump texture, --height-filters for blinn-height, --displaced-segments for displaced.");
   cmd->add_option("--methods", a->methods, "Comma-separated bump methods (default: all but exact)");
   cmd->add_option("--shapes", a->shapes, "Comma-separated surfaces: plane, sphere, torus (default: all)");
   cmd->add_option("--heights", a->heights, "Comma-separated height functions: bumps, sines, bricks (default: all)");
   cmd->add_option("--sizes", a->sizes, "Comma-separated resolutions (default 512x512,1024x1024,1920x1080)");
-  cmd->add_option("--formats", a->formats, "Normal-map formats for the normal-map methods (default rgb8,rgb16)");
+  cmd->add_option("--formats", a->formats, "Normal-map formats: rgb8, rg8, rgb16 (default: all)");
+  cmd->add_option("--samplings", a->samplings, "Bump texture sampling: trilinear, level0, nearest (default trilinear)");
+  cmd->add_option("--height-filters", a->filters, "blinn-height filters: forward, central, sobel, gather (default central)");
+  cmd->add_option("--displaced-segments", a->segments,
+                  "Segments of the displaced method's mesh (default 32,64,128,256; the image reference uses 256)");
+  cmd->add_option("--precisions", a->precisions, "Shading precision: fp32, fp16 (default both)");
   CLI::Option* frames = cmd->add_option("--frames", a->frames, "Timed frames per case (median)")->capture_default_str();
-  cmd->add_option("--displaced-segments", a->displacedSegments,
-                  "Segments of the displaced method's mesh (the image reference always uses 256)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--rounds", a->rounds, "Time every case of a scene this many times, interleaved (median)")
+      ->capture_default_str();
   CLI::Option* warmup = cmd->add_option("--warmup", a->warmup, "Warm-up frames per case")->capture_default_str();
-  cmd->add_flag("--quick", a->quick, "Tiny sweep for CI: each method once, sphere, bumps, 256x256, 3+5 frames");
+  cmd->add_flag("--quick", a->quick, "Tiny sweep for CI: each method in fp32 and fp16, sphere, bumps, 256x256, 64 segments, 3+5 frames");
   cmd->add_option("--out-dir", a->outDir, "Output folder (created; its parent must exist)")->capture_default_str();
   cmd->add_option("--device", a->device, "Vulkan device by index or part of its name (default: lavapipe)");
   return {cmd, [a, frames, warmup] {

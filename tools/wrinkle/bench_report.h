@@ -29,13 +29,21 @@ constexpr double kHeatFullScale = 64.0;
 ImageData errorHeatMap(const ImageData& a, const ImageData& b);
 
 struct BenchRow {
-  std::string method, shape, height, format;  // format "-" for methods without a normal map
+  std::string method, shape, height;
+  // The method's options; "-" where the method has no such option: the normal map's format, the
+  // bump texture's sampling, blinn-height's filter, and the displaced mesh's segments.
+  std::string format = "-", sampling = "-", filter = "-", segments = "-";
+  std::string precision = "fp32";
   int width = 0, height_px = 0;
   double gpuMs = 0, wallMs = 0;  // medians per frame; gpuMs NaN without timestamps
-  double xFlat = 0;              // GPU (or wall) time over flat's in the same scene; NaN without flat
+  double gpuMsAov = 0;           // the same with the normal AOV written (its cost), NaN without timestamps
+  double xFlat = 0;              // GPU (or wall) time over flat's (same scene, size and precision); NaN without flat
   AngleStats normalError;
   double psnr = 0, ssim = 0;
 };
+
+/// The method with its options, e.g. "normal-map rg8 level0 fp16" (what the chart and images show).
+std::string benchLabel(const BenchRow& r);
 
 struct BenchMeta {
   std::string device, lpThreads, command;

@@ -52,6 +52,8 @@ struct RenderArgs {
   int normalMapSize = ProceduralSceneDesc{}.normalMapSize;
   std::string normalMapFormat = "rgb8";
   std::string heightFilter = "central";
+  std::string sampling = "trilinear";
+  std::string precision = "fp32";
   int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
   std::string size = "1024x1024";
   std::string out = "wrinkle.png";
@@ -93,8 +95,12 @@ int runRender(const RenderArgs& a) {
   if (!heightFilter) return fail("--height-filter: " + heightFilter.error().message);
   if (a.displacedSegments < 1 || a.displacedSegments > 4096)
     return fail("--displaced-segments " + std::to_string(a.displacedSegments) + ": must be 1 to 4096");
-  if (a.normalMapFormat != "rgb8" && a.normalMapFormat != "rgb16")
-    return fail("--normal-map-format '" + a.normalMapFormat + "': choose rgb8 or rgb16");
+  auto normalMapFormat = parseNormalMapFormat(a.normalMapFormat);
+  if (!normalMapFormat) return fail("--normal-map-format: " + normalMapFormat.error().message);
+  auto sampling = parseTextureSampling(a.sampling);
+  if (!sampling) return fail("--sampling: " + sampling.error().message);
+  auto precision = parseShadingPrecision(a.precision);
+  if (!precision) return fail("--precision: " + precision.error().message);
   if (!a.normalMapFile.empty() && !fs::is_regular_file(a.normalMapFile))
     return fail("--normal-map '" + a.normalMapFile + "': no such file");
   if (!std::isfinite(a.amplitude) || !std::isfinite(a.frequency) || a.frequency <= 0)
@@ -108,7 +114,9 @@ int runRender(const RenderArgs& a) {
   desc.method = *method;
   desc.height = {.function = *heightFn, .amplitude = a.amplitude, .frequency = a.frequency};
   desc.normalMapSize = a.normalMapSize;
-  desc.normalMapFormat = a.normalMapFormat == "rgb16" ? NormalMapFormat::Rgb16 : NormalMapFormat::Rgb8;
+  desc.normalMapFormat = *normalMapFormat;
+  desc.bumpSampling = *sampling;
+  desc.precision = *precision;
   desc.normalMapFile = a.normalMapFile;
   desc.heightFilter = *heightFilter;
   desc.displacedSegments = a.displacedSegments;
@@ -222,7 +230,8 @@ Command addRenderCommand(CLI::App& app) {
   render->add_option("--shape", a->shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
   render->add_option("--scene", a->scene, "glTF 2.0 scene (.gltf or .glb) instead of a procedural shape");
   CLI::Option* methodOption =
-      render->add_option("--method", a->method, "Bump method: flat, normal-map, blinn-analytic, or exact (the ground truth)")->capture_default_str();
+      render->add_option("--method", a->method, "Bump method: flat, blinn-analytic, blinn-height, normal-map, normal-map-cotangent, "
+                         "surface-gradient, displaced, or exact (the ground truth)")->capture_default_str();
   render->add_option("--height", a->height, "Height function: sines, bumps or bricks")
       ->capture_default_str();
   render->add_option("--amplitude", a->amplitude, "Height amplitude, in surface units")->capture_default_str();
@@ -230,9 +239,14 @@ Command addRenderCommand(CLI::App& app) {
   render->add_option("--normal-map", a->normalMapFile, "Read this tangent-space normal map instead of baking one");
   render->add_option("--normal-map-size", a->normalMapSize, "Texels per side of the baked normal map")
       ->capture_default_str();
-  render->add_option("--normal-map-format", a->normalMapFormat, "Baked normal map format: rgb8 or rgb16")
+  render->add_option("--normal-map-format", a->normalMapFormat, "Baked normal map format: rgb8, rg8 (z rebuilt) or rgb16")
       ->capture_default_str();
-  render->add_option("--height-filter", a->heightFilter, "blinn-height's differences: forward, central or sobel")
+  render->add_option("--height-filter", a->heightFilter, "blinn-height's differences: forward, central, sobel or gather")
+      ->capture_default_str();
+  render->add_option("--sampling", a->sampling,
+                     "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest")
+      ->capture_default_str();
+  render->add_option("--precision", a->precision, "Shading arithmetic: fp32 or fp16 (float16_t)")
       ->capture_default_str();
   render->add_option("--displaced-segments", a->displacedSegments,
                      "Segments per side of the displaced method's dense mesh")
