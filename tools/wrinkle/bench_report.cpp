@@ -166,22 +166,25 @@ std::string jsonDoc(const BenchMeta& m, const std::vector<BenchRow>& rows) {
   return out + "\n  ]\n}\n";
 }
 
-// Time (x, log) against mean normal error (y) for one scene at one size; the Pareto front (no
-// other point both faster and more accurate) is joined by a line.
+// Time (x, log) against mean normal error (y, log) for one scene at one size. The Pareto front (no
+// other point both faster and more accurate) is joined by a line and labelled; the dominated points
+// carry their label as a tooltip (the table has them all). Hollow markers: fp16.
 std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
-  const double W = 760, H = 420, L = 70, R = 200, T = 40, B = 50;
+  const double W = 900, H = 480, L = 70, R = 180, T = 40, B = 50;
   std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return timeOf(*a) < timeOf(*b); });
-  double tmin = 1e300, tmax = 0, emax = 0;
+  double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
   for (auto* p : pts) {
     tmin = std::min(tmin, timeOf(*p));
     tmax = std::max(tmax, timeOf(*p));
+    if (p->normalError.mean > 0) emin = std::min(emin, p->normalError.mean);
     emax = std::max(emax, p->normalError.mean);
   }
   const double lx0 = std::floor(std::log10(std::max(tmin, 1e-3)) * 4) / 4;
   const double lx1 = std::max(std::ceil(std::log10(std::max(tmax, 1e-3)) * 4) / 4, lx0 + 0.25);
-  emax = emax > 0 ? emax * 1.1 : 1;
+  const double ly0 = std::floor(std::log10(std::max(std::min(emin, emax), 1e-4)));
+  const double ly1 = std::max(std::ceil(std::log10(std::max(emax, 1e-4))), ly0 + 1);
   auto X = [&](double t) { return L + (std::log10(std::max(t, 1e-3)) - lx0) / (lx1 - lx0) * (W - L - R); };
-  auto Y = [&](double e) { return H - B - e / emax * (H - T - B); };
+  auto Y = [&](double e) { return H - B - (std::log10(std::max(e, 1e-4)) - ly0) / (ly1 - ly0) * (H - T - B); };
   std::ostringstream s;
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
     << "' font-family='sans-serif' font-size='12'><rect width='100%' height='100%' fill='white'/>"
@@ -194,14 +197,18 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
       << "<text x='" << x << "' y='" << H - B + 16 << "' text-anchor='middle'>" << fmt(std::pow(10.0, lt), 1)
       << "</text>";
   }
-  for (int i = 0; i <= 5; ++i) {
-    const double e = emax * i / 5, y = Y(e);
-    s << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/>"
-      << "<text x='" << L - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << fmt(e, 2) << "</text>";
-  }
+  for (double d = ly0; d < ly1 + 1e-9; d += 1)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double e = m * std::pow(10.0, d);
+      if (std::log10(e) > ly1 + 1e-9) break;
+      const double y = Y(e);
+      s << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/>"
+        << "<text x='" << L - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << fmt(e, e < 0.1 ? 3 : e < 1 ? 2 : 1)
+        << "</text>";
+    }
   s << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>time per frame, ms (log; GPU "
     << "timestamps)</text><text transform='translate(16," << (T + H - B) / 2
-    << ") rotate(-90)' text-anchor='middle'>mean normal error, degrees</text>";
+    << ") rotate(-90)' text-anchor='middle'>mean normal error, degrees (log)</text>";
   std::vector<const BenchRow*> front;  // sorted by time: keep each point more accurate than all faster
   double best = std::numeric_limits<double>::infinity();
   for (auto* p : pts)
@@ -212,15 +219,50 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   s << "<polyline fill='none' stroke='#d62728' stroke-width='2' points='";
   for (auto* p : front) s << X(timeOf(*p)) << "," << Y(p->normalError.mean) << " ";
   s << "'/>";
+  // Labels to the right of their points, placed greedily (the front's first) and moved down while
+  // they would overlap one already placed; a label with no room is left to the tooltip.
+  struct Box {
+    double x0, x1, y0, y1;
+  };
+  std::vector<Box> placed;
+  auto place = [&](double x, double y, const std::string& text, const char* colour) {
+    const double w = 6.6 * double(text.size());
+    for (double ly = y + 4; ly < y + 4 + 5 * 13; ly += 13) {
+      const Box b{x + 8, x + 8 + w, ly - 11, ly + 2};
+      const bool free = std::none_of(placed.begin(), placed.end(), [&](const Box& o) {
+        return b.x0 < o.x1 && o.x0 < b.x1 && b.y0 < o.y1 && o.y0 < b.y1;
+      });
+      if (!free || b.y1 > H - B) continue;
+      placed.push_back(b);
+      s << "<text x='" << b.x0 << "' y='" << ly << "' fill='" << colour << "'>" << html(text) << "</text>";
+      return;
+    }
+  };
   for (auto* p : pts) {
-    const bool onFront = std::find(front.begin(), front.end(), p) != front.end();
-    const double x = X(timeOf(*p)), y = Y(p->normalError.mean);
-    s << "<circle cx='" << x << "' cy='" << y << "' r='5' fill='" << (onFront ? "#d62728" : "#1f77b4") << "'/>"
-      << "<text x='" << x + 8 << "' y='" << y - 6 << "'>" << html(label(*p)) << "</text>";
+    if (std::find(front.begin(), front.end(), p) != front.end()) continue;
+    const bool fp16 = p->precision == "fp16";
+    s << "<circle cx='" << X(timeOf(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='4' fill='"
+      << (fp16 ? "white" : "#1f77b4") << "' stroke='#1f77b4' stroke-width='1.5'><title>" << html(label(*p)) << ": "
+      << fmt(timeOf(*p), 2) << " ms, " << fmt(p->normalError.mean) << " deg</title></circle>";
   }
-  s << "<circle cx='" << W - R + 20 << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << W - R + 30
-    << "' y='" << T + 14 << "'>Pareto front</text><circle cx='" << W - R + 20 << "' cy='" << T + 30
-    << "' r='5' fill='#1f77b4'/><text x='" << W - R + 30 << "' y='" << T + 34 << "'>dominated</text></svg>";
+  for (auto* p : front) {
+    const bool fp16 = p->precision == "fp16";
+    s << "<circle cx='" << X(timeOf(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='5' fill='"
+      << (fp16 ? "white" : "#d62728") << "' stroke='#d62728' stroke-width='2'><title>" << html(label(*p))
+      << "</title></circle>";
+    place(X(timeOf(*p)), Y(p->normalError.mean), label(*p), "black");
+  }
+  for (auto* p : pts)  // then the dominated fp32 points, in grey, where there is room
+    if (std::find(front.begin(), front.end(), p) == front.end() && p->precision != "fp16")
+      place(X(timeOf(*p)), Y(p->normalError.mean), label(*p), "#555");
+  const double lx = W - 150;
+  s << "<rect x='" << lx - 12 << "' y='" << T - 4 << "' width='158' height='64' fill='white' stroke='#ccc'/>"
+    << "<circle cx='" << lx << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << lx + 10 << "' y='"
+    << T + 14 << "'>Pareto front</text><circle cx='" << lx << "' cy='" << T + 30
+    << "' r='4' fill='#1f77b4'/><text x='" << lx + 10 << "' y='" << T + 34
+    << "'>dominated</text><circle cx='" << lx << "' cy='" << T + 50
+    << "' r='4' fill='white' stroke='#1f77b4' stroke-width='1.5'/><text x='" << lx + 10 << "' y='" << T + 54
+    << "'>hollow: fp16 (hover)</text></svg>";
   return s.str();
 }
 
