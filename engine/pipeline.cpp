@@ -20,7 +20,11 @@ VkShaderModule createModule(VkDevice device, const std::vector<std::uint32_t>& s
 }  // namespace
 
 Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : device_(ctx.device()) {
-  VkPushConstantRange push{.stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+  const bool tessellated = desc.tessControlSpirv && desc.tessEvaluationSpirv;
+  pushStages_ = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  if (tessellated)
+    pushStages_ |= VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+  VkPushConstantRange push{.stageFlags = pushStages_,
                            .offset = 0,
                            .size = desc.pushConstantSize};
   VkPipelineLayoutCreateInfo layoutInfo{
@@ -33,17 +37,25 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
   ctx.setName(layout_, VK_OBJECT_TYPE_PIPELINE_LAYOUT, desc.name + ".layout");
 
   // Modules are only needed while the pipeline is created.
-  VkShaderModule vs = createModule(device_, *desc.vertexSpirv);
-  VkShaderModule fs = createModule(device_, *desc.fragmentSpirv);
-  VkPipelineShaderStageCreateInfo stages[] = {
-      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-       .stage = VK_SHADER_STAGE_VERTEX_BIT,
-       .module = vs,
-       .pName = "main"},
-      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-       .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-       .module = fs,
-       .pName = "main"}};
+  std::vector<std::pair<VkShaderStageFlagBits, const std::vector<std::uint32_t>*>> code = {
+      {VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv}};
+  if (tessellated) {
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv});
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv});
+  }
+  code.push_back({VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv});
+  std::vector<VkShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  for (const auto& [stage, spirv] : code) {
+    modules.push_back(createModule(device_, *spirv));
+    stages.push_back({.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                      .stage = stage,
+                      .module = modules.back(),
+                      .pName = "main"});
+  }
+  VkPipelineTessellationStateCreateInfo tessellation{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO,
+      .patchControlPoints = desc.patchControlPoints};
 
   std::vector<VkVertexInputBindingDescription> bindings;
   std::vector<VkVertexInputAttributeDescription> attributes;
@@ -97,10 +109,11 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
       .depthAttachmentFormat = desc.depthFormat};
   VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
                                     .pNext = &rendering,
-                                    .stageCount = 2,
-                                    .pStages = stages,
+                                    .stageCount = static_cast<std::uint32_t>(stages.size()),
+                                    .pStages = stages.data(),
                                     .pVertexInputState = &vertexInput,
                                     .pInputAssemblyState = &inputAssembly,
+                                    .pTessellationState = tessellated ? &tessellation : nullptr,
                                     .pViewportState = &viewport,
                                     .pRasterizationState = &raster,
                                     .pMultisampleState = &multisample,
@@ -109,8 +122,7 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
                                     .pDynamicState = &dynamic,
                                     .layout = layout_};
   VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
-  vkDestroyShaderModule(device_, vs, nullptr);
-  vkDestroyShaderModule(device_, fs, nullptr);
+  for (VkShaderModule m : modules) vkDestroyShaderModule(device_, m, nullptr);
   VK_CHECK(r);
   ctx.setName(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
 }
@@ -123,6 +135,7 @@ Pipeline& Pipeline::operator=(Pipeline&& other) noexcept {
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     pipeline_ = std::exchange(other.pipeline_, VK_NULL_HANDLE);
     layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
+    pushStages_ = std::exchange(other.pushStages_, 0);
   }
   return *this;
 }

@@ -21,6 +21,10 @@ struct VertexStream {
 struct GraphicsPipelineDesc {
   const std::vector<std::uint32_t>* vertexSpirv = nullptr;
   const std::vector<std::uint32_t>* fragmentSpirv = nullptr;
+  // Tessellation (both or neither): the topology must then be a patch list of patchControlPoints.
+  const std::vector<std::uint32_t>* tessControlSpirv = nullptr;
+  const std::vector<std::uint32_t>* tessEvaluationSpirv = nullptr;
+  std::uint32_t patchControlPoints = 3;
   std::vector<VertexStream> vertexStreams;  // binding i holds vertexStreams[i]
   std::vector<VkFormat> colorFormats;
   VkFormat depthFormat = VK_FORMAT_UNDEFINED;
@@ -34,7 +38,7 @@ struct GraphicsPipelineDesc {
   bool depthTest = true;
   bool depthWrite = true;
   std::vector<VkDescriptorSetLayout> setLayouts;
-  std::uint32_t pushConstantSize = 0;  // bytes, visible to vertex and fragment stages
+  std::uint32_t pushConstantSize = 0;  // bytes, visible to every stage of the pipeline (pushStages())
   std::string name;
 };
 
@@ -49,12 +53,15 @@ class Pipeline {
 
   VkPipeline handle() const { return pipeline_; }
   VkPipelineLayout layout() const { return layout_; }
+  /// The stages the push-constant range is visible to (vkCmdPushConstants must name exactly these).
+  VkShaderStageFlags pushStages() const { return pushStages_; }
 
  private:
   void release();
   VkDevice device_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkShaderStageFlags pushStages_ = 0;
 };
 
 }  // namespace wrinkle

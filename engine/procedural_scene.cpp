@@ -26,6 +26,21 @@ const char* shapeName(ShapeKind shape) {
   return "?";
 }
 
+Result<Displacement> parseDisplacement(std::string_view name) {
+  if (name == "mesh") return Displacement::Mesh;
+  if (name == "tessellation") return Displacement::Tessellation;
+  return Error{"unknown displacement '" + std::string(name) + "' (choose mesh or tessellation)"};
+}
+
+const char* displacementName(Displacement displacement) {
+  return displacement == Displacement::Tessellation ? "tessellation" : "mesh";
+}
+
+int tessellationLevelFor(int segments) {
+  const int base = std::min(segments, kTessellationBase);
+  return std::clamp((segments + base - 1) / base, 1, 64);
+}
+
 Camera defaultCamera(ShapeKind shape, float aspect) {
   if (shape == ShapeKind::Plane) return perspectiveCamera({0.0f, -0.6f, 2.6f}, {0, 0, 0}, 45.0f, aspect);
   if (shape == ShapeKind::Torus) return perspectiveCamera({0.0f, 2.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
@@ -73,12 +88,15 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   // Surface units spanned by one unit of u and of v, so the baked slopes match the geometry (exact
   // for the plane; for the sphere exact at the equator, as for any single texture-space bake).
   float uSize = 0, vSize = 0;
-  const bool displaced = desc.displaceMesh || desc.method == BumpMethod::Displaced;
-  const int dense = desc.displacedSegments;
+  const bool displacedGeometry = desc.displaceMesh || desc.method == BumpMethod::Displaced;
+  const bool tessellated = displacedGeometry && desc.displacement == Displacement::Tessellation;
+  // The CPU displaces a dense mesh; with tessellation the GPU displaces a coarse one.
+  const bool displaced = displacedGeometry && !tessellated;
+  const int dense = tessellated ? std::min(desc.displacedSegments, kTessellationBase) : desc.displacedSegments;
   std::function<SurfacePoint(glm::vec2)> surface;
   if (desc.shape == ShapeKind::Plane) {
     PlaneDesc plane = desc.plane;
-    if (displaced) plane.segmentsU = plane.segmentsV = dense;
+    if (displacedGeometry) plane.segmentsU = plane.segmentsV = dense;
     obj.mesh = makePlane(plane, req.tangents);
     surface = [plane](glm::vec2 uv) { return evaluatePlane(plane, uv); };
     uSize = desc.plane.width / desc.plane.uvScale;
@@ -86,7 +104,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
     obj.material.surface = {AnalyticSurface::Plane, {desc.plane.width, desc.plane.height}};
   } else if (desc.shape == ShapeKind::Sphere) {
     SphereDesc sphere = desc.sphere;
-    if (displaced) sphere.segmentsU = 2 * dense, sphere.segmentsV = dense;
+    if (displacedGeometry) sphere.segmentsU = 2 * dense, sphere.segmentsV = dense;
     obj.mesh = makeSphere(sphere, req.tangents);
     surface = [sphere](glm::vec2 uv) { return evaluateSphere(sphere, uv); };
     uSize = 2.0f * 3.14159265f * desc.sphere.radius;
@@ -94,7 +112,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
     obj.material.surface = {AnalyticSurface::Sphere, {desc.sphere.radius, 0.0f}};
   } else {
     TorusDesc torus = desc.torus;
-    if (displaced) torus.segmentsU = 2 * dense, torus.segmentsV = dense;
+    if (displacedGeometry) torus.segmentsU = 2 * dense, torus.segmentsV = dense;
     obj.mesh = makeTorus(torus, req.tangents);
     surface = [torus](glm::vec2 uv) { return evaluateTorus(torus, uv); };
     // Exact on the outer equator, like the sphere's bake at its equator.
@@ -105,6 +123,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   obj.material.height = desc.height;
   obj.material.method = desc.method;
   obj.material.heightFilter = desc.heightFilter;
+  if (tessellated) obj.material.tessellationLevel = tessellationLevelFor(desc.displacedSegments);
   obj.material.bumpSampling = desc.bumpSampling;
   obj.material.precision = desc.precision;
   if (displaced) displace(obj.mesh, desc.height, surface);

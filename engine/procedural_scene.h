@@ -14,6 +14,18 @@
 namespace wrinkle {
 
 enum class ShapeKind { Plane, Sphere, Torus };
+
+/// How the displaced method (and displaceMesh) gets its geometry: a dense mesh displaced on the CPU,
+/// or a coarse one tessellated and displaced on the GPU (Material::tessellationLevel).
+enum class Displacement { Mesh, Tessellation };
+Result<Displacement> parseDisplacement(std::string_view name);
+const char* displacementName(Displacement displacement);
+
+/// The coarse mesh's segments for tessellation (per side of the plane; the sphere and torus have
+/// twice as many around u), and the level that gives `segments`: base * level = segments when
+/// segments is a multiple of kTessellationBase (levels up to 64, the least maxTessellationGenerationLevel).
+constexpr int kTessellationBase = 16;
+int tessellationLevelFor(int segments);
 Result<ShapeKind> parseShape(std::string_view name);
 const char* shapeName(ShapeKind shape);
 
@@ -30,6 +42,7 @@ struct ProceduralSceneDesc {
   // The displaced method (and displaceMesh): segments per side of the dense mesh moved by phi n.
   int displacedSegments = 256;
   bool displaceMesh = false;  // displace the mesh whatever the method (the exact normal of it)
+  Displacement displacement = Displacement::Mesh;
   HeightFilter heightFilter = HeightFilter::Central;
   TextureSampling bumpSampling = TextureSampling::Trilinear;
   ShadingPrecision precision = ShadingPrecision::Fp32;

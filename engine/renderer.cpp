@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <ctime>
 
 #include "context.h"
 #include "offscreen.h"
@@ -24,6 +25,13 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// CPU time of the whole process (every thread), in milliseconds.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 template <class T>
 std::span<const std::byte> bytesOf(const std::vector<T>& v) {
   return std::as_bytes(std::span(v));
@@ -39,8 +47,11 @@ struct Variant {
 // Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
 Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter filter, bool flipScreenY) {
   Variant v;
-  v.streams.push_back({WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12});
-  v.streams.push_back({WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12});
+  // Tessellated draws build position and normal on the GPU from (u, v): the only stream.
+  if (!req.tessellated) {
+    v.streams.push_back({WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12});
+    v.streams.push_back({WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12});
+  }
   if (req.uvs) {
     v.vertexDefines.push_back({"WRINKLE_UVS", ""});
     v.streams.push_back({WRINKLE_LOCATION_UV, VK_FORMAT_R32G32_SFLOAT, 8});
@@ -73,6 +84,7 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
   for (const auto& d : v.fragmentDefines)
     v.key += (v.key.empty() ? "" : "+") + d.name + (d.value.empty() ? "" : "=" + d.value);
   if (v.key.empty()) v.key = "flat";
+  if (req.tessellated) v.key += "+tessellated";  // the same fragment stage after other stages
   return v;
 }
 
@@ -104,6 +116,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.fp16 && !ctx.capabilities().shaderFloat16)
       return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
                    "' lacks"};
+    if (req.tessellated && !ctx.capabilities().tessellationShader)
+      return Error{where + ": GPU displacement needs tessellationShader, which device '" +
+                   ctx.deviceSummary().name + "' lacks"};
     if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
       return Error{where + ": the material needs tangents but the mesh has none"};
     if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
@@ -117,17 +132,29 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     // Shader variant and pipeline, once per distinct variant.
     if (!gs->pipelines_.count(variant.key)) {
       auto t0 = Clock::now();
-      auto vs = compiler.compileFile(dir / "mesh.vert", ShaderStage::Vertex, variant.vertexDefines);
+      auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
+                                     variant.vertexDefines);
       if (!vs) return vs.error();
       auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
       if (!fs) return fs.error();
+      std::vector<const CompiledShader*> compiled = {&*vs, &*fs};
+      Result<CompiledShader> tcs = Error{}, tes = Error{};
+      if (req.tessellated) {
+        tcs = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
+        if (!tcs) return tcs.error();
+        tes = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation, variant.vertexDefines);
+        if (!tes) return tes.error();
+        compiled.push_back(&*tcs);
+        compiled.push_back(&*tes);
+      }
       gs->times_.shaderCompileMs += msSince(t0);
-      for (const auto* s : {&*vs, &*fs}) (s->fromCache ? gs->times_.shadersCached : gs->times_.shadersCompiled)++;
+      for (const auto* s : compiled) (s->fromCache ? gs->times_.shadersCached : gs->times_.shadersCompiled)++;
 
       t0 = Clock::now();
       std::vector<DescriptorBinding> bindings = {
           {WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+           VkShaderStageFlags(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                              (req.tessellated ? VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT : 0))}};
       if (req.normalMap)
         bindings.push_back({WRINKLE_BINDING_NORMAL_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                             VK_SHADER_STAGE_FRAGMENT_BIT});
@@ -142,9 +169,13 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
       gs->pipelines_.emplace(variant.key,
                              Pipeline(ctx, {.vertexSpirv = &vs->spirv,
                                             .fragmentSpirv = &fs->spirv,
+                                            .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
+                                            .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
                                             .vertexStreams = variant.streams,
                                             .colorFormats = formats.color,
                                             .depthFormat = formats.depth,
+                                            .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
+                                                                        : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
                                             .cullMode = req.doubleSided ? VK_CULL_MODE_NONE
                                                                         : VK_CULL_MODE_BACK_BIT,
                                             .dynamicFrontFace = true,
@@ -158,8 +189,10 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     GpuDraw d;
     const MeshData& mesh = obj.mesh;
     const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-    d.streams.push_back(upload.buffer(bytesOf(mesh.positions), vb, obj.name + ".positions"));
-    d.streams.push_back(upload.buffer(bytesOf(mesh.normals), vb, obj.name + ".normals"));
+    if (!req.tessellated) {  // in DrawInfo::vertexStreams order
+      d.streams.push_back(upload.buffer(bytesOf(mesh.positions), vb, obj.name + ".positions"));
+      d.streams.push_back(upload.buffer(bytesOf(mesh.normals), vb, obj.name + ".normals"));
+    }
     if (req.uvs) d.streams.push_back(upload.buffer(bytesOf(mesh.uvs), vb, obj.name + ".uvs"));
     if (req.tangents) d.streams.push_back(upload.buffer(bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
     d.indices = upload.buffer(bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
@@ -261,11 +294,10 @@ void GpuScene::record(VkCommandBuffer cmd) const {
                           .normalFromModel0 = glm::vec4(normalFromModel[0], 0.0f),
                           .normalFromModel1 = glm::vec4(normalFromModel[1], 0.0f),
                           .normalFromModel2 = glm::vec4(normalFromModel[2], 0.0f),
-                          .params = {mirrored ? -1.0f : 1.0f, 0.0f, 0.0f, 0.0f}};
+                          .params = {mirrored ? -1.0f : 1.0f, float(d.material.tessellationLevel), 0.0f, 0.0f}};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->handle());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->layout(), 0, 1, &d.set, 0, nullptr);
-    vkCmdPushConstants(cmd, d.pipeline->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                       sizeof(pc), &pc);
+    vkCmdPushConstants(cmd, d.pipeline->layout(), d.pipeline->pushStages(), 0, sizeof(pc), &pc);
     // A mirroring transform turns counter-clockwise triangles clockwise on screen.
     vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     std::vector<VkBuffer> buffers;
@@ -301,6 +333,7 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
   for (int frame = 0; frame < frames; ++frame) {
     const bool timed = frame > options.warmupFrames && options.timedFrames > 0;
     auto t0 = Clock::now();
+    const double cpu0 = processCpuMs();
     Status s = ctx.submitAndWait(
         [&](VkCommandBuffer cmd) {
           if (timed && timestamps) {
@@ -321,6 +354,7 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
     if (frame == 0) result.times.drawMs = wall;  // the first draw: includes the driver's shader compile
     if (!timed) continue;
     result.wallMs.push_back(wall);
+    result.cpuMs.push_back(processCpuMs() - cpu0);
     if (timestamps) {
       std::uint64_t ticks[2] = {};
       VK_CHECK(vkGetQueryPoolResults(ctx.device(), queries, 0, 2, sizeof(ticks), ticks, sizeof(std::uint64_t),

@@ -107,6 +107,10 @@ struct RenderResult {
   std::vector<DrawInfo> draws;
   std::vector<double> gpuMs;   // per timed frame, from timestamps (empty without timestamp support)
   std::vector<double> wallMs;  // per timed frame: record, submit, wait
+  // Per timed frame: CPU time of the whole process over the same span. On a CPU driver (lavapipe's
+  // raster threads run in this process) it is the work itself, and does not grow when other
+  // processes take the cores away; on a GPU it is only the driver's overhead.
+  std::vector<double> cpuMs;
 };
 
 /// The size limits of a target, checked before anything is allocated.

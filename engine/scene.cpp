@@ -120,6 +120,11 @@ DrawRequirements requirementsOf(const Material& material) {
     r.baseColorTexture = true;
   }
   r.doubleSided = material.doubleSided;
+  if (material.tessellationLevel > 0) {
+    r.tessellated = true;
+    r.uvs = true;
+    r.analyticSurface = true;
+  }
   r.normalMapTwoChannel = r.normalMap && material.normalMapFormat == VK_FORMAT_R8G8_UNORM;
   if (r.normalMap || r.heightMap) r.bumpSampling = material.bumpSampling;
   r.fp16 = material.precision == ShadingPrecision::Fp16;

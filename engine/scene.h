@@ -86,6 +86,10 @@ struct Material {
   float heightScale = 1.0f;
   float heightOffset = 0.0f;
   HeightFilter heightFilter = HeightFilter::Central;
+  // GPU displacement (tessellation shaders, shaders/displace.*): when above 0, each triangle of the
+  // mesh is split this many times per edge and every generated vertex moved to f + phi n with the
+  // exact normal, from the analytic surface and height. The mesh then only carries (u, v).
+  int tessellationLevel = 0;
   // The bump texture's sampling (normal map or height map) and the shading precision.
   TextureSampling bumpSampling = TextureSampling::Trilinear;
   ShadingPrecision precision = ShadingPrecision::Fp32;
@@ -144,6 +148,7 @@ struct DrawRequirements {
   bool analyticSurface = false;  // the shader evaluates the surface (and maybe the height) at uv
   bool heightMap = false;
   bool normalMapTwoChannel = false;  // RG normal map: z rebuilt
+  bool tessellated = false;          // Material::tessellationLevel > 0
   TextureSampling bumpSampling = TextureSampling::Trilinear;  // only with a bump texture
   bool fp16 = false;
   BumpMethod method = BumpMethod::Flat;

@@ -12,7 +12,8 @@
 #define WRINKLE_SHAPE_TORUS 2
 
 struct Surface {
-  vec3 fu, fv;  // tangents f_u, f_v (object space)
+  vec3 p;       // the point f(u, v) (object space)
+  vec3 fu, fv;  // tangents f_u, f_v
   vec3 n;       // unit normal
   vec3 nu, nv;  // derivatives of the unit normal
 };
@@ -24,6 +25,7 @@ Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
     float r = params.x, phi = WRINKLE_TWO_PI * uv.x, theta = 0.5 * WRINKLE_TWO_PI * uv.y;
     float sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
     s.n = vec3(st * sp, ct, st * cp);
+    s.p = r * s.n;
     s.fu = WRINKLE_TWO_PI * r * st * vec3(cp, 0.0, -sp);
     s.fv = 0.5 * WRINKLE_TWO_PI * r * vec3(ct * sp, -st, ct * cp);
     s.nu = s.fu / r;  // n = P / r
@@ -33,11 +35,13 @@ Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
     vec3 e = vec3(sin(phi), 0.0, cos(phi)), e1 = vec3(cos(phi), 0.0, -sin(phi)), y = vec3(0.0, 1.0, 0.0);
     float st = sin(theta), ct = cos(theta);
     s.n = ct * e - st * y;
+    s.p = R * e + r * s.n;
     s.nv = WRINKLE_TWO_PI * (-st * e - ct * y);
     s.fu = WRINKLE_TWO_PI * (R + r * ct) * e1;
     s.fv = r * s.nv;
     s.nu = WRINKLE_TWO_PI * ct * e1;
   } else {  // plane: x = (u - 0.5) width, y = (0.5 - v) height
+    s.p = vec3((uv.x - 0.5) * params.x, (0.5 - uv.y) * params.y, 0.0);
     s.fu = vec3(params.x, 0.0, 0.0);
     s.fv = vec3(0.0, -params.y, 0.0);
     s.n = vec3(0.0, 0.0, 1.0);

@@ -42,7 +42,8 @@ struct DrawConstants {
   vec4 normalFromModel0; // columns of the inverse transpose of the model-view 3x3: N
   vec4 normalFromModel1;
   vec4 normalFromModel2;
-  vec4 params;           // x = sign of det(model-view): a mirroring transform flips handedness
+  vec4 params;           // x = sign of det(model-view): a mirroring transform flips handedness;
+                         // y = tessellation level (displace.tesc), 0 when not tessellated
 };
 
 #ifdef __cplusplus

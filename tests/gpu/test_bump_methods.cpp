@@ -378,19 +378,46 @@ TEST_F(BumpMethods, SurfaceGradientMatchesTheExactNormalOnlyWithConsistentScreen
 // The real geometry converges to the exact normal as the mesh gets denser: the error of its
 // interpolated vertex normals (against the exact normal at the same uv, on the same displaced mesh)
 // falls at every step.
+// Both geometries: the CPU's dense mesh, and the GPU's tessellation of a 16-segment mesh at levels
+// 1, 2, 4, 8 (displace.tese).
 TEST_F(BumpMethods, DisplacedConvergesToTheExactNormalAsTessellationRises) {
-  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
-  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
-  desc.displaceMesh = true;
-  std::vector<double> means;
-  for (int segments : {16, 32, 64, 128}) {
-    desc.displacedSegments = segments;
-    const AngleStats s = between(desc, BumpMethod::Displaced, BumpMethod::Exact);
-    std::printf("displaced sphere, %3d segments: mean %.3f p95 %.3f max %.3f deg\n", segments, s.mean, s.p95, s.max);
-    means.push_back(s.mean);
+  for (Displacement displacement : {Displacement::Mesh, Displacement::Tessellation}) {
+    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+    desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+    desc.displaceMesh = true;
+    desc.displacement = displacement;
+    std::vector<double> means;
+    for (int segments : {16, 32, 64, 128}) {
+      desc.displacedSegments = segments;
+      const AngleStats s = between(desc, BumpMethod::Displaced, BumpMethod::Exact);
+      std::printf("displaced sphere (%s), %3d segments: mean %.3f p95 %.3f max %.3f deg\n",
+                  displacementName(displacement), segments, s.mean, s.p95, s.max);
+      EXPECT_GT(s.pixels, kSize * kSize / 4);
+      means.push_back(s.mean);
+    }
+    for (std::size_t i = 1; i < means.size(); ++i) EXPECT_LT(means[i], means[i - 1]) << displacementName(displacement);
+    EXPECT_LT(means.back(), 0.5) << displacementName(displacement);
   }
-  for (std::size_t i = 1; i < means.size(); ++i) EXPECT_LT(means[i], means[i - 1]);
-  EXPECT_LT(means.back(), 0.5);
+}
+
+// The GPU's displacement and the CPU's build the same surface: at 128 segments their shading
+// normals (each the interpolated exact vertex normals of its own triangulation) agree closely, and
+// far more closely than either agrees with the undisplaced sphere.
+TEST_F(BumpMethods, TessellatedAndCpuDisplacedGeometryAgree) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::Displaced};
+  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+  desc.displacedSegments = 128;
+  const RenderResult mesh = render(desc, BumpMethod::Displaced);
+  desc.displacement = Displacement::Tessellation;
+  const RenderResult tess = render(desc, BumpMethod::Displaced);
+  ASSERT_FALSE(tess.draws.empty());
+  EXPECT_EQ(tess.draws[0].vertexStreams.size(), 1u) << "a tessellated draw streams (u, v) only";
+  const AngleStats s = compare(tess, mesh), flat = compare(mesh, render(desc, BumpMethod::Flat));
+  std::printf("128 segments: tessellated vs CPU mesh mean %.3f p95 %.3f deg; mesh vs undisplaced mean %.3f deg\n",
+              s.mean, s.p95, flat.mean);
+  EXPECT_GT(s.pixels, kSize * kSize / 4);
+  EXPECT_LT(s.mean, 0.5);
+  EXPECT_LT(s.mean, flat.mean / 4);
 }
 
 }  // namespace

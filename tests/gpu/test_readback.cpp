@@ -7,11 +7,34 @@
 #include "offscreen.h"
 #include "oracle.h"
 #include "pipeline.h"
+#include "procedural_scene.h"
+#include "renderer.h"
 
 namespace wrinkle::test {
 namespace {
 
 class Readback : public GpuTest {};
+
+// Timed rendering records one GPU (timestamp), wall and CPU time per timed frame, none for the
+// warm-up, and reads back the last frame (the same image as an untimed render).
+TEST_F(Readback, TimedFramesRecordEachTimeOncePerFrame) {
+  auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = BumpMethod::Flat});
+  ASSERT_TRUE(scene);
+  auto timed = renderOffscreen(gpu(), compiler(), *scene, {.width = 64, .height = 64, .warmupFrames = 2, .timedFrames = 3});
+  auto once = renderOffscreen(gpu(), compiler(), *scene, {.width = 64, .height = 64});
+  ASSERT_TRUE(timed && once);
+  ASSERT_TRUE(gpu().capabilities().timestamps) << "lavapipe has timestamps on its graphics queue";
+  EXPECT_EQ(timed->gpuMs.size(), 3u);
+  EXPECT_EQ(timed->wallMs.size(), 3u);
+  EXPECT_EQ(timed->cpuMs.size(), 3u);
+  for (std::size_t i = 0; i < timed->wallMs.size(); ++i) {
+    EXPECT_GT(timed->gpuMs[i], 0.0);
+    EXPECT_GT(timed->wallMs[i], 0.0);
+    EXPECT_GT(timed->cpuMs[i], 0.0) << "lavapipe rasterizes in this process";
+  }
+  EXPECT_TRUE(once->gpuMs.empty() && once->wallMs.empty() && once->cpuMs.empty());
+  EXPECT_EQ(timed->color.pixels, once->color.pixels);
+}
 
 TEST_F(Readback, ClearedTargetReadsBackTheClearColourExactly) {
   // Clear values chosen as the exact sRGB decodings of these codes, so the sRGB attachment must

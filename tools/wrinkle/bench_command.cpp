@@ -32,7 +32,7 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 struct BenchArgs {
   // Comma-separated lists; empty: the default (or --quick's).
-  std::string methods, shapes, heights, sizes, formats, samplings, filters, segments, precisions;
+  std::string methods, shapes, heights, sizes, formats, samplings, filters, segments, displacements, precisions;
   int frames = 20;
   int warmup = 3;
   int rounds = 1;
@@ -103,6 +103,7 @@ struct Sweep {
   std::vector<TextureSampling> samplings;
   std::vector<HeightFilter> filters;
   std::vector<int> segments;
+  std::vector<Displacement> displacements;
   std::vector<ShadingPrecision> precisions;
 };
 
@@ -113,6 +114,7 @@ struct Case {
   TextureSampling sampling;
   HeightFilter filter;
   int segments;
+  Displacement displacement;
   ShadingPrecision precision;
 };
 
@@ -124,12 +126,13 @@ std::vector<Case> casesOf(const Sweep& s) {
       for (NormalMapFormat format : usesNormalMap(m) ? s.formats : std::vector{s.formats[0]})
         for (TextureSampling sampling : usesBumpTexture(m) ? s.samplings : std::vector{s.samplings[0]})
           for (HeightFilter filter : m == BumpMethod::BlinnHeight ? s.filters : std::vector{s.filters[0]})
-            for (int segments : m == BumpMethod::Displaced ? s.segments : std::vector{s.segments[0]}) {
-              // A gather reads the top level with no filtering: the sampling does not change it.
-              if (m == BumpMethod::BlinnHeight && filter == HeightFilter::Gather && sampling != s.samplings[0])
-                continue;
-              out.push_back({m, format, sampling, filter, segments, precision});
-            }
+            for (Displacement disp : m == BumpMethod::Displaced ? s.displacements : std::vector{s.displacements[0]})
+              for (int segments : m == BumpMethod::Displaced ? s.segments : std::vector{s.segments[0]}) {
+                // A gather reads the top level with no filtering: the sampling does not change it.
+                if (m == BumpMethod::BlinnHeight && filter == HeightFilter::Gather && sampling != s.samplings[0])
+                  continue;
+                out.push_back({m, format, sampling, filter, segments, disp, precision});
+              }
   return out;
 }
 
@@ -170,6 +173,10 @@ Result<Sweep> parseSweep(BenchArgs& a) {
   auto se = parseList<int>("--displaced-segments", pick(a.segments, "64", "32,64,128,256"), parseSegments);
   if (!se) return se.error();
   s.segments = *se;
+  auto di = parseList<Displacement>("--displacements", pick(a.displacements, "mesh,tessellation", "mesh,tessellation"),
+                                    parseDisplacement);
+  if (!di) return di.error();
+  s.displacements = *di;
   auto pr = parseList<ShadingPrecision>("--precisions", pick(a.precisions, "fp32,fp16", "fp32,fp16"),
                                         parseShadingPrecision);
   if (!pr) return pr.error();
@@ -220,7 +227,8 @@ std::string commandLine(const BenchArgs& a, const Sweep& s) {
          join(s.sizes, [](Size z) { return std::to_string(z.w) + "x" + std::to_string(z.h); }) + " --formats " +
          join(s.formats, normalMapFormatName) + " --samplings " + join(s.samplings, textureSamplingName) +
          " --height-filters " + join(s.filters, heightFilterName) + " --displaced-segments " +
-         join(s.segments, [](int n) { return std::to_string(n); }) + " --precisions " +
+         join(s.segments, [](int n) { return std::to_string(n); }) + " --displacements " +
+         join(s.displacements, displacementName) + " --precisions " +
          join(s.precisions, shadingPrecisionName) + " --warmup " + std::to_string(a.warmup) + " --frames " +
          std::to_string(a.frames) + " --rounds " + std::to_string(a.rounds) + " --out-dir " + a.outDir;
 }
@@ -273,14 +281,17 @@ int runBench(BenchArgs a) {
         d.method = BumpMethod::Exact;
         auto exact = render(d, size, true);
         if (!exact) return failRun("exact reference: " + exact.error().message);
-        std::map<int, RenderResult> exactDisplaced;  // by segments
+        std::map<std::pair<Displacement, int>, RenderResult> exactDisplaced;  // by geometry
         d.displaceMesh = true;
-        for (int segments : s.segments) {
-          d.displacedSegments = segments;
-          auto r = render(d, size, true);
-          if (!r) return failRun("exact reference on the displaced mesh: " + r.error().message);
-          exactDisplaced.emplace(segments, std::move(*r));
-        }
+        if (std::find(s.methods.begin(), s.methods.end(), BumpMethod::Displaced) != s.methods.end())
+          for (Displacement disp : s.displacements)
+            for (int segments : s.segments) {
+              d.displacement = disp;
+              d.displacedSegments = segments;
+              auto r = render(d, size, true);
+              if (!r) return failRun("exact reference on the displaced geometry: " + r.error().message);
+              exactDisplaced.emplace(std::pair{disp, segments}, std::move(*r));
+            }
         d = base;
         d.method = BumpMethod::Displaced;
         d.displacedSegments = 256;
@@ -295,7 +306,10 @@ int runBench(BenchArgs a) {
           if (usesBumpTexture(c.method) && !(c.method == BumpMethod::BlinnHeight && c.filter == HeightFilter::Gather))
             r.sampling = textureSamplingName(c.sampling);
           if (c.method == BumpMethod::BlinnHeight) r.filter = heightFilterName(c.filter);
-          if (c.method == BumpMethod::Displaced) r.segments = std::to_string(c.segments);
+          if (c.method == BumpMethod::Displaced) {
+            r.segments = std::to_string(c.segments);
+            r.displacement = displacementName(c.displacement);
+          }
           r.precision = shadingPrecisionName(c.precision);
           progress(done, total, benchLabel(r) + ", " + where, secondsSince(start));
           d = base;
@@ -304,12 +318,13 @@ int runBench(BenchArgs a) {
           d.bumpSampling = c.sampling;
           d.heightFilter = c.filter;
           d.displacedSegments = c.segments;
+          d.displacement = c.displacement;
           d.precision = c.precision;
           auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
           if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
           auto withAov = render(d, size, true, a.warmup, a.frames);
           if (!withAov) return failRun(benchLabel(r) + ": " + withAov.error().message);
-          const RenderResult& truth = c.method == BumpMethod::Displaced ? exactDisplaced.at(c.segments) : *exact;
+          const RenderResult& truth = c.method == BumpMethod::Displaced ? exactDisplaced.at({c.displacement, c.segments}) : *exact;
           r.shape = shapeName(shape);
           r.height = heightFunctionName(height);
           r.width = int(size.w);
@@ -317,13 +332,14 @@ int runBench(BenchArgs a) {
           r.gpuMs = median(timed->gpuMs);
           r.wallMs = median(timed->wallMs);
           r.gpuMsAov = median(withAov->gpuMs);
+          r.cpuMs = median(timed->cpuMs);
           r.normalError = normalAngleError(withAov->normals, truth.normals);
           r.psnr = psnrRgb8(timed->color, displaced->color);
           r.ssim = ssimLuma8(timed->color, displaced->color);
           // One picture per method: the representative scene, each option at its first value.
           if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
               c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
-              c.segments == s.segments[0] && c.precision == s.precisions[0])
+              c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0])
             images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
           rows.push_back(std::move(r));
           ++done;
@@ -331,11 +347,13 @@ int runBench(BenchArgs a) {
         // Further rounds time every case of the scene again, interleaved, so that a slow spell of
         // the machine spreads over all cases instead of landing on one; each time is the median of
         // the rounds' medians.
-        std::vector<std::vector<double>> gpu(cases.size()), wall(cases.size()), gpuAov(cases.size());
+        std::vector<std::vector<double>> gpu(cases.size()), wall(cases.size()), gpuAov(cases.size()),
+            cpu(cases.size());
         for (std::size_t i = 0; i < cases.size(); ++i) {
           gpu[i].push_back(rows[groupStart + i].gpuMs);
           wall[i].push_back(rows[groupStart + i].wallMs);
           gpuAov[i].push_back(rows[groupStart + i].gpuMsAov);
+          cpu[i].push_back(rows[groupStart + i].cpuMs);
         }
         for (int round = 1; round < a.rounds; ++round)
           for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -348,12 +366,14 @@ int runBench(BenchArgs a) {
             d.bumpSampling = c.sampling;
             d.heightFilter = c.filter;
             d.displacedSegments = c.segments;
+            d.displacement = c.displacement;
             d.precision = c.precision;
             for (bool aov : {false, true}) {
               auto t = render(d, size, aov, a.warmup, a.frames);
               if (!t) return failRun(benchLabel(r) + ": " + t.error().message);
               (aov ? gpuAov : gpu)[i].push_back(median(t->gpuMs));
               if (!aov) wall[i].push_back(median(t->wallMs));
+              if (!aov) cpu[i].push_back(median(t->cpuMs));
             }
             ++done;
           }
@@ -361,14 +381,18 @@ int runBench(BenchArgs a) {
           rows[groupStart + i].gpuMs = median(gpu[i]);
           rows[groupStart + i].wallMs = median(wall[i]);
           rows[groupStart + i].gpuMsAov = median(gpuAov[i]);
+          rows[groupStart + i].cpuMs = median(cpu[i]);
         }
         // x flat: each time over flat's in the same scene at the same size and precision.
-        std::map<std::string, double> flat;
+        std::map<std::string, const BenchRow*> flat;
         auto timeOf = [](const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; };
         for (std::size_t i = groupStart; i < rows.size(); ++i)
-          if (rows[i].method == "flat") flat[rows[i].precision] = timeOf(rows[i]);
-        for (std::size_t i = groupStart; i < rows.size(); ++i)
-          rows[i].xFlat = flat.count(rows[i].precision) ? timeOf(rows[i]) / flat[rows[i].precision] : NAN;
+          if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
+        for (std::size_t i = groupStart; i < rows.size(); ++i) {
+          const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
+          rows[i].xFlat = f ? timeOf(rows[i]) / timeOf(*f) : NAN;
+          rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
+        }
       }
   progress(done, total, "writing the report", secondsSince(start));
   std::fprintf(stderr, "\n");
@@ -383,12 +407,14 @@ int runBench(BenchArgs a) {
 
   std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames\n", meta.device.c_str(), meta.lpThreads.c_str(),
               a.warmup, a.frames);
-  std::printf("%-40s %-6s %-7s %-9s %8s %8s %8s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height", "size",
-              "gpu_ms", "wall_ms", "aov_ms", "xflat", "err_mean", "err_p95", "err_max", "psnr", "ssim");
+  std::printf("%-41s %-6s %-7s %-9s %8s %8s %8s %8s %6s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height",
+              "size", "gpu_ms", "wall_ms", "aov_ms", "cpu_ms", "xflat", "xfcpu", "err_mean", "err_p95", "err_max",
+              "psnr", "ssim");
   for (const BenchRow& r : rows)
-    std::printf("%-40s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
+    std::printf("%-41s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %8.2f %6.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
                 benchLabel(r).c_str(), r.shape.c_str(), r.height.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs,
-                r.gpuMsAov, r.xFlat, r.normalError.mean, r.normalError.p95, r.normalError.max, r.psnr, r.ssim);
+                r.gpuMsAov, r.cpuMs, r.xFlat, r.xFlatCpu, r.normalError.mean, r.normalError.p95, r.normalError.max,
+                r.psnr, r.ssim);
   std::printf("wrote %s (results.csv, results.json, report.html) in %.1f s\n", fs::absolute(dir).c_str(),
               secondsSince(start));
   return kExitOk;
@@ -406,7 +432,8 @@ Command addBenchCommand(CLI::App& app) {
       "  wrinkle bench --methods normal-map,blinn-height --samplings trilinear,level0,nearest \\\n"
       "                --height-filters central,gather --sizes 1920x1080\n"
       "Each method is crossed with the options it has: --formats for the normal-map methods, --samplings\n"
-      "for those with a bump texture, --height-filters for blinn-height, --displaced-segments for displaced.");
+      "for those with a bump texture, --height-filters for blinn-height, --displaced-segments and\n"
+      "--displacements for displaced.");
   cmd->add_option("--methods", a->methods, "Comma-separated bump methods (default: all but exact)");
   cmd->add_option("--shapes", a->shapes, "Comma-separated surfaces: plane, sphere, torus (default: all)");
   cmd->add_option("--heights", a->heights, "Comma-separated height functions: bumps, sines, bricks (default: all)");
@@ -416,6 +443,8 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--height-filters", a->filters, "blinn-height filters: forward, central, sobel, gather (default central)");
   cmd->add_option("--displaced-segments", a->segments,
                   "Segments of the displaced method's mesh (default 32,64,128,256; the image reference uses 256)");
+  cmd->add_option("--displacements", a->displacements,
+                  "displaced: mesh (CPU), tessellation (GPU; 16 segments x level) (default both)");
   cmd->add_option("--precisions", a->precisions, "Shading precision: fp32, fp16 (default both)");
   CLI::Option* frames = cmd->add_option("--frames", a->frames, "Timed frames per case (median)")->capture_default_str();
   cmd->add_option("--rounds", a->rounds, "Time every case of a scene this many times, interleaved (median)")

@@ -130,15 +130,15 @@ Result<std::string> pngDataUri(const fs::path& dir, const ImageData& img) {
 }
 
 const char* kColumns =
-    "method,format,sampling,filter,segments,precision,surface,height,width,height_px,gpu_ms,wall_ms,"
-    "gpu_ms_with_aov,x_flat,normal_err_mean_deg,normal_err_p95_deg,normal_err_max_deg,psnr_db,ssim";
+    "method,format,sampling,filter,segments,displacement,precision,surface,height,width,height_px,gpu_ms,wall_ms,"
+    "gpu_ms_with_aov,cpu_ms,x_flat,x_flat_cpu,normal_err_mean_deg,normal_err_p95_deg,normal_err_max_deg,psnr_db,ssim";
 
 std::string csv(const std::vector<BenchRow>& rows) {
   std::string out = std::string(kColumns) + "\n";
   for (const BenchRow& r : rows)
-    out += r.method + "," + r.format + "," + r.sampling + "," + r.filter + "," + r.segments + "," + r.precision +
+    out += r.method + "," + r.format + "," + r.sampling + "," + r.filter + "," + r.segments + "," + r.displacement + "," + r.precision +
            "," + r.shape + "," + r.height + "," + std::to_string(r.width) + "," + std::to_string(r.height_px) + "," +
-           fmt(r.gpuMs) + "," + fmt(r.wallMs) + "," + fmt(r.gpuMsAov) + "," + fmt(r.xFlat, 2) + "," +
+           fmt(r.gpuMs) + "," + fmt(r.wallMs) + "," + fmt(r.gpuMsAov) + "," + fmt(r.cpuMs) + "," + fmt(r.xFlat, 2) + "," + fmt(r.xFlatCpu, 2) + "," +
            fmt(r.normalError.mean) + "," + fmt(r.normalError.p95) + "," + fmt(r.normalError.max) + "," +
            fmt(r.psnr, 2) + "," + fmt(r.ssim, 4) + "\n";
   return out;
@@ -154,10 +154,12 @@ std::string jsonDoc(const BenchMeta& m, const std::vector<BenchRow>& rows) {
     out += std::string(i ? "," : "") + "\n    {\"method\": " + quoted(r.method) + ", \"surface\": " + quoted(r.shape) +
            ", \"height\": " + quoted(r.height) + ", \"format\": " + quoted(r.format) +
            ", \"sampling\": " + quoted(r.sampling) + ", \"filter\": " + quoted(r.filter) +
-           ", \"segments\": " + quoted(r.segments) + ", \"precision\": " + quoted(r.precision) +
+           ", \"segments\": " + quoted(r.segments) + ", \"displacement\": " + quoted(r.displacement) +
+           ", \"precision\": " + quoted(r.precision) +
            ", \"width\": " + std::to_string(r.width) + ", \"height_px\": " + std::to_string(r.height_px) +
            ", \"gpu_ms\": " + json(r.gpuMs) + ", \"wall_ms\": " + json(r.wallMs) +
-           ", \"gpu_ms_with_aov\": " + json(r.gpuMsAov) + ", \"x_flat\": " + json(r.xFlat) +
+           ", \"gpu_ms_with_aov\": " + json(r.gpuMsAov) + ", \"cpu_ms\": " + json(r.cpuMs) +
+           ", \"x_flat\": " + json(r.xFlat) + ", \"x_flat_cpu\": " + json(r.xFlatCpu) +
            ", \"normal_error_deg\": {\"mean\": " + json(r.normalError.mean) + ", \"p95\": " +
            json(r.normalError.p95) + ", \"max\": " + json(r.normalError.max) +
            ", \"pixels\": " + std::to_string(r.normalError.pixels) + "}, \"psnr_db\": " + json(r.psnr) +
@@ -285,25 +287,27 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
   std::ostringstream h;
   h << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>wrinkle bench</title><style>"
        "body{font-family:sans-serif;margin:20px}table{border-collapse:collapse;font-size:13px}"
-       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+8){text-align:left}"
+       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+9){text-align:left}"
        "th{background:#eee}figure{display:inline-block;margin:6px;text-align:center}"
        "figure img{width:256px;image-rendering:pixelated;border:1px solid #999}.pair{display:inline-block;margin-right:16px}</style></head><body>"
     << "<h1>wrinkle bench</h1><p>Device: <b>" << html(m.device) << "</b>; LP_NUM_THREADS: <b>"
     << html(m.lpThreads) << "</b>; " << m.warmupFrames << " warm-up + " << m.timedFrames
     << " timed frames per case, medians per frame. Precision: the shading arithmetic (fp16 = float16_t for the "
        "normal's construction and Phong; inputs stay fp32). With AOV: the same case also writing the RGBA32F "
-       "normal output. Normal error: angle to the exact normal of the displaced surface per "
+       "normal output. CPU ms: the process's CPU time per frame, all threads (on lavapipe the raster work "
+       "itself, steadier than timestamps when other work shares the cores). Normal error: angle to the exact normal of the displaced surface per "
        "covered pixel (for <i>displaced</i>: to the exact normal on the same dense mesh). PSNR / SSIM: the lit "
        "8-bit sRGB image against the <i>displaced</i> render (256 segments).</p><p><code>"
     << html(m.command) << "</code></p><h2>Results</h2><table><tr><th>method</th><th>format</th><th>sampling</th>"
-    << "<th>filter</th><th>segments</th><th>precision</th><th>surface</th><th>height</th><th>resolution</th>"
-    << "<th>GPU ms</th><th>wall ms</th><th>GPU ms with AOV</th><th>x flat</th><th>err mean&deg;</th>"
+    << "<th>filter</th><th>segments</th><th>displacement</th><th>precision</th><th>surface</th><th>height</th><th>resolution</th>"
+    << "<th>GPU ms</th><th>wall ms</th><th>GPU ms with AOV</th><th>CPU ms</th><th>x flat</th><th>x flat (CPU)</th><th>err mean&deg;</th>"
     << "<th>err p95&deg;</th><th>err max&deg;</th><th>PSNR dB</th><th>SSIM</th></tr>";
   for (const BenchRow& r : rows)
     h << "<tr><td>" << html(r.method) << "</td><td>" << r.format << "</td><td>" << r.sampling << "</td><td>"
-      << r.filter << "</td><td>" << r.segments << "</td><td>" << r.precision << "</td><td>" << r.shape << "</td><td>"
+      << r.filter << "</td><td>" << r.segments << "</td><td>" << r.displacement << "</td><td>" << r.precision << "</td><td>" << r.shape << "</td><td>"
       << r.height << "</td><td>" << size(r) << "</td><td>" << fmt(r.gpuMs, 2) << "</td><td>" << fmt(r.wallMs, 2)
-      << "</td><td>" << fmt(r.gpuMsAov, 2) << "</td><td>" << fmt(r.xFlat, 2) << "</td><td>" << fmt(r.normalError.mean) << "</td><td>" << fmt(r.normalError.p95)
+      << "</td><td>" << fmt(r.gpuMsAov, 2) << "</td><td>" << fmt(r.cpuMs, 2) << "</td><td>" << fmt(r.xFlat, 2)
+      << "</td><td>" << fmt(r.xFlatCpu, 2) << "</td><td>" << fmt(r.normalError.mean) << "</td><td>" << fmt(r.normalError.p95)
       << "</td><td>" << fmt(r.normalError.max) << "</td><td>" << fmt(r.psnr, 2) << "</td><td>" << fmt(r.ssim, 4)
       << "</td></tr>";
   h << "</table><h2>Time against normal error</h2>";
@@ -328,6 +332,7 @@ std::string benchLabel(const BenchRow& r) {
   std::string out = r.method;
   for (const std::string* option : {&r.format, &r.sampling, &r.filter})
     if (*option != "-") out += " " + *option;
+  if (r.displacement == "tessellation") out += " tess";
   if (r.segments != "-") out += " " + r.segments + " seg";
   if (r.precision != "fp32") out += " " + r.precision;
   return out;

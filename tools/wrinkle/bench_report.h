@@ -31,12 +31,15 @@ ImageData errorHeatMap(const ImageData& a, const ImageData& b);
 struct BenchRow {
   std::string method, shape, height;
   // The method's options; "-" where the method has no such option: the normal map's format, the
-  // bump texture's sampling, blinn-height's filter, and the displaced mesh's segments.
-  std::string format = "-", sampling = "-", filter = "-", segments = "-";
+  // bump texture's sampling, blinn-height's filter, and the displaced geometry's segments and kind
+  // (mesh: displaced on the CPU; tessellation: on the GPU).
+  std::string format = "-", sampling = "-", filter = "-", segments = "-", displacement = "-";
   std::string precision = "fp32";
   int width = 0, height_px = 0;
   double gpuMs = 0, wallMs = 0;  // medians per frame; gpuMs NaN without timestamps
   double gpuMsAov = 0;           // the same with the normal AOV written (its cost), NaN without timestamps
+  double cpuMs = 0;              // median process CPU time per frame (RenderResult::cpuMs)
+  double xFlatCpu = 0;           // cpuMs over flat's
   double xFlat = 0;              // GPU (or wall) time over flat's (same scene, size and precision); NaN without flat
   AngleStats normalError;
   double psnr = 0, ssim = 0;

@@ -53,6 +53,7 @@ struct RenderArgs {
   std::string normalMapFormat = "rgb8";
   std::string heightFilter = "central";
   std::string sampling = "trilinear";
+  std::string displacement = "mesh";
   std::string precision = "fp32";
   int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
   std::string size = "1024x1024";
@@ -99,6 +100,8 @@ int runRender(const RenderArgs& a) {
   if (!normalMapFormat) return fail("--normal-map-format: " + normalMapFormat.error().message);
   auto sampling = parseTextureSampling(a.sampling);
   if (!sampling) return fail("--sampling: " + sampling.error().message);
+  auto displacement = parseDisplacement(a.displacement);
+  if (!displacement) return fail("--displacement: " + displacement.error().message);
   auto precision = parseShadingPrecision(a.precision);
   if (!precision) return fail("--precision: " + precision.error().message);
   if (!a.normalMapFile.empty() && !fs::is_regular_file(a.normalMapFile))
@@ -117,6 +120,7 @@ int runRender(const RenderArgs& a) {
   desc.normalMapFormat = *normalMapFormat;
   desc.bumpSampling = *sampling;
   desc.precision = *precision;
+  desc.displacement = *displacement;
   desc.normalMapFile = a.normalMapFile;
   desc.heightFilter = *heightFilter;
   desc.displacedSegments = a.displacedSegments;
@@ -249,7 +253,11 @@ Command addRenderCommand(CLI::App& app) {
   render->add_option("--precision", a->precision, "Shading arithmetic: fp32 or fp16 (float16_t)")
       ->capture_default_str();
   render->add_option("--displaced-segments", a->displacedSegments,
-                     "Segments per side of the displaced method's dense mesh")
+                     "Segments per side of the displaced method's geometry")
+      ->capture_default_str();
+  render->add_option("--displacement", a->displacement,
+                     "displaced: a dense mesh displaced on the CPU (mesh) or a coarse one tessellated on the GPU "
+                     "(tessellation: 16 segments, level = segments / 16)")
       ->capture_default_str();
   render->add_option("--size", a->size, "Image size WIDTHxHEIGHT (at most 16384 per side)")->capture_default_str();
   render->add_option("--out", a->out, "Output PNG (8-bit sRGB)")->capture_default_str();
