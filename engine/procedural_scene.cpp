@@ -36,9 +36,15 @@ const char* displacementName(Displacement displacement) {
   return displacement == Displacement::Tessellation ? "tessellation" : "mesh";
 }
 
+int tessellationBaseFor(int segments) {
+  segments = std::max(segments, 1);
+  return std::max(std::min(segments, kTessellationBase),
+                  (segments + kMaxTessellationLevel - 1) / kMaxTessellationLevel);
+}
+
 int tessellationLevelFor(int segments) {
-  const int base = std::min(segments, kTessellationBase);
-  return std::clamp((segments + base - 1) / base, 1, 64);
+  const int base = tessellationBaseFor(segments);
+  return std::clamp((std::max(segments, 1) + base - 1) / base, 1, kMaxTessellationLevel);
 }
 
 Camera defaultCamera(ShapeKind shape, float aspect) {
@@ -92,7 +98,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   const bool tessellated = displacedGeometry && desc.displacement == Displacement::Tessellation;
   // The CPU displaces a dense mesh; with tessellation the GPU displaces a coarse one.
   const bool displaced = displacedGeometry && !tessellated;
-  const int dense = tessellated ? std::min(desc.displacedSegments, kTessellationBase) : desc.displacedSegments;
+  const int dense = tessellated ? tessellationBaseFor(desc.displacedSegments) : desc.displacedSegments;
   std::function<SurfacePoint(glm::vec2)> surface;
   if (desc.shape == ShapeKind::Plane) {
     PlaneDesc plane = desc.plane;

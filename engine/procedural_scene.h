@@ -21,10 +21,14 @@ enum class Displacement { Mesh, Tessellation };
 Result<Displacement> parseDisplacement(std::string_view name);
 const char* displacementName(Displacement displacement);
 
-/// The coarse mesh's segments for tessellation (per side of the plane; the sphere and torus have
-/// twice as many around u), and the level that gives `segments`: base * level = segments when
-/// segments is a multiple of kTessellationBase (levels up to 64, the least maxTessellationGenerationLevel).
+/// GPU displacement splits a coarse mesh: the coarse mesh has tessellationBaseFor(segments)
+/// segments (per side of the plane; the sphere and torus have twice as many around u) and each
+/// triangle is split tessellationLevelFor(segments) times per edge, so base * level = segments for
+/// powers of two. The level stays at most kMaxTessellationLevel: lavapipe (Mesa 22.3) drops whole
+/// patches at level 16 (15 is still whole), so finer surfaces get a finer coarse mesh instead.
 constexpr int kTessellationBase = 16;
+constexpr int kMaxTessellationLevel = 8;
+int tessellationBaseFor(int segments);
 int tessellationLevelFor(int segments);
 Result<ShapeKind> parseShape(std::string_view name);
 const char* shapeName(ShapeKind shape);

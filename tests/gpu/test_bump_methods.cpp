@@ -400,24 +400,34 @@ TEST_F(BumpMethods, DisplacedConvergesToTheExactNormalAsTessellationRises) {
   }
 }
 
-// The GPU's displacement and the CPU's build the same surface: at 128 segments their shading
-// normals (each the interpolated exact vertex normals of its own triangulation) agree closely, and
-// far more closely than either agrees with the undisplaced sphere.
+// The GPU's displacement and the CPU's build the same surface: their shading normals (each the
+// interpolated exact vertex normals of its own triangulation) agree closely, and far more closely
+// than either agrees with the undisplaced sphere. 256 segments is level 8 on a 32-segment mesh, not
+// level 16 on the 16-segment one, where lavapipe drops patches (which this test catches: holes
+// show the background and its normals are uncovered, so coverage must match too).
 TEST_F(BumpMethods, TessellatedAndCpuDisplacedGeometryAgree) {
-  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::Displaced};
-  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
-  desc.displacedSegments = 128;
-  const RenderResult mesh = render(desc, BumpMethod::Displaced);
-  desc.displacement = Displacement::Tessellation;
-  const RenderResult tess = render(desc, BumpMethod::Displaced);
-  ASSERT_FALSE(tess.draws.empty());
-  EXPECT_EQ(tess.draws[0].vertexStreams.size(), 1u) << "a tessellated draw streams (u, v) only";
-  const AngleStats s = compare(tess, mesh), flat = compare(mesh, render(desc, BumpMethod::Flat));
-  std::printf("128 segments: tessellated vs CPU mesh mean %.3f p95 %.3f deg; mesh vs undisplaced mean %.3f deg\n",
-              s.mean, s.p95, flat.mean);
-  EXPECT_GT(s.pixels, kSize * kSize / 4);
-  EXPECT_LT(s.mean, 0.5);
-  EXPECT_LT(s.mean, flat.mean / 4);
+  for (int segments : {128, 256}) {
+    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::Displaced};
+    desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+    desc.displacedSegments = segments;
+    const RenderResult mesh = render(desc, BumpMethod::Displaced);
+    desc.displacement = Displacement::Tessellation;
+    const RenderResult tess = render(desc, BumpMethod::Displaced);
+    ASSERT_FALSE(tess.draws.empty());
+    EXPECT_EQ(tess.draws[0].vertexStreams.size(), 1u) << "a tessellated draw streams (u, v) only";
+    int coverageDiffers = 0;
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x)
+        coverageDiffers += (pixelNormal(mesh.normals, x, y).w >= 0.5f) != (pixelNormal(tess.normals, x, y).w >= 0.5f);
+    const AngleStats s = compare(tess, mesh), flat = compare(mesh, render(desc, BumpMethod::Flat));
+    std::printf("%d segments: tessellated vs CPU mesh mean %.3f p95 %.3f deg, coverage differs at %d pixels; mesh vs "
+                "undisplaced mean %.3f deg\n",
+                segments, s.mean, s.p95, coverageDiffers, flat.mean);
+    EXPECT_GT(s.pixels, kSize * kSize / 4);
+    EXPECT_LT(s.mean, 0.5) << segments;
+    EXPECT_LT(s.mean, flat.mean / 4) << segments;
+    EXPECT_LT(coverageDiffers, kSize) << segments << ": the silhouettes differ only along the bumpy rim";
+  }
 }
 
 }  // namespace

@@ -444,7 +444,7 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--displaced-segments", a->segments,
                   "Segments of the displaced method's mesh (default 32,64,128,256; the image reference uses 256)");
   cmd->add_option("--displacements", a->displacements,
-                  "displaced: mesh (CPU), tessellation (GPU; 16 segments x level) (default both)");
+                  "displaced: mesh (CPU), tessellation (GPU; coarse mesh x level <= 8) (default both)");
   cmd->add_option("--precisions", a->precisions, "Shading precision: fp32, fp16 (default both)");
   CLI::Option* frames = cmd->add_option("--frames", a->frames, "Timed frames per case (median)")->capture_default_str();
   cmd->add_option("--rounds", a->rounds, "Time every case of a scene this many times, interleaved (median)")

@@ -257,7 +257,7 @@ Command addRenderCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--displacement", a->displacement,
                      "displaced: a dense mesh displaced on the CPU (mesh) or a coarse one tessellated on the GPU "
-                     "(tessellation: 16 segments, level = segments / 16)")
+                     "(tessellation: 16 segments x level up to 8, then a finer coarse mesh)")
       ->capture_default_str();
   render->add_option("--size", a->size, "Image size WIDTHxHEIGHT (at most 16384 per side)")->capture_default_str();
   render->add_option("--out", a->out, "Output PNG (8-bit sRGB)")->capture_default_str();
