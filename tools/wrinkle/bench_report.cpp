@@ -221,15 +221,15 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   s << "<polyline fill='none' stroke='#d62728' stroke-width='2' points='";
   for (auto* p : front) s << X(timeOf(*p)) << "," << Y(p->normalError.mean) << " ";
   s << "'/>";
-  // Labels to the right of their points, placed greedily (the front's first) and moved down while
-  // they would overlap one already placed; a label with no room is left to the tooltip.
+  // Labels to the right of their points, placed greedily (the front's first), one line lower or
+  // higher where they would overlap one already placed; a label with no room is left to the tooltip.
   struct Box {
     double x0, x1, y0, y1;
   };
   std::vector<Box> placed;
   auto place = [&](double x, double y, const std::string& text, const char* colour) {
     const double w = 6.6 * double(text.size());
-    for (double ly = y + 4; ly < y + 4 + 5 * 13; ly += 13) {
+    for (double ly : {y + 4, y + 17, y - 9}) {  // beside the point, or one line below or above
       const Box b{x + 8, x + 8 + w, ly - 11, ly + 2};
       const bool free = std::none_of(placed.begin(), placed.end(), [&](const Box& o) {
         return b.x0 < o.x1 && o.x0 < b.x1 && b.y0 < o.y1 && o.y0 < b.y1;
