@@ -1,5 +1,6 @@
 #include "pipeline.h"
 
+#include <cassert>
 #include <utility>
 
 #include "context.h"
@@ -21,6 +22,7 @@ VkShaderModule createModule(VkDevice device, const std::vector<std::uint32_t>& s
 
 Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : device_(ctx.device()) {
   const bool tessellated = desc.tessControlSpirv && desc.tessEvaluationSpirv;
+  assert(tessellated || (!desc.tessControlSpirv && !desc.tessEvaluationSpirv));  // both or neither
   pushStages_ = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   if (tessellated)
     pushStages_ |= VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;

@@ -116,6 +116,9 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.fp16 && !ctx.capabilities().shaderFloat16)
       return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
                    "' lacks"};
+    if (req.tessellated && req.tangents)
+      return Error{where + ": GPU displacement builds no tangent frame; use --displacement mesh with " +
+                   bumpMethodName(m.method)};
     if (req.tessellated && !ctx.capabilities().tessellationShader)
       return Error{where + ": GPU displacement needs tessellationShader, which device '" +
                    ctx.deviceSummary().name + "' lacks"};

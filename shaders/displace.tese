@@ -27,7 +27,10 @@ layout(location = 2) out vec2 vUv;
 #endif
 
 void main() {
-  vec2 uv = gl_TessCoord.x * patchUv[0] + gl_TessCoord.y * patchUv[1] + gl_TessCoord.z * patchUv[2];
+  // precise: no reassociation, so patches sharing an edge compute its points alike (on an edge one
+  // weight is exactly 0). Bit-equal edge points also need the tessellator's own coordinates to match
+  // across the edge, which Vulkan does not promise.
+  precise vec2 uv = gl_TessCoord.x * patchUv[0] + gl_TessCoord.y * patchUv[1] + gl_TessCoord.z * patchUv[2];
   Surface s = evaluateSurface(int(frame.surface.x), uv, vec4(frame.surface.yz, 0.0, 0.0));
   vec3 h = evaluateHeight(int(frame.height.x), uv, frame.height.y, frame.height.z);
   vec3 n = exactDisplacedNormal(s, h);

@@ -6,7 +6,7 @@
 // Defines (set by the engine from what the material needs): WRINKLE_UVS, WRINKLE_TANGENTS,
 // WRINKLE_NORMAL_MAP (the texture) with WRINKLE_METHOD_NORMAL_MAP (vertex frame, needs tangents) or
 // WRINKLE_METHOD_NORMAL_MAP_COTANGENT (frame from derivatives); WRINKLE_HEIGHT_MAP (the texture)
-// with WRINKLE_METHOD_BLINN_HEIGHT (= filter: 0 forward, 1 central, 2 Sobel) or
+// with WRINKLE_METHOD_BLINN_HEIGHT (= filter: 0 forward, 1 central, 2 Sobel, 3 gather) or
 // WRINKLE_METHOD_SURFACE_GRADIENT; WRINKLE_METHOD_BLINN_ANALYTIC and WRINKLE_METHOD_EXACT (need UVs);
 // WRINKLE_BASE_COLOR_TEXTURE (needs UVs),
 // WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV; WRINKLE_NORMAL_MAP_RG (two-channel map, z rebuilt),
@@ -74,9 +74,12 @@ layout(location = 1) out vec4 outNormal;
 
 void main() {
   // Shading runs in `real` (precision.glsl): float, or float16_t in fp16 variants.
-  real3 V = safeNormalize(real3(-vPositionView), real3(0.0, 0.0, 1.0));
+  // Normalized in float before any conversion: eye-space distances and scaled normals may exceed
+  // what float16_t can square (256).
+  vec3 Vf = safeNormalize(-vPositionView, vec3(0.0, 0.0, 1.0));
+  real3 V = real3(Vf);
   // The geometric (interpolated vertex) normal; if interpolation cancelled it, face the viewer.
-  real3 N = safeNormalize(real3(vNormalView), V);
+  real3 N = real3(safeNormalize(vNormalView, Vf));
 
 #ifdef WRINKLE_METHOD_NORMAL_MAP
   real3x3 TBN = tangentFrame(vNormalView, vTangentView, V);

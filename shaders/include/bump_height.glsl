@@ -29,9 +29,11 @@ vec3 heightWithGradient(vec2 uv) {
   // x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0) (Vulkan, "Texel Gathering").
   // h(a, b) = lerp(lerp(w, z, a), lerp(x, y, a), b), so dh/da = lerp(z - w, y - x, b) and
   // dh/db = lerp(x - w, y - z, a), per texel; a and b are the sampler's own weights.
+  // The footprint is chosen here, not left to the sampler's sub-texel rounding: the gather is taken
+  // at the centre of the 2x2 block (a texel corner), where its choice is unambiguous.
   vec2 size = vec2(textureSize(heightMap, 0));
-  vec2 ab = fract(uv * size - 0.5);
-  vec4 g = frame.heightMap.x * textureGather(heightMap, uv, 0);
+  vec2 f = uv * size - 0.5, i0 = floor(f), ab = f - i0;
+  vec4 g = frame.heightMap.x * textureGather(heightMap, (i0 + 1.0) / size, 0);
   float dha = mix(g.z - g.w, g.y - g.x, ab.y);
   float dhb = mix(g.x - g.w, g.y - g.z, ab.x);
   float hb = frame.heightMap.y + mix(mix(g.w, g.z, ab.x), mix(g.x, g.y, ab.x), ab.y);

@@ -25,7 +25,7 @@ bool decodeTangentNormal(vec3 rgb, float scale, out real3 n) {
 real3 decodeTangentNormalRg(vec2 rg, float scale) {
   real2 xy = real(2.0) * real2(rg) - real(1.0);
   real z = sqrt(max(real(1.0) - dot(xy, xy), real(0.0)));
-  return normalize(real3(xy * real(scale), z));
+  return safeNormalize(real3(xy * real(scale), z), real3(0.0, 0.0, 1.0));  // scale 0 at z = 0: no direction
 }
 
 #endif

@@ -400,6 +400,41 @@ TEST_F(BumpMethods, DisplacedConvergesToTheExactNormalAsTessellationRises) {
   }
 }
 
+// float16_t squares only up to 256: a camera 500 units away must still light the surface as in
+// fp32 (the view vector is normalized in float before it is converted). Bound: Phong's few fp16
+// operations leave a relative colour error of about 4 u = 2e-3, which sRGB's steepest slope
+// (12.92, in the darks) turns into 2e-3 * 12.92 * 255 = 6.5 codes: 8 codes. Squaring the distance
+// in fp16 zeroes the view vector and drops the highlight (70 codes).
+TEST_F(BumpMethods, Fp16ShadingSurvivesADistantCamera) {
+  std::vector<RenderResult> r;
+  for (ShadingPrecision p : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
+    auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap, .precision = p});
+    ASSERT_TRUE(scene);
+    scene->camera = orthographicCamera({0, 0, 500}, {0, 0, 0}, 1.2f, 1.0f, 400.0f, 600.0f);
+    scene->light = {.position = {1, 1, 1}, .directional = true};
+    auto out = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize});
+    ASSERT_TRUE(out) << out.error().message;
+    r.push_back(std::move(*out));
+  }
+  int worst = 0;
+  for (std::size_t i = 0; i < r[0].color.pixels.size(); ++i)
+    worst = std::max(worst, std::abs(int(r[0].color.data<std::uint8_t>()[i]) - int(r[1].color.data<std::uint8_t>()[i])));
+  std::printf("camera 500 units away: fp16 vs fp32 colour, worst %d codes\n", worst);
+  EXPECT_LE(worst, 8);
+}
+
+// GPU displacement builds no tangent frame: a method that needs one is refused, naming the way out.
+TEST_F(BumpMethods, TessellationRefusesMethodsThatNeedTangents) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap, .normalMapSize = 16};
+  desc.displaceMesh = true;
+  desc.displacement = Displacement::Tessellation;
+  auto scene = makeProceduralScene(desc);
+  ASSERT_TRUE(scene);
+  auto out = renderOffscreen(gpu(), compiler(), *scene, {.width = 32, .height = 32});
+  ASSERT_FALSE(out);
+  EXPECT_NE(out.error().message.find("--displacement mesh"), std::string::npos) << out.error().message;
+}
+
 // The GPU's displacement and the CPU's build the same surface: their shading normals (each the
 // interpolated exact vertex normals of its own triangulation) agree closely, and far more closely
 // than either agrees with the undisplaced sphere. 256 segments is level 8 on a 32-segment mesh, not

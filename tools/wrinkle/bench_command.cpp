@@ -236,12 +236,26 @@ std::string commandLine(const BenchArgs& a, const Sweep& s) {
 int runBench(BenchArgs a) {
   auto sweep = parseSweep(a);
   if (!sweep) return fail(sweep.error().message);
-  const Sweep& s = *sweep;
+  Sweep& s = *sweep;
 
   ContextOptions ctxOptions;  // no validation: it would be in the times
   ctxOptions.device = a.device;
   auto ctx = Context::create(ctxOptions);
   if (!ctx) return fail(ctx.error().message, a.device.empty() ? kExitFailure : kExitBadInput);
+  // Axes the device cannot run are dropped before anything is measured, with a warning; a sweep
+  // left with nothing of an axis is refused.
+  const Capabilities& caps = (*ctx)->capabilities();
+  auto drop = [](auto& axis, auto value, const char* what) {
+    const auto before = axis.size();
+    std::erase(axis, value);
+    if (axis.size() != before) std::fprintf(stderr, "wrinkle: warning: %s\n", what);
+  };
+  if (!caps.shaderFloat16) drop(s.precisions, ShadingPrecision::Fp16, "the device lacks shaderFloat16: fp16 is not swept");
+  if (!caps.tessellationShader)
+    drop(s.displacements, Displacement::Tessellation, "the device lacks tessellationShader: tessellation is not swept");
+  if (s.precisions.empty() || s.displacements.empty())
+    return fail("the device '" + (*ctx)->deviceSummary().name + "' can run none of the requested " +
+                (s.precisions.empty() ? "precisions" : "displacements"));
   preloadImageIo();
   ShaderCompiler compiler({});
   Renderer render{**ctx, compiler};
@@ -307,7 +321,10 @@ int runBench(BenchArgs a) {
             r.sampling = textureSamplingName(c.sampling);
           if (c.method == BumpMethod::BlinnHeight) r.filter = heightFilterName(c.filter);
           if (c.method == BumpMethod::Displaced) {
-            r.segments = std::to_string(c.segments);
+            // Tessellation builds base x level segments, which rounds a count the levels do not divide.
+            r.segments = std::to_string(c.displacement == Displacement::Tessellation
+                                            ? tessellationBaseFor(c.segments) * tessellationLevelFor(c.segments)
+                                            : c.segments);
             r.displacement = displacementName(c.displacement);
           }
           r.precision = shadingPrecisionName(c.precision);

@@ -349,7 +349,8 @@ AngleStats normalAngleError(const ImageData& normals, const ImageData& exact) {
     const double la = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
     const double lb = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]);
     const double c = (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2]) / (la * lb);
-    angles.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
+    // A NaN or zero normal has no direction: the worst error, so it shows instead of poisoning the sort.
+    angles.push_back(std::isfinite(c) ? std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI : 180.0);
   }
   AngleStats s;
   s.pixels = long(angles.size());

@@ -155,7 +155,12 @@ int runRender(const RenderArgs& a) {
     for (auto& obj : sc.objects)
       if (*method == BumpMethod::Flat || obj.material.normalMap) obj.material.method = *method;
   const double sceneMs = msSince(t0);
-  for (auto& obj : sc.objects) obj.material.blinnPhong = a.blinnPhong;
+  for (auto& obj : sc.objects) {
+    obj.material.blinnPhong = a.blinnPhong;
+    // Material options apply to glTF materials too (the procedural scene already has them).
+    obj.material.bumpSampling = *sampling;
+    obj.material.precision = *precision;
+  }
   if (eye || target || a.ortho > 0) {
     glm::vec3 e = eye.value_or(glm::vec3(0, 0, 3.2f)), t = target.value_or(glm::vec3(0));
     sc.camera = a.ortho > 0 ? orthographicCamera(e, t, a.ortho, desc.aspect)
