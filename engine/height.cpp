@@ -1,6 +1,8 @@
 // Procedural heights with exact derivatives, and the CPU normal-map bake.
 #include "height.h"
 
+#include "enum_names.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -185,20 +187,14 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
   return {};
 }
 
-Result<NormalMapFormat> parseNormalMapFormat(std::string_view name) {
-  if (name == "rgb8") return NormalMapFormat::Rgb8;
-  if (name == "rg8") return NormalMapFormat::Rg8;
-  if (name == "rgb16") return NormalMapFormat::Rgb16;
-  return Error{"unknown normal-map format '" + std::string(name) + "' (choose rgb8, rg8 or rgb16)"};
-}
+constexpr std::pair<NormalMapFormat, const char*> kNormalMapFormats[] = {
+    {NormalMapFormat::Rgb8, "rgb8"}, {NormalMapFormat::Rg8, "rg8"}, {NormalMapFormat::Rgb16, "rgb16"}};
 
+Result<NormalMapFormat> parseNormalMapFormat(std::string_view name) {
+  return parseEnum<NormalMapFormat>(kNormalMapFormats, "normal-map format", name);
+}
 const char* normalMapFormatName(NormalMapFormat format) {
-  switch (format) {
-    case NormalMapFormat::Rgb8: return "rgb8";
-    case NormalMapFormat::Rg8: return "rg8";
-    case NormalMapFormat::Rgb16: return "rgb16";
-  }
-  return "?";
+  return enumName<NormalMapFormat>(kNormalMapFormats, format);
 }
 
 VkFormat normalMapVkFormat(NormalMapFormat format) {

@@ -6,34 +6,26 @@
 #include <memory>
 #include <vector>
 
+#include "enum_names.h"
 #include "shapes.h"
 
 namespace wrinkle {
 
-Result<ShapeKind> parseShape(std::string_view name) {
-  if (name == "plane") return ShapeKind::Plane;
-  if (name == "sphere") return ShapeKind::Sphere;
-  if (name == "torus") return ShapeKind::Torus;
-  return Error{"unknown shape '" + std::string(name) + "' (choose plane, sphere or torus)"};
-}
+namespace {
+constexpr std::pair<ShapeKind, const char*> kShapes[] = {
+    {ShapeKind::Plane, "plane"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Torus, "torus"}};
+constexpr std::pair<Displacement, const char*> kDisplacements[] = {{Displacement::Mesh, "mesh"},
+                                                                   {Displacement::Tessellation, "tessellation"}};
+}  // namespace
 
-const char* shapeName(ShapeKind shape) {
-  switch (shape) {
-    case ShapeKind::Plane: return "plane";
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Torus: return "torus";
-  }
-  return "?";
-}
+Result<ShapeKind> parseShape(std::string_view name) { return parseEnum<ShapeKind>(kShapes, "shape", name); }
+const char* shapeName(ShapeKind shape) { return enumName<ShapeKind>(kShapes, shape); }
 
 Result<Displacement> parseDisplacement(std::string_view name) {
-  if (name == "mesh") return Displacement::Mesh;
-  if (name == "tessellation") return Displacement::Tessellation;
-  return Error{"unknown displacement '" + std::string(name) + "' (choose mesh or tessellation)"};
+  return parseEnum<Displacement>(kDisplacements, "displacement", name);
 }
-
 const char* displacementName(Displacement displacement) {
-  return displacement == Displacement::Tessellation ? "tessellation" : "mesh";
+  return enumName<Displacement>(kDisplacements, displacement);
 }
 
 int tessellationBaseFor(int segments) {

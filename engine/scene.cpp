@@ -1,79 +1,54 @@
 #include "scene.h"
 
+#include "enum_names.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace wrinkle {
 
-Result<BumpMethod> parseBumpMethod(std::string_view name) {
-  if (name == "flat") return BumpMethod::Flat;
-  if (name == "normal-map") return BumpMethod::NormalMap;
-  if (name == "blinn-analytic") return BumpMethod::BlinnAnalytic;
-  if (name == "blinn-height") return BumpMethod::BlinnHeight;
-  if (name == "normal-map-cotangent") return BumpMethod::NormalMapCotangent;
-  if (name == "surface-gradient") return BumpMethod::SurfaceGradient;
-  if (name == "displaced") return BumpMethod::Displaced;
-  if (name == "exact") return BumpMethod::Exact;
-  return Error{"unknown bump method '" + std::string(name) +
-               "' (choose flat, blinn-analytic, blinn-height, normal-map, normal-map-cotangent, "
-               "surface-gradient, displaced, or exact)"};
-}
+namespace {
 
-const char* bumpMethodName(BumpMethod method) {
-  switch (method) {
-    case BumpMethod::Flat: return "flat";
-    case BumpMethod::NormalMap: return "normal-map";
-    case BumpMethod::BlinnAnalytic: return "blinn-analytic";
-    case BumpMethod::BlinnHeight: return "blinn-height";
-    case BumpMethod::NormalMapCotangent: return "normal-map-cotangent";
-    case BumpMethod::SurfaceGradient: return "surface-gradient";
-    case BumpMethod::Displaced: return "displaced";
-    case BumpMethod::Exact: return "exact";
-  }
-  return "?";
+constexpr std::pair<BumpMethod, const char*> kBumpMethods[] = {
+    {BumpMethod::Flat, "flat"},
+    {BumpMethod::BlinnAnalytic, "blinn-analytic"},
+    {BumpMethod::BlinnHeight, "blinn-height"},
+    {BumpMethod::NormalMap, "normal-map"},
+    {BumpMethod::NormalMapCotangent, "normal-map-cotangent"},
+    {BumpMethod::SurfaceGradient, "surface-gradient"},
+    {BumpMethod::Displaced, "displaced"},
+    {BumpMethod::Exact, "exact"}};
+constexpr std::pair<HeightFilter, const char*> kHeightFilters[] = {{HeightFilter::Forward, "forward"},
+                                                                   {HeightFilter::Central, "central"},
+                                                                   {HeightFilter::Sobel, "sobel"},
+                                                                   {HeightFilter::Gather, "gather"}};
+constexpr std::pair<TextureSampling, const char*> kSamplings[] = {{TextureSampling::Trilinear, "trilinear"},
+                                                                  {TextureSampling::Level0, "level0"},
+                                                                  {TextureSampling::Nearest, "nearest"}};
+constexpr std::pair<ShadingPrecision, const char*> kPrecisions[] = {{ShadingPrecision::Fp32, "fp32"},
+                                                                    {ShadingPrecision::Fp16, "fp16"}};
+
+}  // namespace
+
+Result<BumpMethod> parseBumpMethod(std::string_view name) {
+  return parseEnum<BumpMethod>(kBumpMethods, "bump method", name);
 }
+const char* bumpMethodName(BumpMethod method) { return enumName<BumpMethod>(kBumpMethods, method); }
 
 Result<HeightFilter> parseHeightFilter(std::string_view name) {
-  if (name == "forward") return HeightFilter::Forward;
-  if (name == "central") return HeightFilter::Central;
-  if (name == "sobel") return HeightFilter::Sobel;
-  if (name == "gather") return HeightFilter::Gather;
-  return Error{"unknown height filter '" + std::string(name) + "' (choose forward, central, sobel or gather)"};
+  return parseEnum<HeightFilter>(kHeightFilters, "height filter", name);
 }
-
-const char* heightFilterName(HeightFilter filter) {
-  switch (filter) {
-    case HeightFilter::Forward: return "forward";
-    case HeightFilter::Central: return "central";
-    case HeightFilter::Sobel: return "sobel";
-    case HeightFilter::Gather: return "gather";
-  }
-  return "?";
-}
+const char* heightFilterName(HeightFilter filter) { return enumName<HeightFilter>(kHeightFilters, filter); }
 
 Result<TextureSampling> parseTextureSampling(std::string_view name) {
-  if (name == "trilinear") return TextureSampling::Trilinear;
-  if (name == "level0") return TextureSampling::Level0;
-  if (name == "nearest") return TextureSampling::Nearest;
-  return Error{"unknown texture sampling '" + std::string(name) + "' (choose trilinear, level0 or nearest)"};
+  return parseEnum<TextureSampling>(kSamplings, "texture sampling", name);
 }
-
-const char* textureSamplingName(TextureSampling sampling) {
-  switch (sampling) {
-    case TextureSampling::Trilinear: return "trilinear";
-    case TextureSampling::Level0: return "level0";
-    case TextureSampling::Nearest: return "nearest";
-  }
-  return "?";
-}
+const char* textureSamplingName(TextureSampling sampling) { return enumName<TextureSampling>(kSamplings, sampling); }
 
 Result<ShadingPrecision> parseShadingPrecision(std::string_view name) {
-  if (name == "fp32") return ShadingPrecision::Fp32;
-  if (name == "fp16") return ShadingPrecision::Fp16;
-  return Error{"unknown precision '" + std::string(name) + "' (choose fp32 or fp16)"};
+  return parseEnum<ShadingPrecision>(kPrecisions, "precision", name);
 }
-
 const char* shadingPrecisionName(ShadingPrecision precision) {
-  return precision == ShadingPrecision::Fp16 ? "fp16" : "fp32";
+  return enumName<ShadingPrecision>(kPrecisions, precision);
 }
 
 Camera perspectiveCamera(glm::vec3 eye, glm::vec3 target, float fovYDegrees, float aspect,

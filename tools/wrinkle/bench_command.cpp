@@ -118,6 +118,18 @@ struct Case {
   ShadingPrecision precision;
 };
 
+// The scene of one case: the scene's base with the case's method and options.
+ProceduralSceneDesc sceneOf(ProceduralSceneDesc d, const Case& c) {
+  d.method = c.method;
+  d.normalMapFormat = c.format;
+  d.bumpSampling = c.sampling;
+  d.heightFilter = c.filter;
+  d.displacedSegments = c.segments;
+  d.displacement = c.displacement;
+  d.precision = c.precision;
+  return d;
+}
+
 // Each method crossed with the options it has (and only those), then with the precisions.
 std::vector<Case> casesOf(const Sweep& s) {
   std::vector<Case> out;
@@ -329,14 +341,7 @@ int runBench(BenchArgs a) {
           }
           r.precision = shadingPrecisionName(c.precision);
           progress(done, total, benchLabel(r) + ", " + where, secondsSince(start));
-          d = base;
-          d.method = c.method;
-          d.normalMapFormat = c.format;
-          d.bumpSampling = c.sampling;
-          d.heightFilter = c.filter;
-          d.displacedSegments = c.segments;
-          d.displacement = c.displacement;
-          d.precision = c.precision;
+          d = sceneOf(base, c);
           auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
           if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
           auto withAov = render(d, size, true, a.warmup, a.frames);
@@ -377,14 +382,7 @@ int runBench(BenchArgs a) {
             const Case& c = cases[i];
             BenchRow& r = rows[groupStart + i];
             progress(done, total, benchLabel(r) + ", round " + std::to_string(round + 1), secondsSince(start));
-            d = base;
-            d.method = c.method;
-            d.normalMapFormat = c.format;
-            d.bumpSampling = c.sampling;
-            d.heightFilter = c.filter;
-            d.displacedSegments = c.segments;
-            d.displacement = c.displacement;
-            d.precision = c.precision;
+            d = sceneOf(base, c);
             for (bool aov : {false, true}) {
               auto t = render(d, size, aov, a.warmup, a.frames);
               if (!t) return failRun(benchLabel(r) + ": " + t.error().message);
