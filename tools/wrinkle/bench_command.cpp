@@ -130,6 +130,29 @@ ProceduralSceneDesc sceneOf(ProceduralSceneDesc d, const Case& c) {
   return d;
 }
 
+// The row of one case in one scene, before anything is measured: what the case is, by name.
+BenchRow rowOf(const Case& c, ShapeKind shape, HeightFunction height, Size size) {
+  BenchRow r;
+  r.method = bumpMethodName(c.method);
+  if (usesNormalMap(c.method)) r.format = normalMapFormatName(c.format);
+  if (usesBumpTexture(c.method) && !(c.method == BumpMethod::BlinnHeight && c.filter == HeightFilter::Gather))
+    r.sampling = textureSamplingName(c.sampling);
+  if (c.method == BumpMethod::BlinnHeight) r.filter = heightFilterName(c.filter);
+  if (c.method == BumpMethod::Displaced) {
+    // Tessellation builds base x level segments, which rounds a count the levels do not divide.
+    r.segments = std::to_string(c.displacement == Displacement::Tessellation
+                                    ? tessellationBaseFor(c.segments) * tessellationLevelFor(c.segments)
+                                    : c.segments);
+    r.displacement = displacementName(c.displacement);
+  }
+  r.precision = shadingPrecisionName(c.precision);
+  r.shape = shapeName(shape);
+  r.height = heightFunctionName(height);
+  r.width = int(size.w);
+  r.height_px = int(size.h);
+  return r;
+}
+
 // Each method crossed with the options it has (and only those), then with the precisions.
 std::vector<Case> casesOf(const Sweep& s) {
   std::vector<Case> out;
@@ -325,87 +348,56 @@ int runBench(BenchArgs a) {
         if (!displaced) return failRun("displaced reference: " + displaced.error().message);
 
         const std::size_t groupStart = rows.size();
-        for (const Case& c : cases) {
-          BenchRow r;
-          r.method = bumpMethodName(c.method);
-          if (usesNormalMap(c.method)) r.format = normalMapFormatName(c.format);
-          if (usesBumpTexture(c.method) && !(c.method == BumpMethod::BlinnHeight && c.filter == HeightFilter::Gather))
-            r.sampling = textureSamplingName(c.sampling);
-          if (c.method == BumpMethod::BlinnHeight) r.filter = heightFilterName(c.filter);
-          if (c.method == BumpMethod::Displaced) {
-            // Tessellation builds base x level segments, which rounds a count the levels do not divide.
-            r.segments = std::to_string(c.displacement == Displacement::Tessellation
-                                            ? tessellationBaseFor(c.segments) * tessellationLevelFor(c.segments)
-                                            : c.segments);
-            r.displacement = displacementName(c.displacement);
-          }
-          r.precision = shadingPrecisionName(c.precision);
-          progress(done, total, benchLabel(r) + ", " + where, secondsSince(start));
-          d = sceneOf(base, c);
-          auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
-          if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
-          auto withAov = render(d, size, true, a.warmup, a.frames);
-          if (!withAov) return failRun(benchLabel(r) + ": " + withAov.error().message);
-          const RenderResult& truth = c.method == BumpMethod::Displaced ? exactDisplaced.at({c.displacement, c.segments}) : *exact;
-          r.shape = shapeName(shape);
-          r.height = heightFunctionName(height);
-          r.width = int(size.w);
-          r.height_px = int(size.h);
-          r.gpuMs = median(timed->gpuMs);
-          r.wallMs = median(timed->wallMs);
-          r.gpuMsAov = median(withAov->gpuMs);
-          r.cpuMs = median(timed->cpuMs);
-          r.normalError = normalAngleError(withAov->normals, truth.normals);
-          r.psnr = psnrRgb8(timed->color, displaced->color);
-          r.ssim = ssimLuma8(timed->color, displaced->color);
-          // One picture per method: the representative scene, each option at its first value.
-          if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
-              c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
-              c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0])
-            images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
-          rows.push_back(std::move(r));
-          ++done;
-        }
-        // Further rounds time every case of the scene again, interleaved, so that a slow spell of
-        // the machine spreads over all cases instead of landing on one; each time is the median of
-        // the rounds' medians.
-        std::vector<std::vector<double>> gpu(cases.size()), wall(cases.size()), gpuAov(cases.size()),
-            cpu(cases.size());
-        for (std::size_t i = 0; i < cases.size(); ++i) {
-          gpu[i].push_back(rows[groupStart + i].gpuMs);
-          wall[i].push_back(rows[groupStart + i].wallMs);
-          gpuAov[i].push_back(rows[groupStart + i].gpuMsAov);
-          cpu[i].push_back(rows[groupStart + i].cpuMs);
-        }
-        for (int round = 1; round < a.rounds; ++round)
+        for (const Case& c : cases) rows.push_back(rowOf(c, shape, height, size));
+        // Every case of the scene is timed once per round, the rounds interleaved, so that a slow
+        // spell of the machine spreads over all cases instead of landing on one; each time is the
+        // median of the rounds' medians. The first round also measures the errors.
+        struct Times {
+          std::vector<double> gpu, wall, cpu, gpuAov;
+        };
+        std::vector<Times> times(cases.size());
+        for (int round = 0; round < a.rounds; ++round)
           for (std::size_t i = 0; i < cases.size(); ++i) {
             const Case& c = cases[i];
             BenchRow& r = rows[groupStart + i];
-            progress(done, total, benchLabel(r) + ", round " + std::to_string(round + 1), secondsSince(start));
+            progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
+                     secondsSince(start));
             d = sceneOf(base, c);
-            for (bool aov : {false, true}) {
-              auto t = render(d, size, aov, a.warmup, a.frames);
-              if (!t) return failRun(benchLabel(r) + ": " + t.error().message);
-              (aov ? gpuAov : gpu)[i].push_back(median(t->gpuMs));
-              if (!aov) wall[i].push_back(median(t->wallMs));
-              if (!aov) cpu[i].push_back(median(t->cpuMs));
-            }
+            auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
+            if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
+            auto withAov = render(d, size, true, a.warmup, a.frames);
+            if (!withAov) return failRun(benchLabel(r) + ": " + withAov.error().message);
+            times[i].gpu.push_back(median(timed->gpuMs));
+            times[i].wall.push_back(median(timed->wallMs));
+            times[i].cpu.push_back(median(timed->cpuMs));
+            times[i].gpuAov.push_back(median(withAov->gpuMs));
             ++done;
+            if (round > 0) continue;
+            const RenderResult& truth =
+                c.method == BumpMethod::Displaced ? exactDisplaced.at({c.displacement, c.segments}) : *exact;
+            r.normalError = normalAngleError(withAov->normals, truth.normals);
+            r.psnr = psnrRgb8(timed->color, displaced->color);
+            r.ssim = ssimLuma8(timed->color, displaced->color);
+            // One picture per method: the representative scene, each option at its first value.
+            if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
+                c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
+                c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0])
+              images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
           }
         for (std::size_t i = 0; i < cases.size(); ++i) {
-          rows[groupStart + i].gpuMs = median(gpu[i]);
-          rows[groupStart + i].wallMs = median(wall[i]);
-          rows[groupStart + i].gpuMsAov = median(gpuAov[i]);
-          rows[groupStart + i].cpuMs = median(cpu[i]);
+          BenchRow& r = rows[groupStart + i];
+          r.gpuMs = median(times[i].gpu);
+          r.wallMs = median(times[i].wall);
+          r.cpuMs = median(times[i].cpu);
+          r.gpuMsAov = median(times[i].gpuAov);
         }
         // x flat: each time over flat's in the same scene at the same size and precision.
         std::map<std::string, const BenchRow*> flat;
-        auto timeOf = [](const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; };
         for (std::size_t i = groupStart; i < rows.size(); ++i)
           if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
         for (std::size_t i = groupStart; i < rows.size(); ++i) {
           const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
-          rows[i].xFlat = f ? timeOf(rows[i]) / timeOf(*f) : NAN;
+          rows[i].xFlat = f ? benchTime(rows[i]) / benchTime(*f) : NAN;
           rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
         }
       }

@@ -83,7 +83,6 @@ std::string html(const std::string& s) {
 }
 
 std::string size(const BenchRow& r) { return std::to_string(r.width) + "x" + std::to_string(r.height_px); }
-double timeOf(const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; }
 std::string label(const BenchRow& r) { return benchLabel(r); }
 
 Status writeAtomic(const fs::path& path, const std::string& content) {
@@ -173,11 +172,11 @@ std::string jsonDoc(const BenchMeta& m, const std::vector<BenchRow>& rows) {
 // carry their label as a tooltip (the table has them all). Hollow markers: fp16.
 std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   const double W = 900, H = 480, L = 70, R = 180, T = 40, B = 50;
-  std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return timeOf(*a) < timeOf(*b); });
+  std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return benchTime(*a) < benchTime(*b); });
   double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
   for (auto* p : pts) {
-    tmin = std::min(tmin, timeOf(*p));
-    tmax = std::max(tmax, timeOf(*p));
+    tmin = std::min(tmin, benchTime(*p));
+    tmax = std::max(tmax, benchTime(*p));
     if (p->normalError.mean > 0) emin = std::min(emin, p->normalError.mean);
     emax = std::max(emax, p->normalError.mean);
   }
@@ -219,7 +218,7 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
       front.push_back(p);
     }
   s << "<polyline fill='none' stroke='#d62728' stroke-width='2' points='";
-  for (auto* p : front) s << X(timeOf(*p)) << "," << Y(p->normalError.mean) << " ";
+  for (auto* p : front) s << X(benchTime(*p)) << "," << Y(p->normalError.mean) << " ";
   s << "'/>";
   // Labels to the right of their points, placed greedily (the front's first), one line lower or
   // higher where they would overlap one already placed; a label with no room is left to the tooltip.
@@ -243,20 +242,20 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   for (auto* p : pts) {
     if (std::find(front.begin(), front.end(), p) != front.end()) continue;
     const bool fp16 = p->precision == "fp16";
-    s << "<circle cx='" << X(timeOf(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='4' fill='"
+    s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='4' fill='"
       << (fp16 ? "white" : "#1f77b4") << "' stroke='#1f77b4' stroke-width='1.5'><title>" << html(label(*p)) << ": "
-      << fmt(timeOf(*p), 2) << " ms, " << fmt(p->normalError.mean) << " deg</title></circle>";
+      << fmt(benchTime(*p), 2) << " ms, " << fmt(p->normalError.mean) << " deg</title></circle>";
   }
   for (auto* p : front) {
     const bool fp16 = p->precision == "fp16";
-    s << "<circle cx='" << X(timeOf(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='5' fill='"
+    s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='5' fill='"
       << (fp16 ? "white" : "#d62728") << "' stroke='#d62728' stroke-width='2'><title>" << html(label(*p))
       << "</title></circle>";
-    place(X(timeOf(*p)), Y(p->normalError.mean), label(*p), "black");
+    place(X(benchTime(*p)), Y(p->normalError.mean), label(*p), "black");
   }
   for (auto* p : pts)  // then the dominated fp32 points, in grey, where there is room
     if (std::find(front.begin(), front.end(), p) == front.end() && p->precision != "fp16")
-      place(X(timeOf(*p)), Y(p->normalError.mean), label(*p), "#555");
+      place(X(benchTime(*p)), Y(p->normalError.mean), label(*p), "#555");
   const double lx = W - 150;
   s << "<rect x='" << lx - 12 << "' y='" << T - 4 << "' width='158' height='64' fill='white' stroke='#ccc'/>"
     << "<circle cx='" << lx << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << lx + 10 << "' y='"

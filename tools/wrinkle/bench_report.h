@@ -2,6 +2,7 @@
 // SSIM, an error heat map) and the writers of results.csv, results.json and report.html.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct BenchRow {
   AngleStats normalError;
   double psnr = 0, ssim = 0;
 };
+
+/// The time a row is compared by: GPU (timestamps), or wall time where the device has none.
+inline double benchTime(const BenchRow& r) { return std::isnan(r.gpuMs) ? r.wallMs : r.gpuMs; }
 
 /// The method with its options, e.g. "normal-map rg8 level0 fp16" (what the chart and images show).
 std::string benchLabel(const BenchRow& r);
