@@ -1,41 +1,48 @@
+# One folder per layer; a layer includes only those listed before it:
+#   core (errors, enum names) -> image (pixels, file I/O) -> gpu (Vulkan objects, shader compiler)
+#   -> scene (shapes, heights, materials) -> geometry (tangents, bake) -> gltf (read, import, export)
+#   -> render (the forward pass and its variants) -> cli (option values the front ends share)
 add_library(wrinkle_engine STATIC
-  bake.cpp
-  buffer.cpp
-  scene.cpp
-  context.cpp
-  descriptors.cpp
-  gltf_export.cpp
-  gltf_import.cpp
-  gltf_primitive.cpp
-  gltf_source.cpp
-  height.cpp
-  image_data.cpp
-  offscreen.cpp
-  pipeline.cpp
-  procedural_scene.cpp
-  renderer.cpp
-  shader_compiler.cpp
-  shapes.cpp
-  tangents.cpp
-  text_values.cpp
-  texture.cpp
-  vk_check.cpp
+  image/image_data.cpp
+  gpu/buffer.cpp
+  gpu/context.cpp
+  gpu/descriptors.cpp
+  gpu/offscreen.cpp
+  gpu/pipeline.cpp
+  gpu/shader_compiler.cpp
+  gpu/texture.cpp
+  gpu/vk_check.cpp
+  scene/height.cpp
+  scene/procedural_scene.cpp
+  scene/scene.cpp
+  scene/shapes.cpp
+  geometry/bake.cpp
+  geometry/tangents.cpp
+  gltf/export.cpp
+  gltf/import.cpp
+  gltf/primitive.cpp
+  gltf/source.cpp
+  render/renderer.cpp
+  cli/text_values.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)
 target_include_directories(wrinkle_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders/include)
 target_compile_definitions(wrinkle_engine
-  PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
-  PRIVATE WRINKLE_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+  PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+# Only the compiler needs the source tree's shader folder; keeping the path out of the other files'
+# flags lets a compiler cache share their objects between checkouts.
+set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WRINKLE_SOURCE_SHADER_DIR=\"${PROJECT_SOURCE_DIR}/shaders\"")
 target_link_libraries(wrinkle_engine
   PUBLIC Vulkan::Vulkan glm::glm
   PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
 
-# OpenImageIO, loaded on first use (image_data.cpp, image_io_module.h): linked into the executables
+# OpenImageIO, loaded on first use (image/image_data.cpp, image/image_io_module.h): linked into the executables
 # it would cost each of them ~0.4 s of start-up (the loader resolving the ~250 libraries OIIO
-# pulls in), also `wrinkle --help`. Built as <build>/lib/libwrinkle-oiio.so, which image_data.cpp
+# pulls in), also `wrinkle --help`. Built as <build>/lib/libwrinkle-oiio.so, which image/image_data.cpp
 # finds from /proc/self/exe (<build>/bin/../lib), else at the path it was built at, or where
 # WRINKLE_OIIO_MODULE says.
-add_library(wrinkle_oiio MODULE image_io_oiio.cpp)
+add_library(wrinkle_oiio MODULE image/image_io_oiio.cpp)
 set_target_properties(wrinkle_oiio PROPERTIES
   OUTPUT_NAME wrinkle-oiio
   PREFIX lib
@@ -47,5 +54,5 @@ target_link_libraries(wrinkle_oiio PRIVATE PkgConfig::OIIO)
 target_link_options(wrinkle_oiio PRIVATE -Wl,--no-undefined)
 # Everything that links the engine can read images, so building it builds the module.
 add_dependencies(wrinkle_engine wrinkle_oiio)
-set_source_files_properties(image_data.cpp PROPERTIES
+set_source_files_properties(image/image_data.cpp PROPERTIES
   COMPILE_DEFINITIONS "WRINKLE_OIIO_MODULE_BUILD_PATH=\"$<TARGET_FILE:wrinkle_oiio>\"")

@@ -25,15 +25,8 @@ add_library(wrinkle_window_common STATIC
 target_include_directories(wrinkle_window_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(wrinkle_window_common PUBLIC wrinkle::engine wrinkle_imgui_backends glfw)
 
-# glTF import arrives with its own issue; the viewer uses it once the engine builds it.
-get_target_property(_engine_sources wrinkle_engine SOURCES)
-list(FIND _engine_sources gltf_import.cpp _gltf_index)
-
 add_executable(wrinkle-viewer viewer/main.cpp viewer/viewer.cpp viewer/ui.cpp)
 target_link_libraries(wrinkle-viewer PRIVATE wrinkle_window_common CLI11::CLI11)
-if(NOT _gltf_index EQUAL -1)
-  target_compile_definitions(wrinkle-viewer PRIVATE WRINKLE_HAVE_GLTF=1)
-endif()
 
 add_executable(wrinkle-playground
   playground/main.cpp playground/shader_builder.cpp playground/worker.cpp

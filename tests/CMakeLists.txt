@@ -15,16 +15,20 @@ endif()
 
 set(WRINKLE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Third-party test assets")
 
+# Tests mirror the engine's folders (gpu/, scene/, geometry/, gltf/, image/, render/); support/
+# holds what they share. Two executables: the CPU tests (no Vulkan device; one ctest entry per
+# test) and the GPU tests (one process, one lavapipe device for all of them).
 add_executable(wrinkle-cpu-tests
-  cpu/test_shader_compiler.cpp
-  cpu/test_shapes.cpp
-  cpu/test_height.cpp
-  cpu/test_image_data.cpp
-  cpu/test_gltf_import.cpp
-  cpu/test_tangents.cpp
-  cpu/test_bake.cpp
-  cpu/test_scene.cpp
+  gpu/test_shader_compiler.cpp
+  scene/test_shapes.cpp
+  scene/test_height.cpp
+  image/test_image_data.cpp
+  gltf/test_gltf_import.cpp
+  geometry/test_tangents.cpp
+  geometry/test_bake.cpp
+  scene/test_scene.cpp
 )
+target_include_directories(wrinkle-cpu-tests PRIVATE support)
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -34,14 +38,15 @@ target_compile_definitions(wrinkle-cpu-tests PRIVATE
 gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 
 add_executable(wrinkle-gpu-tests
-  gpu/gpu_test_main.cpp
+  support/gpu_test_main.cpp
   gpu/test_readback.cpp
-  gpu/test_oracle.cpp
-  gpu/test_normal_map.cpp
-  gpu/test_requirements.cpp
-  gpu/test_gltf_frames.cpp
-  gpu/test_bump_methods.cpp
+  render/test_oracle.cpp
+  render/test_normal_map.cpp
+  render/test_requirements.cpp
+  gltf/test_gltf_frames.cpp
+  render/test_bump_methods.cpp
 )
+target_include_directories(wrinkle-gpu-tests PRIVATE support)
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

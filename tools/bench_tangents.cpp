@@ -18,8 +18,8 @@
 
 #include <unistd.h>
 
-#include "shapes.h"
-#include "tangents.h"
+#include "scene/shapes.h"
+#include "geometry/tangents.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "renderer.h"
-#include "scene.h"
-#include "text_values.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "cli/text_values.h"
 
 namespace wrinkle::samples {
 

@@ -11,8 +11,8 @@
 
 #include <glm/glm.hpp>
 
-#include "error.h"
-#include "text_values.h"
+#include "core/error.h"
+#include "cli/text_values.h"
 
 namespace wrinkle::samples {
 

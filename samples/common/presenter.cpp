@@ -7,8 +7,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
-#include "context.h"
-#include "vk_check.h"
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
 
 namespace wrinkle::samples {
 namespace {

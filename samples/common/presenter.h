@@ -17,11 +17,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "buffer.h"
-#include "error.h"
-#include "image_data.h"
+#include "gpu/buffer.h"
+#include "core/error.h"
+#include "image/image_data.h"
 #include "swapchain.h"
-#include "texture.h"
+#include "gpu/texture.h"
 
 struct ImDrawData;
 

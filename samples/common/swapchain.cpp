@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <string>
 
-#include "context.h"
-#include "vk_check.h"
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
 
 namespace wrinkle::samples {
 

@@ -8,7 +8,7 @@
 
 #include <vulkan/vulkan.h>
 
-#include "error.h"
+#include "core/error.h"
 
 namespace wrinkle {
 class Context;

@@ -10,8 +10,8 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "context.h"
-#include "error.h"
+#include "gpu/context.h"
+#include "core/error.h"
 
 namespace wrinkle::samples {
 

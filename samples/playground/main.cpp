@@ -9,7 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "image_data.h"
+#include "image/image_data.h"
 #include "playground.h"
 #include "window.h"
 

@@ -2,7 +2,7 @@
 // The playground's fragment stage: the user's `float height(vec2 uv)` (in surface units, like
 // wrinkle's HeightDesc) bumps the plane or sphere. The normal comes from central differences of
 // the height in uv, turned into slopes per surface unit with the same convention as the engine's
-// bake (height.h: x = u * uSize, y = -v * vSize, n = normalize(-dphi/dx, -dphi/dy, 1)), then
+// bake (engine/scene/height.h: x = u * uSize, y = -v * vSize, n = normalize(-dphi/dx, -dphi/dy, 1)), then
 // moved by the vertex tangent frame and Phong-lit exactly like the forward pass.
 // The user's file may also `#define PLAYGROUND_BASE_COLOR` and define `vec3 baseColor(vec2 uv)`
 // (linear rgb).

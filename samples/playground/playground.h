@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
-#include "shader_compiler.h"
+#include "core/error.h"
+#include "gpu/shader_compiler.h"
 #include "worker.h"
 #include "worker_client.h"
 

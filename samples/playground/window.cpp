@@ -13,11 +13,11 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
-#include "image_data.h"
+#include "image/image_data.h"
 #include "options.h"
 #include "playground.h"
 #include "presenter.h"
-#include "scene.h"
+#include "scene/scene.h"
 #include "window.h"
 
 namespace wrinkle::playground {

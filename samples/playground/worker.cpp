@@ -8,14 +8,14 @@
 #include <map>
 #include <memory>
 
-#include "buffer.h"
-#include "context.h"
-#include "descriptors.h"
-#include "offscreen.h"
-#include "pipeline.h"
-#include "procedural_scene.h"
-#include "renderer.h"
-#include "shapes.h"
+#include "gpu/buffer.h"
+#include "gpu/context.h"
+#include "gpu/descriptors.h"
+#include "gpu/offscreen.h"
+#include "gpu/pipeline.h"
+#include "scene/procedural_scene.h"
+#include "render/renderer.h"
+#include "scene/shapes.h"
 #include "wrinkle_shared.h"
 
 namespace wrinkle::playground {

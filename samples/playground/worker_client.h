@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
-#include "image_data.h"
+#include "core/error.h"
+#include "image/image_data.h"
 #include "worker.h"
 
 namespace wrinkle::playground {

@@ -26,8 +26,7 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
   if (s.showGltf) {
     ImGui::TextWrapped("%s", s.gltfPath.c_str());
   } else if (s.gltfPath.empty()) {
-    ImGui::TextDisabled("drop a .gltf/.glb on the window%s",
-                        info.gltfAvailable ? "" : " (glTF import not available yet)");
+    ImGui::TextDisabled("drop a .gltf/.glb on the window");
   }
 
   if (!s.showGltf) {

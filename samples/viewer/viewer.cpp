@@ -11,9 +11,7 @@
 
 #include "options.h"
 #include "swapchain.h"
-#ifdef WRINKLE_HAVE_GLTF
-#include "gltf_import.h"
-#endif
+#include "gltf/import.h"
 
 namespace wrinkle::samples {
 namespace {
@@ -89,9 +87,6 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
   info_.deviceName = window.context().deviceSummary().name;
   info_.presentMode = presentModeName(presenter.swapchain().presentMode());
   info_.methods = availableBumpMethods();
-#ifdef WRINKLE_HAVE_GLTF
-  info_.gltfAvailable = true;
-#endif
   if (options_.eye || options_.target) {
     // As `wrinkle render` does with --eye/--target: a perspective camera with --fov.
     camera_.explicitEye = true;
@@ -114,11 +109,7 @@ Status Viewer::rebuildScene() {
   const float aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
   Result<Scene> scene = Error{""};
   if (s.showGltf) {
-#ifdef WRINKLE_HAVE_GLTF
     scene = loadGltf(s.gltfPath, {.aspect = aspect});
-#else
-    return Error{"glTF import not available yet (" + s.gltfPath + ")"};
-#endif
   } else {
     auto method = parseBumpMethod(s.method);
     if (!method) return method.error();

@@ -12,12 +12,12 @@
 
 #include <glm/glm.hpp>
 
-#include "height.h"
-#include "offscreen.h"
+#include "scene/height.h"
+#include "gpu/offscreen.h"
 #include "presenter.h"
-#include "procedural_scene.h"
-#include "renderer.h"
-#include "shader_compiler.h"
+#include "scene/procedural_scene.h"
+#include "render/renderer.h"
+#include "gpu/shader_compiler.h"
 #include "window.h"
 
 namespace wrinkle::samples {
@@ -72,7 +72,6 @@ struct PanelInfo {
   double frameMs = 0, renderMs = 0;
   std::size_t validationMessages = 0;
   std::string message;  // the last error or notice
-  bool gltfAvailable = false;
 };
 
 /// Draws the panel; returns true when `settings` changed. `light` may be dragged too.

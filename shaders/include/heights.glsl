@@ -1,4 +1,4 @@
-// Procedural heights phi(u, v) with exact first derivatives: the GLSL twin of engine/height.cpp
+// Procedural heights phi(u, v) with exact first derivatives: the GLSL twin of engine/scene/height.cpp
 // (keep them in step; tests compare the two through the rendered normals).
 // Returns vec3(phi, dphi/du, dphi/dv).
 #ifndef WRINKLE_HEIGHTS_GLSL

@@ -1,4 +1,4 @@
-// The procedural shapes as exact parametric surfaces f(u, v): the GLSL twin of engine/shapes.cpp.
+// The procedural shapes as exact parametric surfaces f(u, v): the GLSL twin of engine/scene/shapes.cpp.
 // wrinkle's v grows downward (glTF), so the outward unit normal is n = normalize(f_v x f_u).
 #ifndef WRINKLE_SURFACES_GLSL
 #define WRINKLE_SURFACES_GLSL

@@ -1,6 +1,6 @@
 // One header read by both C++ and GLSL: the uniform and push-constant layouts and the binding
 // numbers. Only vec4 and mat4 members, so std140/std430 and C++ lay them out identically (checked
-// with static_assert in renderer.cpp).
+// with static_assert in engine/render/renderer.cpp).
 #ifndef WRINKLE_SHARED_H
 #define WRINKLE_SHARED_H
 

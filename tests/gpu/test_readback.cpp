@@ -4,11 +4,11 @@
 #include <cmath>
 
 #include "gpu_test.h"
-#include "offscreen.h"
+#include "gpu/offscreen.h"
 #include "oracle.h"
-#include "pipeline.h"
-#include "procedural_scene.h"
-#include "renderer.h"
+#include "gpu/pipeline.h"
+#include "scene/procedural_scene.h"
+#include "render/renderer.h"
 
 namespace wrinkle::test {
 namespace {

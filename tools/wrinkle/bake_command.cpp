@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
-#include "bake.h"
+#include "geometry/bake.h"
 #include "commands.h"
-#include "height.h"
+#include "scene/height.h"
 
 namespace fs = std::filesystem;
 

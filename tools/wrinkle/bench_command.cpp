@@ -16,11 +16,11 @@
 
 #include "bench_report.h"
 #include "commands.h"
-#include "text_values.h"
-#include "context.h"
-#include "procedural_scene.h"
-#include "renderer.h"
-#include "shader_compiler.h"
+#include "cli/text_values.h"
+#include "gpu/context.h"
+#include "scene/procedural_scene.h"
+#include "render/renderer.h"
+#include "gpu/shader_compiler.h"
 
 namespace fs = std::filesystem;
 

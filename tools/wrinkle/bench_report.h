@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
-#include "image_data.h"
+#include "core/error.h"
+#include "image/image_data.h"
 
 namespace wrinkle::cli {
 

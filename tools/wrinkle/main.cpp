@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "context.h"
+#include "gpu/context.h"
 
 namespace wrinkle::cli {
 

@@ -11,14 +11,14 @@
 
 #include "commands.h"
 
-#include "context.h"
-#include "gltf_import.h"
-#include "image_data.h"
-#include "offscreen.h"
-#include "procedural_scene.h"
-#include "renderer.h"
-#include "shader_compiler.h"
-#include "text_values.h"
+#include "gpu/context.h"
+#include "gltf/import.h"
+#include "image/image_data.h"
+#include "gpu/offscreen.h"
+#include "scene/procedural_scene.h"
+#include "render/renderer.h"
+#include "gpu/shader_compiler.h"
+#include "cli/text_values.h"
 
 namespace fs = std::filesystem;
 

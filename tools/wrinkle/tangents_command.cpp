@@ -7,7 +7,7 @@
 #include <string>
 
 #include "commands.h"
-#include "gltf_import.h"
+#include "gltf/import.h"
 
 namespace fs = std::filesystem;
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the broken glTF corpus for tests/cpu/test_gltf_import.cpp into this folder.
+"""Writes the broken glTF corpus for tests/gltf/test_gltf_import.cpp into this folder.
 
 Each file is one small triangle with exactly one defect (see CORPUS below); everything else about
 it is valid, so the loader's error must name that defect. Run: python3 make_corpus.py

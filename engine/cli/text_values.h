@@ -1,0 +1,26 @@
+// The values users type in front ends (CLI and samples alike): an image size and a vector. Each
+// parser checks everything before anything is allocated and names the option in its error.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include <glm/glm.hpp>
+
+#include "core/error.h"
+
+namespace wrinkle {
+
+/// "1024x768" -> (1024, 768): positive whole numbers within the render target limit.
+Result<std::pair<std::uint32_t, std::uint32_t>> parseImageSize(const std::string& option,
+                                                               const std::string& text);
+
+/// "1,2,3" -> (1, 2, 3): three finite numbers.
+Result<glm::vec3> parseVec3(const std::string& option, const std::string& text);
+
+/// Where the SPIR-V cache lives by default: $XDG_CACHE_HOME/wrinkle, else ~/.cache/wrinkle.
+std::filesystem::path defaultSpirvCacheDir();
+
+}  // namespace wrinkle

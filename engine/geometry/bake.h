@@ -1,0 +1,113 @@
+// Height map -> tangent-space normal map (what `wrinkle bake` does), on the CPU.
+//
+// A height field h (one value per texel, row 0 at the top, v = 0) becomes the normal of the surface
+// z = s h(x, y) over the texel grid, x = column (towards +u), y = image-up (towards -v, glTF):
+//   n = normalize(-s dh/dx, -s dh/dy, 1)
+// the same sign conventions as tangentSpaceNormal() (scene/height.h), so a procedural height sampled on
+// an N x N grid and baked with s = N equals tangentSpaceNormal(phi, 1, 1) up to the
+// finite-difference error. Stored as the lecture's rgb = 0.5 n + 0.5 (glTF normal textures).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/error.h"
+#include "scene/height.h"
+#include "image/image_data.h"
+
+namespace wrinkle {
+
+/// Larger inputs or outputs are refused (16384^2 texels already take 4 GiB of float normals).
+constexpr int kMaxBakeSize = 16384;
+
+enum class BakeFilter {
+  Central,  // (h[x+1] - h[x-1]) / 2: 4 taps, error h''' / 6 per texel^2
+  Sobel,    // 3x3 Sobel / 8: central differences smoothed across; exact on linear ramps
+};
+
+enum class NormalConvention {
+  OpenGl,   // +Y = image-up (glTF, wrinkle)
+  DirectX,  // +Y = image-down: the green code is max - the OpenGL code
+};
+
+enum class BakeFormat {
+  Rgb8,   // 3 x 8-bit
+  Rg8,    // 2 x 8-bit (x, y); z = sqrt(1 - x^2 - y^2) is rebuilt when decoding
+  Rgb16,  // 3 x 16-bit
+};
+
+Result<BakeFilter> parseBakeFilter(std::string_view name);
+Result<NormalConvention> parseNormalConvention(std::string_view name);
+Result<BakeFormat> parseBakeFormat(std::string_view name);
+
+/// Heights, one float per texel, row-major, row 0 at the top.
+struct HeightField {
+  int width = 0;
+  int height = 0;
+  std::vector<float> values;
+
+  /// Wraps around in both directions (normal maps tile).
+  float at(int x, int y) const;
+};
+
+/// The first channel of a 1- or 2-channel (grey, grey + alpha) image, or the Rec. 709 luminance of
+/// RGB(A), as stored (no colour-space conversion: heights are data). 8/16-bit map to [0, 1].
+/// Errors (starting with `nameForErrors`) for sizes over kMaxBakeSize and non-finite floats.
+Result<HeightField> heightFieldFromImage(const ImageData& image, const std::string& nameForErrors);
+
+/// readImage() + heightFieldFromImage(); every error names the path.
+Result<HeightField> readHeightField(const std::filesystem::path& path);
+
+/// The procedural height at texel centres ((x + 0.5) / size, (y + 0.5) / size), in surface units
+/// of a unit patch. Fails for size outside [1, kMaxBakeSize].
+Result<HeightField> sampleHeightField(const HeightDesc& desc, int size);
+
+/// Unit normals, row-major like the height field they came from.
+struct NormalField {
+  int width = 0;
+  int height = 0;
+  std::vector<glm::vec3> normals;
+
+  const glm::vec3& at(int x, int y) const {
+    return normals[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+  }
+};
+
+struct BakeOptions {
+  float strength = 1.0f;  // s: slope = s * (height difference per texel)
+  BakeFilter filter = BakeFilter::Central;
+};
+
+NormalField bakeNormals(const HeightField& heights, const BakeOptions& options);
+
+/// The next mip level: each texel the renormalized mean of a 2 x 2 block (wrapping for odd sizes),
+/// half the size rounded down, at least 1. Averaged in float, before quantisation, so rounding
+/// does not accumulate down the chain.
+NormalField downsampleNormals(const NormalField& level);
+
+/// Number of levels below the base that downsampleNormals can make before reaching 1 x 1.
+int maxMipLevels(int width, int height);
+
+/// rgb = round(max * (0.5 n + 0.5)) per channel (RG8: x, y only).
+ImageData encodeNormals(const NormalField& field, BakeFormat format, NormalConvention convention);
+
+/// 2 c - 1 per channel, green negated back for DirectX, z = sqrt(max(0, 1 - x^2 - y^2)) for a
+/// 2-channel image. Not normalized (the caller decides, as the shader does).
+glm::vec3 decodeNormal(const ImageData& image, int x, int y, NormalConvention convention);
+
+/// "dir/name-mipK.ext" for level k >= 1 of "dir/name.ext".
+std::filesystem::path mipPath(const std::filesystem::path& out, int level);
+
+/// Writes the base level to `out` and levels 1..mipLevels to mipPath(out, k), each atomically
+/// (writeImage). If any write fails, the files written before it are removed again.
+/// Returns the paths written.
+Result<std::vector<std::filesystem::path>> writeNormalMaps(const std::filesystem::path& out,
+                                                           const NormalField& base, int mipLevels,
+                                                           BakeFormat format,
+                                                           NormalConvention convention);
+
+}  // namespace wrinkle

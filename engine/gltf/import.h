@@ -1,0 +1,45 @@
+// glTF 2.0 scenes (tinygltf) as wrinkle Scenes: .gltf with external or data-URI buffers and
+// images, and .glb. Every failure is an Error naming the file and the JSON path of the offending
+// element ("scene.gltf: meshes[0].primitives[1].indices: ..."), never a crash.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "scene/scene.h"
+
+namespace wrinkle {
+
+struct GltfLoadOptions {
+  float aspect = 1.0f;  // of the target, for the camera
+  // Debug switch for tests: ignore the file's TANGENT and generate tangents instead (shows that
+  // supplied tangents matter on mirrored UVs).
+  bool ignoreSuppliedTangents = false;
+  // Debug switch for tests: flip the normal map's green channel (DirectX convention by mistake).
+  bool flipNormalMapGreen = false;
+};
+
+struct GltfLoadReport {
+  std::vector<std::string> warnings;  // e.g. an optional extension that is ignored
+  int primitives = 0;
+  int generatedTangentPrimitives = 0;  // primitives whose tangents wrinkle generated
+  int suppliedTangentPrimitives = 0;   // primitives that used the file's TANGENT
+};
+
+/// Loads the default scene (or scene 0) of the file: every mesh primitive of every node under the
+/// node hierarchy (TRS and matrices, negative determinants), as one SceneObject each with its world
+/// matrix; materials (baseColorFactor/Texture, normalTexture with scale and texCoord, doubleSided,
+/// sampler wrap and filter modes); the first camera of the scene with its node transform, else a
+/// perspective camera framing the scene's bounds. Tangents: TANGENT when present, otherwise
+/// generated (tangents.h) only for primitives whose material has a normal map.
+Result<Scene> loadGltf(const std::filesystem::path& path, const GltfLoadOptions& options = {},
+                       GltfLoadReport* report = nullptr);
+
+/// `wrinkle tangents`: writes a copy of the asset with generated TANGENT accessors for every
+/// primitive that has NORMAL and TEXCOORD_0 (what glTF-Transform's `tangents` command does).
+/// Writes to a temporary name, then renames.
+Status writeGltfWithTangents(const std::filesystem::path& in, const std::filesystem::path& out);
+
+}  // namespace wrinkle

@@ -1,0 +1,607 @@
+// glTF 2.0 files parsed with tinygltf 2.7 (the one file that compiles its implementation), for
+// import.cpp and export.cpp. tinygltf parses the JSON and loads buffers; everything
+// wrinkle then reads is checked here first (indices, offsets, strides, types, values), because
+// tinygltf checks little of it and a malformed file must give an Error, never a crash.
+//
+// Order of the checks: the raw bytes (GLB container), then the JSON (types of the properties
+// wrinkle reads, required extensions, buffer sizes against the real data, bufferView ranges),
+// then tinygltf's parse, then per primitive and material as the scene is built.
+#define TINYGLTF_IMPLEMENTATION
+#include "gltf/internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/huge_pages.h"
+
+namespace wrinkle {
+namespace gltf {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+// Refused before allocating: no test asset comes near it, and a corrupt byteLength (4 GiB) must
+// not turn into an allocation.
+constexpr std::uint64_t kMaxBufferBytes = std::uint64_t{1} << 30;
+constexpr std::uint64_t kMaxFileBytes = std::uint64_t{2} << 30;
+
+std::string describe(const Json& value) {
+  std::string dumped = value.dump();
+  if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
+  return std::string(value.type_name()) + " " + dumped;
+}
+
+// Type checks for the properties wrinkle reads (glTF 2.0 JSON schema, the subset in use). tinygltf
+// reports a wrong type as a missing property or not at all; this says where and what it got.
+class JsonCheck {
+ public:
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  void fail(const std::string& path, const std::string& what) {
+    if (error_.empty()) error_ = path + ": " + what;
+  }
+  // Returns the member or nullptr; a missing required member is an error.
+  const Json* member(const Json& o, const char* key, const std::string& path, bool required) {
+    auto it = o.find(key);
+    if (it == o.end()) {
+      if (required) fail(path, std::string("required property '") + key + "' is missing");
+      return nullptr;
+    }
+    return &*it;
+  }
+  static bool isIndex(const Json& v) {
+    if (v.is_number_unsigned()) return true;
+    if (v.is_number_integer()) return v.get<std::int64_t>() >= 0;
+    return false;
+  }
+  void index(const Json& o, const char* key, const std::string& path, bool required = false) {
+    const Json* v = member(o, key, path, required);
+    if (v && !isIndex(*v))
+      fail(path + "." + key, "expected a non-negative integer, got " + describe(*v));
+  }
+  void number(const Json& o, const char* key, const std::string& path, bool required = false) {
+    const Json* v = member(o, key, path, required);
+    if (v && !v->is_number()) fail(path + "." + key, "expected a number, got " + describe(*v));
+  }
+  void boolean(const Json& o, const char* key, const std::string& path) {
+    const Json* v = member(o, key, path, false);
+    if (v && !v->is_boolean())
+      fail(path + "." + key, "expected true or false, got " + describe(*v));
+  }
+  void string(const Json& o, const char* key, const std::string& path, bool required = false) {
+    const Json* v = member(o, key, path, required);
+    if (v && !v->is_string()) fail(path + "." + key, "expected a string, got " + describe(*v));
+  }
+  const Json* object(const Json& o, const char* key, const std::string& path,
+                     bool required = false) {
+    const Json* v = member(o, key, path, required);
+    if (v && !v->is_object()) {
+      fail(path + "." + key, "expected an object, got " + describe(*v));
+      return nullptr;
+    }
+    return v;
+  }
+  // An array whose elements pass `isElement`; `size` 0 means any length.
+  template <class Pred>
+  const Json* array(const Json& o, const char* key, const std::string& path, std::size_t size,
+                    Pred isElement, const char* elementWhat, bool required = false) {
+    const Json* v = member(o, key, path, required);
+    if (!v) return nullptr;
+    const std::string p = path + "." + key;
+    if (!v->is_array()) {
+      fail(p, "expected an array, got " + describe(*v));
+      return nullptr;
+    }
+    if (size != 0 && v->size() != size) {
+      fail(p, "expected " + std::to_string(size) + " elements, got " + std::to_string(v->size()));
+      return nullptr;
+    }
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      if (!isElement((*v)[i])) {
+        fail(p + "[" + std::to_string(i) + "]",
+             std::string("expected ") + elementWhat + ", got " + describe((*v)[i]));
+        return nullptr;
+      }
+    }
+    return v;
+  }
+  void numbers(const Json& o, const char* key, const std::string& path, std::size_t size = 0) {
+    array(
+        o, key, path, size, [](const Json& e) { return e.is_number(); }, "a number");
+  }
+  void indices(const Json& o, const char* key, const std::string& path) {
+    array(o, key, path, 0, isIndex, "a non-negative integer");
+  }
+  void textureInfo(const Json& o, const char* key, const std::string& path) {
+    if (const Json* t = object(o, key, path)) {
+      const std::string p = path + "." + key;
+      index(*t, "index", p, true);
+      index(*t, "texCoord", p);
+      number(*t, "scale", p);
+    }
+  }
+
+ private:
+  std::string error_;
+};
+
+// Checks every element of the top-level array `key` with `each(element, path)`.
+template <class Each>
+void forEach(JsonCheck& check, const Json& root, const char* key, Each each) {
+  const Json* list = check.array(
+      root, key, "", 0, [](const Json& e) { return e.is_object(); }, "an object");
+  if (!list) return;
+  for (std::size_t i = 0; i < list->size() && !check.failed(); ++i) {
+    each((*list)[i], std::string(key) + "[" + std::to_string(i) + "]");
+  }
+}
+
+void checkTypes(JsonCheck& c, const Json& root) {
+  if (const Json* asset = c.object(root, "asset", "(root)", true)) {
+    c.string(*asset, "version", "asset", true);
+  }
+  c.index(root, "scene", "(root)");
+  auto isString = [](const Json& e) { return e.is_string(); };
+  c.array(root, "extensionsUsed", "(root)", 0, isString, "a string");
+  c.array(root, "extensionsRequired", "(root)", 0, isString, "a string");
+  forEach(c, root, "buffers", [&](const Json& o, const std::string& p) {
+    c.string(o, "uri", p);
+    c.index(o, "byteLength", p, true);
+  });
+  forEach(c, root, "bufferViews", [&](const Json& o, const std::string& p) {
+    c.index(o, "buffer", p, true);
+    c.index(o, "byteOffset", p);
+    c.index(o, "byteLength", p, true);
+    c.index(o, "byteStride", p);
+    c.index(o, "target", p);
+  });
+  forEach(c, root, "accessors", [&](const Json& o, const std::string& p) {
+    c.index(o, "bufferView", p);
+    c.index(o, "byteOffset", p);
+    c.index(o, "componentType", p, true);
+    c.boolean(o, "normalized", p);
+    c.index(o, "count", p, true);
+    c.string(o, "type", p, true);
+    c.numbers(o, "min", p);
+    c.numbers(o, "max", p);
+    c.object(o, "sparse", p);
+  });
+  forEach(c, root, "meshes", [&](const Json& o, const std::string& p) {
+    const Json* prims = c.array(
+        o, "primitives", p, 0, [](const Json& e) { return e.is_object(); }, "an object", true);
+    for (std::size_t i = 0; prims && i < prims->size() && !c.failed(); ++i) {
+      const Json& prim = (*prims)[i];
+      const std::string pp = p + ".primitives[" + std::to_string(i) + "]";
+      if (const Json* attributes = c.object(prim, "attributes", pp, true)) {
+        for (const auto& [name, value] : attributes->items()) {
+          if (!JsonCheck::isIndex(value)) {
+            c.fail(pp + ".attributes." + name,
+                   "expected an accessor index, got " + describe(value));
+          }
+        }
+      }
+      c.index(prim, "indices", pp);
+      c.index(prim, "material", pp);
+      c.index(prim, "mode", pp);
+    }
+  });
+  forEach(c, root, "nodes", [&](const Json& o, const std::string& p) {
+    c.indices(o, "children", p);
+    c.index(o, "mesh", p);
+    c.index(o, "camera", p);
+    c.numbers(o, "matrix", p, 16);
+    c.numbers(o, "rotation", p, 4);
+    c.numbers(o, "scale", p, 3);
+    c.numbers(o, "translation", p, 3);
+  });
+  forEach(c, root, "scenes",
+          [&](const Json& o, const std::string& p) { c.indices(o, "nodes", p); });
+  forEach(c, root, "materials", [&](const Json& o, const std::string& p) {
+    if (const Json* pbr = c.object(o, "pbrMetallicRoughness", p)) {
+      const std::string pp = p + ".pbrMetallicRoughness";
+      c.numbers(*pbr, "baseColorFactor", pp, 4);
+      c.textureInfo(*pbr, "baseColorTexture", pp);
+    }
+    c.textureInfo(o, "normalTexture", p);
+    c.boolean(o, "doubleSided", p);
+  });
+  forEach(c, root, "textures", [&](const Json& o, const std::string& p) {
+    c.index(o, "sampler", p);
+    c.index(o, "source", p);
+  });
+  forEach(c, root, "images", [&](const Json& o, const std::string& p) {
+    c.string(o, "uri", p);
+    c.index(o, "bufferView", p);
+    c.string(o, "mimeType", p);
+  });
+  forEach(c, root, "samplers", [&](const Json& o, const std::string& p) {
+    for (const char* key : {"magFilter", "minFilter", "wrapS", "wrapT"}) c.index(o, key, p);
+  });
+  forEach(c, root, "cameras", [&](const Json& o, const std::string& p) {
+    c.string(o, "type", p, true);
+    if (const Json* persp = c.object(o, "perspective", p)) {
+      for (const char* key : {"yfov", "znear"}) c.number(*persp, key, p + ".perspective", true);
+      for (const char* key : {"zfar", "aspectRatio"}) c.number(*persp, key, p + ".perspective");
+    }
+    if (const Json* ortho = c.object(o, "orthographic", p)) {
+      for (const char* key : {"xmag", "ymag", "znear", "zfar"}) {
+        c.number(*ortho, key, p + ".orthographic", true);
+      }
+    }
+  });
+}
+
+std::uint32_t readU32(std::span<const std::byte> bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, bytes.data() + at, 4);  // GLB is little-endian, as is every target of wrinkle
+  return v;
+}
+
+struct Glb {
+  std::span<const std::byte> json;
+  std::optional<std::span<const std::byte>> bin;
+};
+
+// The GLB container (glTF 2.0 §4.4): 12-byte header, a JSON chunk, an optional BIN chunk. Checked
+// here because tinygltf 2.7 trusts the chunk lengths.
+Result<Glb> parseGlb(std::span<const std::byte> bytes, const std::string& name) {
+  auto err = [&](const std::string& what) { return Error{name + ": " + what}; };
+  if (bytes.size() < 20) {
+    return err("GLB header: file has " + std::to_string(bytes.size()) +
+               " bytes, less than a header and one chunk header (20)");
+  }
+  const std::uint32_t version = readU32(bytes, 4), length = readU32(bytes, 8);
+  if (version != 2) return err("GLB header: version " + std::to_string(version) + ", not 2");
+  if (length != bytes.size()) {
+    return err("GLB header: length " + std::to_string(length) + " but the file has " +
+               std::to_string(bytes.size()) + " bytes");
+  }
+  const std::uint64_t jsonLength = readU32(bytes, 12);
+  if (readU32(bytes, 16) != 0x4E4F534Au) return err("GLB chunk 0: type is not JSON");
+  if (20 + jsonLength > length) {
+    return err("GLB chunk 0 (JSON): chunkLength " + std::to_string(jsonLength) +
+               " runs past the end of the file (" + std::to_string(length - 20) +
+               " bytes after the chunk header)");
+  }
+  Glb glb;
+  glb.json = bytes.subspan(20, jsonLength);
+  std::uint64_t at = 20 + jsonLength;
+  at = (at + 3) & ~std::uint64_t{3};
+  if (at + 8 <= length) {
+    const std::uint64_t binLength = readU32(bytes, at);
+    if (readU32(bytes, at + 4) == 0x004E4942u) {
+      if (at + 8 + binLength > length) {
+        return err("GLB chunk 1 (BIN): chunkLength " + std::to_string(binLength) +
+                   " runs past the end of the file (" + std::to_string(length - at - 8) +
+                   " bytes after the chunk header)");
+      }
+      glb.bin = bytes.subspan(at + 8, binLength);
+    }
+  }
+  return glb;
+}
+
+// Decoded size of a base64 data URI, without decoding it.
+std::optional<std::uint64_t> dataUriSize(const std::string& uri) {
+  const std::size_t comma = uri.find(',');
+  if (comma == std::string::npos || comma < 7 || uri.compare(comma - 7, 7, ";base64") != 0) {
+    return std::nullopt;
+  }
+  std::uint64_t n = uri.size() - comma - 1;
+  std::uint64_t pad = 0;
+  for (std::size_t i = uri.size(); i > comma + 1 && uri[i - 1] == '=' && pad < 2; --i) ++pad;
+  return n / 4 * 3 - pad + (n % 4 == 0 ? 0 : (n % 4) - 1);
+}
+
+// Buffers against the data they claim (before tinygltf allocates or reads them) and bufferViews
+// against their buffers.
+void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb* glb) {
+  std::vector<std::uint64_t> lengths;
+  if (auto it = root.find("buffers"); it != root.end()) {
+    for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
+      const Json& buffer = (*it)[i];
+      const std::string p = "buffers[" + std::to_string(i) + "]";
+      const std::uint64_t length = buffer["byteLength"].get<std::uint64_t>();
+      lengths.push_back(length);
+      if (length > kMaxBufferBytes) {
+        c.fail(p + ".byteLength", std::to_string(length) +
+                                      " bytes is more than wrinkle's limit of " +
+                                      std::to_string(kMaxBufferBytes >> 20) + " MiB");
+        return;
+      }
+      std::uint64_t available = 0;
+      std::string what;
+      auto uriIt = buffer.find("uri");
+      if (uriIt == buffer.end()) {
+        if (!glb || !glb->bin) {
+          c.fail(p, "has no uri and the file has no GLB BIN chunk");
+          return;
+        }
+        available = glb->bin->size();
+        what = "the GLB BIN chunk";
+      } else {
+        const std::string uri = uriIt->get<std::string>();
+        if (uri.rfind("data:", 0) == 0) {
+          const std::optional<std::uint64_t> size = dataUriSize(uri);
+          if (!size) {
+            c.fail(p + ".uri", "data URI is not base64");
+            return;
+          }
+          available = *size;
+          what = "its data URI";
+        } else {
+          std::error_code ec;
+          const fs::path file = dir / uriToPath(uri);
+          available = fs::file_size(file, ec);
+          if (ec) {
+            c.fail(p + ".uri", "cannot read '" + uri + "': " + ec.message());
+            return;
+          }
+          what = "'" + uri + "'";
+        }
+      }
+      if (available < length) {
+        c.fail(p, "byteLength " + std::to_string(length) + " but " + what + " has only " +
+                      std::to_string(available) + " bytes (truncated?)");
+      }
+    }
+  }
+  if (auto it = root.find("bufferViews"); it != root.end()) {
+    for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
+      const Json& view = (*it)[i];
+      const std::string p = "bufferViews[" + std::to_string(i) + "]";
+      const std::uint64_t buffer = view["buffer"].get<std::uint64_t>();
+      if (buffer >= lengths.size()) {
+        c.fail(p + ".buffer", "buffer " + std::to_string(buffer) +
+                                  " does not exist (the file has " +
+                                  std::to_string(lengths.size()) + " buffers)");
+        return;
+      }
+      const std::uint64_t offset = view.value("byteOffset", std::uint64_t{0});
+      const std::uint64_t length = view["byteLength"].get<std::uint64_t>();
+      if (offset > lengths[buffer] || length > lengths[buffer] - offset) {
+        c.fail(p, "byteOffset " + std::to_string(offset) + " + byteLength " +
+                      std::to_string(length) + " runs past the end of buffers[" +
+                      std::to_string(buffer) + "] (" + std::to_string(lengths[buffer]) + " bytes)");
+      }
+    }
+  }
+  if (auto it = root.find("images"); it != root.end()) {
+    const std::size_t views = root.contains("bufferViews") ? root["bufferViews"].size() : 0;
+    for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
+      if (auto v = (*it)[i].find("bufferView");
+          v != (*it)[i].end() && v->get<std::uint64_t>() >= views) {
+        c.fail("images[" + std::to_string(i) + "].bufferView",
+               "bufferView " + v->dump() + " does not exist (the file has " +
+                   std::to_string(views) + " bufferViews)");
+      }
+    }
+  }
+}
+
+// Indices into the top-level arrays, checked before tinygltf (which refuses some of them with a
+// message that names neither the file nor the element).
+void checkReferences(JsonCheck& c, const Json& root) {
+  auto size = [&](const char* key) -> std::size_t {
+    auto it = root.find(key);
+    return it == root.end() ? 0 : it->size();
+  };
+  auto ref = [&](const Json& value, const std::string& path, const char* collection,
+                 const char* what) {
+    const std::uint64_t i = value.get<std::uint64_t>();
+    if (i >= size(collection)) {
+      c.fail(path, std::string(what) + " " + std::to_string(i) + " does not exist (the file has " +
+                       std::to_string(size(collection)) + " " + collection + ")");
+    }
+  };
+  auto refMember = [&](const Json& o, const char* key, const std::string& path,
+                       const char* collection, const char* what) {
+    if (auto it = o.find(key); it != o.end()) ref(*it, path + "." + key, collection, what);
+  };
+  auto each = [&](const char* key, auto fn) {
+    auto it = root.find(key);
+    for (std::size_t i = 0; it != root.end() && i < it->size() && !c.failed(); ++i) {
+      fn((*it)[i], std::string(key) + "[" + std::to_string(i) + "]");
+    }
+  };
+  each("meshes", [&](const Json& mesh, const std::string& p) {
+    const Json& prims = mesh["primitives"];
+    for (std::size_t i = 0; i < prims.size() && !c.failed(); ++i) {
+      const std::string pp = p + ".primitives[" + std::to_string(i) + "]";
+      refMember(prims[i], "indices", pp, "accessors", "accessor");
+      refMember(prims[i], "material", pp, "materials", "material");
+      for (const auto& [name, value] : prims[i]["attributes"].items()) {
+        ref(value, pp + ".attributes." + name, "accessors", "accessor");
+      }
+    }
+  });
+  each("accessors", [&](const Json& a, const std::string& p) {
+    refMember(a, "bufferView", p, "bufferViews", "bufferView");
+  });
+  each("nodes", [&](const Json& n, const std::string& p) {
+    refMember(n, "mesh", p, "meshes", "mesh");
+    refMember(n, "camera", p, "cameras", "camera");
+    if (auto it = n.find("children"); it != n.end()) {
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        ref((*it)[i], p + ".children[" + std::to_string(i) + "]", "nodes", "node");
+      }
+    }
+  });
+  each("scenes", [&](const Json& sc, const std::string& p) {
+    if (auto it = sc.find("nodes"); it != sc.end()) {
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        ref((*it)[i], p + ".nodes[" + std::to_string(i) + "]", "nodes", "node");
+      }
+    }
+  });
+  each("textures", [&](const Json& t, const std::string& p) {
+    refMember(t, "source", p, "images", "image");
+    refMember(t, "sampler", p, "samplers", "sampler");
+  });
+  if (auto it = root.find("scene"); it != root.end()) ref(*it, "scene", "scenes", "scene");
+}
+
+// wrinkle supports no extension: a required one cannot be rendered right, a used one is ignored.
+void checkExtensions(JsonCheck& c, const Json& root, std::vector<std::string>& warnings) {
+  if (auto it = root.find("extensionsRequired"); it != root.end()) {
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      c.fail("extensionsRequired[" + std::to_string(i) + "]",
+             "extension '" + (*it)[i].get<std::string>() +
+                 "' is required but wrinkle supports no glTF extensions");
+    }
+  }
+  if (auto it = root.find("extensionsUsed"); it != root.end()) {
+    for (const Json& e : *it) {
+      warnings.push_back("extensionsUsed: '" + e.get<std::string>() +
+                         "' is not supported and is ignored");
+    }
+  }
+}
+
+// tinygltf's own messages end in newlines and name no file; one line, prefixed.
+std::string oneLine(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  std::replace(text.begin(), text.end(), '\n', ';');
+  return text;
+}
+
+// Keeps the bytes of data-URI and bufferView images (tinygltf calls this for those only, since
+// TINYGLTF_NO_EXTERNAL_IMAGE); decoding waits until a material needs the image.
+bool keepImageBytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int,
+                    const unsigned char* bytes, int size, void* user) {
+  auto& store = *static_cast<std::vector<std::vector<std::byte>>*>(user);
+  if (index < 0 || size < 0) return false;
+  if (store.size() <= std::size_t(index)) store.resize(std::size_t(index) + 1);
+  const auto* first = reinterpret_cast<const std::byte*>(bytes);
+  store[std::size_t(index)].assign(first, first + size);
+  return true;
+}
+
+// tinygltf's ReadWholeFile, for external buffers, with the bytes on huge pages: a 1M-triangle
+// .bin is ~30 MB, which in fresh 4 KiB pages costs more than the rest of the load.
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void*) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  std::FILE* file = ec ? nullptr : std::fopen(path.c_str(), "rb");
+  if (!file) {
+    if (err) *err += "File open error : " + path + "\n";
+    return false;
+  }
+  out->clear();
+  reserveHuge(*out, size);
+  out->resize(size);
+  const std::size_t done = size ? std::fread(out->data(), 1, size, file) : 0;
+  std::fclose(file);
+  if (done != size) {
+    if (err) *err += "File read error : " + path + "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Error fail(const Source& source, const std::string& jsonPath, const std::string& what) {
+  return Error{source.name + ": " + jsonPath + ": " + what};
+}
+
+std::string primitivePath(int meshIndex, int primitiveIndex) {
+  return "meshes[" + std::to_string(meshIndex) + "].primitives[" + std::to_string(primitiveIndex) +
+         "]";
+}
+
+fs::path uriToPath(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    auto hex = [](char ch) {
+      if (ch >= '0' && ch <= '9') return ch - '0';
+      if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+      if (ch >= 'A' && ch <= 'F') return ch - 'A' + 10;
+      return -1;
+    };
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return fs::path(out);
+}
+
+Result<Source> loadSource(const fs::path& path) {
+  Source source;
+  source.name = path.filename().string();
+  source.dir = path.parent_path();
+
+  std::error_code ec;
+  const std::uint64_t fileSize = fs::file_size(path, ec);
+  if (ec) return Error{path.string() + ": cannot read: " + ec.message()};
+  if (fileSize > kMaxFileBytes) return Error{source.name + ": file is larger than 2 GiB"};
+  std::vector<std::byte> bytes;
+  reserveHuge(bytes, fileSize);
+  bytes.resize(fileSize);
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(fileSize))) {
+    return Error{path.string() + ": cannot read the file"};
+  }
+
+  const bool binary = fileSize >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  Glb glb;
+  std::span<const std::byte> jsonBytes(bytes);
+  if (binary) {
+    Result<Glb> parsed = parseGlb(bytes, source.name);
+    if (!parsed) return parsed.error();
+    glb = parsed.value();
+    jsonBytes = glb.json;
+  }
+  Json root;
+  try {
+    const auto* first = reinterpret_cast<const char*>(jsonBytes.data());
+    root = Json::parse(first, first + jsonBytes.size());
+  } catch (const Json::exception& e) {
+    return Error{source.name + ": not valid JSON: " + e.what()};
+  }
+  if (!root.is_object()) return Error{source.name + ": (root): expected a JSON object"};
+  JsonCheck check;
+  checkTypes(check, root);
+  if (!check.failed()) checkExtensions(check, root, source.warnings);
+  if (!check.failed()) checkReferences(check, root);
+  if (!check.failed()) checkBuffers(check, root, source.dir, binary ? &glb : nullptr);
+  if (check.failed()) return Error{source.name + ": " + check.error()};
+
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&keepImageBytes, &source.embeddedImages);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readWholeFile,
+                         &tinygltf::WriteWholeFile, nullptr});
+  std::string err, warn;
+  const std::string base = source.dir.string();
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = binary
+                      ? loader.LoadBinaryFromMemory(&source.model, &err, &warn, data,
+                                                    static_cast<unsigned int>(bytes.size()), base)
+                      : loader.LoadASCIIFromString(&source.model, &err, &warn,
+                                                   reinterpret_cast<const char*>(data),
+                                                   static_cast<unsigned int>(bytes.size()), base);
+  if (!warn.empty()) source.warnings.push_back("tinygltf: " + oneLine(warn));
+  if (!ok) return Error{source.name + ": tinygltf: " + oneLine(err.empty() ? "load failed" : err)};
+  source.embeddedImages.resize(source.model.images.size());
+  return source;
+}
+
+}  // namespace gltf
+}  // namespace wrinkle

@@ -1,0 +1,96 @@
+// Move-only owner of a VkBuffer and its memory (one allocation per buffer: wrinkle's scenes hold
+// a handful of buffers, so a sub-allocator would be code without a purpose).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+#include <vulkan/vulkan.h>
+
+namespace wrinkle {
+
+class Context;
+
+enum class MemoryUsage {
+  DeviceLocal,  // written by transfers only
+  Upload,       // host-visible, coherent, persistently mapped: staging and uniforms
+  Readback,     // host-visible, cached where available, persistently mapped
+};
+
+class Buffer {
+ public:
+  Buffer() = default;
+  Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUsage memory,
+         const std::string& name);
+  ~Buffer();
+  Buffer(Buffer&& other) noexcept;
+  Buffer& operator=(Buffer&& other) noexcept;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+
+  VkBuffer handle() const { return buffer_; }
+  VkDeviceSize size() const { return size_; }
+  /// Host pointer for Upload and Readback buffers; nullptr for DeviceLocal.
+  void* mapped() const { return mapped_; }
+  /// Makes device writes visible to the host (no-op on coherent memory).
+  void invalidate() const;
+
+ private:
+  void release();
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkBuffer buffer_ = VK_NULL_HANDLE;
+  VkDeviceMemory memory_ = VK_NULL_HANDLE;
+  VkDeviceSize size_ = 0;
+  void* mapped_ = nullptr;
+  bool coherent_ = true;
+};
+
+/// Collects uploads into device-local buffers and images and submits them together: one staging
+/// buffer per upload, one submit for all (a submit and fence wait per buffer costs more than the
+/// copies on lavapipe).
+class UploadBatch {
+ public:
+  explicit UploadBatch(Context& ctx) : ctx_(ctx) {}
+
+  /// A device-local buffer that holds `bytes` once submit() has returned.
+  Buffer buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage, const std::string& name);
+
+  struct ImageRegion {
+    VkDeviceSize offset;  // into `bytes`
+    std::uint32_t mipLevel, width, height;
+  };
+  /// Copies `bytes` into the given mip levels of `image` (UNDEFINED before, SHADER_READ_ONLY after).
+  void image(VkImage image, std::uint32_t mipLevels, std::span<const std::byte> bytes,
+             std::vector<ImageRegion> regions, const std::string& name);
+
+  /// Records every copy into one command buffer, submits it and waits. Staging is freed after.
+  Status submit();
+
+ private:
+  struct PendingImage {
+    VkImage image;
+    std::uint32_t mipLevels;
+    std::size_t staging;  // index into staging_
+    std::vector<ImageRegion> regions;
+  };
+  struct PendingBuffer {
+    VkBuffer buffer;
+    std::size_t staging;
+    VkDeviceSize size;
+  };
+  Buffer& stage(std::span<const std::byte> bytes, const std::string& name);
+  Context& ctx_;
+  std::vector<Buffer> staging_;
+  std::vector<PendingBuffer> buffers_;
+  std::vector<PendingImage> images_;
+};
+
+/// A device-local buffer filled with `bytes` through a staging buffer (one submit, waited on).
+Buffer uploadBuffer(Context& ctx, std::span<const std::byte> bytes, VkBufferUsageFlags usage,
+                    const std::string& name);
+
+}  // namespace wrinkle

@@ -1,0 +1,332 @@
+#include "gpu/context.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+
+#include "gpu/vk_check.h"
+
+namespace wrinkle {
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string versionString(std::uint32_t v) {
+  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
+         "." + std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+bool hasLayer(const char* name) {
+  std::uint32_t count = 0;
+  vkEnumerateInstanceLayerProperties(&count, nullptr);
+  std::vector<VkLayerProperties> layers(count);
+  vkEnumerateInstanceLayerProperties(&count, layers.data());
+  return std::any_of(layers.begin(), layers.end(),
+                     [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+}
+
+std::string deviceList(const std::vector<PhysicalDeviceSummary>& devices) {
+  std::string s;
+  for (const auto& d : devices)
+    s += "\n  " + std::to_string(d.index) + ": " + d.name + " (" + deviceTypeName(d.type) + ")";
+  return s;
+}
+
+std::vector<VkPhysicalDevice> physicalDevices(VkInstance instance) {
+  std::uint32_t count = 0;
+  vkEnumeratePhysicalDevices(instance, &count, nullptr);
+  std::vector<VkPhysicalDevice> devices(count);
+  vkEnumeratePhysicalDevices(instance, &count, devices.data());
+  return devices;
+}
+
+std::vector<PhysicalDeviceSummary> summarize(const std::vector<VkPhysicalDevice>& devices) {
+  std::vector<PhysicalDeviceSummary> out;
+  for (std::uint32_t i = 0; i < devices.size(); ++i) {
+    VkPhysicalDeviceProperties p;
+    vkGetPhysicalDeviceProperties(devices[i], &p);
+    out.push_back({i, p.deviceName, p.deviceType, p.apiVersion});
+  }
+  return out;
+}
+
+// "" -> lavapipe (the CPU device) if present, else device 0; digits -> that index; otherwise the
+// first device whose name contains the text, ignoring case.
+Result<std::uint32_t> chooseDevice(const std::vector<PhysicalDeviceSummary>& devices,
+                                   const std::string& wanted) {
+  if (devices.empty())
+    return Error{"no Vulkan device found: install mesa-vulkan-drivers for lavapipe (tools/setup-debian12.sh)"};
+  if (wanted.empty()) {
+    for (const auto& d : devices)
+      if (d.type == VK_PHYSICAL_DEVICE_TYPE_CPU) return d.index;
+    return 0u;
+  }
+  if (std::all_of(wanted.begin(), wanted.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    unsigned long index = std::stoul(wanted);
+    if (index < devices.size()) return static_cast<std::uint32_t>(index);
+    return Error{"--device " + wanted + ": no device with that index; devices are:" + deviceList(devices)};
+  }
+  for (const auto& d : devices)
+    if (lower(d.name).find(lower(wanted)) != std::string::npos) return d.index;
+  return Error{"--device " + wanted + ": no device name contains it; devices are:" + deviceList(devices)};
+}
+
+}  // namespace
+
+const char* deviceTypeName(VkPhysicalDeviceType type) {
+  switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
+    default: return "other";
+  }
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(
+    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
+    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  auto* self = static_cast<Context*>(user);
+  const char* level = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
+  std::string text = std::string("validation ") + level + ": " + (data->pMessage ? data->pMessage : "");
+  std::fprintf(stderr, "%s\n", text.c_str());
+  std::lock_guard lock(self->messagesMutex_);
+  self->messages_.push_back(std::move(text));
+  return VK_FALSE;
+}
+
+Result<std::vector<PhysicalDeviceSummary>> Context::listDevices() {
+  VkApplicationInfo app{.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO, .apiVersion = VK_API_VERSION_1_3};
+  VkInstanceCreateInfo info{.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, .pApplicationInfo = &app};
+  VkInstance instance = VK_NULL_HANDLE;
+  if (VkResult r = vkCreateInstance(&info, nullptr, &instance); r != VK_SUCCESS)
+    return Error{std::string("cannot create a Vulkan instance (") + vkResultName(r) +
+                 "): install libvulkan1 and mesa-vulkan-drivers"};
+  auto out = summarize(physicalDevices(instance));
+  vkDestroyInstance(instance, nullptr);
+  return out;
+}
+
+Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
+  std::unique_ptr<Context> ctx(new Context());
+
+  if (options.validation && !hasLayer(kValidationLayer))
+    return Error{std::string(kValidationLayer) +
+                 " is not installed: apt-get install vulkan-validationlayers, or run without validation"};
+
+  std::vector<const char*> extensions = options.instanceExtensions;
+  std::vector<const char*> layers;
+  if (options.validation) {
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    layers.push_back(kValidationLayer);
+  }
+  VkDebugUtilsMessengerCreateInfoEXT messengerInfo{
+      .sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT,
+      .messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                         VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+      .messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                     VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT,
+      .pfnUserCallback = &Context::debugCallback,
+      .pUserData = ctx.get()};
+  VkApplicationInfo app{.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO,
+                        .pApplicationName = options.appName.c_str(),
+                        .pEngineName = "wrinkle",
+                        .apiVersion = VK_API_VERSION_1_3};
+  VkInstanceCreateInfo instanceInfo{
+      .sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO,
+      // Chained so that instance creation and destruction are validated too.
+      .pNext = options.validation ? &messengerInfo : nullptr,
+      .pApplicationInfo = &app,
+      .enabledLayerCount = static_cast<std::uint32_t>(layers.size()),
+      .ppEnabledLayerNames = layers.data(),
+      .enabledExtensionCount = static_cast<std::uint32_t>(extensions.size()),
+      .ppEnabledExtensionNames = extensions.data()};
+  if (VkResult r = vkCreateInstance(&instanceInfo, nullptr, &ctx->instance_); r != VK_SUCCESS)
+    return Error{std::string("cannot create a Vulkan 1.3 instance (") + vkResultName(r) +
+                 "): install libvulkan1 and mesa-vulkan-drivers (tools/setup-debian12.sh)"};
+  if (options.validation) {
+    auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(ctx->instance_, "vkCreateDebugUtilsMessengerEXT"));
+    VK_CHECK(createMessenger(ctx->instance_, &messengerInfo, nullptr, &ctx->messenger_));
+  }
+
+  auto handles = physicalDevices(ctx->instance_);
+  auto devices = summarize(handles);
+  auto chosen = chooseDevice(devices, options.device);
+  if (!chosen) return chosen.error();
+  ctx->physicalDevice_ = handles[*chosen];
+  ctx->summary_ = devices[*chosen];
+  vkGetPhysicalDeviceProperties(ctx->physicalDevice_, &ctx->properties_);
+  if (ctx->properties_.apiVersion < VK_API_VERSION_1_3)
+    return Error{"device '" + ctx->summary_.name + "' supports Vulkan " +
+                 versionString(ctx->properties_.apiVersion) + "; wrinkle needs 1.3"};
+
+  VkPhysicalDeviceVulkan13Features has13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceVulkan12Features has12{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
+                                         .pNext = &has13};
+  VkPhysicalDeviceFeatures2 has{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &has12};
+  vkGetPhysicalDeviceFeatures2(ctx->physicalDevice_, &has);
+  if (!has13.dynamicRendering || !has13.synchronization2)
+    return Error{"device '" + ctx->summary_.name + "' lacks dynamicRendering or synchronization2"};
+
+  std::uint32_t familyCount = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice_, &familyCount, nullptr);
+  std::vector<VkQueueFamilyProperties> families(familyCount);
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice_, &familyCount, families.data());
+  auto family = std::find_if(families.begin(), families.end(), [](const VkQueueFamilyProperties& f) {
+    return (f.queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
+  });
+  if (family == families.end()) return Error{"device '" + ctx->summary_.name + "' has no graphics queue"};
+  ctx->queueFamily_ = static_cast<std::uint32_t>(family - families.begin());
+
+  Capabilities& caps = ctx->caps_;
+  caps.tessellationShader = has.features.tessellationShader;
+  caps.fillModeNonSolid = has.features.fillModeNonSolid;
+  caps.samplerAnisotropy = has.features.samplerAnisotropy;
+  caps.maxSamplerAnisotropy = ctx->properties_.limits.maxSamplerAnisotropy;
+  caps.shaderFloat16 = has12.shaderFloat16;
+  caps.timestamps = family->timestampValidBits > 0;
+  caps.timestampPeriodNs = ctx->properties_.limits.timestampPeriod;
+
+  // Enable exactly what is required plus the optional features the device has.
+  VkPhysicalDeviceVulkan13Features use13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+                                         .synchronization2 = VK_TRUE,
+                                         .dynamicRendering = VK_TRUE};
+  VkPhysicalDeviceVulkan12Features use12{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
+                                         .pNext = &use13,
+                                         .shaderFloat16 = has12.shaderFloat16};
+  VkPhysicalDeviceFeatures2 use{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &use12};
+  use.features.tessellationShader = caps.tessellationShader;
+  use.features.fillModeNonSolid = caps.fillModeNonSolid;
+  use.features.samplerAnisotropy = caps.samplerAnisotropy;
+
+  float priority = 1.0f;
+  VkDeviceQueueCreateInfo queueInfo{.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
+                                    .queueFamilyIndex = ctx->queueFamily_,
+                                    .queueCount = 1,
+                                    .pQueuePriorities = &priority};
+  VkDeviceCreateInfo deviceInfo{
+      .sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO,
+      .pNext = &use,
+      .queueCreateInfoCount = 1,
+      .pQueueCreateInfos = &queueInfo,
+      .enabledExtensionCount = static_cast<std::uint32_t>(options.deviceExtensions.size()),
+      .ppEnabledExtensionNames = options.deviceExtensions.data()};
+  VK_CHECK(vkCreateDevice(ctx->physicalDevice_, &deviceInfo, nullptr, &ctx->device_));
+  vkGetDeviceQueue(ctx->device_, ctx->queueFamily_, 0, &ctx->queue_);
+  if (options.validation)
+    ctx->setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+        vkGetDeviceProcAddr(ctx->device_, "vkSetDebugUtilsObjectNameEXT"));
+
+  VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                   .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                   .queueFamilyIndex = ctx->queueFamily_};
+  VK_CHECK(vkCreateCommandPool(ctx->device_, &poolInfo, nullptr, &ctx->commandPool_));
+  VkCommandBufferAllocateInfo cbInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+                                     .commandPool = ctx->commandPool_,
+                                     .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
+                                     .commandBufferCount = 1};
+  VK_CHECK(vkAllocateCommandBuffers(ctx->device_, &cbInfo, &ctx->commandBuffer_));
+  VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(ctx->device_, &fenceInfo, nullptr, &ctx->fence_));
+  ctx->setName(ctx->commandPool_, VK_OBJECT_TYPE_COMMAND_POOL, "context.commandPool");
+  ctx->setName(ctx->commandBuffer_, VK_OBJECT_TYPE_COMMAND_BUFFER, "context.commandBuffer");
+  ctx->setName(ctx->fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
+  return ctx;
+}
+
+Context::~Context() {
+  if (device_) {
+    // After a timeout the work is still running: waiting here would hang with it. The process is
+    // expected to exit; leaking the device is the lesser harm (NOTES-debian12.md).
+    if (hung_) return;
+    vkDeviceWaitIdle(device_);
+    vkDestroyFence(device_, fence_, nullptr);
+    vkDestroyCommandPool(device_, commandPool_, nullptr);
+    vkDestroyDevice(device_, nullptr);
+  }
+  if (messenger_) {
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+    destroy(instance_, messenger_, nullptr);
+  }
+  if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+std::vector<std::string> Context::validationMessages() const {
+  std::lock_guard lock(messagesMutex_);
+  return messages_;
+}
+
+std::size_t Context::validationMessageCount() const {
+  std::lock_guard lock(messagesMutex_);
+  return messages_.size();
+}
+
+void Context::resetValidationMessages() {
+  std::lock_guard lock(messagesMutex_);
+  messages_.clear();
+}
+
+Status Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record,
+                              std::chrono::milliseconds timeout) {
+  if (hung_) return Error{"the device is still busy with work that timed out earlier"};
+  VK_CHECK(vkResetCommandBuffer(commandBuffer_, 0));
+  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(commandBuffer_, &begin));
+  record(commandBuffer_);
+  VK_CHECK(vkEndCommandBuffer(commandBuffer_));
+
+  VkCommandBufferSubmitInfo cbSubmit{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                     .commandBuffer = commandBuffer_};
+  VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                       .commandBufferInfoCount = 1,
+                       .pCommandBufferInfos = &cbSubmit};
+  VK_CHECK(vkResetFences(device_, 1, &fence_));
+  VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence_));
+  auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  VkResult r = vkWaitForFences(device_, 1, &fence_, VK_TRUE, static_cast<std::uint64_t>(ns));
+  if (r == VK_TIMEOUT) {
+    hung_ = true;
+    return Error{"GPU work did not finish within " + std::to_string(timeout.count()) +
+                 " ms on '" + summary_.name + "'"};
+  }
+  VK_CHECK(r);
+  return {};
+}
+
+std::uint32_t Context::findMemoryType(std::uint32_t typeBits, VkMemoryPropertyFlags required,
+                                      VkMemoryPropertyFlags preferred) const {
+  VkPhysicalDeviceMemoryProperties mem;
+  vkGetPhysicalDeviceMemoryProperties(physicalDevice_, &mem);
+  std::uint32_t fallback = UINT32_MAX;
+  for (std::uint32_t i = 0; i < mem.memoryTypeCount; ++i) {
+    if (!(typeBits & (1u << i))) continue;
+    VkMemoryPropertyFlags flags = mem.memoryTypes[i].propertyFlags;
+    if ((flags & required) != required) continue;
+    if ((flags & preferred) == preferred) return i;
+    if (fallback == UINT32_MAX) fallback = i;
+  }
+  if (fallback == UINT32_MAX)
+    throw VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "no memory type with the required properties");
+  return fallback;
+}
+
+void Context::setName(VkObjectType type, std::uint64_t handle, const std::string& name) const {
+  if (!setObjectName_ || handle == 0) return;
+  VkDebugUtilsObjectNameInfoEXT info{.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT,
+                                     .objectType = type,
+                                     .objectHandle = handle,
+                                     .pObjectName = name.c_str()};
+  setObjectName_(device_, &info);
+}
+
+}  // namespace wrinkle

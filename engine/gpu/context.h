@@ -1,0 +1,121 @@
+// The Vulkan instance, one physical device, one logical device and one queue; no window.
+//
+// lavapipe is chosen by default so results are reproducible anywhere; `device` picks another by
+// index or by a case-insensitive part of its name. Only Vulkan 1.3 core features that lavapipe has
+// are required (dynamic rendering, synchronization2); optional ones are reported in Capabilities.
+// With validation on, a debug messenger counts and prints every warning and error, and tests fail
+// on any.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/error.h"
+
+namespace wrinkle {
+
+struct ContextOptions {
+  bool validation = false;
+  std::string device;  // "": lavapipe if present, else the first device; "2"; or "nvidia"
+  std::string appName = "wrinkle";
+  std::vector<const char*> instanceExtensions;  // e.g. a window sample's surface extensions
+  std::vector<const char*> deviceExtensions;    // e.g. VK_KHR_swapchain
+};
+
+/// Optional features, enabled when the device has them; code that needs one checks here.
+struct Capabilities {
+  bool tessellationShader = false;
+  bool fillModeNonSolid = false;
+  bool samplerAnisotropy = false;
+  float maxSamplerAnisotropy = 1.0f;
+  bool shaderFloat16 = false;
+  bool timestamps = false;  // timestampValidBits > 0 on the queue
+  float timestampPeriodNs = 1.0f;
+};
+
+struct PhysicalDeviceSummary {
+  std::uint32_t index = 0;
+  std::string name;
+  VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+  std::uint32_t apiVersion = 0;
+};
+
+const char* deviceTypeName(VkPhysicalDeviceType type);
+
+class Context {
+ public:
+  /// Expected failures (no Vulkan driver, no matching device, a device below 1.3, validation
+  /// layer not installed) come back as an Error saying what to install or choose.
+  static Result<std::unique_ptr<Context>> create(const ContextOptions& options);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physicalDevice() const { return physicalDevice_; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  std::uint32_t queueFamily() const { return queueFamily_; }
+  const PhysicalDeviceSummary& deviceSummary() const { return summary_; }
+  const VkPhysicalDeviceProperties& properties() const { return properties_; }
+  const Capabilities& capabilities() const { return caps_; }
+  bool validationEnabled() const { return messenger_ != VK_NULL_HANDLE; }
+
+  /// Validation warnings and errors seen since creation (or the last reset), as printed.
+  std::vector<std::string> validationMessages() const;
+  std::size_t validationMessageCount() const;
+  void resetValidationMessages();
+
+  /// Records with `record` into a one-time command buffer, submits it and waits on a fence.
+  /// A wait longer than `timeout` returns an Error instead of hanging; the context is then
+  /// unusable for further submits (lavapipe cannot cancel work in flight).
+  Status submitAndWait(const std::function<void(VkCommandBuffer)>& record,
+                       std::chrono::milliseconds timeout = std::chrono::seconds(30));
+
+  /// A memory type with all of `required` among `typeBits`; prefers one that also has `preferred`.
+  std::uint32_t findMemoryType(std::uint32_t typeBits, VkMemoryPropertyFlags required,
+                               VkMemoryPropertyFlags preferred = 0) const;
+
+  /// Names a Vulkan object for validation messages and debuggers (no-op without debug utils).
+  void setName(VkObjectType type, std::uint64_t handle, const std::string& name) const;
+  template <class Handle>
+  void setName(Handle handle, VkObjectType type, const std::string& name) const {
+    setName(type, reinterpret_cast<std::uint64_t>(handle), name);
+  }
+
+  /// The devices the loader reports, for --list-devices and error messages.
+  static Result<std::vector<PhysicalDeviceSummary>> listDevices();
+
+ private:
+  Context() = default;
+  static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(
+      VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
+      const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  std::uint32_t queueFamily_ = 0;
+  VkCommandPool commandPool_ = VK_NULL_HANDLE;
+  VkCommandBuffer commandBuffer_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  bool hung_ = false;
+  PhysicalDeviceSummary summary_;
+  VkPhysicalDeviceProperties properties_{};
+  Capabilities caps_;
+  PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
+
+  mutable std::mutex messagesMutex_;
+  std::vector<std::string> messages_;
+};
+
+}  // namespace wrinkle

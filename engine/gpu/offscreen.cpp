@@ -1,0 +1,124 @@
+#include "gpu/offscreen.h"
+
+#include <cstring>
+
+#include "gpu/context.h"
+
+namespace wrinkle {
+
+OffscreenTarget::OffscreenTarget(const Context& ctx, const OffscreenDesc& desc) : desc_(desc) {
+  const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  color_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = kColorFormat,
+                       .usage = attach, .name = "offscreen.color"});
+  depth_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = kDepthFormat,
+                       .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, .name = "offscreen.depth"});
+  const VkDeviceSize pixels = VkDeviceSize(desc.width) * desc.height;
+  colorReadback_ = Buffer(ctx, pixels * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback,
+                          "offscreen.colorReadback");
+  if (desc.normalAov) {
+    normal_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = kNormalFormat,
+                          .usage = attach, .name = "offscreen.normal"});
+    normalReadback_ = Buffer(ctx, pixels * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             MemoryUsage::Readback, "offscreen.normalReadback");
+  }
+}
+
+std::vector<VkFormat> OffscreenTarget::colorFormats() const {
+  if (desc_.normalAov) return {kColorFormat, kNormalFormat};
+  return {kColorFormat};
+}
+
+void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const {
+  const auto colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+  const auto colorWrite = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  // The previous contents are discarded (UNDEFINED): every frame clears. The source scope covers a
+  // previous frame's copy out of the same image.
+  auto toAttachment = [&](const Image& img) {
+    transitionImage(cmd, img.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, colorStage, colorWrite);
+  };
+  toAttachment(color_);
+  if (desc_.normalAov) toAttachment(normal_);
+  transitionImage(cmd, depth_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
+  VkRenderingAttachmentInfo colors[2] = {
+      {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+       .imageView = color_.view(),
+       .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+       .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+       .clearValue = {.color = {{clear.r, clear.g, clear.b, clear.a}}}},
+      {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+       .imageView = normal_.view(),
+       .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+       .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+       .clearValue = {.color = {{0.0f, 0.0f, 0.0f, 0.0f}}}}};
+  VkRenderingAttachmentInfo depth{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+                                  .imageView = depth_.view(),
+                                  .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                  .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                  .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                  .clearValue = {.depthStencil = {1.0f, 0}}};
+  VkRenderingInfo info{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
+                       .renderArea = {{0, 0}, {desc_.width, desc_.height}},
+                       .layerCount = 1,
+                       .colorAttachmentCount = desc_.normalAov ? 2u : 1u,
+                       .pColorAttachments = colors,
+                       .pDepthAttachment = &depth};
+  vkCmdBeginRendering(cmd, &info);
+
+  const float w = static_cast<float>(desc_.width), h = static_cast<float>(desc_.height);
+  VkViewport viewport{.x = 0, .y = h, .width = w, .height = -h, .minDepth = 0, .maxDepth = 1};
+  VkRect2D scissor{{0, 0}, {desc_.width, desc_.height}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+void OffscreenTarget::endRenderingAndCopy(VkCommandBuffer cmd) const {
+  vkCmdEndRendering(cmd);
+  auto copyOut = [&](const Image& img, const Buffer& dst) {
+    transitionImage(cmd, img.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy region{.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+                             .imageExtent = {desc_.width, desc_.height, 1}};
+    vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.handle(), 1, &region);
+  };
+  copyOut(color_, colorReadback_);
+  if (desc_.normalAov) copyOut(normal_, normalReadback_);
+  // Make the copies visible to the host once the fence signals.
+  VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                          .srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT,
+                          .srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
+                          .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                       .memoryBarrierCount = 1,
+                       .pMemoryBarriers = &toHost};
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+ImageData OffscreenTarget::readColor() const {
+  ImageData img = ImageData::make(int(desc_.width), int(desc_.height), 4, PixelType::U8);
+  colorReadback_.invalidate();
+  std::memcpy(img.pixels.data(), colorReadback_.mapped(), img.byteSize());
+  return img;
+}
+
+ImageData OffscreenTarget::readNormals() const {
+  if (!desc_.normalAov) return {};
+  ImageData img = ImageData::make(int(desc_.width), int(desc_.height), 4, PixelType::F32);
+  normalReadback_.invalidate();
+  std::memcpy(img.pixels.data(), normalReadback_.mapped(), img.byteSize());
+  return img;
+}
+
+}  // namespace wrinkle

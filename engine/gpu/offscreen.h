@@ -1,0 +1,59 @@
+// The offscreen render target: an RGBA8 sRGB colour attachment, an optional RGBA32F attachment
+// holding the eye-space unit shading normal (xyz; alpha 1 where geometry covers the pixel, 0
+// elsewhere), and a depth buffer; read back through host-visible buffers. Row 0 is the top.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "gpu/buffer.h"
+#include "core/error.h"
+#include "image/image_data.h"
+#include "gpu/texture.h"
+
+namespace wrinkle {
+
+class Context;
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr VkFormat kNormalFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+/// Largest width or height wrinkle renders: far above any test or benchmark, far below what
+/// would exhaust memory (16384^2 RGBA8 + RGBA32F + depth is 5 GiB).
+constexpr std::uint32_t kMaxTargetSize = 16384;
+
+struct OffscreenDesc {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  bool normalAov = false;
+};
+
+class OffscreenTarget {
+ public:
+  OffscreenTarget(const Context& ctx, const OffscreenDesc& desc);
+
+  const OffscreenDesc& desc() const { return desc_; }
+  /// Colour formats in attachment order (colour, then normal if enabled), for pipelines.
+  std::vector<VkFormat> colorFormats() const;
+
+  /// Transitions the attachments and begins dynamic rendering, clearing colour to `clear`
+  /// (linear; stored sRGB-encoded), normals to 0 and depth to 1. Sets viewport (negative height,
+  /// so +Y is up in clip space as in OpenGL/glTF and row 0 is the top) and scissor.
+  void beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const;
+  /// Ends rendering and copies the attachments into the readback buffers.
+  void endRenderingAndCopy(VkCommandBuffer cmd) const;
+
+  /// The pixels copied by the last endRenderingAndCopy (after its submit has completed).
+  ImageData readColor() const;  // 4 x U8, sRGB-encoded
+  ImageData readNormals() const;  // 4 x F32; empty image when the AOV is off
+
+ private:
+  OffscreenDesc desc_;
+  Image color_, normal_, depth_;
+  Buffer colorReadback_, normalReadback_;
+};
+
+}  // namespace wrinkle

@@ -1,0 +1,152 @@
+#include "gpu/pipeline.h"
+
+#include <cassert>
+#include <utility>
+
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
+
+namespace wrinkle {
+namespace {
+
+VkShaderModule createModule(VkDevice device, const std::vector<std::uint32_t>& spirv) {
+  VkShaderModuleCreateInfo info{.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
+                                .codeSize = spirv.size() * sizeof(std::uint32_t),
+                                .pCode = spirv.data()};
+  VkShaderModule module = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module));
+  return module;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : device_(ctx.device()) {
+  const bool tessellated = desc.tessControlSpirv && desc.tessEvaluationSpirv;
+  assert(tessellated || (!desc.tessControlSpirv && !desc.tessEvaluationSpirv));  // both or neither
+  pushStages_ = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  if (tessellated)
+    pushStages_ |= VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+  VkPushConstantRange push{.stageFlags = pushStages_,
+                           .offset = 0,
+                           .size = desc.pushConstantSize};
+  VkPipelineLayoutCreateInfo layoutInfo{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+      .setLayoutCount = static_cast<std::uint32_t>(desc.setLayouts.size()),
+      .pSetLayouts = desc.setLayouts.data(),
+      .pushConstantRangeCount = desc.pushConstantSize ? 1u : 0u,
+      .pPushConstantRanges = &push};
+  VK_CHECK(vkCreatePipelineLayout(device_, &layoutInfo, nullptr, &layout_));
+  ctx.setName(layout_, VK_OBJECT_TYPE_PIPELINE_LAYOUT, desc.name + ".layout");
+
+  // Modules are only needed while the pipeline is created.
+  std::vector<std::pair<VkShaderStageFlagBits, const std::vector<std::uint32_t>*>> code = {
+      {VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv}};
+  if (tessellated) {
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv});
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv});
+  }
+  code.push_back({VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv});
+  std::vector<VkShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  for (const auto& [stage, spirv] : code) {
+    modules.push_back(createModule(device_, *spirv));
+    stages.push_back({.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                      .stage = stage,
+                      .module = modules.back(),
+                      .pName = "main"});
+  }
+  VkPipelineTessellationStateCreateInfo tessellation{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO,
+      .patchControlPoints = desc.patchControlPoints};
+
+  std::vector<VkVertexInputBindingDescription> bindings;
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  for (std::uint32_t i = 0; i < desc.vertexStreams.size(); ++i) {
+    const VertexStream& s = desc.vertexStreams[i];
+    bindings.push_back({.binding = i, .stride = s.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX});
+    attributes.push_back({.location = s.location, .binding = i, .format = s.format, .offset = 0});
+  }
+  VkPipelineVertexInputStateCreateInfo vertexInput{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+      .vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size()),
+      .pVertexBindingDescriptions = bindings.data(),
+      .vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size()),
+      .pVertexAttributeDescriptions = attributes.data()};
+  VkPipelineInputAssemblyStateCreateInfo inputAssembly{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO, .topology = desc.topology};
+  VkPipelineViewportStateCreateInfo viewport{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                             .viewportCount = 1,
+                                             .scissorCount = 1};
+  VkPipelineRasterizationStateCreateInfo raster{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+      .polygonMode = desc.polygonMode,
+      .cullMode = desc.cullMode,
+      .frontFace = desc.frontFace,
+      .lineWidth = 1.0f};
+  VkPipelineMultisampleStateCreateInfo multisample{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+      .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+  VkPipelineDepthStencilStateCreateInfo depth{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+      .depthTestEnable = desc.depthTest ? VK_TRUE : VK_FALSE,
+      .depthWriteEnable = desc.depthWrite ? VK_TRUE : VK_FALSE,
+      .depthCompareOp = VK_COMPARE_OP_LESS};
+  std::vector<VkPipelineColorBlendAttachmentState> blend(
+      desc.colorFormats.size(),
+      {.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                         VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT});
+  VkPipelineColorBlendStateCreateInfo colorBlend{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+      .attachmentCount = static_cast<std::uint32_t>(blend.size()),
+      .pAttachments = blend.data()};
+  VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                    VK_DYNAMIC_STATE_FRONT_FACE};
+  VkPipelineDynamicStateCreateInfo dynamic{.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                           .dynamicStateCount = desc.dynamicFrontFace ? 3u : 2u,
+                                           .pDynamicStates = dynamicStates};
+  VkPipelineRenderingCreateInfo rendering{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+      .colorAttachmentCount = static_cast<std::uint32_t>(desc.colorFormats.size()),
+      .pColorAttachmentFormats = desc.colorFormats.data(),
+      .depthAttachmentFormat = desc.depthFormat};
+  VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                    .pNext = &rendering,
+                                    .stageCount = static_cast<std::uint32_t>(stages.size()),
+                                    .pStages = stages.data(),
+                                    .pVertexInputState = &vertexInput,
+                                    .pInputAssemblyState = &inputAssembly,
+                                    .pTessellationState = tessellated ? &tessellation : nullptr,
+                                    .pViewportState = &viewport,
+                                    .pRasterizationState = &raster,
+                                    .pMultisampleState = &multisample,
+                                    .pDepthStencilState = &depth,
+                                    .pColorBlendState = &colorBlend,
+                                    .pDynamicState = &dynamic,
+                                    .layout = layout_};
+  VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
+  for (VkShaderModule m : modules) vkDestroyShaderModule(device_, m, nullptr);
+  VK_CHECK(r);
+  ctx.setName(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
+}
+
+Pipeline::~Pipeline() { release(); }
+Pipeline::Pipeline(Pipeline&& other) noexcept { *this = std::move(other); }
+Pipeline& Pipeline::operator=(Pipeline&& other) noexcept {
+  if (this != &other) {
+    release();
+    device_ = std::exchange(other.device_, VK_NULL_HANDLE);
+    pipeline_ = std::exchange(other.pipeline_, VK_NULL_HANDLE);
+    layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
+    pushStages_ = std::exchange(other.pushStages_, 0);
+  }
+  return *this;
+}
+
+void Pipeline::release() {
+  if (!device_) return;
+  vkDestroyPipeline(device_, pipeline_, nullptr);
+  vkDestroyPipelineLayout(device_, layout_, nullptr);
+  device_ = VK_NULL_HANDLE;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,81 @@
+// Run-time GLSL 4.60 -> SPIR-V (Vulkan 1.3) with glslang.
+//
+// - `#include "x.glsl"` resolves relative to the including file, then against each include
+//   folder in order (the caller's folders first, then shaders/ and shaders/include/).
+// - Defines are injected per variant as `#define NAME VALUE` after the `#version` line.
+// - Errors come back as values: "shaders/lighting.glsl:42: 'x' : undeclared identifier", with the
+//   file name of the original (included) file and its line, never an abort.
+// - SPIR-V is cached by a hash of the include-expanded source text, the defines, the stage and the
+//   options, in memory and (when a folder is given) on disk. The key is computed without glslang,
+//   so a warm cache never starts glslang at all.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.h"
+
+namespace wrinkle {
+
+enum class ShaderStage { Vertex, TessControl, TessEvaluation, Geometry, Fragment, Compute };
+
+const char* shaderStageName(ShaderStage stage);
+
+struct ShaderDefine {
+  std::string name;
+  std::string value;  // empty: `#define NAME`
+};
+
+struct CompiledShader {
+  std::vector<std::uint32_t> spirv;
+  std::uint64_t key = 0;   // cache key (hash of expanded source + defines + stage + options)
+  bool fromCache = false;  // true when served from memory or disk without calling glslang
+};
+
+struct ShaderCompilerOptions {
+  std::vector<std::filesystem::path> includeDirs;  // searched in order after the including file's folder
+  std::filesystem::path diskCacheDir;              // empty: memory cache only
+  bool debugInfo = false;                          // emit OpLine/OpSource for debuggers
+};
+
+struct ShaderCompilerStats {
+  int glslangCompiles = 0;  // times glslang was actually run
+  int memoryHits = 0;
+  int diskHits = 0;
+};
+
+class ShaderCompiler {
+ public:
+  explicit ShaderCompiler(ShaderCompilerOptions options);
+  ~ShaderCompiler();
+  ShaderCompiler(const ShaderCompiler&) = delete;
+  ShaderCompiler& operator=(const ShaderCompiler&) = delete;
+
+  /// Compiles the file at `path`; diagnostics name `path` (as given) and included files.
+  Result<CompiledShader> compileFile(const std::filesystem::path& path, ShaderStage stage,
+                                     const std::vector<ShaderDefine>& defines = {});
+
+  /// Compiles `source`; `name` is the file name used in diagnostics and as the folder base for
+  /// relative includes (its parent folder).
+  Result<CompiledShader> compileSource(std::string_view source, const std::string& name,
+                                       ShaderStage stage,
+                                       const std::vector<ShaderDefine>& defines = {});
+
+  const ShaderCompilerStats& stats() const { return stats_; }
+  const ShaderCompilerOptions& options() const { return options_; }
+
+ private:
+  ShaderCompilerOptions options_;
+  ShaderCompilerStats stats_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> memoryCache_;
+};
+
+/// The folder holding the project's GLSL sources: $WRINKLE_SHADER_DIR if set, else the
+/// source tree's shaders/ compiled in at build time.
+std::filesystem::path defaultShaderDir();
+
+}  // namespace wrinkle

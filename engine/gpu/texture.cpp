@@ -1,0 +1,361 @@
+#include "gpu/texture.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+#include <glm/gtc/packing.hpp>
+
+#include "gpu/buffer.h"
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
+
+namespace wrinkle {
+namespace {
+
+struct FormatInfo {
+  int channels;
+  PixelType type;     // what the ImageData must hold
+  int bytesPerTexel;
+};
+
+bool formatInfo(VkFormat format, FormatInfo& out) {
+  switch (format) {
+    case VK_FORMAT_R8_UNORM: out = {1, PixelType::U8, 1}; return true;
+    case VK_FORMAT_R8G8_UNORM: out = {2, PixelType::U8, 2}; return true;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_SRGB: out = {4, PixelType::U8, 4}; return true;
+    case VK_FORMAT_R16_UNORM: out = {1, PixelType::U16, 2}; return true;
+    case VK_FORMAT_R16G16B16A16_UNORM: out = {4, PixelType::U16, 8}; return true;
+    case VK_FORMAT_R16G16B16A16_SFLOAT: out = {4, PixelType::F32, 8}; return true;
+    default: return false;
+  }
+}
+
+// Texel bytes for `format` from `src`: widens RGB to RGBA (alpha = 1), converts float to half.
+std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
+  const std::size_t count = std::size_t(src.width) * src.height;
+  std::vector<std::byte> out(count * fi.bytesPerTexel);
+  const std::size_t size = pixelTypeSize(src.type);
+  for (std::size_t i = 0; i < count; ++i) {
+    for (int c = 0; c < fi.channels; ++c) {
+      std::byte* dst = out.data() + (i * fi.channels + c) * (fi.bytesPerTexel / fi.channels);
+      if (c < src.channels) {
+        const std::byte* s = src.pixels.data() + (i * src.channels + c) * size;
+        if (fi.type == PixelType::F32) {
+          float f;
+          std::memcpy(&f, s, 4);
+          std::uint16_t h = glm::packHalf1x16(f);
+          std::memcpy(dst, &h, 2);
+        } else {
+          std::memcpy(dst, s, size);
+        }
+      } else {  // missing alpha
+        if (fi.type == PixelType::U8) *dst = std::byte{0xff};
+        if (fi.type == PixelType::U16) std::memset(dst, 0xff, 2);
+        if (fi.type == PixelType::F32) {
+          std::uint16_t h = glm::packHalf1x16(1.0f);
+          std::memcpy(dst, &h, 2);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+VkImageAspectFlags Image::aspect() const {
+  switch (format_) {
+    case VK_FORMAT_D16_UNORM:
+    case VK_FORMAT_D32_SFLOAT: return VK_IMAGE_ASPECT_DEPTH_BIT;
+    case VK_FORMAT_D24_UNORM_S8_UINT:
+    case VK_FORMAT_D32_SFLOAT_S8_UINT: return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
+    default: return VK_IMAGE_ASPECT_COLOR_BIT;
+  }
+}
+
+Image::Image(const Context& ctx, const ImageDesc& desc)
+    : device_(ctx.device()), format_(desc.format), width_(desc.width), height_(desc.height),
+      mipLevels_(desc.mipLevels) {
+  VkImageCreateInfo info{.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
+                         .imageType = VK_IMAGE_TYPE_2D,
+                         .format = desc.format,
+                         .extent = {desc.width, desc.height, 1},
+                         .mipLevels = desc.mipLevels,
+                         .arrayLayers = 1,
+                         .samples = VK_SAMPLE_COUNT_1_BIT,
+                         .tiling = VK_IMAGE_TILING_OPTIMAL,
+                         .usage = desc.usage,
+                         .sharingMode = VK_SHARING_MODE_EXCLUSIVE,
+                         .initialLayout = VK_IMAGE_LAYOUT_UNDEFINED};
+  VK_CHECK(vkCreateImage(device_, &info, nullptr, &image_));
+  ctx.setName(image_, VK_OBJECT_TYPE_IMAGE, desc.name);
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(device_, image_, &req);
+  VkMemoryAllocateInfo alloc{
+      .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
+      .allocationSize = req.size,
+      .memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
+  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, &memory_));
+  VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
+  VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
+                                 .image = image_,
+                                 .viewType = VK_IMAGE_VIEW_TYPE_2D,
+                                 .format = desc.format,
+                                 .subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1}};
+  VK_CHECK(vkCreateImageView(device_, &viewInfo, nullptr, &view_));
+  ctx.setName(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
+}
+
+Image::~Image() { release(); }
+Image::Image(Image&& other) noexcept { *this = std::move(other); }
+Image& Image::operator=(Image&& other) noexcept {
+  if (this != &other) {
+    release();
+    device_ = std::exchange(other.device_, VK_NULL_HANDLE);
+    image_ = std::exchange(other.image_, VK_NULL_HANDLE);
+    memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
+    view_ = std::exchange(other.view_, VK_NULL_HANDLE);
+    format_ = other.format_;
+    width_ = other.width_;
+    height_ = other.height_;
+    mipLevels_ = other.mipLevels_;
+  }
+  return *this;
+}
+
+void Image::release() {
+  if (!device_) return;
+  vkDestroyImageView(device_, view_, nullptr);
+  vkDestroyImage(device_, image_, nullptr);
+  vkFreeMemory(device_, memory_, nullptr);
+  device_ = VK_NULL_HANDLE;
+}
+
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                     VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
+                     VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                     VkAccessFlags2 dstAccess, std::uint32_t baseMip, std::uint32_t mipCount) {
+  VkImageMemoryBarrier2 barrier{.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
+                                .srcStageMask = srcStage,
+                                .srcAccessMask = srcAccess,
+                                .dstStageMask = dstStage,
+                                .dstAccessMask = dstAccess,
+                                .oldLayout = from,
+                                .newLayout = to,
+                                .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                .image = image,
+                                .subresourceRange = {aspect, baseMip, mipCount, 0, 1}};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                       .imageMemoryBarrierCount = 1,
+                       .pImageMemoryBarriers = &barrier};
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+bool textureFormatSupported(VkFormat format) {
+  FormatInfo fi;
+  return formatInfo(format, fi);
+}
+
+Texture::Texture(Texture&& other) noexcept { *this = std::move(other); }
+Texture& Texture::operator=(Texture&& other) noexcept {
+  if (this != &other) {
+    if (device_) vkDestroySampler(device_, sampler_, nullptr);
+    image_ = std::move(other.image_);
+    device_ = std::exchange(other.device_, VK_NULL_HANDLE);
+    sampler_ = std::exchange(other.sampler_, VK_NULL_HANDLE);
+  }
+  return *this;
+}
+Texture::~Texture() {
+  if (device_) vkDestroySampler(device_, sampler_, nullptr);
+}
+
+namespace {
+
+// Level `level` of the chain: halves each side (at least 1). Odd sides drop their last row or
+// column into the clamped neighbour, which is what a 2x2 box does at the border.
+struct Level {
+  std::uint32_t width, height;
+  std::vector<float> texels;  // channels x width x height, linear values
+};
+
+float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+
+// 8-bit sRGB both ways without a pow per texel (2048^2 colour maps have 12M channels): the 256
+// decoded values, and the linear values halfway between consecutive codes, so that encoding is
+// round(255 * srgb(l)) found by binary search.
+struct SrgbTables {
+  float decode[256];
+  float threshold[255];
+  SrgbTables() {
+    for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
+    for (int i = 0; i < 255; ++i) threshold[i] = srgbToLinear((float(i) + 0.5f) / 255.0f);
+  }
+  std::uint8_t encode(float linear) const {
+    return static_cast<std::uint8_t>(std::upper_bound(threshold, threshold + 255, linear) - threshold);
+  }
+};
+const SrgbTables& srgbTables() {
+  static const SrgbTables tables;
+  return tables;
+}
+
+Level downsample(const Level& src, int channels, MipFilter filter) {
+  Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), {}};
+  dst.texels.resize(std::size_t(dst.width) * dst.height * channels);
+  for (std::uint32_t y = 0; y < dst.height; ++y)
+    for (std::uint32_t x = 0; x < dst.width; ++x) {
+      const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
+      const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
+      float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
+      if (filter == MipFilter::NormalMap && channels == 2) {
+        // Two-channel normal maps hold x, y of a unit normal with z >= 0: rebuild each z, average
+        // the full vectors, renormalize and keep x, y (the shader rebuilds z the same way).
+        glm::vec3 sum(0.0f);
+        for (auto sy : ys)
+          for (auto sx : xs) {
+            const float* t = &src.texels[(std::size_t(sy) * src.width + sx) * 2];
+            const glm::vec2 xy(2 * t[0] - 1, 2 * t[1] - 1);
+            sum += glm::vec3(xy, std::sqrt(std::max(0.0f, 1.0f - glm::dot(xy, xy))));
+          }
+        const float len = glm::length(sum);
+        const glm::vec3 n = len > 0.0f ? sum / len : glm::vec3(0, 0, 1);
+        out[0] = 0.5f * n.x + 0.5f;
+        out[1] = 0.5f * n.y + 0.5f;
+        continue;
+      }
+      for (int c = 0; c < channels; ++c) {
+        float sum = 0;
+        for (auto sy : ys)
+          for (auto sx : xs) sum += src.texels[(std::size_t(sy) * src.width + sx) * channels + c];
+        out[c] = sum * 0.25f;
+      }
+      if (filter == MipFilter::NormalMap && channels >= 3) {
+        // Values are encoded 0.5 n + 0.5: decode, renormalize, re-encode. An average with no
+        // direction (texels that were already "no normal", or opposite normals cancelling) is
+        // left short, so the shader's decode falls back to the geometric normal as it does for
+        // level 0 (the threshold is kMinDecodedLength in shaders/include/normal_decode.glsl).
+        glm::vec3 n(2 * out[0] - 1, 2 * out[1] - 1, 2 * out[2] - 1);
+        const float len = glm::length(n);
+        if (len > 0.03f)
+          for (int c = 0; c < 3; ++c) out[c] = 0.5f * n[c] / len + 0.5f;
+      }
+    }
+  return dst;
+}
+
+// Quantizes linear level values into the format's texel bytes.
+void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vector<std::byte>& out) {
+  const std::size_t count = std::size_t(level.width) * level.height * fi.channels;
+  const std::size_t start = out.size();
+  out.resize(start + count * (fi.bytesPerTexel / fi.channels));
+  for (std::size_t i = 0; i < count; ++i) {
+    const float v = level.texels[i];
+    std::byte* dst = out.data() + start + i * (fi.bytesPerTexel / fi.channels);
+    if (srgb && (i % 4) != 3) {
+      *dst = std::byte(srgbTables().encode(v));
+    } else if (fi.type == PixelType::U8) {
+      *dst = std::byte(static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
+    } else if (fi.type == PixelType::U16) {
+      auto u = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
+      std::memcpy(dst, &u, 2);
+    } else {
+      std::uint16_t h = glm::packHalf1x16(v);
+      std::memcpy(dst, &h, 2);
+    }
+  }
+}
+
+}  // namespace
+
+Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const TextureDesc& desc) {
+  UploadBatch batch(ctx);
+  auto tex = create(batch, ctx, pixels, desc);
+  if (!tex) return tex;
+  if (Status s = batch.submit(); !s) return Error{desc.name + ": upload: " + s.error().message};
+  return tex;
+}
+
+Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
+                                const TextureDesc& desc) {
+  FormatInfo fi;
+  if (!formatInfo(desc.format, fi))
+    return Error{desc.name + ": texture format " + std::to_string(desc.format) + " is not supported"};
+  if (pixels.type != fi.type || pixels.channels > fi.channels ||
+      (pixels.channels != fi.channels && !(pixels.channels == 3 && fi.channels == 4)))
+    return Error{desc.name + ": " + std::to_string(pixels.channels) + "-channel " +
+                 pixelTypeName(pixels.type) + " pixels do not fit the texture format " +
+                 std::to_string(desc.format)};
+  if (pixels.width <= 0 || pixels.height <= 0) return Error{desc.name + ": empty image"};
+  if (pixels.pixels.size() < pixels.byteSize()) return Error{desc.name + ": pixel data is truncated"};
+
+  const auto width = static_cast<std::uint32_t>(pixels.width);
+  const auto height = static_cast<std::uint32_t>(pixels.height);
+  const std::uint32_t mips = desc.mipmaps ? std::bit_width(std::max(width, height)) : 1;
+  const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
+
+  // Level 0 is the source as stored (bit-exact); lower levels are computed in float.
+  std::vector<std::byte> bytes = texelBytes(pixels, fi);
+  std::vector<UploadBatch::ImageRegion> regions = {{0, 0, width, height}};
+  if (mips > 1) {
+    Level level{width, height, {}};
+    level.texels.resize(std::size_t(width) * height * fi.channels);
+    const std::size_t count = std::size_t(width) * height;
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < fi.channels; ++c) {
+        float v = 1.0f;  // a missing alpha
+        if (c < pixels.channels) {
+          const std::size_t k = i * pixels.channels + c;
+          if (pixels.type == PixelType::U8) {
+            const std::uint8_t b = pixels.data<std::uint8_t>()[k];
+            v = srgb && c != 3 ? srgbTables().decode[b] : float(b) / 255.0f;
+          } else if (pixels.type == PixelType::U16) {
+            v = float(pixels.data<std::uint16_t>()[k]) / 65535.0f;
+          } else {
+            v = pixels.data<float>()[k];
+          }
+        }
+        level.texels[i * fi.channels + c] = v;
+      }
+    for (std::uint32_t m = 1; m < mips; ++m) {
+      level = downsample(level, fi.channels, desc.mipFilter);
+      // Vulkan wants buffer offsets aligned to the texel size (and 4 bytes).
+      while (bytes.size() % 8) bytes.push_back(std::byte{0});
+      regions.push_back({bytes.size(), m, level.width, level.height});
+      encodeLevel(level, fi, srgb, bytes);
+    }
+  }
+
+  Texture tex;
+  tex.device_ = ctx.device();
+  tex.image_ = Image(ctx, {.width = width,
+                           .height = height,
+                           .format = desc.format,
+                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                           .mipLevels = mips,
+                           .name = desc.name});
+  batch.image(tex.image_.handle(), mips, bytes, std::move(regions), desc.name);
+
+  const SamplerDesc& sd = desc.sampler;
+  VkSamplerCreateInfo info{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+                           .magFilter = sd.magFilter,
+                           .minFilter = sd.minFilter,
+                           .mipmapMode = sd.mipmapMode,
+                           .addressModeU = sd.addressU,
+                           .addressModeV = sd.addressV,
+                           .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                           .anisotropyEnable = sd.maxAnisotropy > 1.0f ? VK_TRUE : VK_FALSE,
+                           .maxAnisotropy = sd.maxAnisotropy,
+                           .minLod = 0.0f,
+                           .maxLod = static_cast<float>(mips)};
+  VK_CHECK(vkCreateSampler(ctx.device(), &info, nullptr, &tex.sampler_));
+  ctx.setName(tex.sampler_, VK_OBJECT_TYPE_SAMPLER, desc.name + ".sampler");
+  return tex;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,114 @@
+// Move-only owners of 2D images: attachments (colour, float normals, depth) and sampled textures
+// with a full mip chain generated on the GPU.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <vulkan/vulkan.h>
+
+#include "core/error.h"
+#include "image/image_data.h"
+
+namespace wrinkle {
+
+class Context;
+class UploadBatch;
+
+struct ImageDesc {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
+  VkImageUsageFlags usage = 0;
+  std::uint32_t mipLevels = 1;
+  std::string name;
+};
+
+class Image {
+ public:
+  Image() = default;
+  Image(const Context& ctx, const ImageDesc& desc);
+  ~Image();
+  Image(Image&& other) noexcept;
+  Image& operator=(Image&& other) noexcept;
+  Image(const Image&) = delete;
+  Image& operator=(const Image&) = delete;
+
+  VkImage handle() const { return image_; }
+  VkImageView view() const { return view_; }
+  VkFormat format() const { return format_; }
+  std::uint32_t width() const { return width_; }
+  std::uint32_t height() const { return height_; }
+  std::uint32_t mipLevels() const { return mipLevels_; }
+  VkImageAspectFlags aspect() const;
+
+ private:
+  void release();
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkImage image_ = VK_NULL_HANDLE;
+  VkDeviceMemory memory_ = VK_NULL_HANDLE;
+  VkImageView view_ = VK_NULL_HANDLE;
+  VkFormat format_ = VK_FORMAT_UNDEFINED;
+  std::uint32_t width_ = 0, height_ = 0, mipLevels_ = 1;
+};
+
+/// One image layout transition with synchronization2 (all mips and layers).
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                     VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
+                     VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                     VkAccessFlags2 dstAccess, std::uint32_t baseMip = 0,
+                     std::uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
+
+struct SamplerDesc {
+  VkFilter magFilter = VK_FILTER_LINEAR;
+  VkFilter minFilter = VK_FILTER_LINEAR;
+  VkSamplerMipmapMode mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  VkSamplerAddressMode addressU = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  VkSamplerAddressMode addressV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  float maxAnisotropy = 1.0f;  // > 1 only where Capabilities::samplerAnisotropy
+};
+
+enum class MipFilter {
+  Box,        // 2x2 average (in linear light for sRGB formats)
+  NormalMap,  // decode n = 2 rgb - 1, average, renormalize, encode: each level holds unit normals
+};
+
+struct TextureDesc {
+  VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;  // see textureFormatSupported()
+  bool mipmaps = true;
+  MipFilter mipFilter = MipFilter::Box;
+  SamplerDesc sampler;
+  std::string name;
+};
+
+/// Whether `format` is one wrinkle can upload from ImageData: RGBA8 (UNORM or SRGB), R8, RG8,
+/// R16, RGBA16 (UNORM) and RGBA16F.
+bool textureFormatSupported(VkFormat format);
+
+class Texture {
+ public:
+  Texture() = default;
+  Texture(Texture&&) noexcept;
+  Texture& operator=(Texture&&) noexcept;
+  ~Texture();
+
+  /// Uploads `pixels` (channels and type must fit the format: U8 for 8-bit formats, U16 for
+  /// R16/RGBA16, F32 for RGBA16F; 3 channels are widened to 4 with alpha = 1) with its mip chain,
+  /// built on the CPU (exact level 0, rounded box or renormalized levels below). An unsupported
+  /// combination is an Error naming both. The texel copies are recorded into `batch`: the texture
+  /// is ready once batch.submit() has returned.
+  static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
+                                const TextureDesc& desc);
+  /// The same, submitted and waited on at once.
+  static Result<Texture> create(Context& ctx, const ImageData& pixels, const TextureDesc& desc);
+
+  const Image& image() const { return image_; }
+  VkSampler sampler() const { return sampler_; }
+
+ private:
+  Image image_;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+};
+
+}  // namespace wrinkle

@@ -1,0 +1,14 @@
+#include "gpu/vk_check.h"
+
+#include <vulkan/vk_enum_string_helper.h>
+
+namespace wrinkle {
+
+const char* vkResultName(VkResult result) { return string_VkResult(result); }
+
+void throwVulkanError(VkResult result, const char* call, const char* file, int line) {
+  throw VulkanError(result, std::string(file) + ":" + std::to_string(line) + ": " + call +
+                                " failed with " + vkResultName(result));
+}
+
+}  // namespace wrinkle

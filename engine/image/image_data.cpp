@@ -1,0 +1,274 @@
+// Image files through OpenImageIO 2.4, loaded on first use: the calls into OIIO live in a module
+// (image_io_oiio.cpp, build/lib/libwrinkle-oiio.so) that this file dlopens, so that executables do
+// not pay OIIO's ~0.4 s of dynamic linking at start-up. The checks of arguments, temporary names
+// and renames stay here.
+#include "image/image_data.h"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdlib>
+#include <initializer_list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "image/image_io_module.h"
+
+namespace wrinkle {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Whether a format holds the pixel type as it is. OIIO would convert silently instead (16-bit to
+// 8 for JPEG, anything to half or float for EXR); other extensions are left to OIIO.
+bool formatHolds(const std::string& ext, PixelType type) {
+  if (ext == ".png") return type == PixelType::U8 || type == PixelType::U16;
+  if (ext == ".exr") return type == PixelType::F32;
+  if (ext == ".jpg" || ext == ".jpeg") return type == PixelType::U8;
+  return true;
+}
+
+// Removes the temporary file unless the write got as far as renaming it.
+class TempFile {
+ public:
+  explicit TempFile(fs::path path) : path_(std::move(path)) {}
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    if (!path_.empty()) {
+      std::error_code ignored;
+      fs::remove(path_, ignored);
+    }
+  }
+  const fs::path& path() const { return path_; }
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
+
+// "<dir>/.<stem>.tmp<pid>-<n><ext>": the same folder, so rename() is atomic; hidden; unique per
+// process and call, so parallel writers of one file do not collide; the real extension is kept
+// because OIIO picks formats by extension wherever it is handed a name.
+fs::path temporaryName(const fs::path& path) {
+  static std::atomic<unsigned> counter{0};
+  std::string name = path.stem().string();
+  name.insert(0, 1, '.');  // (not "." + string: GCC 12 -O3 gives a false -Wrestrict there)
+  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  name += path.extension().string();
+  return path.parent_path() / name;
+}
+
+}  // namespace
+
+const char* pixelTypeName(PixelType type) {
+  switch (type) {
+    case PixelType::U8:
+      return "8-bit";
+    case PixelType::U16:
+      return "16-bit";
+    case PixelType::F32:
+      return "32-bit float";
+  }
+  return "unknown";
+}
+
+float ImageData::at(int x, int y, int c) const {
+  const std::size_t i =
+      (std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) +
+      std::size_t(c);
+  switch (type) {
+    case PixelType::U8:
+      return static_cast<float>(data<std::uint8_t>()[i]) / 255.0f;
+    case PixelType::U16:
+      return static_cast<float>(data<std::uint16_t>()[i]) / 65535.0f;
+    case PixelType::F32:
+      return data<float>()[i];
+  }
+  return 0.0f;
+}
+
+namespace {
+
+// The module, loaded once. Leaked on purpose: a preload thread may still be loading it when the
+// process exits, and must not find it destroyed.
+struct Module {
+  WrinkleOiioReadFn* read = nullptr;
+  WrinkleOiioWriteFn* write = nullptr;
+  std::string error;  // why it could not be loaded, when read == nullptr
+};
+
+Module& moduleState() {
+  static Module* const state = new Module;
+  return *state;
+}
+
+std::once_flag& loadOnce() {
+  static std::once_flag flag;
+  return flag;
+}
+
+// Where the module may be: $WRINKLE_OIIO_MODULE alone when set; else <exe dir>/../lib (the build
+// tree's and an install's layout: bin/ beside lib/), then the path it was built at.
+std::vector<std::string> moduleCandidates() {
+  if (const char* env = std::getenv("WRINKLE_OIIO_MODULE"); env && *env) return {env};
+  std::vector<std::string> out;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    out.push_back((exe.parent_path().parent_path() / "lib" / WRINKLE_OIIO_MODULE_NAME).string());
+  }
+#ifdef WRINKLE_OIIO_MODULE_BUILD_PATH
+  if (std::find(out.begin(), out.end(), WRINKLE_OIIO_MODULE_BUILD_PATH) == out.end()) {
+    out.push_back(WRINKLE_OIIO_MODULE_BUILD_PATH);
+  }
+#endif
+  return out;
+}
+
+void loadModule(Module& m) {
+  std::string tried;
+  for (const std::string& path : moduleCandidates()) {
+    if (!tried.empty()) tried += "; ";
+    tried += "'" + path + "': ";
+    // Never closed: OIIO keeps threads and global state.
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      tried += why ? why : "dlopen failed";
+      continue;
+    }
+    auto* abi = reinterpret_cast<WrinkleOiioAbiFn*>(::dlsym(handle, "wrinkle_oiio_abi"));
+    auto* read = reinterpret_cast<WrinkleOiioReadFn*>(::dlsym(handle, "wrinkle_oiio_read"));
+    auto* write = reinterpret_cast<WrinkleOiioWriteFn*>(::dlsym(handle, "wrinkle_oiio_write"));
+    if (!abi || !read || !write) {
+      const char* why = ::dlerror();
+      tried += std::string("not a wrinkle OpenImageIO module: ") + (why ? why : "missing symbols");
+      continue;
+    }
+    if (abi() != kWrinkleOiioAbi) {
+      tried += "built from another version of wrinkle (rebuild the target wrinkle_oiio)";
+      continue;
+    }
+    m.read = read;
+    m.write = write;
+    return;
+  }
+  m.error = "cannot load the OpenImageIO module " WRINKLE_OIIO_MODULE_NAME " (" + tried +
+            "); set WRINKLE_OIIO_MODULE to its path";
+}
+
+const Module& module() {
+  Module& m = moduleState();
+  std::call_once(loadOnce(), [&m] { loadModule(m); });
+  return m;
+}
+
+// A file name whose extension matches the bytes' signature; "memory" (no extension) otherwise.
+std::string signatureName(std::span<const std::byte> bytes) {
+  auto starts = [&](std::initializer_list<unsigned char> magic) {
+    if (bytes.size() < magic.size()) return false;
+    std::size_t i = 0;
+    for (unsigned char m : magic) {
+      if (std::to_integer<unsigned char>(bytes[i++]) != m) return false;
+    }
+    return true;
+  };
+  if (starts({0x89, 'P', 'N', 'G'})) return "memory.png";
+  if (starts({0xFF, 0xD8, 0xFF})) return "memory.jpg";
+  if (starts({'B', 'M'})) return "memory.bmp";
+  if (starts({'G', 'I', 'F'})) return "memory.gif";
+  return "memory";
+}
+
+}  // namespace
+
+void preloadImageIo() {
+  static std::once_flag started;
+  // Detached: image calls wait on the load through loadOnce(), not on the thread.
+  std::call_once(started, [] { std::thread([] { (void)module(); }).detach(); });
+}
+
+Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Error{name + ": no such file"};
+  const Module& m = module();
+  if (!m.read) return Error{name + ": " + m.error};
+  ImageData image;
+  std::string error;
+  if (!m.read(name.c_str(), nullptr, 0, options.unassociatedAlpha ? 1 : 0, &image, &error)) {
+    return Error{name + ": " + error};
+  }
+  return image;
+}
+
+Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
+                                      const std::string& nameForErrors,
+                                      ImageReadOptions options) {
+  if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
+  const Module& m = module();
+  if (!m.read) return Error{nameForErrors + ": " + m.error};
+  // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
+  // the name handed to it is made from the file signature (glTF allows PNG and JPEG).
+  ImageData image;
+  std::string error;
+  if (!m.read(signatureName(bytes).c_str(), bytes.data(), bytes.size(),
+              options.unassociatedAlpha ? 1 : 0, &image, &error)) {
+    return Error{nameForErrors + ": " + error};
+  }
+  return image;
+}
+
+Status writeImage(const fs::path& path, const ImageData& image) {
+  const std::string name = path.string();
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return Error{name + ": folder '" + dir.string() + "' does not exist"};
+  }
+  if (image.width <= 0 || image.height <= 0 || image.channels <= 0 ||
+      image.pixels.size() != image.byteSize()) {
+    return Error{name + ": invalid image (" + std::to_string(image.width) + "x" +
+                 std::to_string(image.height) + ", " + std::to_string(image.channels) +
+                 " channels, " + std::to_string(image.pixels.size()) + " bytes)"};
+  }
+  const std::string ext = lowerExtension(path);
+  if (!formatHolds(ext, image.type)) {
+    return Error{name + ": a " + ext + " file cannot hold " + pixelTypeName(image.type) +
+                 " pixels (use .png for 8/16-bit, .exr for float)"};
+  }
+  if (ext == ".png" && image.channels > 4) {
+    return Error{name + ": PNG holds at most 4 channels, not " + std::to_string(image.channels)};
+  }
+
+  const Module& m = module();
+  if (!m.write) return Error{name + ": " + m.error};
+  TempFile temp(temporaryName(path));
+  std::string error;
+  if (!m.write(name.c_str(), temp.path().c_str(), &image, &error)) {
+    return Error{name + ": " + error};
+  }
+
+  fs::rename(temp.path(), path, ec);
+  if (ec) return Error{name + ": cannot rename the temporary file into place: " + ec.message()};
+  temp.release();
+  return {};
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,91 @@
+// CPU-side pixel data and image files (OpenImageIO, loaded on first use: image_io_module.h).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace wrinkle {
+
+enum class PixelType { U8, U16, F32 };
+
+// Inline, as is ImageData::make: the OpenImageIO module (image_io_oiio.cpp) uses them and must need
+// no symbol from the executable that loads it.
+inline std::size_t pixelTypeSize(PixelType type) {
+  switch (type) {
+    case PixelType::U8:
+      return 1;
+    case PixelType::U16:
+      return 2;
+    case PixelType::F32:
+      return 4;
+  }
+  return 0;
+}
+
+/// "8-bit", "16-bit" or "32-bit float", for messages.
+const char* pixelTypeName(PixelType type);
+
+/// Tightly packed pixels, row 0 at the top of the image, channels interleaved.
+struct ImageData {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  PixelType type = PixelType::U8;
+  std::vector<std::byte> pixels;
+
+  std::size_t rowBytes() const { return std::size_t(width) * channels * pixelTypeSize(type); }
+  std::size_t byteSize() const { return rowBytes() * std::size_t(height); }
+  /// Allocates zeroed pixels.
+  static ImageData make(int width, int height, int channels, PixelType type) {
+    ImageData image;
+    image.width = width;
+    image.height = height;
+    image.channels = channels;
+    image.type = type;
+    image.pixels.assign(image.byteSize(), std::byte{0});
+    return image;
+  }
+
+  template <class T>
+  T* data() { return reinterpret_cast<T*>(pixels.data()); }
+  template <class T>
+  const T* data() const { return reinterpret_cast<const T*>(pixels.data()); }
+  /// Channel c of pixel (x, y) as a float: U8/U16 normalized to [0, 1], F32 as stored.
+  float at(int x, int y, int c) const;
+};
+
+struct ImageReadOptions {
+  // OpenImageIO premultiplies colour by alpha when reading RGBA PNGs unless told not to; data
+  // textures that pack values in alpha must be read unassociated. Default: keep values as stored.
+  bool unassociatedAlpha = true;
+};
+
+/// OpenImageIO is not linked into the engine: its ~250 libraries cost ~0.4 s of process start-up.
+/// The first image call loads it (build/lib/libwrinkle-oiio.so, found from the executable's path or
+/// named by WRINKLE_OIIO_MODULE) and returns an Error naming the file if it cannot.
+/// preloadImageIo() starts that load on a background thread now, so that it overlaps other work;
+/// image calls wait for it. Call it after the Vulkan instance exists (glibc serializes dlopen, and
+/// the Vulkan loader's own dlopen of the driver should not queue behind OpenImageIO's).
+void preloadImageIo();
+
+/// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
+Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});
+
+/// The same from encoded bytes in memory (a glTF data URI or bufferView image). The format is
+/// found from the bytes; `nameForErrors` (e.g. "scene.glb: images[2]") starts every message.
+Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
+                                      const std::string& nameForErrors,
+                                      ImageReadOptions options = {});
+
+/// Writes by extension (.png for U8/U16, .exr for F32, others as OpenImageIO allows). The data goes
+/// to a temporary name in the same folder first, then is renamed, so a failure never leaves a
+/// half-written file. Fails with a clear message if the folder does not exist.
+Status writeImage(const std::filesystem::path& path, const ImageData& image);
+
+}  // namespace wrinkle

@@ -1,0 +1,377 @@
+#include "render/renderer.h"
+
+#include <cstddef>
+#include <cstring>
+#include <ctime>
+
+#include "gpu/context.h"
+#include "gpu/offscreen.h"
+#include "gpu/vk_check.h"
+#include "wrinkle_shared.h"
+
+namespace wrinkle {
+namespace {
+
+// The shared header's structs must have the layout GLSL gives them (std140 / std430).
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 9 * 16);
+static_assert(offsetof(gpu::FrameUniforms, lightPositionView) == 64);
+static_assert(offsetof(gpu::FrameUniforms, options) == 64 + 5 * 16);
+static_assert(sizeof(gpu::DrawConstants) == 128, "lavapipe's maxPushConstantsSize is 128");
+static_assert(offsetof(gpu::DrawConstants, normalFromModel0) == 64);
+static_assert(offsetof(gpu::DrawConstants, params) == 112);
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU time of the whole process (every thread), in milliseconds.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+template <class T>
+std::span<const std::byte> bytesOf(const std::vector<T>& v) {
+  return std::as_bytes(std::span(v));
+}
+
+struct Variant {
+  std::vector<ShaderDefine> vertexDefines;
+  std::vector<ShaderDefine> fragmentDefines;
+  std::vector<VertexStream> streams;
+  std::string key;
+};
+
+// Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
+Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter filter, bool flipScreenY) {
+  Variant v;
+  // Tessellated draws build position and normal on the GPU from (u, v): the only stream.
+  if (!req.tessellated) {
+    v.streams.push_back({WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12});
+    v.streams.push_back({WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12});
+  }
+  if (req.uvs) {
+    v.vertexDefines.push_back({"WRINKLE_UVS", ""});
+    v.streams.push_back({WRINKLE_LOCATION_UV, VK_FORMAT_R32G32_SFLOAT, 8});
+  }
+  if (req.tangents) {
+    v.vertexDefines.push_back({"WRINKLE_TANGENTS", ""});
+    v.streams.push_back({WRINKLE_LOCATION_TANGENT, VK_FORMAT_R32G32B32A32_SFLOAT, 16});
+  }
+  v.fragmentDefines = v.vertexDefines;
+  if (req.normalMap && req.tangents) v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP", ""});
+  if (req.normalMap) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP", ""});
+  if (req.method == BumpMethod::BlinnAnalytic) v.fragmentDefines.push_back({"WRINKLE_METHOD_BLINN_ANALYTIC", ""});
+  if (req.method == BumpMethod::Exact) v.fragmentDefines.push_back({"WRINKLE_METHOD_EXACT", ""});
+  if (req.method == BumpMethod::BlinnHeight)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_BLINN_HEIGHT", std::to_string(int(filter))});
+  if (req.method == BumpMethod::NormalMapCotangent)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_NORMAL_MAP_COTANGENT", ""});
+  if (req.method == BumpMethod::SurfaceGradient)
+    v.fragmentDefines.push_back({"WRINKLE_METHOD_SURFACE_GRADIENT", ""});
+  if (req.heightMap) v.fragmentDefines.push_back({"WRINKLE_HEIGHT_MAP", ""});
+  if (req.normalMapTwoChannel) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP_RG", ""});
+  if (req.bumpSampling != TextureSampling::Trilinear) v.fragmentDefines.push_back({"WRINKLE_SAMPLE_LEVEL0", ""});
+  if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
+  if (flipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
+  if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
+  if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
+  if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
+  // The key names every define and its value: variants differing only in a value (blinn-height's
+  // filter) must not share a pipeline.
+  for (const auto& d : v.fragmentDefines)
+    v.key += (v.key.empty() ? "" : "+") + d.name + (d.value.empty() ? "" : "=" + d.value);
+  if (v.key.empty()) v.key = "flat";
+  if (req.tessellated) v.key += "+tessellated";  // the same fragment stage after other stages
+  return v;
+}
+
+}  // namespace
+
+Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
+  if (width == 0 || height == 0) return Error{"the image size must be at least 1x1"};
+  if (width > kMaxTargetSize || height > kMaxTargetSize)
+    return Error{"image size " + std::to_string(width) + "x" + std::to_string(height) +
+                 " exceeds the limit of " + std::to_string(kMaxTargetSize) + " pixels per side"};
+  return {};
+}
+
+Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
+                                                   const Scene& scene, const TargetFormats& formats) {
+  std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
+  const bool normalAov = formats.color.size() > 1;
+  const std::filesystem::path dir = defaultShaderDir();
+  const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
+  gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
+  UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
+
+  for (const SceneObject& obj : scene.objects) {
+    const Material& m = obj.material;
+    DrawRequirements req = requirementsOf(m);
+    Variant variant = variantFor(req, normalAov, m.heightFilter, m.debugFlipScreenY);
+    const std::string where = "object '" + obj.name + "'";
+    if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
+    if (req.fp16 && !ctx.capabilities().shaderFloat16)
+      return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
+                   "' lacks"};
+    if (req.tessellated && req.tangents)
+      return Error{where + ": GPU displacement builds no tangent frame; use --displacement mesh with " +
+                   bumpMethodName(m.method)};
+    if (req.tessellated && !ctx.capabilities().tessellationShader)
+      return Error{where + ": GPU displacement needs tessellationShader, which device '" +
+                   ctx.deviceSummary().name + "' lacks"};
+    if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
+      return Error{where + ": the material needs tangents but the mesh has none"};
+    if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
+      return Error{where + ": " + bumpMethodName(m.method) +
+                   " needs the exact surface under the mesh: use a procedural shape"};
+    if (req.uvs && obj.mesh.uvs.size() != obj.mesh.vertexCount())
+      return Error{where + ": the material needs UVs but the mesh has none"};
+    if (obj.mesh.normals.size() != obj.mesh.vertexCount() || obj.mesh.indices.empty())
+      return Error{where + ": the mesh needs positions, normals and indices"};
+
+    // Shader variant and pipeline, once per distinct variant.
+    if (!gs->pipelines_.count(variant.key)) {
+      auto t0 = Clock::now();
+      auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
+                                     variant.vertexDefines);
+      if (!vs) return vs.error();
+      auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
+      if (!fs) return fs.error();
+      std::vector<const CompiledShader*> compiled = {&*vs, &*fs};
+      Result<CompiledShader> tcs = Error{}, tes = Error{};
+      if (req.tessellated) {
+        tcs = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
+        if (!tcs) return tcs.error();
+        tes = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation, variant.vertexDefines);
+        if (!tes) return tes.error();
+        compiled.push_back(&*tcs);
+        compiled.push_back(&*tes);
+      }
+      gs->times_.shaderCompileMs += msSince(t0);
+      for (const auto* s : compiled) (s->fromCache ? gs->times_.shadersCached : gs->times_.shadersCompiled)++;
+
+      t0 = Clock::now();
+      std::vector<DescriptorBinding> bindings = {
+          {WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+           VkShaderStageFlags(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                              (req.tessellated ? VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT : 0))}};
+      if (req.normalMap)
+        bindings.push_back({WRINKLE_BINDING_NORMAL_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
+      if (req.baseColorTexture)
+        bindings.push_back({WRINKLE_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
+      if (req.heightMap)
+        bindings.push_back({WRINKLE_BINDING_HEIGHT_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
+      auto& layout = gs->setLayouts_[variant.key] =
+          DescriptorSetLayout(ctx, bindings, "setLayout." + variant.key);
+      gs->pipelines_.emplace(variant.key,
+                             Pipeline(ctx, {.vertexSpirv = &vs->spirv,
+                                            .fragmentSpirv = &fs->spirv,
+                                            .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
+                                            .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
+                                            .vertexStreams = variant.streams,
+                                            .colorFormats = formats.color,
+                                            .depthFormat = formats.depth,
+                                            .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
+                                                                        : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                                            .cullMode = req.doubleSided ? VK_CULL_MODE_NONE
+                                                                        : VK_CULL_MODE_BACK_BIT,
+                                            .dynamicFrontFace = true,
+                                            .setLayouts = {layout.handle()},
+                                            .pushConstantSize = sizeof(gpu::DrawConstants),
+                                            .name = "pipeline." + variant.key}));
+      gs->times_.pipelineMs += msSince(t0);
+    }
+
+    auto t0 = Clock::now();
+    GpuDraw d;
+    const MeshData& mesh = obj.mesh;
+    const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
+    if (!req.tessellated) {  // in DrawInfo::vertexStreams order
+      d.streams.push_back(upload.buffer(bytesOf(mesh.positions), vb, obj.name + ".positions"));
+      d.streams.push_back(upload.buffer(bytesOf(mesh.normals), vb, obj.name + ".normals"));
+    }
+    if (req.uvs) d.streams.push_back(upload.buffer(bytesOf(mesh.uvs), vb, obj.name + ".uvs"));
+    if (req.tangents) d.streams.push_back(upload.buffer(bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
+    d.indices = upload.buffer(bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
+    d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
+    // Level0 and Nearest read the top level only: no mips; Nearest filters nothing.
+    SamplerDesc bumpSampler = m.normalSampler;
+    if (req.bumpSampling == TextureSampling::Nearest) {
+      bumpSampler.magFilter = bumpSampler.minFilter = VK_FILTER_NEAREST;
+      bumpSampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    }
+    const bool bumpMips = req.bumpSampling == TextureSampling::Trilinear;
+    if (req.normalMap) {
+      auto tex = Texture::create(upload, ctx, *m.normalMap,
+                                 {.format = m.normalMapFormat,
+                                  .mipmaps = m.normalMipmaps && bumpMips,
+                                  .mipFilter = MipFilter::NormalMap,
+                                  .sampler = bumpSampler,
+                                  .name = obj.name + ".normalMap"});
+      if (!tex) return tex.error();
+      d.normalMap = std::move(*tex);
+    }
+    if (req.heightMap) {
+      if (!m.heightMap) return Error{where + ": " + std::string(bumpMethodName(m.method)) + " needs a height map"};
+      const ImageData& img = *m.heightMap;
+      auto tex = Texture::create(upload, ctx, img,
+                                 {.format = img.type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
+                                  .mipmaps = bumpMips,
+                                  .sampler = bumpSampler,
+                                  .name = obj.name + ".heightMap"});
+      if (!tex) return tex.error();
+      d.heightMap = std::move(*tex);
+    }
+    if (req.baseColorTexture) {
+      const ImageData& img = *m.baseColorTexture;
+      auto tex = Texture::create(upload, ctx, img,
+                                 {.format = VK_FORMAT_R8G8B8A8_SRGB,  // 8-bit RGB(A) colour only
+                                  .sampler = m.baseColorSampler,
+                                  .name = obj.name + ".baseColor"});
+      if (!tex) return tex.error();
+      d.baseColor = std::move(*tex);
+    }
+    d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                        MemoryUsage::Upload, obj.name + ".uniforms");
+    d.set = gs->pool_.allocate(gs->setLayouts_.at(variant.key));
+    writeUniformBuffer(ctx.device(), d.set, WRINKLE_BINDING_FRAME, d.uniforms.handle(), sizeof(gpu::FrameUniforms));
+    if (req.normalMap)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_NORMAL_MAP,
+                                d.normalMap.image().view(), d.normalMap.sampler());
+    if (req.heightMap)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_HEIGHT_MAP,
+                                d.heightMap.image().view(), d.heightMap.sampler());
+    if (req.baseColorTexture)
+      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_BASE_COLOR,
+                                d.baseColor.image().view(), d.baseColor.sampler());
+    d.pipeline = &gs->pipelines_.at(variant.key);
+    d.model = obj.model;
+    d.material = m;
+    gs->times_.uploadMs += msSince(t0);
+    gs->draws_.push_back(std::move(d));
+    gs->info_.push_back({obj.name, req, variant.fragmentDefines, variant.streams, variant.key});
+  }
+  auto t0 = Clock::now();
+  if (Status s = upload.submit(); !s) return Error{"scene upload: " + s.error().message};
+  gs->times_.uploadMs += msSince(t0);
+  gs->updateUniforms(scene.camera, scene.light);
+  return gs;
+}
+
+void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
+  view_ = camera.view;
+  for (GpuDraw& d : draws_) {
+    const Material& m = d.material;
+    gpu::FrameUniforms u{};
+    u.clipFromView = camera.projection;
+    // Positions move with the view matrix; a direction (w = 0) only rotates.
+    const float w = light.directional ? 0.0f : 1.0f;
+    glm::vec4 l = camera.view * glm::vec4(light.position, w);
+    u.lightPositionView = glm::vec4(glm::vec3(l), w);
+    u.lightColor = glm::vec4(light.color, 0.0f);
+    u.ambientColor = glm::vec4(light.ambient, 0.0f);
+    u.baseColor = glm::vec4(m.baseColor, 1.0f);
+    u.phong = {m.ka, m.kd, m.ks, m.shininess};
+    u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, 0.0f, 0.0f};
+    u.height = {float(int(m.height.function)), m.height.amplitude, m.height.frequency, 0.0f};
+    u.surface = {float(int(m.surface.kind)) - 1.0f, m.surface.params.x, m.surface.params.y, 0.0f};
+    if (m.heightMap)
+      u.heightMap = {m.heightScale, m.heightOffset, 1.0f / float(m.heightMap->width),
+                     1.0f / float(m.heightMap->height)};
+    std::memcpy(d.uniforms.mapped(), &u, sizeof(u));
+  }
+}
+
+void GpuScene::record(VkCommandBuffer cmd) const {
+  for (const GpuDraw& d : draws_) {
+    const glm::mat4 viewFromModel = view_ * d.model;
+    const glm::mat3 normalFromModel = glm::transpose(glm::inverse(glm::mat3(viewFromModel)));
+    const bool mirrored = glm::determinant(glm::mat3(viewFromModel)) < 0.0f;
+    gpu::DrawConstants pc{.viewFromModel = viewFromModel,
+                          .normalFromModel0 = glm::vec4(normalFromModel[0], 0.0f),
+                          .normalFromModel1 = glm::vec4(normalFromModel[1], 0.0f),
+                          .normalFromModel2 = glm::vec4(normalFromModel[2], 0.0f),
+                          .params = {mirrored ? -1.0f : 1.0f, float(d.material.tessellationLevel), 0.0f, 0.0f}};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->handle());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->layout(), 0, 1, &d.set, 0, nullptr);
+    vkCmdPushConstants(cmd, d.pipeline->layout(), d.pipeline->pushStages(), 0, sizeof(pc), &pc);
+    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    std::vector<VkBuffer> buffers;
+    std::vector<VkDeviceSize> offsets(d.streams.size(), 0);
+    for (const Buffer& b : d.streams) buffers.push_back(b.handle());
+    vkCmdBindVertexBuffers(cmd, 0, static_cast<std::uint32_t>(buffers.size()), buffers.data(), offsets.data());
+    vkCmdBindIndexBuffer(cmd, d.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, d.indexCount, 1, 0, 0, 0);
+  }
+}
+
+Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
+                                     const RenderOptions& options) {
+  if (Status s = checkTargetSize(options.width, options.height); !s) return s.error();
+  OffscreenTarget target(ctx, {options.width, options.height, options.normalAov});
+  auto gpuScene = GpuScene::create(ctx, compiler, scene, {target.colorFormats(), kDepthFormat});
+  if (!gpuScene) return gpuScene.error();
+  GpuScene& gs = **gpuScene;
+
+  RenderResult result;
+  result.times = gs.buildTimes();
+  result.draws = gs.draws();
+  // Timestamps around the pass; a query pool only when frames are timed.
+  VkQueryPool queries = VK_NULL_HANDLE;
+  const bool timestamps = options.timedFrames > 0 && ctx.capabilities().timestamps;
+  if (timestamps) {
+    VkQueryPoolCreateInfo qi{.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                             .queryType = VK_QUERY_TYPE_TIMESTAMP,
+                             .queryCount = 2};
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries));
+  }
+  const int frames = 1 + std::max(0, options.warmupFrames) + std::max(0, options.timedFrames);
+  for (int frame = 0; frame < frames; ++frame) {
+    const bool timed = frame > options.warmupFrames && options.timedFrames > 0;
+    auto t0 = Clock::now();
+    const double cpu0 = processCpuMs();
+    Status s = ctx.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          if (timed && timestamps) {
+            vkCmdResetQueryPool(cmd, queries, 0, 2);
+            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, 0);
+          }
+          target.beginRendering(cmd, scene.background);
+          gs.record(cmd);
+          target.endRenderingAndCopy(cmd);
+          if (timed && timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries, 1);
+        },
+        options.timeout);
+    if (!s) {
+      if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+      return s.error();
+    }
+    const double wall = msSince(t0);
+    if (frame == 0) result.times.drawMs = wall;  // the first draw: includes the driver's shader compile
+    if (!timed) continue;
+    result.wallMs.push_back(wall);
+    result.cpuMs.push_back(processCpuMs() - cpu0);
+    if (timestamps) {
+      std::uint64_t ticks[2] = {};
+      VK_CHECK(vkGetQueryPoolResults(ctx.device(), queries, 0, 2, sizeof(ticks), ticks, sizeof(std::uint64_t),
+                                     VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+      result.gpuMs.push_back(double(ticks[1] - ticks[0]) * ctx.capabilities().timestampPeriodNs * 1e-6);
+    }
+  }
+  if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+
+  const auto t0 = Clock::now();
+  result.color = target.readColor();
+  result.normals = target.readNormals();
+  result.times.readbackMs = msSince(t0);
+  return result;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,122 @@
+// From a Scene to pixels: GpuScene uploads what the scene needs (vertex streams, textures,
+// shader variants, pipelines) once; renderOffscreen() draws it into an OffscreenTarget and reads
+// the result back. The window sample records GpuScene into its own swapchain passes instead.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "gpu/descriptors.h"
+#include "core/error.h"
+#include "image/image_data.h"
+#include "gpu/pipeline.h"
+#include "scene/scene.h"
+#include "gpu/shader_compiler.h"
+#include "gpu/texture.h"
+
+namespace wrinkle {
+
+class Context;
+
+/// Wall time of each stage, in milliseconds.
+struct StageTimes {
+  double shaderCompileMs = 0;
+  double pipelineMs = 0;
+  double uploadMs = 0;
+  double drawMs = 0;
+  double readbackMs = 0;
+  int shadersCompiled = 0;  // glslang runs
+  int shadersCached = 0;    // served from the SPIR-V cache
+};
+
+/// One draw as built: what it needs and the variant made for it (tests read this).
+struct DrawInfo {
+  std::string objectName;
+  DrawRequirements requirements;
+  std::vector<ShaderDefine> defines;
+  std::vector<VertexStream> vertexStreams;
+  std::string variantKey;
+};
+
+struct TargetFormats {
+  std::vector<VkFormat> color;  // [0] lit colour; [1] normal AOV when enabled
+  VkFormat depth = VK_FORMAT_UNDEFINED;
+};
+
+class GpuScene {
+ public:
+  /// Expected failures: a shader that does not compile, a texture the device cannot hold, a
+  /// normal-map material without a normal map.
+  static Result<std::unique_ptr<GpuScene>> create(Context& ctx, ShaderCompiler& compiler,
+                                                  const Scene& scene, const TargetFormats& formats);
+
+  /// Writes camera, light and material uniforms for the next recorded frame.
+  void updateUniforms(const Camera& camera, const Light& light);
+  /// Binds and draws every object; call inside dynamic rendering with viewport and scissor set.
+  void record(VkCommandBuffer cmd) const;
+
+  const std::vector<DrawInfo>& draws() const { return info_; }
+  const StageTimes& buildTimes() const { return times_; }
+
+ private:
+  struct GpuDraw {
+    std::vector<Buffer> streams;  // one per vertex stream, in DrawInfo::vertexStreams order
+    Buffer indices;
+    std::uint32_t indexCount = 0;
+    Texture normalMap;
+    Texture baseColor;
+    Texture heightMap;
+    Buffer uniforms;  // FrameUniforms, host-visible
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    const Pipeline* pipeline = nullptr;
+    glm::mat4 model{1.0f};
+    Material material;
+  };
+
+  explicit GpuScene(Context& ctx) : ctx_(ctx) {}
+  Context& ctx_;
+  std::map<std::string, DescriptorSetLayout> setLayouts_;  // by variant key
+  std::map<std::string, Pipeline> pipelines_;              // by variant key
+  DescriptorPool pool_;
+  std::vector<GpuDraw> draws_;
+  std::vector<DrawInfo> info_;
+  StageTimes times_;
+  glm::mat4 view_{1.0f};
+};
+
+struct RenderOptions {
+  std::uint32_t width = 512;
+  std::uint32_t height = 512;
+  bool normalAov = false;
+  std::chrono::milliseconds timeout = std::chrono::seconds(60);
+  // Timing: the scene is drawn warmupFrames + timedFrames times (one submit each, waited on); each
+  // timed frame records GPU timestamps around the pass (top of pipe before, bottom after) and its
+  // wall time. The image read back is the last frame's.
+  int warmupFrames = 0;
+  int timedFrames = 0;
+};
+
+struct RenderResult {
+  ImageData color;    // RGBA8, sRGB-encoded
+  ImageData normals;  // RGBA32F eye-space unit normal, alpha = coverage; empty without the AOV
+  StageTimes times;
+  std::vector<DrawInfo> draws;
+  std::vector<double> gpuMs;   // per timed frame, from timestamps (empty without timestamp support)
+  std::vector<double> wallMs;  // per timed frame: record, submit, wait
+  // Per timed frame: CPU time of the whole process over the same span. On a CPU driver (lavapipe's
+  // raster threads run in this process) it is the work itself, and does not grow when other
+  // processes take the cores away; on a GPU it is only the driver's overhead.
+  std::vector<double> cpuMs;
+};
+
+/// The size limits of a target, checked before anything is allocated.
+Status checkTargetSize(std::uint32_t width, std::uint32_t height);
+
+Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
+                                     const RenderOptions& options);
+
+}  // namespace wrinkle

@@ -1,0 +1,256 @@
+// Procedural heights with exact derivatives, and the CPU normal-map bake.
+#include "scene/height.h"
+
+#include "core/enum_names.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <utility>
+
+namespace wrinkle {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Bump width in cells. At a cell border (0.5 cell from the centre) the Gaussian is
+// exp(-0.125 / sigma^2) = 3.7e-6 of its peak and its slope 3.1e-5 of the peak slope, so the
+// per-cell evaluation below is continuous to that accuracy. (sigma = 0.15 would leave 3.9e-3.)
+constexpr double kBumpSigma = 0.1;
+
+// Bricks, in units of one brick height (a row): the flat mortar bottom reaches kMortarHalf from the
+// joint line, then the edge rounds up to the brick face over kBevel. Joints 0.1 row wide at the
+// bottom, 0.3 row between brick faces.
+constexpr double kMortarHalf = 0.05;
+constexpr double kBevel = 0.1;
+
+constexpr std::array kAllFunctions = {HeightFunction::Sines, HeightFunction::Bumps,
+                                      HeightFunction::Bricks};
+
+double fract(double x) { return x - std::floor(x); }
+
+// sin(2 pi x) with the argument reduced first: exact periodicity in x, and full precision for
+// large u (which a float 2 pi f u would lose).
+double sinTurns(double x) { return std::sin(kTwoPi * fract(x)); }
+double cosTurns(double x) { return std::cos(kTwoPi * fract(x)); }
+
+HeightSample evaluateSines(double a, double f, double u, double v) {
+  // h = a/3 (sin 2pi f u + sin 2pi f v + sin 2pi f (u + v)): three directions, |h| <= a, tiles over
+  // [0,1]^2 for whole f. The same function is in the analytic-bump shader; keep them in step.
+  const double k = a / 3.0;
+  const double w = kTwoPi * f;
+  const double cu = cosTurns(f * u);
+  const double cv = cosTurns(f * v);
+  const double cuv = cosTurns(f * (u + v));
+  HeightSample s;
+  s.h = static_cast<float>(k * (sinTurns(f * u) + sinTurns(f * v) + sinTurns(f * (u + v))));
+  s.dhdu = static_cast<float>(k * w * (cu + cuv));
+  s.dhdv = static_cast<float>(k * w * (cv + cuv));
+  return s;
+}
+
+HeightSample evaluateBumps(double a, double f, double u, double v) {
+  // One Gaussian per cell of size 1/f, centred in the cell; x, y in cells from that centre.
+  const double x = fract(f * u) - 0.5;
+  const double y = fract(f * v) - 0.5;
+  const double s2 = kBumpSigma * kBumpSigma;
+  const double h = a * std::exp(-(x * x + y * y) / (2.0 * s2));
+  HeightSample s;
+  s.h = static_cast<float>(h);
+  s.dhdu = static_cast<float>(-h * x / s2 * f);  // chain rule: dx/du = f
+  s.dhdv = static_cast<float>(-h * y / s2 * f);
+  return s;
+}
+
+// Quintic smootherstep 6t^5 - 15t^4 + 10t^3 on [0, 1], clamped, and its derivative: S' and S''
+// vanish at both ends, so a profile built from it is C2 where it meets the flat parts.
+double smootherstep(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * t * (t * (6.0 * t - 15.0) + 10.0);
+}
+double smootherstepSlope(double t) {
+  if (t <= 0.0 || t >= 1.0) return 0.0;
+  return 30.0 * t * t * (t - 1.0) * (t - 1.0);
+}
+
+// The profile across one joint: 0 in the mortar, 1 on the brick, d = distance from the joint line
+// in rows. Returns the value and d/dd.
+std::pair<double, double> jointProfile(double d) {
+  const double t = (d - kMortarHalf) / kBevel;
+  return {smootherstep(t), smootherstepSlope(t) / kBevel};
+}
+
+HeightSample evaluateBricks(double a, double f, double u, double v) {
+  // Running bond: 2f rows per unit v (so whole f tiles: an even number of rows keeps the offset
+  // pattern), each brick 1/f wide in u and 1/(2f) high in v, i.e. 2:1 on a square texture; odd rows
+  // shift by half a brick. In one brick, x in [0, 2) and y in [0, 1) are measured in rows.
+  const double rowCoord = 2.0 * f * v;
+  const double row = std::floor(rowCoord);
+  const double odd = row - 2.0 * std::floor(0.5 * row);  // 0 or 1, also for negative rows
+  const double x = 2.0 * fract(f * u + 0.5 * odd);
+  const double y = rowCoord - row;
+  // Distance to the nearer vertical and horizontal joint. min() has a kink mid-brick, but there the
+  // profile is flat (1) to all orders, as long as kMortarHalf + kBevel <= 0.5.
+  const double dx = std::min(x, 2.0 - x);
+  const double dy = std::min(y, 1.0 - y);
+  const double sx = x < 1.0 ? 1.0 : -1.0;  // d(dx)/dx
+  const double sy = y < 0.5 ? 1.0 : -1.0;
+  const auto [px, dpx] = jointProfile(dx);
+  const auto [py, dpy] = jointProfile(dy);
+  // h = a P(dx) P(dy). The vertical joints jump by half a brick from row to row, but at a row
+  // border P(dy), P'(dy) and P''(dy) are all 0, so h is C2 across it whatever P(dx) does.
+  // Chain rule: dx/du = 2f (x in rows, 2 rows per brick, f bricks per unit), dy/dv = 2f.
+  HeightSample s;
+  s.h = static_cast<float>(a * px * py);
+  s.dhdu = static_cast<float>(a * dpx * sx * 2.0 * f * py);
+  s.dhdv = static_cast<float>(a * px * dpy * sy * 2.0 * f);
+  return s;
+}
+
+std::uint16_t encodeUnorm(float component, float maxValue) {
+  const float e = std::round(maxValue * (0.5f * component + 0.5f));
+  return static_cast<std::uint16_t>(std::clamp(e, 0.0f, maxValue));
+}
+
+template <class T>
+void storeTexel(ImageData& image, int x, int y, glm::u16vec3 rgb, std::uint16_t alpha) {
+  const auto channels = static_cast<std::size_t>(image.channels);
+  T* texel = image.data<T>() + (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * channels;
+  texel[0] = static_cast<T>(rgb.r);
+  texel[1] = static_cast<T>(rgb.g);
+  if (channels == 2) return;  // RG: x, y only
+  texel[2] = static_cast<T>(rgb.b);
+  texel[3] = static_cast<T>(alpha);
+}
+
+// Shared by both bakes: four channels with alpha at the format's maximum (two for RG8: x, y),
+// rgb from rgbAt(x, y).
+template <class F>
+ImageData fillNormalMap(int width, int height, NormalMapFormat format, F&& rgbAt) {
+  const bool eight = format != NormalMapFormat::Rgb16;
+  ImageData image = ImageData::make(width, height, format == NormalMapFormat::Rg8 ? 2 : 4,
+                                    eight ? PixelType::U8 : PixelType::U16);
+  const std::uint16_t alpha = eight ? 255 : 65535;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::u16vec3 rgb = rgbAt(x, y, static_cast<float>(alpha));
+      if (eight) {
+        storeTexel<std::uint8_t>(image, x, y, rgb, alpha);
+      } else {
+        storeTexel<std::uint16_t>(image, x, y, rgb, alpha);
+      }
+    }
+  }
+  return image;
+}
+
+}  // namespace
+
+Result<HeightFunction> parseHeightFunction(std::string_view name) {
+  std::string valid;
+  for (HeightFunction function : kAllFunctions) {
+    if (name == heightFunctionName(function)) return function;
+    valid += valid.empty() ? "" : ", ";
+    valid += heightFunctionName(function);
+  }
+  std::string message = "unknown height function '";
+  message.append(name).append("' (valid: ").append(valid).append(")");
+  return Error{message};
+}
+
+const char* heightFunctionName(HeightFunction function) {
+  switch (function) {
+    case HeightFunction::Sines:
+      return "sines";
+    case HeightFunction::Bumps:
+      return "bumps";
+    case HeightFunction::Bricks:
+      return "bricks";
+  }
+  return "unknown";
+}
+
+HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
+  const double a = desc.amplitude;
+  const double f = desc.frequency;
+  switch (desc.function) {
+    case HeightFunction::Sines:
+      return evaluateSines(a, f, uv.x, uv.y);
+    case HeightFunction::Bumps:
+      return evaluateBumps(a, f, uv.x, uv.y);
+    case HeightFunction::Bricks:
+      return evaluateBricks(a, f, uv.x, uv.y);
+  }
+  return {};
+}
+
+constexpr std::pair<NormalMapFormat, const char*> kNormalMapFormats[] = {
+    {NormalMapFormat::Rgb8, "rgb8"}, {NormalMapFormat::Rg8, "rg8"}, {NormalMapFormat::Rgb16, "rgb16"}};
+
+Result<NormalMapFormat> parseNormalMapFormat(std::string_view name) {
+  return parseEnum<NormalMapFormat>(kNormalMapFormats, "normal-map format", name);
+}
+const char* normalMapFormatName(NormalMapFormat format) {
+  return enumName<NormalMapFormat>(kNormalMapFormats, format);
+}
+
+VkFormat normalMapVkFormat(NormalMapFormat format) {
+  switch (format) {
+    case NormalMapFormat::Rgb8: return VK_FORMAT_R8G8B8A8_UNORM;
+    case NormalMapFormat::Rg8: return VK_FORMAT_R8G8_UNORM;
+    case NormalMapFormat::Rgb16: return VK_FORMAT_R16G16B16A16_UNORM;
+  }
+  return VK_FORMAT_UNDEFINED;
+}
+
+glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize) {
+  // The height field z = phi(x, y) over the tangent plane has tangents (1, 0, phi_x) and
+  // (0, 1, phi_y), whose cross product is (-phi_x, -phi_y, 1); Blinn's (1978) D reduces to this on
+  // a plane. x = u uSize gives phi_x = phi_u / uSize; y = -v vSize (image-up, glTF) gives
+  // phi_y = -phi_v / vSize.
+  return glm::normalize(glm::vec3(-s.dhdu / uSize, s.dhdv / vSize, 1.0f));
+}
+
+glm::vec3 displacedNormal(const SurfacePoint& s, const HeightSample& h) {
+  // f~ = f + phi n  =>  f~_u = f_u + phi_u n + phi n_u,  f~_v = f_v + phi_v n + phi n_v.
+  const glm::vec3 fu = s.dPdu + h.dhdu * s.normal + h.h * s.dNdu;
+  const glm::vec3 fv = s.dPdv + h.dhdv * s.normal + h.h * s.dNdv;
+  const glm::vec3 n = glm::cross(fv, fu);
+  const float length = glm::length(n);
+  return length > 0.0f ? n / length : s.normal;
+}
+
+glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
+  // Expanding (f_v + phi_v n) x (f_u + phi_u n), i.e. the exact product without phi n_u, phi n_v:
+  // f_v x f_u + phi_u (f_v x n) + phi_v (n x f_u) + phi_u phi_v (n x n), and n x n = 0.
+  // (The lecture writes N = f_u x f_v and D = phi_v (f_u x n) + phi_u (n x f_v): both negated.)
+  const glm::vec3 n0 = glm::cross(s.dPdv, s.dPdu);
+  const glm::vec3 d = h.dhdu * glm::cross(s.dPdv, s.normal) + h.dhdv * glm::cross(s.normal, s.dPdu);
+  const glm::vec3 n = n0 + d;
+  const float length = glm::length(n);
+  return length > 0.0f ? n / length : s.normal;
+}
+
+ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
+                        NormalMapFormat format) {
+  return fillNormalMap(width, height, format, [&](int x, int y, float maxValue) {
+    const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+                       (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
+    const glm::vec3 n = tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize);
+    // rgb = 0.5 n + 0.5 (the glTF normal-texture encoding), rounded to the nearest code.
+    return glm::u16vec3(encodeUnorm(n.x, maxValue), encodeUnorm(n.y, maxValue),
+                        encodeUnorm(n.z, maxValue));
+  });
+}
+
+ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format) {
+  return fillNormalMap(width, height, format, [rgb](int, int, float maxValue) {
+    const auto m = static_cast<std::uint16_t>(maxValue);
+    return glm::u16vec3(std::min(rgb.r, m), std::min(rgb.g, m), std::min(rgb.b, m));
+  });
+}
+
+}  // namespace wrinkle

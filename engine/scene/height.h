@@ -1,0 +1,75 @@
+// Procedural height functions phi(u, v) with exact first derivatives, and the CPU bake of a
+// tangent-space normal map from a height (the lecture's rgb = 0.5 n + 0.5).
+#pragma once
+
+#include <string_view>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "core/error.h"
+#include "image/image_data.h"
+#include "scene/shapes.h"
+
+namespace wrinkle {
+
+struct HeightSample {
+  float h = 0.0f;
+  float dhdu = 0.0f;
+  float dhdv = 0.0f;
+};
+
+enum class HeightFunction {
+  Sines,     // sum of three sines, smooth everywhere
+  Bumps,     // grid of Gaussian bumps
+  Bricks,    // running-bond bricks with rounded mortar joints, C2 everywhere
+};
+
+struct HeightDesc {
+  HeightFunction function = HeightFunction::Sines;
+  float amplitude = 0.02f;  // in surface units (metres of the shape), before normal-map strength
+  float frequency = 4.0f;   // features per unit of uv (bricks: bricks per unit u, 2x rows per v)
+};
+
+Result<HeightFunction> parseHeightFunction(std::string_view name);
+const char* heightFunctionName(HeightFunction function);
+
+/// phi and its exact derivatives at uv (uv in texture units; the functions tile over [0,1]^2
+/// when frequency is a whole number).
+HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv);
+
+/// The tangent-space normal of a flat patch displaced by phi, when one unit of u spans `uSize`
+/// surface units and one unit of v spans `vSize`:
+/// n = normalize(-dphi/dx, -dphi/dy, 1) with x = u * uSize and y = -v * vSize (image-up, glTF).
+glm::vec3 tangentSpaceNormal(const HeightSample& s, float uSize, float vSize);
+
+/// The exact unit normal of the displaced surface f~ = f + phi n at s: with
+/// f~_u = f_u + phi_u n + phi n_u and f~_v likewise, normalize(f~_v x f~_u) (wrinkle's
+/// orientation, shapes.cpp). Falls back to s.normal where f~_v x f~_u vanishes.
+glm::vec3 displacedNormal(const SurfacePoint& s, const HeightSample& h);
+
+/// Blinn's (1978) approximation of the same normal: N~ = N + D with N = f_v x f_u and
+/// D = phi_u (f_v x n) + phi_v (n x f_u), i.e. the exact cross product without the phi n_u and
+/// phi n_v terms; normalized. Equal to displacedNormal on a plane; off by about
+/// tilt * phi * curvature on a curved surface.
+glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h);
+
+enum class NormalMapFormat {
+  Rgb8,    // RGBA8 texels (alpha 255): rgb = round(255 * (0.5 n + 0.5))
+  Rgb16,   // RGBA16 texels: rgb = round(65535 * (0.5 n + 0.5))
+  Rg8,     // RG8 texels: x, y as Rgb8; z = sqrt(1 - x^2 - y^2) is rebuilt when decoding
+};
+Result<NormalMapFormat> parseNormalMapFormat(std::string_view name);
+const char* normalMapFormatName(NormalMapFormat format);
+/// The Vulkan format a normal map of this kind is uploaded as.
+VkFormat normalMapVkFormat(NormalMapFormat format);
+
+/// Bakes an width x height tangent-space normal map of the height at texel centres
+/// ((x + 0.5) / width, (y + 0.5) / height), row 0 at v = 0. Four channels, alpha = 1 (two: Rg8).
+ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
+                        NormalMapFormat format);
+
+/// A normal map where every texel holds the same encoded rgb (for tests and the flat control).
+ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format);
+
+}  // namespace wrinkle

@@ -1,0 +1,155 @@
+#include "scene/procedural_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "core/enum_names.h"
+#include "scene/shapes.h"
+
+namespace wrinkle {
+
+namespace {
+constexpr std::pair<ShapeKind, const char*> kShapes[] = {
+    {ShapeKind::Plane, "plane"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Torus, "torus"}};
+constexpr std::pair<Displacement, const char*> kDisplacements[] = {{Displacement::Mesh, "mesh"},
+                                                                   {Displacement::Tessellation, "tessellation"}};
+}  // namespace
+
+Result<ShapeKind> parseShape(std::string_view name) { return parseEnum<ShapeKind>(kShapes, "shape", name); }
+const char* shapeName(ShapeKind shape) { return enumName<ShapeKind>(kShapes, shape); }
+
+Result<Displacement> parseDisplacement(std::string_view name) {
+  return parseEnum<Displacement>(kDisplacements, "displacement", name);
+}
+const char* displacementName(Displacement displacement) {
+  return enumName<Displacement>(kDisplacements, displacement);
+}
+
+int tessellationBaseFor(int segments) {
+  segments = std::max(segments, 1);
+  return std::max(std::min(segments, kTessellationBase),
+                  (segments + kMaxTessellationLevel - 1) / kMaxTessellationLevel);
+}
+
+int tessellationLevelFor(int segments) {
+  const int base = tessellationBaseFor(segments);
+  return std::clamp((std::max(segments, 1) + base - 1) / base, 1, kMaxTessellationLevel);
+}
+
+Camera defaultCamera(ShapeKind shape, float aspect) {
+  if (shape == ShapeKind::Plane) return perspectiveCamera({0.0f, -0.6f, 2.6f}, {0, 0, 0}, 45.0f, aspect);
+  if (shape == ShapeKind::Torus) return perspectiveCamera({0.0f, 2.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
+  return perspectiveCamera({0.0f, 0.4f, 3.2f}, {0, 0, 0}, 40.0f, aspect);
+}
+
+namespace {
+
+// phi at the texel centres as 16-bit, normalized over its range: the height texture of
+// blinn-height and surface-gradient. Returns the scale and offset that map t back to phi.
+ImageData bakeHeightMap(const HeightDesc& height, int size, float& scale, float& offset) {
+  std::vector<float> phi(std::size_t(size) * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      phi[std::size_t(y) * size + x] =
+          evaluateHeight(height, {(float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size)}).h;
+  const auto [lo, hi] = std::minmax_element(phi.begin(), phi.end());
+  offset = *lo;
+  scale = std::max(*hi - *lo, 1e-12f);
+  ImageData img = ImageData::make(size, size, 1, PixelType::U16);
+  for (std::size_t i = 0; i < phi.size(); ++i)
+    img.data<std::uint16_t>()[i] = static_cast<std::uint16_t>(std::lround(65535.0f * (phi[i] - offset) / scale));
+  return img;
+}
+
+// The dense mesh of the displaced method: every vertex moved by phi n, with the exact normal of the
+// displaced surface (where that degenerates, at a pole, the undisplaced one).
+void displace(MeshData& mesh, const HeightDesc& height, const std::function<SurfacePoint(glm::vec2)>& surface) {
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    const SurfacePoint sp = surface(mesh.uvs[i]);
+    const HeightSample h = evaluateHeight(height, mesh.uvs[i]);
+    mesh.positions[i] = sp.position + h.h * sp.normal;
+    const glm::vec3 n = displacedNormal(sp, h);
+    mesh.normals[i] = std::isfinite(n.x) && glm::length(n) > 0.5f ? n : sp.normal;
+  }
+}
+
+}  // namespace
+
+Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
+  Scene scene;
+  SceneObject obj;
+  obj.name = shapeName(desc.shape);
+  const DrawRequirements req = requirementsOf(Material{.method = desc.method});
+  // Surface units spanned by one unit of u and of v, so the baked slopes match the geometry (exact
+  // for the plane; for the sphere exact at the equator, as for any single texture-space bake).
+  float uSize = 0, vSize = 0;
+  const bool displacedGeometry = desc.displaceMesh || desc.method == BumpMethod::Displaced;
+  const bool tessellated = displacedGeometry && desc.displacement == Displacement::Tessellation;
+  // The CPU displaces a dense mesh; with tessellation the GPU displaces a coarse one.
+  const bool displaced = displacedGeometry && !tessellated;
+  const int dense = tessellated ? tessellationBaseFor(desc.displacedSegments) : desc.displacedSegments;
+  std::function<SurfacePoint(glm::vec2)> surface;
+  if (desc.shape == ShapeKind::Plane) {
+    PlaneDesc plane = desc.plane;
+    if (displacedGeometry) plane.segmentsU = plane.segmentsV = dense;
+    obj.mesh = makePlane(plane, req.tangents);
+    surface = [plane](glm::vec2 uv) { return evaluatePlane(plane, uv); };
+    uSize = desc.plane.width / desc.plane.uvScale;
+    vSize = desc.plane.height / desc.plane.uvScale;
+    obj.material.surface = {AnalyticSurface::Plane, {desc.plane.width, desc.plane.height}};
+  } else if (desc.shape == ShapeKind::Sphere) {
+    SphereDesc sphere = desc.sphere;
+    if (displacedGeometry) sphere.segmentsU = 2 * dense, sphere.segmentsV = dense;
+    obj.mesh = makeSphere(sphere, req.tangents);
+    surface = [sphere](glm::vec2 uv) { return evaluateSphere(sphere, uv); };
+    uSize = 2.0f * 3.14159265f * desc.sphere.radius;
+    vSize = 3.14159265f * desc.sphere.radius;
+    obj.material.surface = {AnalyticSurface::Sphere, {desc.sphere.radius, 0.0f}};
+  } else {
+    TorusDesc torus = desc.torus;
+    if (displacedGeometry) torus.segmentsU = 2 * dense, torus.segmentsV = dense;
+    obj.mesh = makeTorus(torus, req.tangents);
+    surface = [torus](glm::vec2 uv) { return evaluateTorus(torus, uv); };
+    // Exact on the outer equator, like the sphere's bake at its equator.
+    uSize = 2.0f * 3.14159265f * (desc.torus.majorRadius + desc.torus.minorRadius);
+    vSize = 2.0f * 3.14159265f * desc.torus.minorRadius;
+    obj.material.surface = {AnalyticSurface::Torus, {desc.torus.majorRadius, desc.torus.minorRadius}};
+  }
+  obj.material.height = desc.height;
+  obj.material.method = desc.method;
+  obj.material.heightFilter = desc.heightFilter;
+  if (tessellated) obj.material.tessellationLevel = tessellationLevelFor(desc.displacedSegments);
+  obj.material.bumpSampling = desc.bumpSampling;
+  obj.material.precision = desc.precision;
+  if (displaced) displace(obj.mesh, desc.height, surface);
+  if (req.heightMap)
+    obj.material.heightMap = std::make_shared<ImageData>(
+        bakeHeightMap(desc.height, desc.normalMapSize, obj.material.heightScale, obj.material.heightOffset));
+  obj.material.baseColor = {0.75f, 0.55f, 0.35f};
+  if (req.normalMap) {
+    if (!desc.normalMapFile.empty()) {
+      auto img = readImage(desc.normalMapFile);
+      if (!img) return img.error();
+      if (img->channels < 3)
+        return Error{desc.normalMapFile.string() + ": a normal map needs 3 or 4 channels, it has " +
+                     std::to_string(img->channels)};
+      obj.material.normalMapFormat = img->type == PixelType::U8 ? VK_FORMAT_R8G8B8A8_UNORM
+                                     : img->type == PixelType::U16 ? VK_FORMAT_R16G16B16A16_UNORM
+                                                                   : VK_FORMAT_R16G16B16A16_SFLOAT;
+      obj.material.normalMap = std::make_shared<ImageData>(std::move(*img));
+    } else {
+      obj.material.normalMap = std::make_shared<ImageData>(bakeNormalMap(
+          desc.height, desc.normalMapSize, desc.normalMapSize, uSize, vSize, desc.normalMapFormat));
+      obj.material.normalMapFormat = normalMapVkFormat(desc.normalMapFormat);
+    }
+  }
+  scene.objects.push_back(std::move(obj));
+  scene.camera = defaultCamera(desc.shape, desc.aspect);
+  scene.light.position = {-3.0f, 4.0f, 5.0f};
+  return scene;
+}
+
+}  // namespace wrinkle

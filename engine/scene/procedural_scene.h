@@ -1,0 +1,61 @@
+// The built-in scenes: a procedural plane or sphere with a bump method, a normal map baked from a
+// procedural height (or read from a file), one light and a camera. Front ends (CLI, viewer) build
+// their default scene here so they all render the same thing.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "core/error.h"
+#include "scene/height.h"
+#include "scene/scene.h"
+#include "scene/shapes.h"
+
+namespace wrinkle {
+
+enum class ShapeKind { Plane, Sphere, Torus };
+
+/// How the displaced method (and displaceMesh) gets its geometry: a dense mesh displaced on the CPU,
+/// or a coarse one tessellated and displaced on the GPU (Material::tessellationLevel).
+enum class Displacement { Mesh, Tessellation };
+Result<Displacement> parseDisplacement(std::string_view name);
+const char* displacementName(Displacement displacement);
+
+/// GPU displacement splits a coarse mesh: the coarse mesh has tessellationBaseFor(segments)
+/// segments (per side of the plane; the sphere and torus have twice as many around u) and each
+/// triangle is split tessellationLevelFor(segments) times per edge, so base * level = segments for
+/// powers of two. The level stays at most kMaxTessellationLevel: lavapipe (Mesa 22.3) drops whole
+/// patches at level 16 (15 is still whole), so finer surfaces get a finer coarse mesh instead.
+constexpr int kTessellationBase = 16;
+constexpr int kMaxTessellationLevel = 8;
+int tessellationBaseFor(int segments);
+int tessellationLevelFor(int segments);
+Result<ShapeKind> parseShape(std::string_view name);
+const char* shapeName(ShapeKind shape);
+
+struct ProceduralSceneDesc {
+  ShapeKind shape = ShapeKind::Sphere;
+  BumpMethod method = BumpMethod::NormalMap;
+  HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 12.0f};
+  int normalMapSize = 512;  // texels per side of the baked map
+  NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
+  std::filesystem::path normalMapFile;  // when set: read instead of baked
+  float aspect = 1.0f;                  // of the target, for the camera
+  SphereDesc sphere{.radius = 1.0f, .segmentsU = 128, .segmentsV = 64};
+  PlaneDesc plane{.width = 2.0f, .height = 2.0f, .segmentsU = 1, .segmentsV = 1};
+  // The displaced method (and displaceMesh): segments per side of the dense mesh moved by phi n.
+  int displacedSegments = 256;
+  bool displaceMesh = false;  // displace the mesh whatever the method (the exact normal of it)
+  Displacement displacement = Displacement::Mesh;
+  HeightFilter heightFilter = HeightFilter::Central;
+  TextureSampling bumpSampling = TextureSampling::Trilinear;
+  ShadingPrecision precision = ShadingPrecision::Fp32;
+  TorusDesc torus{.majorRadius = 1.0f, .minorRadius = 0.4f, .segmentsU = 128, .segmentsV = 64};
+};
+
+/// The camera each built-in shape is shown with by default (perspective, from the front-right).
+Camera defaultCamera(ShapeKind shape, float aspect);
+
+Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc);
+
+}  // namespace wrinkle

@@ -1,0 +1,109 @@
+#include "scene/scene.h"
+
+#include "core/enum_names.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace wrinkle {
+
+namespace {
+
+constexpr std::pair<BumpMethod, const char*> kBumpMethods[] = {
+    {BumpMethod::Flat, "flat"},
+    {BumpMethod::BlinnAnalytic, "blinn-analytic"},
+    {BumpMethod::BlinnHeight, "blinn-height"},
+    {BumpMethod::NormalMap, "normal-map"},
+    {BumpMethod::NormalMapCotangent, "normal-map-cotangent"},
+    {BumpMethod::SurfaceGradient, "surface-gradient"},
+    {BumpMethod::Displaced, "displaced"},
+    {BumpMethod::Exact, "exact"}};
+constexpr std::pair<HeightFilter, const char*> kHeightFilters[] = {{HeightFilter::Forward, "forward"},
+                                                                   {HeightFilter::Central, "central"},
+                                                                   {HeightFilter::Sobel, "sobel"},
+                                                                   {HeightFilter::Gather, "gather"}};
+constexpr std::pair<TextureSampling, const char*> kSamplings[] = {{TextureSampling::Trilinear, "trilinear"},
+                                                                  {TextureSampling::Level0, "level0"},
+                                                                  {TextureSampling::Nearest, "nearest"}};
+constexpr std::pair<ShadingPrecision, const char*> kPrecisions[] = {{ShadingPrecision::Fp32, "fp32"},
+                                                                    {ShadingPrecision::Fp16, "fp16"}};
+
+}  // namespace
+
+Result<BumpMethod> parseBumpMethod(std::string_view name) {
+  return parseEnum<BumpMethod>(kBumpMethods, "bump method", name);
+}
+const char* bumpMethodName(BumpMethod method) { return enumName<BumpMethod>(kBumpMethods, method); }
+
+Result<HeightFilter> parseHeightFilter(std::string_view name) {
+  return parseEnum<HeightFilter>(kHeightFilters, "height filter", name);
+}
+const char* heightFilterName(HeightFilter filter) { return enumName<HeightFilter>(kHeightFilters, filter); }
+
+Result<TextureSampling> parseTextureSampling(std::string_view name) {
+  return parseEnum<TextureSampling>(kSamplings, "texture sampling", name);
+}
+const char* textureSamplingName(TextureSampling sampling) { return enumName<TextureSampling>(kSamplings, sampling); }
+
+Result<ShadingPrecision> parseShadingPrecision(std::string_view name) {
+  return parseEnum<ShadingPrecision>(kPrecisions, "precision", name);
+}
+const char* shadingPrecisionName(ShadingPrecision precision) {
+  return enumName<ShadingPrecision>(kPrecisions, precision);
+}
+
+Camera perspectiveCamera(glm::vec3 eye, glm::vec3 target, float fovYDegrees, float aspect,
+                         float zNear, float zFar, glm::vec3 up) {
+  // GLM_FORCE_DEPTH_ZERO_TO_ONE gives Vulkan's depth range; +Y stays up because the viewport
+  // has a negative height (gpu/offscreen.cpp).
+  return {glm::lookAt(eye, target, up), glm::perspective(glm::radians(fovYDegrees), aspect, zNear, zFar)};
+}
+
+Camera orthographicCamera(glm::vec3 eye, glm::vec3 target, float halfHeight, float aspect,
+                          float zNear, float zFar, glm::vec3 up) {
+  const float halfWidth = halfHeight * aspect;
+  return {glm::lookAt(eye, target, up),
+          glm::ortho(-halfWidth, halfWidth, -halfHeight, halfHeight, zNear, zFar)};
+}
+
+DrawRequirements requirementsOf(const Material& material) {
+  DrawRequirements r;
+  r.method = material.method;
+  if (material.method == BumpMethod::BlinnAnalytic || material.method == BumpMethod::Exact) {
+    r.uvs = true;
+    r.analyticSurface = true;
+  }
+  if (material.method == BumpMethod::BlinnHeight) {
+    r.uvs = true;
+    r.analyticSurface = true;
+    r.heightMap = true;
+  }
+  if (material.method == BumpMethod::SurfaceGradient) {
+    r.uvs = true;
+    r.heightMap = true;
+  }
+  if (material.method == BumpMethod::NormalMap) {
+    r.uvs = true;
+    r.tangents = true;
+    r.normalMap = true;
+  }
+  if (material.method == BumpMethod::NormalMapCotangent) {
+    r.uvs = true;
+    r.normalMap = true;
+  }
+  if (material.baseColorTexture) {
+    r.uvs = true;
+    r.baseColorTexture = true;
+  }
+  r.doubleSided = material.doubleSided;
+  if (material.tessellationLevel > 0) {
+    r.tessellated = true;
+    r.uvs = true;
+    r.analyticSurface = true;
+  }
+  r.normalMapTwoChannel = r.normalMap && material.normalMapFormat == VK_FORMAT_R8G8_UNORM;
+  if (r.normalMap || r.heightMap) r.bumpSampling = material.bumpSampling;
+  r.fp16 = material.precision == ShadingPrecision::Fp16;
+  return r;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,60 @@
+// Scene descriptions: the names of methods and options round-trip, and requirementsOf() asks for a
+// bump texture's options only where the material has a bump texture.
+#include <gtest/gtest.h>
+
+#include "scene/scene.h"
+
+namespace wrinkle {
+namespace {
+
+TEST(SceneNamesTest, OptionNamesRoundTrip) {
+  for (HeightFilter f : {HeightFilter::Forward, HeightFilter::Central, HeightFilter::Sobel, HeightFilter::Gather}) {
+    auto p = parseHeightFilter(heightFilterName(f));
+    ASSERT_TRUE(p) << heightFilterName(f);
+    EXPECT_EQ(*p, f);
+  }
+  for (TextureSampling s : {TextureSampling::Trilinear, TextureSampling::Level0, TextureSampling::Nearest}) {
+    auto p = parseTextureSampling(textureSamplingName(s));
+    ASSERT_TRUE(p) << textureSamplingName(s);
+    EXPECT_EQ(*p, s);
+  }
+  for (ShadingPrecision s : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
+    auto p = parseShadingPrecision(shadingPrecisionName(s));
+    ASSERT_TRUE(p) << shadingPrecisionName(s);
+    EXPECT_EQ(*p, s);
+  }
+  for (const char* bad : {"", "bilinear", "FP16", "gather "}) {
+    EXPECT_FALSE(parseTextureSampling(bad)) << bad;
+    EXPECT_FALSE(parseShadingPrecision(bad)) << bad;
+  }
+  auto e = parseHeightFilter("median");
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("gather"), std::string::npos) << "the message lists the choices";
+}
+
+TEST(RequirementsTest, BumpTextureOptionsOnlyWithABumpTexture) {
+  Material m;
+  m.bumpSampling = TextureSampling::Nearest;
+  m.normalMapFormat = VK_FORMAT_R8G8_UNORM;
+  m.precision = ShadingPrecision::Fp16;
+  m.method = BumpMethod::Flat;
+  DrawRequirements r = requirementsOf(m);
+  EXPECT_EQ(r.bumpSampling, TextureSampling::Trilinear) << "flat reads no bump texture";
+  EXPECT_FALSE(r.normalMapTwoChannel);
+  EXPECT_TRUE(r.fp16) << "precision applies to every method's shading";
+  m.method = BumpMethod::BlinnAnalytic;
+  EXPECT_EQ(requirementsOf(m).bumpSampling, TextureSampling::Trilinear);
+  m.method = BumpMethod::SurfaceGradient;
+  r = requirementsOf(m);
+  EXPECT_EQ(r.bumpSampling, TextureSampling::Nearest);
+  EXPECT_FALSE(r.normalMapTwoChannel) << "a height map is not a normal map";
+  m.method = BumpMethod::NormalMapCotangent;
+  r = requirementsOf(m);
+  EXPECT_EQ(r.bumpSampling, TextureSampling::Nearest);
+  EXPECT_TRUE(r.normalMapTwoChannel);
+  m.normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
+  EXPECT_FALSE(requirementsOf(m).normalMapTwoChannel);
+}
+
+}  // namespace
+}  // namespace wrinkle
