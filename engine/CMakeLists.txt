@@ -1,7 +1,8 @@
 # One folder per layer; a layer includes only those listed before it:
 #   core (errors, enum names) -> image (pixels, file I/O) -> gpu (Vulkan objects, shader compiler)
 #   -> scene (shapes, heights, materials) -> geometry (tangents, bake) -> gltf (read, import, export)
-#   -> render (the forward pass and its variants) -> cli (option values the front ends share)
+#   -> render (the forward pass and its variants) -> cli (what the front ends share: their options,
+#   exit codes and messages; a library of its own, wrinkle::cli, as it needs CLI11)
 add_library(wrinkle_engine STATIC
   image/image_data.cpp
   gpu/buffer.cpp
@@ -23,7 +24,6 @@ add_library(wrinkle_engine STATIC
   gltf/primitive.cpp
   gltf/source.cpp
   render/renderer.cpp
-  cli/text_values.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)
 target_include_directories(wrinkle_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders/include)
@@ -36,6 +36,17 @@ set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
 target_link_libraries(wrinkle_engine
   PUBLIC Vulkan::Vulkan glm::glm
   PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
+
+add_library(wrinkle_cli STATIC
+  cli/front_end.cpp
+  cli/scene_options.cpp
+  cli/text_values.cpp
+)
+add_library(wrinkle::cli ALIAS wrinkle_cli)
+target_link_libraries(wrinkle_cli PUBLIC wrinkle_engine CLI11::CLI11)
+if(WRINKLE_VALIDATION_DEFAULT)
+  target_compile_definitions(wrinkle_cli PRIVATE WRINKLE_VALIDATION_DEFAULT=1)
+endif()
 
 # OpenImageIO, loaded on first use (image/image_data.cpp, image/image_io_module.h): linked into the executables
 # it would cost each of them ~0.4 s of start-up (the loader resolving the ~250 libraries OIIO

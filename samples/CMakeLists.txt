@@ -23,7 +23,7 @@ add_library(wrinkle_window_common STATIC
   common/presenter.cpp
   common/window.cpp)
 target_include_directories(wrinkle_window_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(wrinkle_window_common PUBLIC wrinkle::engine wrinkle_imgui_backends glfw)
+target_link_libraries(wrinkle_window_common PUBLIC wrinkle::cli wrinkle_imgui_backends glfw)
 
 add_executable(wrinkle-viewer viewer/main.cpp viewer/viewer.cpp viewer/ui.cpp)
 target_link_libraries(wrinkle-viewer PRIVATE wrinkle_window_common CLI11::CLI11)

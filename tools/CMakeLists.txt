@@ -1,9 +1,6 @@
 add_executable(wrinkle wrinkle/main.cpp wrinkle/render_command.cpp wrinkle/tangents_command.cpp
                wrinkle/bake_command.cpp wrinkle/bench_command.cpp wrinkle/bench_report.cpp)
-target_link_libraries(wrinkle PRIVATE wrinkle::engine CLI11::CLI11)
-if(WRINKLE_VALIDATION_DEFAULT)
-  target_compile_definitions(wrinkle PRIVATE WRINKLE_VALIDATION_DEFAULT=1)
-endif()
+target_link_libraries(wrinkle PRIVATE wrinkle::cli)
 
 # Benchmarks: tools that print numbers (never run as tests).
 add_executable(wrinkle-bench-tangents bench_tangents.cpp)

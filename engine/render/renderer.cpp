@@ -4,6 +4,7 @@
 #include <cstring>
 #include <ctime>
 
+#include "core/clock.h"
 #include "gpu/context.h"
 #include "gpu/offscreen.h"
 #include "gpu/vk_check.h"
@@ -20,10 +21,6 @@ static_assert(sizeof(gpu::DrawConstants) == 128, "lavapipe's maxPushConstantsSiz
 static_assert(offsetof(gpu::DrawConstants, normalFromModel0) == 64);
 static_assert(offsetof(gpu::DrawConstants, params) == 112);
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // CPU time of the whole process (every thread), in milliseconds.
 double processCpuMs() {

@@ -28,9 +28,4 @@ std::vector<std::string> availableBumpMethods() {
 
 std::filesystem::path defaultCacheDir() { return defaultSpirvCacheDir(); }
 
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 }  // namespace wrinkle::samples

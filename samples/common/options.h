@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "cli/text_values.h"
 
@@ -29,7 +30,6 @@ std::vector<std::string> availableBumpMethods();
 /// The on-disk SPIR-V cache folder `wrinkle render` uses (~/.cache/wrinkle or $XDG_CACHE_HOME).
 std::filesystem::path defaultCacheDir();
 
-/// Milliseconds on the steady clock since `start`.
-double msSince(std::chrono::steady_clock::time_point start);
+using wrinkle::msSince;
 
 }  // namespace wrinkle::samples

@@ -10,13 +10,14 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "gpu/context.h"
+#include "cli/front_end.h"
 #include "core/error.h"
+#include "gpu/context.h"
 
 namespace wrinkle::samples {
 
 /// Exit code when there is no display: the same as a bad command line, since nothing ran.
-constexpr int kExitNoDisplay = 2;
+constexpr int kExitNoDisplay = kExitBadInput;
 
 /// Starts GLFW. On failure prints "PROGRAM: no display (REASON); use OFFSCREEN_HINT instead" as
 /// one line on stderr and returns false.

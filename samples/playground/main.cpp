@@ -1,5 +1,5 @@
-// wrinkle-playground: write `float height(vec2 uv)` in a GLSL file and see it bump a plane or a
-// sphere, lit like the engine's forward pass. The window redraws on every save; a compile error
+// wrinkle-playground: write `float height(vec2 uv)` in a GLSL file and see it bump a plane, a
+// sphere or a torus, lit like the engine's forward pass. The window redraws on every save; a compile error
 // keeps the last good image and names FILE:LINE; a shader that never finishes is killed at a
 // deadline (it renders in a worker process). `--once --out FILE` does one render, no window.
 //
@@ -25,8 +25,8 @@ int runOnce(const Args& a, const RenderRequest& request) {
     return kExitCompileError;
   }
   WorkerClient worker({.deadline = std::chrono::milliseconds(a.deadlineMs),
-                       .validation = a.validation,
-                       .device = a.device});
+                       .validation = a.scene.validation,
+                       .device = a.scene.device});
   RenderOutcome outcome = worker.render(request, builder.vertexSpirv(), builder.fragmentSpirv());
   if (outcome.kind == RenderOutcome::Kind::TimedOut) {
     report("timeout: " + outcome.message + "; killed worker pid " +
@@ -62,19 +62,14 @@ int main(int argc, char** argv) {
       "PLAYGROUND_BASE_COLOR and define `vec3 baseColor(vec2 uv)` (linear rgb)."};
   Args a;
   app.add_option("file", a.file, "The GLSL file to watch");
-  app.add_option("--shape", a.shape, "plane or sphere")->capture_default_str();
-  app.add_option("--size", a.size, "Render and window size WIDTHxHEIGHT")->capture_default_str();
-  app.add_option("--eye", a.eye, "Camera position x,y,z (default: the shape's default camera)");
-  app.add_option("--light", a.light, "Point light position x,y,z");
+  addSceneOptions(app, a.scene, kPlaygroundSceneOptions, "Render and window size WIDTHxHEIGHT");
   app.add_option("--deadline-ms", a.deadlineMs, "Kill a render that takes longer")
       ->capture_default_str();
   app.add_flag("--once", a.once, "Render once without a window (needs --out)");
   app.add_option("--out", a.out, "With --once: the PNG to write");
   app.add_option("--watch-out", a.watchOut, "Window: write each new image to this PNG");
   app.add_option("--frames", a.frames, "Window: exit after this many frames (0: until closed)");
-  app.add_flag("--validation", a.validation, "Vulkan validation in the window and the worker");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
-  app.add_option("--device", a.device, "Vulkan device by index or part of its name");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
   try {
@@ -83,7 +78,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitCompileError;
   }
   try {
-    if (a.worker) return runWorker(3, 4, a.validation, a.device);
+    if (a.worker) return runWorker(3, 4, a.scene.validation, a.scene.device);
     if (a.file.empty()) {
       std::fprintf(stderr, "wrinkle-playground: error: give the GLSL file to watch (see --help)\n");
       return kExitCompileError;

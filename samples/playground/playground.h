@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/front_end.h"
+#include "cli/scene_options.h"
 #include "core/error.h"
 #include "gpu/shader_compiler.h"
 #include "worker.h"
@@ -14,23 +16,26 @@
 
 namespace wrinkle::playground {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRenderFailed = 1;
-constexpr int kExitCompileError = 2;  // also bad options and no display
+// The front ends' exit codes (cli/front_end.h) by what they mean here.
+using wrinkle::kExitOk;
+constexpr int kExitRenderFailed = kExitFailure;
+constexpr int kExitCompileError = kExitBadInput;  // also bad options and no display
+
+/// The scene options the playground honours (cli/scene_options.h): its scene is the user's height
+/// on a plane, a sphere or a torus, so no method, height, glTF or normal-map options.
+constexpr unsigned kPlaygroundSceneOptions = kShapeOptions | kCameraOptions | kOrthoOption |
+                                             kLightOptions | kSizeOption | kDeviceOptions |
+                                             kValidationOptions;
 
 struct Args {
   std::string file;
-  std::string shape = "plane";
-  std::string size = "512x512";
-  std::string eye, light;
+  SceneOptionValues scene{.shape = "plane", .size = "512x512"};
   int deadlineMs = 2000;
   bool once = false;
   std::string out;
   std::string watchOut;
   int frames = 0;
-  bool validation = false;
   bool noVsync = false;
-  std::string device;
   bool worker = false;
 };
 
@@ -50,7 +55,7 @@ class ShaderBuilder {
   std::vector<std::uint32_t> vertex_, fragment_;
 };
 
-/// Turns the parsed options into a request (sizes, shape, eye, light), or an Error for bad ones.
+/// Turns the parsed options into a request (size, shape, camera, light), or an Error for bad ones.
 Result<RenderRequest> makeRequest(const Args& args);
 
 /// Prints one parseable line on stdout (flushed at once: tests read it while the program runs).

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -72,25 +73,20 @@ void report(const std::string& line) {
 }
 
 Result<RenderRequest> makeRequest(const Args& a) {
+  auto o = checkSceneOptions(a.scene);
+  if (!o) return o.error();
   RenderRequest r;
-  auto size = samples::parseSize("--size", a.size);
-  if (!size) return size.error();
-  r.width = size->first;
-  r.height = size->second;
-  if (a.shape != "plane" && a.shape != "sphere")
-    return Error{"--shape '" + a.shape + "': choose plane or sphere"};
-  r.sphere = a.shape == "sphere" ? 1 : 0;
-  if (!a.eye.empty()) {
-    auto eye = samples::parseVec3("--eye", a.eye);
-    if (!eye) return eye.error();
-    r.hasEye = 1;
-    r.eye[0] = eye->x, r.eye[1] = eye->y, r.eye[2] = eye->z;
-  }
-  if (!a.light.empty()) {
-    auto light = samples::parseVec3("--light", a.light);
-    if (!light) return light.error();
-    r.light[0] = light->x, r.light[1] = light->y, r.light[2] = light->z;
-  }
+  r.width = o->width;
+  r.height = o->height;
+  r.shape = std::uint32_t(o->procedural.shape);
+  const float aspect = float(r.width) / float(r.height);
+  const Camera camera = sceneCamera(*o, aspect, defaultCamera(o->procedural.shape, aspect));
+  std::memcpy(r.view, &camera.view, sizeof(r.view));
+  std::memcpy(r.projection, &camera.projection, sizeof(r.projection));
+  const Light light = sceneLight(*o, Light{.position = {r.light[0], r.light[1], r.light[2]}});
+  r.light[0] = light.position.x, r.light[1] = light.position.y, r.light[2] = light.position.z;
+  r.lightDirectional = light.directional ? 1 : 0;
+  r.blinnPhong = o->blinnPhong ? 1 : 0;
   if (a.deadlineMs < 10 || a.deadlineMs > 600000)
     return Error{"--deadline-ms must be 10 to 600000"};
   return r;

@@ -59,7 +59,7 @@ void drawPanel(const Args& a, const PanelState& s, pid_t workerPid) {
   ImGui::SetNextWindowSize(ImVec2(380, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("wrinkle-playground");
   ImGui::TextWrapped("%s", a.file.c_str());
-  ImGui::Text("%s, %s; renders: %d (last %.1f ms)", a.shape.c_str(), a.size.c_str(), s.renders,
+  ImGui::Text("%s, %s; renders: %d (last %.1f ms)", a.scene.shape.c_str(), a.scene.size.c_str(), s.renders,
               s.renderMs);
   ImGui::Text("worker pid %d, deadline %d ms", int(workerPid), a.deadlineMs);
   ImGui::TextWrapped("%s", s.status.c_str());
@@ -81,7 +81,7 @@ int runWindow(const Args& a, const RenderRequest& request) {
        .height = int(request.height),
        .title = "wrinkle-playground - " + a.file,
        .context = {
-           .validation = a.validation, .device = a.device, .appName = "wrinkle-playground"}});
+           .validation = a.scene.validation, .device = a.scene.device, .appName = "wrinkle-playground"}});
   if (!window) {
     std::fprintf(stderr, "wrinkle-playground: error: %s\n", window.error().message.c_str());
     return kExitRenderFailed;
@@ -102,8 +102,8 @@ int runWindow(const Args& a, const RenderRequest& request) {
 
   ShaderBuilder builder(a.file);
   WorkerClient worker({.deadline = std::chrono::milliseconds(a.deadlineMs),
-                       .validation = a.validation,
-                       .device = a.device});
+                       .validation = a.scene.validation,
+                       .device = a.scene.device});
   ImageData shown = blankImage(request.width, request.height);
   PanelState panel;
   std::optional<std::string> lastText;

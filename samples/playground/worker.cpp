@@ -64,15 +64,26 @@ std::span<const std::byte> bytesOf(const std::vector<T>& v) {
   return std::as_bytes(std::span(v));
 }
 
-GpuMesh uploadMesh(Context& ctx, bool sphere) {
+GpuMesh uploadMesh(Context& ctx, ShapeKind shape) {
   // The same shapes and sizes makeProceduralScene() uses, so the slopes match the engine's bake.
   const ProceduralSceneDesc desc;
-  MeshData mesh = sphere ? makeSphere(desc.sphere, true) : makePlane(desc.plane, true);
+  constexpr float kTwoPi = 2.0f * 3.14159265f;
+  MeshData mesh;
   GpuMesh m;
-  m.unitSize =
-      sphere ? glm::vec2(2.0f * 3.14159265f * desc.sphere.radius, 3.14159265f * desc.sphere.radius)
-             : glm::vec2(desc.plane.width / desc.plane.uvScale,
-                         desc.plane.height / desc.plane.uvScale);
+  switch (shape) {
+    case ShapeKind::Plane:
+      mesh = makePlane(desc.plane, true);
+      m.unitSize = glm::vec2(desc.plane.width, desc.plane.height) / desc.plane.uvScale;
+      break;
+    case ShapeKind::Sphere:
+      mesh = makeSphere(desc.sphere, true);
+      m.unitSize = glm::vec2(kTwoPi * desc.sphere.radius, 0.5f * kTwoPi * desc.sphere.radius);
+      break;
+    case ShapeKind::Torus:  // surface units per unit of uv along the tube's centre line
+      mesh = makeTorus(desc.torus, true);
+      m.unitSize = kTwoPi * glm::vec2(desc.torus.majorRadius, desc.torus.minorRadius);
+      break;
+  }
   const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
   m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.positions), vb, "playground.positions"));
   m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.normals), vb, "playground.normals"));
@@ -117,7 +128,7 @@ int runWorker(int in, int out, bool validation, const std::string& device) {
   writeUniformBuffer(ctx.device(), set, WRINKLE_BINDING_FRAME, frameUniforms.handle(),
                      sizeof(gpu::FrameUniforms));
   writeUniformBuffer(ctx.device(), set, 1, playgroundUniforms.handle(), sizeof(PlaygroundUniforms));
-  std::map<bool, GpuMesh> meshes;
+  std::map<ShapeKind, GpuMesh> meshes;
   std::unique_ptr<OffscreenTarget> target;
   const std::vector<VertexStream> streams = {
       {WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12},
@@ -140,9 +151,9 @@ int runWorker(int in, int out, bool validation, const std::string& device) {
     }
     if (!target || target->desc().width != req.width || target->desc().height != req.height)
       target = std::make_unique<OffscreenTarget>(ctx, OffscreenDesc{req.width, req.height});
-    const bool sphere = req.sphere != 0;
-    if (!meshes.count(sphere)) meshes.emplace(sphere, uploadMesh(ctx, sphere));
-    const GpuMesh& mesh = meshes.at(sphere);
+    const auto shape = ShapeKind(req.shape);
+    if (!meshes.count(shape)) meshes.emplace(shape, uploadMesh(ctx, shape));
+    const GpuMesh& mesh = meshes.at(shape);
     Pipeline pipeline(ctx, {.vertexSpirv = &vs,
                             .fragmentSpirv = &fs,
                             .vertexStreams = streams,
@@ -153,21 +164,22 @@ int runWorker(int in, int out, bool validation, const std::string& device) {
                             .name = "playground.pipeline"});
 
     // Camera, light and material as the engine's built-in scene has them.
-    const float aspect = float(req.width) / float(req.height);
-    const ShapeKind shape = sphere ? ShapeKind::Sphere : ShapeKind::Plane;
-    const Camera camera = req.hasEye ? perspectiveCamera({req.eye[0], req.eye[1], req.eye[2]},
-                                                         {0, 0, 0}, 40.0f, aspect)
-                                     : defaultCamera(shape, aspect);
-    const Material material{.baseColor = {0.75f, 0.55f, 0.35f}};
-    const Light light{.position = {req.light[0], req.light[1], req.light[2]}};
+    Camera camera;
+    std::memcpy(&camera.view, req.view, sizeof(req.view));
+    std::memcpy(&camera.projection, req.projection, sizeof(req.projection));
+    const Material material{.baseColor = {0.75f, 0.55f, 0.35f}, .blinnPhong = req.blinnPhong != 0};
+    const Light light{.position = {req.light[0], req.light[1], req.light[2]},
+                      .directional = req.lightDirectional != 0};
     gpu::FrameUniforms u{};
     u.clipFromView = camera.projection;
-    u.lightPositionView = glm::vec4(glm::vec3(camera.view * glm::vec4(light.position, 1.0f)), 1.0f);
+    // Positions move with the view matrix; a direction (w = 0) only rotates.
+    const float w = light.directional ? 0.0f : 1.0f;
+    u.lightPositionView = glm::vec4(glm::vec3(camera.view * glm::vec4(light.position, w)), w);
     u.lightColor = glm::vec4(light.color, 0.0f);
     u.ambientColor = glm::vec4(light.ambient, 0.0f);
     u.baseColor = glm::vec4(material.baseColor, 1.0f);
     u.phong = {material.ka, material.kd, material.ks, material.shininess};
-    u.options = {0.0f, 1.0f, 0.0f, 0.0f};
+    u.options = {material.blinnPhong ? 1.0f : 0.0f, 1.0f, 0.0f, 0.0f};
     std::memcpy(frameUniforms.mapped(), &u, sizeof(u));
     // A step of about half a texel of a 1024 map: small against any feature worth drawing, large
     // enough that float32 differences keep ~4 digits.

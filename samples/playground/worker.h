@@ -3,7 +3,7 @@
 // (lavapipe cannot cancel a draw, and a stuck device blocks vkDestroyDevice; NOTES-debian12.md).
 //
 // The parent runs glslang (and reports compile errors itself); the worker gets SPIR-V over a
-// pipe, draws the plane or sphere offscreen with the engine and sends the RGBA8 pixels back.
+// pipe, draws the plane, sphere or torus offscreen with the engine and sends the RGBA8 pixels back.
 // Messages are a fixed header followed by a payload, in the host's byte order (same machine).
 #pragma once
 
@@ -20,10 +20,12 @@ constexpr std::uint32_t kReadyMagic = 0x57524b59;    // "WRKY": sent once the de
 struct RenderRequest {
   std::uint32_t magic = kRequestMagic;
   std::uint32_t width = 512, height = 512;
-  std::uint32_t sphere = 0;  // 0: plane, 1: sphere
-  std::uint32_t hasEye = 0;
-  float eye[3] = {0, 0, 0};
+  std::uint32_t shape = 0;  // a ShapeKind: plane, sphere or torus
+  // The camera and light, as the parent's scene options (cli/scene_options.h) resolved them.
+  float view[16] = {}, projection[16] = {};
   float light[3] = {-3.0f, 4.0f, 5.0f};
+  std::uint32_t lightDirectional = 0;  // 1: light is the direction towards the light
+  std::uint32_t blinnPhong = 0;
   std::uint32_t vertexWords = 0, fragmentWords = 0;  // SPIR-V payload sizes, vertex first
 };
 

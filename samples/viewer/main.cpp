@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/front_end.h"
+#include "cli/scene_options.h"
 #include "options.h"
 #include "presenter.h"
 #include "viewer.h"
@@ -16,27 +18,8 @@ using namespace wrinkle::samples;
 
 namespace {
 
-constexpr int kExitBadInput = 2;
-constexpr int kExitFailure = 1;
-
-int fail(const std::string& message, int code = kExitBadInput) {
-  std::fprintf(stderr, "wrinkle-viewer: error: %s\n", message.c_str());
-  return code;
-}
-
 struct Args {
-  std::string gltf;
-  std::string shape = "sphere";
-  std::string method = "normal-map";
-  std::string height = "bumps";
-  float amplitude = ProceduralSceneDesc{}.height.amplitude;
-  float frequency = ProceduralSceneDesc{}.height.frequency;
-  std::string normalMapFormat = "rgb8";
-  std::string size = "1024x1024";
-  std::string eye, target, light;
-  float fov = 40.0f;
-  std::string device;
-  bool validation = false;
+  SceneOptionValues scene;
   bool noVsync = false;
   int frames = 0;
   std::string screenshot;
@@ -44,45 +27,31 @@ struct Args {
   bool hideUi = false;
 };
 
+// The scene options the viewer honours: all of `wrinkle render`'s but --ortho (the orbit camera
+// is a perspective one).
+constexpr unsigned kViewerSceneOptions = kAllSceneOptions & ~kOrthoOption;
+
 int runViewer(const Args& a) {
   ViewerOptions o;
-  auto shape = parseShape(a.shape);
-  if (!shape) return fail("--shape: " + shape.error().message);
-  if (!parseBumpMethod(a.method))
-    return fail("--method: " + parseBumpMethod(a.method).error().message);
-  auto height = parseHeightFunction(a.height);
-  if (!height) return fail("--height: " + height.error().message);
-  auto normalMapFormat = parseNormalMapFormat(a.normalMapFormat);
-  if (!normalMapFormat) return fail("--normal-map-format: " + normalMapFormat.error().message);
-  if (!std::isfinite(a.amplitude) || !std::isfinite(a.frequency) || a.frequency <= 0)
-    return fail("--amplitude and --frequency must be finite, --frequency above 0");
-  if (!(a.fov > 1.0f && a.fov < 179.0f)) return fail("--fov must be between 1 and 179 degrees");
-  auto size = parseSize("--size", a.size);
-  if (!size) return fail(size.error().message);
+  auto scene = checkSceneOptions(a.scene);
+  if (!scene) return fail(scene.error().message);
+  const auto size = std::pair{scene->width, scene->height};
   if (a.frames < 0) return fail("--frames must be 0 (run until closed) or more");
   if (!a.screenshot.empty() && a.frames == 0)
     return fail("--screenshot needs --frames N (the screenshot is of frame N)");
   if (!a.screenshot.empty() && std::filesystem::path(a.screenshot).extension() != ".png")
     return fail("--screenshot '" + a.screenshot + "': the file name must end in .png");
-  o.scene.shape = *shape;
-  if (!a.gltf.empty()) {
+  o.base = *scene;
+  o.scene.shape = scene->procedural.shape;
+  if (!scene->gltfPath.empty()) {
     o.scene.showGltf = true;
-    o.scene.gltfPath = a.gltf;
+    o.scene.gltfPath = scene->gltfPath;
   }
-  o.scene.method = a.method;
-  o.scene.height = *height;
-  o.scene.amplitude = a.amplitude;
-  o.scene.frequency = a.frequency;
-  o.scene.normalMapFormat = *normalMapFormat;
-  for (auto [opt, text, dst] :
-       {std::tuple{"--eye", &a.eye, &o.eye}, std::tuple{"--target", &a.target, &o.target},
-        std::tuple{"--light", &a.light, &o.light}}) {
-    if (text->empty()) continue;
-    auto v = parseVec3(opt, *text);
-    if (!v) return fail(v.error().message);
-    *dst = *v;
-  }
-  o.fov = a.fov;
+  o.scene.method = a.scene.method;
+  o.scene.height = scene->procedural.height.function;
+  o.scene.amplitude = scene->procedural.height.amplitude;
+  o.scene.frequency = scene->procedural.height.frequency;
+  o.scene.normalMapFormat = scene->procedural.normalMapFormat;
   o.frames = a.frames;
   o.screenshot = a.screenshot;
   if (!a.script.empty()) {
@@ -98,10 +67,12 @@ int runViewer(const Args& a) {
   int code = 0;
   {
     auto window = Window::create(
-        {.width = int(size->first),
-         .height = int(size->second),
+        {.width = int(size.first),
+         .height = int(size.second),
          .title = "wrinkle-viewer",
-         .context = {.validation = a.validation, .device = a.device, .appName = "wrinkle-viewer"}});
+         .context = {.validation = scene->context.validation,
+                     .device = scene->context.device,
+                     .appName = "wrinkle-viewer"}});
     if (!window) {
       glfwTerminate();
       return fail(window.error().message, kExitFailure);
@@ -147,28 +118,8 @@ int main(int argc, char** argv) {
       "Drag to orbit, wheel to zoom, right-drag or arrow keys to move the light,\n"
       "H to hide the panel, P or F12 for a screenshot."};
   Args a;
-  app.add_option("gltf", a.gltf, "glTF scene file to show (or drop one on the window)");
-  app.add_option("--shape", a.shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
-  app.add_option("--method", a.method, "Bump method (as `wrinkle render --method`)")
-      ->capture_default_str();
-  app.add_option("--height", a.height, "Height function: sines, bumps or bricks")
-      ->capture_default_str();
-  app.add_option("--amplitude", a.amplitude, "Height amplitude, in surface units")
-      ->capture_default_str();
-  app.add_option("--frequency", a.frequency, "Height features per unit of UV")
-      ->capture_default_str();
-  app.add_option("--normal-map-format", a.normalMapFormat, "Baked normal map format: rgb8, rg8 or rgb16")
-      ->capture_default_str();
-  app.add_option("--size", a.size, "Initial window size WIDTHxHEIGHT")->capture_default_str();
-  app.add_option("--eye", a.eye, "Camera position x,y,z (world)");
-  app.add_option("--target", a.target, "Point the camera looks at, x,y,z (default 0,0,0)");
-  app.add_option("--fov", a.fov, "Vertical field of view in degrees, with --eye")
-      ->capture_default_str();
-  app.add_option("--light", a.light, "Point light position x,y,z (world)");
-  app.add_option("--device", a.device,
-                 "Vulkan device by index or part of its name (default: lavapipe)");
-  app.add_flag("--validation", a.validation,
-               "Enable the Vulkan validation layer; any message fails the run");
+  app.add_option("gltf", a.scene.scene, "glTF scene file to show (or drop one on the window; as --scene)");
+  addSceneOptions(app, a.scene, kViewerSceneOptions, "Initial window size WIDTHxHEIGHT");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
   app.add_option("--frames", a.frames, "Render this many frames, then exit (0: until closed)");
   app.add_option("--screenshot", a.screenshot,

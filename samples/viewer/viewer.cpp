@@ -87,12 +87,12 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
   info_.deviceName = window.context().deviceSummary().name;
   info_.presentMode = presentModeName(presenter.swapchain().presentMode());
   info_.methods = availableBumpMethods();
-  if (options_.eye || options_.target) {
+  if (options_.base.eye || options_.base.target) {
     // As `wrinkle render` does with --eye/--target: a perspective camera with --fov.
     camera_.explicitEye = true;
-    camera_.eye = options_.eye.value_or(glm::vec3(0.0f, 0.0f, 3.2f));
-    camera_.target = options_.target.value_or(glm::vec3(0.0f));
-    camera_.fov = options_.fov;
+    camera_.eye = options_.base.eye.value_or(glm::vec3(0.0f, 0.0f, 3.2f));
+    camera_.target = options_.base.target.value_or(glm::vec3(0.0f));
+    camera_.fov = options_.base.fov;
   }
 }
 
@@ -107,20 +107,19 @@ Status Viewer::rebuildScene() {
   const SceneSettings& s = options_.scene;
   const VkExtent2D size = presenter_.framebufferSize();
   const float aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
-  Result<Scene> scene = Error{""};
-  if (s.showGltf) {
-    scene = loadGltf(s.gltfPath, {.aspect = aspect});
-  } else {
-    auto method = parseBumpMethod(s.method);
-    if (!method) return method.error();
-    ProceduralSceneDesc desc;
-    desc.shape = s.shape;
-    desc.method = *method;
-    desc.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
-    desc.normalMapFormat = s.normalMapFormat;
-    desc.aspect = aspect;
-    scene = makeProceduralScene(desc);
-  }
+  // The options as given, with the panel's edits on top: one scene builder for every front end.
+  SceneOptions o = options_.base;
+  o.gltfPath = s.showGltf ? s.gltfPath : std::string();
+  auto method = parseBumpMethod(s.method);
+  if (!method) return method.error();
+  o.procedural.shape = s.shape;
+  o.procedural.method = *method;
+  o.procedural.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
+  o.procedural.normalMapFormat = s.normalMapFormat;
+  o.procedural.aspect = aspect;
+  std::vector<std::string> warnings;
+  auto scene = buildScene(o, &warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "wrinkle-viewer: warning: %s\n", w.c_str());
   if (!scene) return scene.error();
   if (!target_)
     target_ = std::make_unique<OffscreenTarget>(window_.context(),
@@ -132,7 +131,7 @@ Status Viewer::rebuildScene() {
   scene_ = std::make_unique<Scene>(std::move(*scene));
   gpuScene_ = std::move(*gs);
   built_ = s;
-  if (firstScene) light_ = options_.light.value_or(scene_->light.position);
+  if (firstScene) light_ = scene_->light.position;
   if (s.showGltf && !camera_.explicitEye) {
     // Orbit around a point in front of the file's camera, as far away as the camera's origin.
     const glm::mat4 world = glm::inverse(scene_->camera.view);

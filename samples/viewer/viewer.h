@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "cli/scene_options.h"
 #include "scene/height.h"
 #include "gpu/offscreen.h"
 #include "presenter.h"
@@ -44,9 +45,8 @@ struct ScriptStep {
 Result<std::vector<ScriptStep>> parseScript(const std::string& text);
 
 struct ViewerOptions {
-  SceneSettings scene;
-  std::optional<glm::vec3> eye, target, light;
-  float fov = 40.0f;  // `wrinkle render --fov`'s default, used with --eye
+  SceneOptions base;    // every scene option as given (cli/scene_options.h)
+  SceneSettings scene;  // the part of it the panel edits
   int frames = 0;     // 0: until the window closes
   std::string screenshot;
   std::vector<ScriptStep> script;

@@ -16,6 +16,7 @@
 
 #include "bench_report.h"
 #include "commands.h"
+#include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "gpu/context.h"
 #include "scene/procedural_scene.h"
@@ -27,7 +28,6 @@ namespace fs = std::filesystem;
 namespace wrinkle::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct BenchArgs {
@@ -38,7 +38,7 @@ struct BenchArgs {
   int rounds = 1;
   bool quick = false;
   std::string outDir = "bench-out";
-  std::string device;
+  SceneOptionValues scene;  // only --device: a sweep names its scenes with the list options
   bool framesGiven = false, warmupGiven = false;
 };
 
@@ -274,16 +274,16 @@ int runBench(BenchArgs a) {
   Sweep& s = *sweep;
 
   ContextOptions ctxOptions;  // no validation: it would be in the times
-  ctxOptions.device = a.device;
+  ctxOptions.device = a.scene.device;
   auto ctx = Context::create(ctxOptions);
-  if (!ctx) return fail(ctx.error().message, a.device.empty() ? kExitFailure : kExitBadInput);
+  if (!ctx) return fail(ctx.error().message, ctxOptions.device.empty() ? kExitFailure : kExitBadInput);
   // Axes the device cannot run are dropped before anything is measured, with a warning; a sweep
   // left with nothing of an axis is refused.
   const Capabilities& caps = (*ctx)->capabilities();
   auto drop = [](auto& axis, auto value, const char* what) {
     const auto before = axis.size();
     std::erase(axis, value);
-    if (axis.size() != before) std::fprintf(stderr, "wrinkle: warning: %s\n", what);
+    if (axis.size() != before) warn(what);
   };
   if (!caps.shaderFloat16) drop(s.precisions, ShadingPrecision::Fp16, "the device lacks shaderFloat16: fp16 is not swept");
   if (!caps.tessellationShader)
@@ -459,7 +459,7 @@ Command addBenchCommand(CLI::App& app) {
   CLI::Option* warmup = cmd->add_option("--warmup", a->warmup, "Warm-up frames per case")->capture_default_str();
   cmd->add_flag("--quick", a->quick, "Tiny sweep for CI: each method in fp32 and fp16, sphere, bumps, 256x256, 64 segments, 3+5 frames");
   cmd->add_option("--out-dir", a->outDir, "Output folder (created; its parent must exist)")->capture_default_str();
-  cmd->add_option("--device", a->device, "Vulkan device by index or part of its name (default: lavapipe)");
+  addSceneOptions(*cmd, a->scene, kDeviceOptions);
   return {cmd, [a, frames, warmup] {
             a->framesGiven = frames->count() > 0;
             a->warmupGiven = warmup->count() > 0;

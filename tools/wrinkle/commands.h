@@ -1,5 +1,5 @@
 // The wrinkle CLI is one binary with subcommands; each lives in its own file and registers itself
-// here. A command's run() returns the process exit code: 0 success, 1 failure, 2 bad input.
+// here. A command's run() returns the process exit code (cli/front_end.h).
 #pragma once
 
 #include <functional>
@@ -8,19 +8,14 @@
 
 #include <CLI/CLI.hpp>
 
-namespace wrinkle::cli {
+#include "cli/front_end.h"  // exit codes (0 success, 1 failure, 2 bad input), fail(), warn()
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitBadInput = 2;
+namespace wrinkle::cli {
 
 struct Command {
   CLI::App* app = nullptr;  // the subcommand, owned by the parent app
   std::function<int()> run;
 };
-
-/// Prints "wrinkle: error: <message>" on stderr and returns `code`.
-int fail(const std::string& message, int code = kExitBadInput);
 
 Command addRenderCommand(CLI::App& app);
 Command addTangentsCommand(CLI::App& app);

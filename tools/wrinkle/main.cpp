@@ -7,15 +7,6 @@
 #include "commands.h"
 #include "gpu/context.h"
 
-namespace wrinkle::cli {
-
-int fail(const std::string& message, int code) {
-  std::fprintf(stderr, "wrinkle: error: %s\n", message.c_str());
-  return code;
-}
-
-}  // namespace wrinkle::cli
-
 int main(int argc, char** argv) {
   using namespace wrinkle;
   using namespace wrinkle::cli;

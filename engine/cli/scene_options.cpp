@@ -1,0 +1,205 @@
+#include "cli/scene_options.h"
+
+#include <cmath>
+#include <filesystem>
+#include <tuple>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/text_values.h"
+#include "gltf/import.h"
+
+namespace fs = std::filesystem;
+
+namespace wrinkle {
+namespace {
+
+void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
+  app.add_option("--method", v.method,
+                 "Bump method: flat, blinn-analytic, blinn-height, normal-map, normal-map-cotangent, "
+                 "surface-gradient, displaced, or exact (the ground truth)")
+      ->capture_default_str()
+      ->each([&v](const std::string&) { v.methodGiven = true; });
+  app.add_option("--normal-map", v.normalMapFile, "Read this tangent-space normal map instead of baking one");
+  app.add_option("--normal-map-size", v.normalMapSize, "Texels per side of the baked normal map")
+      ->capture_default_str();
+  app.add_option("--normal-map-format", v.normalMapFormat,
+                 "Baked normal map format: rgb8, rg8 (z rebuilt) or rgb16")
+      ->capture_default_str();
+  app.add_option("--height-filter", v.heightFilter,
+                 "blinn-height's differences: forward, central, sobel or gather")
+      ->capture_default_str();
+  app.add_option("--sampling", v.sampling,
+                 "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest")
+      ->capture_default_str();
+  app.add_option("--precision", v.precision, "Shading arithmetic: fp32 or fp16 (float16_t)")
+      ->capture_default_str();
+  app.add_option("--displaced-segments", v.displacedSegments,
+                 "Segments per side of the displaced method's geometry")
+      ->capture_default_str();
+  app.add_option("--displacement", v.displacement,
+                 "displaced: a dense mesh displaced on the CPU (mesh) or a coarse one tessellated on "
+                 "the GPU (tessellation: 16 segments x level up to 8, then a finer coarse mesh)")
+      ->capture_default_str();
+}
+
+void addCameraAndLightOptions(CLI::App& app, SceneOptionValues& v, unsigned groups) {
+  if (groups & kCameraOptions) {
+    app.add_option("--eye", v.eye, "Camera position x,y,z (world)");
+    app.add_option("--target", v.target, "Point the camera looks at, x,y,z (default 0,0,0)");
+    app.add_option("--fov", v.fov, "Vertical field of view in degrees (perspective)")->capture_default_str();
+  }
+  if (groups & kOrthoOption)
+    app.add_option("--ortho", v.ortho, "Orthographic camera showing this half-height instead of perspective");
+  if (groups & kLightOptions) {
+    app.add_option("--light", v.light, "Point light position x,y,z (world)");
+    app.add_option("--light-dir", v.lightDir,
+                   "Directional light: direction towards the light x,y,z (world)");
+    app.add_flag("--blinn-phong", v.blinnPhong, "Blinn-Phong highlight (N.H) instead of Phong (R.V)");
+  }
+}
+
+Status checkRanges(const SceneOptionValues& v) {
+  if (!v.scene.empty() && !fs::is_regular_file(v.scene))
+    return Error{"--scene '" + v.scene + "': no such file"};
+  if (v.normalMapSize < 1 || v.normalMapSize > 8192)
+    return Error{"--normal-map-size " + std::to_string(v.normalMapSize) + ": must be 1 to 8192"};
+  if (v.displacedSegments < 1 || v.displacedSegments > 4096)
+    return Error{"--displaced-segments " + std::to_string(v.displacedSegments) + ": must be 1 to 4096"};
+  if (!v.normalMapFile.empty() && !fs::is_regular_file(v.normalMapFile))
+    return Error{"--normal-map '" + v.normalMapFile + "': no such file"};
+  if (!std::isfinite(v.amplitude) || !std::isfinite(v.frequency) || v.frequency <= 0)
+    return Error{"--amplitude and --frequency must be finite, --frequency above 0"};
+  if (!(v.fov > 1.0f && v.fov < 179.0f)) return Error{"--fov must be between 1 and 179 degrees"};
+  return {};
+}
+
+// The enum-valued options, each through its engine parser, into the procedural description.
+Status parseEnums(const SceneOptionValues& v, ProceduralSceneDesc& d) {
+  auto named = [](const char* option, const auto& parsed) -> Status {
+    if (parsed) return {};
+    return Error{std::string(option) + ": " + parsed.error().message};
+  };
+  auto shape = parseShape(v.shape);
+  auto method = parseBumpMethod(v.method);
+  auto height = parseHeightFunction(v.height);
+  auto filter = parseHeightFilter(v.heightFilter);
+  auto format = parseNormalMapFormat(v.normalMapFormat);
+  auto sampling = parseTextureSampling(v.sampling);
+  auto displacement = parseDisplacement(v.displacement);
+  auto precision = parseShadingPrecision(v.precision);
+  for (Status s : {named("--shape", shape), named("--method", method), named("--height", height),
+                   named("--height-filter", filter), named("--normal-map-format", format),
+                   named("--sampling", sampling), named("--displacement", displacement),
+                   named("--precision", precision)})
+    if (!s) return s;
+  d.shape = *shape;
+  d.method = *method;
+  d.height = {.function = *height, .amplitude = v.amplitude, .frequency = v.frequency};
+  d.heightFilter = *filter;
+  d.normalMapFormat = *format;
+  d.bumpSampling = *sampling;
+  d.displacement = *displacement;
+  d.precision = *precision;
+  d.normalMapSize = v.normalMapSize;
+  d.normalMapFile = v.normalMapFile;
+  d.displacedSegments = v.displacedSegments;
+  return {};
+}
+
+}  // namespace
+
+void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const std::string& sizeHelp) {
+  if (groups & kShapeOptions)
+    app.add_option("--shape", v.shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
+  if (groups & kSceneFile)
+    app.add_option("--scene", v.scene, "glTF 2.0 scene (.gltf or .glb) instead of a procedural shape");
+  if (groups & kMethodOptions) addMethodOptions(app, v);
+  if (groups & kHeightOptions) {
+    app.add_option("--height", v.height, "Height function: sines, bumps or bricks")->capture_default_str();
+    app.add_option("--amplitude", v.amplitude, "Height amplitude, in surface units")->capture_default_str();
+    app.add_option("--frequency", v.frequency, "Height features per unit of UV")->capture_default_str();
+  }
+  addCameraAndLightOptions(app, v, groups);
+  if (groups & kSizeOption) app.add_option("--size", v.size, sizeHelp)->capture_default_str();
+  if (groups & kDeviceOptions)
+    app.add_option("--device", v.device, "Vulkan device by index or part of its name (default: lavapipe)");
+  if (groups & kValidationOptions) {
+    app.add_flag("--validation", v.validation,
+                 "Enable the Vulkan validation layer (on by default in Debug builds); any message fails the run");
+    app.add_flag("--no-validation", v.noValidation, "Disable the validation layer in Debug builds");
+  }
+}
+
+Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
+  SceneOptions o;
+  if (Status s = checkRanges(v); !s) return s.error();
+  if (Status s = parseEnums(v, o.procedural); !s) return s.error();
+  auto size = parseImageSize("--size", v.size);
+  if (!size) return size.error();
+  std::tie(o.width, o.height) = *size;
+  o.procedural.aspect = float(o.width) / float(o.height);
+  for (auto [option, text, dst] : {std::tuple{"--eye", &v.eye, &o.eye}, std::tuple{"--target", &v.target, &o.target},
+                                   std::tuple{"--light", &v.light, &o.light},
+                                   std::tuple{"--light-dir", &v.lightDir, &o.lightDir}}) {
+    if (text->empty()) continue;
+    auto parsed = parseVec3(option, *text);
+    if (!parsed) return parsed.error();
+    *dst = *parsed;
+  }
+  if (o.light && o.lightDir) return Error{"--light and --light-dir exclude each other"};
+  o.gltfPath = v.scene;
+  o.methodGiven = v.methodGiven;
+  o.fov = v.fov;
+  o.ortho = v.ortho;
+  o.blinnPhong = v.blinnPhong;
+#ifdef WRINKLE_VALIDATION_DEFAULT
+  o.context.validation = !v.noValidation;
+#else
+  o.context.validation = v.validation;
+#endif
+  o.context.device = v.device;
+  return o;
+}
+
+Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnings) {
+  Result<Scene> scene = Error{};
+  if (o.gltfPath.empty()) {
+    scene = makeProceduralScene(o.procedural);
+  } else {
+    GltfLoadReport report;
+    scene = loadGltf(o.gltfPath, {.aspect = o.procedural.aspect}, &report);
+    if (warnings) warnings->insert(warnings->end(), report.warnings.begin(), report.warnings.end());
+  }
+  if (!scene) return scene;
+  const BumpMethod method = o.procedural.method;
+  for (auto& obj : scene->objects) {
+    // An explicit --method on a glTF scene overrides its materials: flat everywhere, or the normal
+    // map wherever a material has one.
+    if (!o.gltfPath.empty() && o.methodGiven && (method == BumpMethod::Flat || obj.material.normalMap))
+      obj.material.method = method;
+    obj.material.blinnPhong = o.blinnPhong;
+    // Material options apply to glTF materials too (the procedural scene already has them).
+    obj.material.bumpSampling = o.procedural.bumpSampling;
+    obj.material.precision = o.procedural.precision;
+  }
+  scene->camera = sceneCamera(o, o.procedural.aspect, scene->camera);
+  scene->light = sceneLight(o, scene->light);
+  return scene;
+}
+
+Camera sceneCamera(const SceneOptions& o, float aspect, const Camera& fallback) {
+  if (!o.eye && !o.target && o.ortho <= 0) return fallback;
+  const glm::vec3 eye = o.eye.value_or(glm::vec3(0, 0, 3.2f)), target = o.target.value_or(glm::vec3(0));
+  return o.ortho > 0 ? orthographicCamera(eye, target, o.ortho, aspect)
+                     : perspectiveCamera(eye, target, o.fov, aspect);
+}
+
+Light sceneLight(const SceneOptions& o, const Light& fallback) {
+  Light light = fallback;
+  if (o.light) light = {.position = *o.light, .directional = false};
+  if (o.lightDir) light = {.position = *o.lightDir, .directional = true};
+  return light;
+}
+
+}  // namespace wrinkle
