@@ -115,7 +115,14 @@ Result<std::vector<PhysicalDeviceSummary>> Context::listDevices() {
 
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
   std::unique_ptr<Context> ctx(new Context());
+  if (Status s = ctx->createInstance(options); !s) return s.error();
+  if (Status s = ctx->choosePhysicalDevice(options); !s) return s.error();
+  ctx->createDevice(options);
+  ctx->createCommandObjects();
+  return ctx;
+}
 
+Status Context::createInstance(const ContextOptions& options) {
   if (options.validation && !hasLayer(kValidationLayer))
     return Error{std::string(kValidationLayer) +
                  " is not installed: apt-get install vulkan-validationlayers, or run without validation"};
@@ -134,7 +141,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
                      VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                      VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT,
       .pfnUserCallback = &Context::debugCallback,
-      .pUserData = ctx.get()};
+      .pUserData = this};
   VkApplicationInfo app{.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO,
                         .pApplicationName = options.appName.c_str(),
                         .pEngineName = "wrinkle",
@@ -148,68 +155,78 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
       .ppEnabledLayerNames = layers.data(),
       .enabledExtensionCount = static_cast<std::uint32_t>(extensions.size()),
       .ppEnabledExtensionNames = extensions.data()};
-  if (VkResult r = vkCreateInstance(&instanceInfo, nullptr, &ctx->instance_); r != VK_SUCCESS)
+  if (VkResult r = vkCreateInstance(&instanceInfo, nullptr, &instance_); r != VK_SUCCESS)
     return Error{std::string("cannot create a Vulkan 1.3 instance (") + vkResultName(r) +
                  "): install libvulkan1 and mesa-vulkan-drivers (tools/setup-debian12.sh)"};
   if (options.validation) {
     auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(ctx->instance_, "vkCreateDebugUtilsMessengerEXT"));
-    VK_CHECK(createMessenger(ctx->instance_, &messengerInfo, nullptr, &ctx->messenger_));
+        vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+    VK_CHECK(createMessenger(instance_, &messengerInfo, nullptr, &messenger_));
   }
 
-  auto handles = physicalDevices(ctx->instance_);
+  return {};
+}
+
+// The device the options name (lavapipe by default), checked for what wrinkle requires, and
+// the optional features it has.
+Status Context::choosePhysicalDevice(const ContextOptions& options) {
+  auto handles = physicalDevices(instance_);
   auto devices = summarize(handles);
   auto chosen = chooseDevice(devices, options.device);
   if (!chosen) return chosen.error();
-  ctx->physicalDevice_ = handles[*chosen];
-  ctx->summary_ = devices[*chosen];
-  vkGetPhysicalDeviceProperties(ctx->physicalDevice_, &ctx->properties_);
-  if (ctx->properties_.apiVersion < VK_API_VERSION_1_3)
-    return Error{"device '" + ctx->summary_.name + "' supports Vulkan " +
-                 versionString(ctx->properties_.apiVersion) + "; wrinkle needs 1.3"};
+  physicalDevice_ = handles[*chosen];
+  summary_ = devices[*chosen];
+  vkGetPhysicalDeviceProperties(physicalDevice_, &properties_);
+  if (properties_.apiVersion < VK_API_VERSION_1_3)
+    return Error{"device '" + summary_.name + "' supports Vulkan " +
+                 versionString(properties_.apiVersion) + "; wrinkle needs 1.3"};
 
   VkPhysicalDeviceVulkan13Features has13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
   VkPhysicalDeviceVulkan12Features has12{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
                                          .pNext = &has13};
   VkPhysicalDeviceFeatures2 has{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &has12};
-  vkGetPhysicalDeviceFeatures2(ctx->physicalDevice_, &has);
+  vkGetPhysicalDeviceFeatures2(physicalDevice_, &has);
   if (!has13.dynamicRendering || !has13.synchronization2)
-    return Error{"device '" + ctx->summary_.name + "' lacks dynamicRendering or synchronization2"};
+    return Error{"device '" + summary_.name + "' lacks dynamicRendering or synchronization2"};
 
   std::uint32_t familyCount = 0;
-  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice_, &familyCount, nullptr);
+  vkGetPhysicalDeviceQueueFamilyProperties(physicalDevice_, &familyCount, nullptr);
   std::vector<VkQueueFamilyProperties> families(familyCount);
-  vkGetPhysicalDeviceQueueFamilyProperties(ctx->physicalDevice_, &familyCount, families.data());
+  vkGetPhysicalDeviceQueueFamilyProperties(physicalDevice_, &familyCount, families.data());
   auto family = std::find_if(families.begin(), families.end(), [](const VkQueueFamilyProperties& f) {
     return (f.queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
   });
-  if (family == families.end()) return Error{"device '" + ctx->summary_.name + "' has no graphics queue"};
-  ctx->queueFamily_ = static_cast<std::uint32_t>(family - families.begin());
+  if (family == families.end()) return Error{"device '" + summary_.name + "' has no graphics queue"};
+  queueFamily_ = static_cast<std::uint32_t>(family - families.begin());
 
-  Capabilities& caps = ctx->caps_;
+  Capabilities& caps = caps_;
   caps.tessellationShader = has.features.tessellationShader;
   caps.fillModeNonSolid = has.features.fillModeNonSolid;
   caps.samplerAnisotropy = has.features.samplerAnisotropy;
-  caps.maxSamplerAnisotropy = ctx->properties_.limits.maxSamplerAnisotropy;
+  caps.maxSamplerAnisotropy = properties_.limits.maxSamplerAnisotropy;
   caps.shaderFloat16 = has12.shaderFloat16;
   caps.timestamps = family->timestampValidBits > 0;
-  caps.timestampPeriodNs = ctx->properties_.limits.timestampPeriod;
+  caps.timestampPeriodNs = properties_.limits.timestampPeriod;
 
-  // Enable exactly what is required plus the optional features the device has.
+  return {};
+}
+
+// Exactly what is required plus the optional features the device has.
+void Context::createDevice(const ContextOptions& options) {
   VkPhysicalDeviceVulkan13Features use13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
                                          .synchronization2 = VK_TRUE,
                                          .dynamicRendering = VK_TRUE};
   VkPhysicalDeviceVulkan12Features use12{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
                                          .pNext = &use13,
-                                         .shaderFloat16 = has12.shaderFloat16};
+                                         .shaderFloat16 = caps_.shaderFloat16};
   VkPhysicalDeviceFeatures2 use{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &use12};
-  use.features.tessellationShader = caps.tessellationShader;
-  use.features.fillModeNonSolid = caps.fillModeNonSolid;
-  use.features.samplerAnisotropy = caps.samplerAnisotropy;
+  use.features.tessellationShader = caps_.tessellationShader;
+  use.features.fillModeNonSolid = caps_.fillModeNonSolid;
+  use.features.samplerAnisotropy = caps_.samplerAnisotropy;
 
   float priority = 1.0f;
   VkDeviceQueueCreateInfo queueInfo{.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
-                                    .queueFamilyIndex = ctx->queueFamily_,
+                                    .queueFamilyIndex = queueFamily_,
                                     .queueCount = 1,
                                     .pQueuePriorities = &priority};
   VkDeviceCreateInfo deviceInfo{
@@ -219,27 +236,29 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
       .pQueueCreateInfos = &queueInfo,
       .enabledExtensionCount = static_cast<std::uint32_t>(options.deviceExtensions.size()),
       .ppEnabledExtensionNames = options.deviceExtensions.data()};
-  VK_CHECK(vkCreateDevice(ctx->physicalDevice_, &deviceInfo, nullptr, &ctx->device_));
-  vkGetDeviceQueue(ctx->device_, ctx->queueFamily_, 0, &ctx->queue_);
+  VK_CHECK(vkCreateDevice(physicalDevice_, &deviceInfo, nullptr, &device_));
+  vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
   if (options.validation)
-    ctx->setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
-        vkGetDeviceProcAddr(ctx->device_, "vkSetDebugUtilsObjectNameEXT"));
+    setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+        vkGetDeviceProcAddr(device_, "vkSetDebugUtilsObjectNameEXT"));
 
+}
+
+void Context::createCommandObjects() {
   VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
                                    .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
-                                   .queueFamilyIndex = ctx->queueFamily_};
-  VK_CHECK(vkCreateCommandPool(ctx->device_, &poolInfo, nullptr, &ctx->commandPool_));
+                                   .queueFamilyIndex = queueFamily_};
+  VK_CHECK(vkCreateCommandPool(device_, &poolInfo, nullptr, &commandPool_));
   VkCommandBufferAllocateInfo cbInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
-                                     .commandPool = ctx->commandPool_,
+                                     .commandPool = commandPool_,
                                      .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
                                      .commandBufferCount = 1};
-  VK_CHECK(vkAllocateCommandBuffers(ctx->device_, &cbInfo, &ctx->commandBuffer_));
+  VK_CHECK(vkAllocateCommandBuffers(device_, &cbInfo, &commandBuffer_));
   VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(ctx->device_, &fenceInfo, nullptr, &ctx->fence_));
-  ctx->setName(ctx->commandPool_, VK_OBJECT_TYPE_COMMAND_POOL, "context.commandPool");
-  ctx->setName(ctx->commandBuffer_, VK_OBJECT_TYPE_COMMAND_BUFFER, "context.commandBuffer");
-  ctx->setName(ctx->fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
-  return ctx;
+  VK_CHECK(vkCreateFence(device_, &fenceInfo, nullptr, &fence_));
+  setName(commandPool_, VK_OBJECT_TYPE_COMMAND_POOL, "context.commandPool");
+  setName(commandBuffer_, VK_OBJECT_TYPE_COMMAND_BUFFER, "context.commandBuffer");
+  setName(fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
 }
 
 Context::~Context() {

@@ -95,6 +95,11 @@ class Context {
 
  private:
   Context() = default;
+  // create()'s steps, in order.
+  Status createInstance(const ContextOptions& options);
+  Status choosePhysicalDevice(const ContextOptions& options);
+  void createDevice(const ContextOptions& options);
+  void createCommandObjects();
   static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(
       VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
       const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);

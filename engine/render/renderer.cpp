@@ -95,101 +95,122 @@ Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
   return {};
 }
 
-Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
-                                                   const Scene& scene, const TargetFormats& formats) {
-  std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
-  const bool normalAov = formats.color.size() > 1;
-  const std::filesystem::path dir = defaultShaderDir();
-  const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
-  gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
-  UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
+namespace {
 
-  for (const SceneObject& obj : scene.objects) {
-    const Material& m = obj.material;
-    DrawRequirements req = requirementsOf(m);
-    Variant variant = variantFor(req, normalAov, m.heightFilter, m.debugFlipScreenY);
-    const std::string where = "object '" + obj.name + "'";
-    if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
-    if (req.fp16 && !ctx.capabilities().shaderFloat16)
-      return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
-                   "' lacks"};
-    if (req.tessellated && req.tangents)
-      return Error{where + ": GPU displacement builds no tangent frame; use --displacement mesh with " +
-                   bumpMethodName(m.method)};
-    if (req.tessellated && !ctx.capabilities().tessellationShader)
-      return Error{where + ": GPU displacement needs tessellationShader, which device '" +
-                   ctx.deviceSummary().name + "' lacks"};
-    if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
-      return Error{where + ": the material needs tangents but the mesh has none"};
-    if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
-      return Error{where + ": " + bumpMethodName(m.method) +
-                   " needs the exact surface under the mesh: use a procedural shape"};
-    if (req.uvs && obj.mesh.uvs.size() != obj.mesh.vertexCount())
-      return Error{where + ": the material needs UVs but the mesh has none"};
-    if (obj.mesh.normals.size() != obj.mesh.vertexCount() || obj.mesh.indices.empty())
-      return Error{where + ": the mesh needs positions, normals and indices"};
+// What a draw of `obj` needs that the device, the mesh or the material may lack.
+Status checkDrawable(const Context& ctx, const SceneObject& obj, const DrawRequirements& req) {
+  const Material& m = obj.material;
+  const std::string where = "object '" + obj.name + "'";
+  if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
+  if (req.heightMap && !m.heightMap)
+    return Error{where + ": " + std::string(bumpMethodName(m.method)) + " needs a height map"};
+  if (req.fp16 && !ctx.capabilities().shaderFloat16)
+    return Error{where + ": fp16 shading needs shaderFloat16, which device '" + ctx.deviceSummary().name +
+                 "' lacks"};
+  if (req.tessellated && req.tangents)
+    return Error{where + ": GPU displacement builds no tangent frame; use --displacement mesh with " +
+                 bumpMethodName(m.method)};
+  if (req.tessellated && !ctx.capabilities().tessellationShader)
+    return Error{where + ": GPU displacement needs tessellationShader, which device '" +
+                 ctx.deviceSummary().name + "' lacks"};
+  if (req.tangents && obj.mesh.tangents.size() != obj.mesh.vertexCount())
+    return Error{where + ": the material needs tangents but the mesh has none"};
+  if (req.analyticSurface && m.surface.kind == AnalyticSurface::None)
+    return Error{where + ": " + bumpMethodName(m.method) +
+                 " needs the exact surface under the mesh: use a procedural shape"};
+  if (req.uvs && obj.mesh.uvs.size() != obj.mesh.vertexCount())
+    return Error{where + ": the material needs UVs but the mesh has none"};
+  if (obj.mesh.normals.size() != obj.mesh.vertexCount() || obj.mesh.indices.empty())
+    return Error{where + ": the mesh needs positions, normals and indices"};
+  return {};
+}
 
-    // Shader variant and pipeline, once per distinct variant.
-    if (!gs->pipelines_.count(variant.key)) {
-      auto t0 = Clock::now();
-      auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
-                                     variant.vertexDefines);
-      if (!vs) return vs.error();
-      auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
-      if (!fs) return fs.error();
-      std::vector<const CompiledShader*> compiled = {&*vs, &*fs};
-      Result<CompiledShader> tcs = Error{}, tes = Error{};
-      if (req.tessellated) {
-        tcs = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
-        if (!tcs) return tcs.error();
-        tes = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation, variant.vertexDefines);
-        if (!tes) return tes.error();
-        compiled.push_back(&*tcs);
-        compiled.push_back(&*tes);
-      }
-      gs->times_.shaderCompileMs += msSince(t0);
-      for (const auto* s : compiled) (s->fromCache ? gs->times_.shadersCached : gs->times_.shadersCompiled)++;
+// The descriptor bindings of a variant: the frame uniforms, then one sampler per texture it reads.
+std::vector<DescriptorBinding> bindingsFor(const DrawRequirements& req) {
+  std::vector<DescriptorBinding> bindings = {
+      {WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+       VkShaderStageFlags(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                          (req.tessellated ? VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT : 0))}};
+  const auto sampler = [&](std::uint32_t binding) {
+    bindings.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+  };
+  if (req.normalMap) sampler(WRINKLE_BINDING_NORMAL_MAP);
+  if (req.baseColorTexture) sampler(WRINKLE_BINDING_BASE_COLOR);
+  if (req.heightMap) sampler(WRINKLE_BINDING_HEIGHT_MAP);
+  return bindings;
+}
 
-      t0 = Clock::now();
-      std::vector<DescriptorBinding> bindings = {
-          {WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-           VkShaderStageFlags(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
-                              (req.tessellated ? VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT : 0))}};
-      if (req.normalMap)
-        bindings.push_back({WRINKLE_BINDING_NORMAL_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                            VK_SHADER_STAGE_FRAGMENT_BIT});
-      if (req.baseColorTexture)
-        bindings.push_back({WRINKLE_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                            VK_SHADER_STAGE_FRAGMENT_BIT});
-      if (req.heightMap)
-        bindings.push_back({WRINKLE_BINDING_HEIGHT_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                            VK_SHADER_STAGE_FRAGMENT_BIT});
-      auto& layout = gs->setLayouts_[variant.key] =
-          DescriptorSetLayout(ctx, bindings, "setLayout." + variant.key);
-      gs->pipelines_.emplace(variant.key,
-                             Pipeline(ctx, {.vertexSpirv = &vs->spirv,
-                                            .fragmentSpirv = &fs->spirv,
-                                            .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
-                                            .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
-                                            .vertexStreams = variant.streams,
-                                            .colorFormats = formats.color,
-                                            .depthFormat = formats.depth,
-                                            .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
-                                                                        : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
-                                            .cullMode = req.doubleSided ? VK_CULL_MODE_NONE
-                                                                        : VK_CULL_MODE_BACK_BIT,
-                                            .dynamicFrontFace = true,
-                                            .setLayouts = {layout.handle()},
-                                            .pushConstantSize = sizeof(gpu::DrawConstants),
-                                            .name = "pipeline." + variant.key}));
-      gs->times_.pipelineMs += msSince(t0);
-    }
+// The bump texture's sampler: Level0 and Nearest read the top level only (no mips); Nearest
+// filters nothing.
+SamplerDesc bumpSamplerFor(const Material& m, TextureSampling sampling) {
+  SamplerDesc sampler = m.normalSampler;
+  if (sampling == TextureSampling::Nearest) {
+    sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;
+    sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  }
+  return sampler;
+}
 
+}  // namespace
+
+// GpuScene::create's steps, with what they share in reach.
+struct GpuScene::Builder {
+  GpuScene& gs;
+  Context& ctx;
+  ShaderCompiler& compiler;
+  const TargetFormats& formats;
+  UploadBatch& upload;
+
+  // The variant's shaders and pipeline, once per distinct variant.
+  Status addPipeline(const DrawRequirements& req, const Variant& variant) {
+    if (gs.pipelines_.count(variant.key)) return {};
+    const std::filesystem::path dir = defaultShaderDir();
     auto t0 = Clock::now();
-    GpuDraw d;
+    auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
+                                   variant.vertexDefines);
+    if (!vs) return vs.error();
+    auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
+    if (!fs) return fs.error();
+    std::vector<const CompiledShader*> compiled = {&*vs, &*fs};
+    Result<CompiledShader> tcs = Error{}, tes = Error{};
+    if (req.tessellated) {
+      tcs = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
+      if (!tcs) return tcs.error();
+      tes = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation, variant.vertexDefines);
+      if (!tes) return tes.error();
+      compiled.push_back(&*tcs);
+      compiled.push_back(&*tes);
+    }
+    gs.times_.shaderCompileMs += msSince(t0);
+    for (const auto* s : compiled) (s->fromCache ? gs.times_.shadersCached : gs.times_.shadersCompiled)++;
+
+    t0 = Clock::now();
+    auto& layout = gs.setLayouts_[variant.key] =
+        DescriptorSetLayout(ctx, bindingsFor(req), "setLayout." + variant.key);
+    gs.pipelines_.emplace(variant.key,
+                          Pipeline(ctx, {.vertexSpirv = &vs->spirv,
+                                         .fragmentSpirv = &fs->spirv,
+                                         .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
+                                         .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
+                                         .vertexStreams = variant.streams,
+                                         .colorFormats = formats.color,
+                                         .depthFormat = formats.depth,
+                                         .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
+                                                                     : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                                         .cullMode = req.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT,
+                                         .dynamicFrontFace = true,
+                                         .setLayouts = {layout.handle()},
+                                         .pushConstantSize = sizeof(gpu::DrawConstants),
+                                         .name = "pipeline." + variant.key}));
+    gs.times_.pipelineMs += msSince(t0);
+    return {};
+  }
+
+  // The vertex streams the variant reads, in DrawInfo::vertexStreams order, and the indices.
+  void uploadMesh(const SceneObject& obj, const DrawRequirements& req, GpuDraw& d) {
     const MeshData& mesh = obj.mesh;
     const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-    if (!req.tessellated) {  // in DrawInfo::vertexStreams order
+    if (!req.tessellated) {
       d.streams.push_back(upload.buffer(bytesOf(mesh.positions), vb, obj.name + ".positions"));
       d.streams.push_back(upload.buffer(bytesOf(mesh.normals), vb, obj.name + ".normals"));
     }
@@ -197,64 +218,91 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
     if (req.tangents) d.streams.push_back(upload.buffer(bytesOf(mesh.tangents), vb, obj.name + ".tangents"));
     d.indices = upload.buffer(bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, obj.name + ".indices");
     d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
-    // Level0 and Nearest read the top level only: no mips; Nearest filters nothing.
-    SamplerDesc bumpSampler = m.normalSampler;
-    if (req.bumpSampling == TextureSampling::Nearest) {
-      bumpSampler.magFilter = bumpSampler.minFilter = VK_FILTER_NEAREST;
-      bumpSampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    }
+  }
+
+  // Only the textures the variant samples.
+  Status uploadTextures(const SceneObject& obj, const DrawRequirements& req, GpuDraw& d) {
+    const Material& m = obj.material;
+    const SamplerDesc bumpSampler = bumpSamplerFor(m, req.bumpSampling);
     const bool bumpMips = req.bumpSampling == TextureSampling::Trilinear;
-    if (req.normalMap) {
-      auto tex = Texture::create(upload, ctx, *m.normalMap,
-                                 {.format = m.normalMapFormat,
-                                  .mipmaps = m.normalMipmaps && bumpMips,
-                                  .mipFilter = MipFilter::NormalMap,
-                                  .sampler = bumpSampler,
-                                  .name = obj.name + ".normalMap"});
+    const auto create = [&](Texture& into, const ImageData& img, const TextureDesc& desc) -> Status {
+      auto tex = Texture::create(upload, ctx, img, desc);
       if (!tex) return tex.error();
-      d.normalMap = std::move(*tex);
-    }
-    if (req.heightMap) {
-      if (!m.heightMap) return Error{where + ": " + std::string(bumpMethodName(m.method)) + " needs a height map"};
-      const ImageData& img = *m.heightMap;
-      auto tex = Texture::create(upload, ctx, img,
-                                 {.format = img.type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
-                                  .mipmaps = bumpMips,
-                                  .sampler = bumpSampler,
-                                  .name = obj.name + ".heightMap"});
-      if (!tex) return tex.error();
-      d.heightMap = std::move(*tex);
-    }
-    if (req.baseColorTexture) {
-      const ImageData& img = *m.baseColorTexture;
-      auto tex = Texture::create(upload, ctx, img,
-                                 {.format = VK_FORMAT_R8G8B8A8_SRGB,  // 8-bit RGB(A) colour only
-                                  .sampler = m.baseColorSampler,
-                                  .name = obj.name + ".baseColor"});
-      if (!tex) return tex.error();
-      d.baseColor = std::move(*tex);
-    }
-    d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                        MemoryUsage::Upload, obj.name + ".uniforms");
-    d.set = gs->pool_.allocate(gs->setLayouts_.at(variant.key));
-    writeUniformBuffer(ctx.device(), d.set, WRINKLE_BINDING_FRAME, d.uniforms.handle(), sizeof(gpu::FrameUniforms));
+      into = std::move(*tex);
+      return {};
+    };
     if (req.normalMap)
-      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_NORMAL_MAP,
-                                d.normalMap.image().view(), d.normalMap.sampler());
+      if (Status s = create(d.normalMap, *m.normalMap,
+                            {.format = m.normalMapFormat,
+                             .mipmaps = m.normalMipmaps && bumpMips,
+                             .mipFilter = MipFilter::NormalMap,
+                             .sampler = bumpSampler,
+                             .name = obj.name + ".normalMap"});
+          !s)
+        return s;
     if (req.heightMap)
-      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_HEIGHT_MAP,
-                                d.heightMap.image().view(), d.heightMap.sampler());
+      if (Status s = create(d.heightMap, *m.heightMap,
+                            {.format = m.heightMap->type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
+                             .mipmaps = bumpMips,
+                             .sampler = bumpSampler,
+                             .name = obj.name + ".heightMap"});
+          !s)
+        return s;
     if (req.baseColorTexture)
-      writeCombinedImageSampler(ctx.device(), d.set, WRINKLE_BINDING_BASE_COLOR,
-                                d.baseColor.image().view(), d.baseColor.sampler());
-    d.pipeline = &gs->pipelines_.at(variant.key);
+      return create(d.baseColor, *m.baseColorTexture,
+                    {.format = VK_FORMAT_R8G8B8A8_SRGB,  // 8-bit RGB(A) colour only
+                     .sampler = m.baseColorSampler,
+                     .name = obj.name + ".baseColor"});
+    return {};
+  }
+
+  // The draw's uniform buffer and descriptor set, written with its textures.
+  void bindResources(const SceneObject& obj, const DrawRequirements& req, const std::string& variantKey,
+                     GpuDraw& d) {
+    d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUsage::Upload,
+                        obj.name + ".uniforms");
+    d.set = gs.pool_.allocate(gs.setLayouts_.at(variantKey));
+    writeUniformBuffer(ctx.device(), d.set, WRINKLE_BINDING_FRAME, d.uniforms.handle(), sizeof(gpu::FrameUniforms));
+    const auto sampler = [&](std::uint32_t binding, const Texture& tex) {
+      writeCombinedImageSampler(ctx.device(), d.set, binding, tex.image().view(), tex.sampler());
+    };
+    if (req.normalMap) sampler(WRINKLE_BINDING_NORMAL_MAP, d.normalMap);
+    if (req.heightMap) sampler(WRINKLE_BINDING_HEIGHT_MAP, d.heightMap);
+    if (req.baseColorTexture) sampler(WRINKLE_BINDING_BASE_COLOR, d.baseColor);
+  }
+
+  Status addObject(const SceneObject& obj) {
+    const Material& m = obj.material;
+    const DrawRequirements req = requirementsOf(m);
+    const Variant variant = variantFor(req, formats.color.size() > 1, m.heightFilter, m.debugFlipScreenY);
+    if (Status s = checkDrawable(ctx, obj, req); !s) return s;
+    if (Status s = addPipeline(req, variant); !s) return s;
+
+    const auto t0 = Clock::now();
+    GpuDraw d;
+    uploadMesh(obj, req, d);
+    if (Status s = uploadTextures(obj, req, d); !s) return s;
+    bindResources(obj, req, variant.key, d);
+    d.pipeline = &gs.pipelines_.at(variant.key);
     d.model = obj.model;
     d.material = m;
-    gs->times_.uploadMs += msSince(t0);
-    gs->draws_.push_back(std::move(d));
-    gs->info_.push_back({obj.name, req, variant.fragmentDefines, variant.streams, variant.key});
+    gs.times_.uploadMs += msSince(t0);
+    gs.draws_.push_back(std::move(d));
+    gs.info_.push_back({obj.name, req, variant.fragmentDefines, variant.streams, variant.key});
+    return {};
   }
-  auto t0 = Clock::now();
+};
+
+Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
+                                                   const Scene& scene, const TargetFormats& formats) {
+  std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
+  const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
+  gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
+  UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
+  Builder builder{*gs, ctx, compiler, formats, upload};
+  for (const SceneObject& obj : scene.objects)
+    if (Status s = builder.addObject(obj); !s) return s.error();
+  const auto t0 = Clock::now();
   if (Status s = upload.submit(); !s) return Error{"scene upload: " + s.error().message};
   gs->times_.uploadMs += msSince(t0);
   gs->updateUniforms(scene.camera, scene.light);

@@ -77,6 +77,8 @@ class GpuScene {
     Material material;
   };
 
+  struct Builder;  // create()'s steps (renderer.cpp)
+
   explicit GpuScene(Context& ctx) : ctx_(ctx) {}
   Context& ctx_;
   std::map<std::string, DescriptorSetLayout> setLayouts_;  // by variant key

@@ -268,17 +268,15 @@ std::string commandLine(const BenchArgs& a, const Sweep& s) {
          std::to_string(a.frames) + " --rounds " + std::to_string(a.rounds) + " --out-dir " + a.outDir;
 }
 
-int runBench(BenchArgs a) {
-  auto sweep = parseSweep(a);
-  if (!sweep) return fail(sweep.error().message);
-  Sweep& s = *sweep;
-
+// The device, with the axes it cannot run dropped before anything is measured (a warning each);
+// a sweep left with nothing of an axis is refused.
+Result<std::unique_ptr<Context>> openDevice(const BenchArgs& a, Sweep& s, int& failCode) {
   ContextOptions ctxOptions;  // no validation: it would be in the times
   ctxOptions.device = a.scene.device;
+  failCode = ctxOptions.device.empty() ? kExitFailure : kExitBadInput;
   auto ctx = Context::create(ctxOptions);
-  if (!ctx) return fail(ctx.error().message, ctxOptions.device.empty() ? kExitFailure : kExitBadInput);
-  // Axes the device cannot run are dropped before anything is measured, with a warning; a sweep
-  // left with nothing of an axis is refused.
+  if (!ctx) return ctx;
+  failCode = kExitBadInput;
   const Capabilities& caps = (*ctx)->capabilities();
   auto drop = [](auto& axis, auto value, const char* what) {
     const auto before = axis.size();
@@ -289,11 +287,155 @@ int runBench(BenchArgs a) {
   if (!caps.tessellationShader)
     drop(s.displacements, Displacement::Tessellation, "the device lacks tessellationShader: tessellation is not swept");
   if (s.precisions.empty() || s.displacements.empty())
-    return fail("the device '" + (*ctx)->deviceSummary().name + "' can run none of the requested " +
-                (s.precisions.empty() ? "precisions" : "displacements"));
+    return Error{"the device '" + (*ctx)->deviceSummary().name + "' can run none of the requested " +
+                 (s.precisions.empty() ? "precisions" : "displacements")};
+  return ctx;
+}
+
+// The references of one scene: the exact normal (on the base mesh and on each displaced one) and
+// the displaced image (256 segments).
+struct SceneReferences {
+  RenderResult exact;
+  std::map<std::pair<Displacement, int>, RenderResult> exactDisplaced;  // by geometry
+  RenderResult displaced;
+};
+
+// One sweep in progress: what every scene of it shares.
+struct BenchRun {
+  const BenchArgs& a;
+  const Sweep& s;
+  Renderer render;
+  std::vector<Case> cases;
+  ShapeKind repShape;
+  Clock::time_point start = Clock::now();
+  int done = 0, total = 0;
+  std::vector<BenchRow> rows;
+  std::vector<BenchImage> images;
+
+  Result<SceneReferences> references(const ProceduralSceneDesc& base, Size size) {
+    SceneReferences refs;
+    ProceduralSceneDesc d = base;
+    d.method = BumpMethod::Exact;
+    auto exact = render(d, size, true);
+    if (!exact) return Error{"exact reference: " + exact.error().message};
+    refs.exact = std::move(*exact);
+    d.displaceMesh = true;
+    if (std::find(s.methods.begin(), s.methods.end(), BumpMethod::Displaced) != s.methods.end())
+      for (Displacement disp : s.displacements)
+        for (int segments : s.segments) {
+          d.displacement = disp;
+          d.displacedSegments = segments;
+          auto r = render(d, size, true);
+          if (!r) return Error{"exact reference on the displaced geometry: " + r.error().message};
+          refs.exactDisplaced.emplace(std::pair{disp, segments}, std::move(*r));
+        }
+    d = base;
+    d.method = BumpMethod::Displaced;
+    d.displacedSegments = 256;
+    auto displaced = render(d, size, false);
+    if (!displaced) return Error{"displaced reference: " + displaced.error().message};
+    refs.displaced = std::move(*displaced);
+    return refs;
+  }
+
+  // One picture per method: the representative scene, each option at its first value.
+  bool pictured(const Case& c, ShapeKind shape, HeightFunction height, Size size) const {
+    return shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
+           c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
+           c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0];
+  }
+
+  // Every case of the scene is timed once per round, the rounds interleaved, so that a slow spell
+  // of the machine spreads over all cases instead of landing on one; each time is the median of
+  // the rounds' medians. The first round also measures the errors.
+  Status measureScene(ShapeKind shape, HeightFunction height, Size size) {
+    ProceduralSceneDesc base;
+    base.shape = shape;
+    base.height.function = height;
+    base.aspect = float(size.w) / float(size.h);
+    const std::string where = std::string(shapeName(shape)) + " " + heightFunctionName(height) + " " +
+                              std::to_string(size.w) + "x" + std::to_string(size.h);
+    progress(done, total, "references, " + where, secondsSince(start));
+    auto refs = references(base, size);
+    if (!refs) return refs.error();
+
+    const std::size_t groupStart = rows.size();
+    for (const Case& c : cases) rows.push_back(rowOf(c, shape, height, size));
+    struct Times {
+      std::vector<double> gpu, wall, cpu, gpuAov;
+    };
+    std::vector<Times> times(cases.size());
+    for (int round = 0; round < a.rounds; ++round)
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        BenchRow& r = rows[groupStart + i];
+        progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
+                 secondsSince(start));
+        const ProceduralSceneDesc d = sceneOf(base, c);
+        auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
+        if (!timed) return Error{benchLabel(r) + ": " + timed.error().message};
+        auto withAov = render(d, size, true, a.warmup, a.frames);
+        if (!withAov) return Error{benchLabel(r) + ": " + withAov.error().message};
+        times[i].gpu.push_back(median(timed->gpuMs));
+        times[i].wall.push_back(median(timed->wallMs));
+        times[i].cpu.push_back(median(timed->cpuMs));
+        times[i].gpuAov.push_back(median(withAov->gpuMs));
+        ++done;
+        if (round > 0) continue;
+        const RenderResult& truth =
+            c.method == BumpMethod::Displaced ? refs->exactDisplaced.at({c.displacement, c.segments}) : refs->exact;
+        r.normalError = normalAngleError(withAov->normals, truth.normals);
+        r.psnr = psnrRgb8(timed->color, refs->displaced.color);
+        r.ssim = ssimLuma8(timed->color, refs->displaced.color);
+        if (pictured(c, shape, height, size))
+          images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, refs->displaced.color)});
+      }
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      BenchRow& r = rows[groupStart + i];
+      r.gpuMs = median(times[i].gpu);
+      r.wallMs = median(times[i].wall);
+      r.cpuMs = median(times[i].cpu);
+      r.gpuMsAov = median(times[i].gpuAov);
+    }
+    setFlatRatios(groupStart);
+    return {};
+  }
+
+  // x flat: each time over flat's in the same scene at the same size and precision.
+  void setFlatRatios(std::size_t groupStart) {
+    std::map<std::string, const BenchRow*> flat;
+    for (std::size_t i = groupStart; i < rows.size(); ++i)
+      if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
+    for (std::size_t i = groupStart; i < rows.size(); ++i) {
+      const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
+      rows[i].xFlat = f ? benchTime(rows[i]) / benchTime(*f) : NAN;
+      rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
+    }
+  }
+};
+
+void printRows(const BenchMeta& meta, const BenchArgs& a, const std::vector<BenchRow>& rows) {
+  std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames\n", meta.device.c_str(), meta.lpThreads.c_str(),
+              a.warmup, a.frames);
+  std::printf("%-41s %-6s %-7s %-9s %8s %8s %8s %8s %6s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height",
+              "size", "gpu_ms", "wall_ms", "aov_ms", "cpu_ms", "xflat", "xfcpu", "err_mean", "err_p95", "err_max",
+              "psnr", "ssim");
+  for (const BenchRow& r : rows)
+    std::printf("%-41s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %8.2f %6.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
+                benchLabel(r).c_str(), r.shape.c_str(), r.height.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs,
+                r.gpuMsAov, r.cpuMs, r.xFlat, r.xFlatCpu, r.normalError.mean, r.normalError.p95, r.normalError.max,
+                r.psnr, r.ssim);
+}
+
+int runBench(BenchArgs a) {
+  auto sweep = parseSweep(a);
+  if (!sweep) return fail(sweep.error().message);
+  Sweep& s = *sweep;
+  int failCode = kExitFailure;
+  auto ctx = openDevice(a, s, failCode);
+  if (!ctx) return fail(ctx.error().message, failCode);
   preloadImageIo();
   ShaderCompiler compiler({});
-  Renderer render{**ctx, compiler};
 
   const fs::path dir = fs::path(a.outDir).lexically_normal();
   const bool madeDir = !fs::exists(dir);
@@ -305,103 +447,14 @@ int runBench(BenchArgs a) {
     return fail(message, kExitFailure);
   };
 
-  const std::vector<Case> cases = casesOf(s);
-  const int total = int(cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size()) * a.rounds;
-
-  const ShapeKind repShape =
-      std::find(s.shapes.begin(), s.shapes.end(), ShapeKind::Sphere) != s.shapes.end() ? ShapeKind::Sphere : s.shapes[0];
-  std::vector<BenchRow> rows;
-  std::vector<BenchImage> images;
-  const auto start = Clock::now();
-  int done = 0;
+  BenchRun run{.a = a, .s = s, .render = {**ctx, compiler}, .cases = casesOf(s), .repShape = s.shapes[0]};
+  if (std::find(s.shapes.begin(), s.shapes.end(), ShapeKind::Sphere) != s.shapes.end()) run.repShape = ShapeKind::Sphere;
+  run.total = int(run.cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size()) * a.rounds;
   for (ShapeKind shape : s.shapes)
     for (HeightFunction height : s.heights)
-      for (Size size : s.sizes) {
-        ProceduralSceneDesc base;
-        base.shape = shape;
-        base.height.function = height;
-        base.aspect = float(size.w) / float(size.h);
-        // The references of this scene: the exact normal (on the base mesh and on each displaced
-        // one) and the displaced image (256 segments).
-        const std::string where = std::string(shapeName(shape)) + " " + heightFunctionName(height) + " " +
-                                  std::to_string(size.w) + "x" + std::to_string(size.h);
-        progress(done, total, "references, " + where, secondsSince(start));
-        ProceduralSceneDesc d = base;
-        d.method = BumpMethod::Exact;
-        auto exact = render(d, size, true);
-        if (!exact) return failRun("exact reference: " + exact.error().message);
-        std::map<std::pair<Displacement, int>, RenderResult> exactDisplaced;  // by geometry
-        d.displaceMesh = true;
-        if (std::find(s.methods.begin(), s.methods.end(), BumpMethod::Displaced) != s.methods.end())
-          for (Displacement disp : s.displacements)
-            for (int segments : s.segments) {
-              d.displacement = disp;
-              d.displacedSegments = segments;
-              auto r = render(d, size, true);
-              if (!r) return failRun("exact reference on the displaced geometry: " + r.error().message);
-              exactDisplaced.emplace(std::pair{disp, segments}, std::move(*r));
-            }
-        d = base;
-        d.method = BumpMethod::Displaced;
-        d.displacedSegments = 256;
-        auto displaced = render(d, size, false);
-        if (!displaced) return failRun("displaced reference: " + displaced.error().message);
-
-        const std::size_t groupStart = rows.size();
-        for (const Case& c : cases) rows.push_back(rowOf(c, shape, height, size));
-        // Every case of the scene is timed once per round, the rounds interleaved, so that a slow
-        // spell of the machine spreads over all cases instead of landing on one; each time is the
-        // median of the rounds' medians. The first round also measures the errors.
-        struct Times {
-          std::vector<double> gpu, wall, cpu, gpuAov;
-        };
-        std::vector<Times> times(cases.size());
-        for (int round = 0; round < a.rounds; ++round)
-          for (std::size_t i = 0; i < cases.size(); ++i) {
-            const Case& c = cases[i];
-            BenchRow& r = rows[groupStart + i];
-            progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
-                     secondsSince(start));
-            d = sceneOf(base, c);
-            auto timed = render(d, size, false, a.warmup, a.frames);  // no AOV: its cost is timed apart
-            if (!timed) return failRun(benchLabel(r) + ": " + timed.error().message);
-            auto withAov = render(d, size, true, a.warmup, a.frames);
-            if (!withAov) return failRun(benchLabel(r) + ": " + withAov.error().message);
-            times[i].gpu.push_back(median(timed->gpuMs));
-            times[i].wall.push_back(median(timed->wallMs));
-            times[i].cpu.push_back(median(timed->cpuMs));
-            times[i].gpuAov.push_back(median(withAov->gpuMs));
-            ++done;
-            if (round > 0) continue;
-            const RenderResult& truth =
-                c.method == BumpMethod::Displaced ? exactDisplaced.at({c.displacement, c.segments}) : *exact;
-            r.normalError = normalAngleError(withAov->normals, truth.normals);
-            r.psnr = psnrRgb8(timed->color, displaced->color);
-            r.ssim = ssimLuma8(timed->color, displaced->color);
-            // One picture per method: the representative scene, each option at its first value.
-            if (shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
-                c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
-                c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0])
-              images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, displaced->color)});
-          }
-        for (std::size_t i = 0; i < cases.size(); ++i) {
-          BenchRow& r = rows[groupStart + i];
-          r.gpuMs = median(times[i].gpu);
-          r.wallMs = median(times[i].wall);
-          r.cpuMs = median(times[i].cpu);
-          r.gpuMsAov = median(times[i].gpuAov);
-        }
-        // x flat: each time over flat's in the same scene at the same size and precision.
-        std::map<std::string, const BenchRow*> flat;
-        for (std::size_t i = groupStart; i < rows.size(); ++i)
-          if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
-        for (std::size_t i = groupStart; i < rows.size(); ++i) {
-          const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
-          rows[i].xFlat = f ? benchTime(rows[i]) / benchTime(*f) : NAN;
-          rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
-        }
-      }
-  progress(done, total, "writing the report", secondsSince(start));
+      for (Size size : s.sizes)
+        if (Status st = run.measureScene(shape, height, size); !st) return failRun(st.error().message);
+  progress(run.done, run.total, "writing the report", secondsSince(run.start));
   std::fprintf(stderr, "\n");
 
   const char* lp = std::getenv("LP_NUM_THREADS");
@@ -410,20 +463,10 @@ int runBench(BenchArgs a) {
                        .command = commandLine(a, s),
                        .warmupFrames = a.warmup,
                        .timedFrames = a.frames};
-  if (Status st = writeBenchOutputs(dir, meta, rows, images); !st) return failRun(st.error().message);
-
-  std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames\n", meta.device.c_str(), meta.lpThreads.c_str(),
-              a.warmup, a.frames);
-  std::printf("%-41s %-6s %-7s %-9s %8s %8s %8s %8s %6s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height",
-              "size", "gpu_ms", "wall_ms", "aov_ms", "cpu_ms", "xflat", "xfcpu", "err_mean", "err_p95", "err_max",
-              "psnr", "ssim");
-  for (const BenchRow& r : rows)
-    std::printf("%-41s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %8.2f %6.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
-                benchLabel(r).c_str(), r.shape.c_str(), r.height.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs,
-                r.gpuMsAov, r.cpuMs, r.xFlat, r.xFlatCpu, r.normalError.mean, r.normalError.p95, r.normalError.max,
-                r.psnr, r.ssim);
+  if (Status st = writeBenchOutputs(dir, meta, run.rows, run.images); !st) return failRun(st.error().message);
+  printRows(meta, a, run.rows);
   std::printf("wrote %s (results.csv, results.json, report.html) in %.1f s\n", fs::absolute(dir).c_str(),
-              secondsSince(start));
+              secondsSince(run.start));
   return kExitOk;
 }
 
