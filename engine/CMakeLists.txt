@@ -20,6 +20,7 @@ add_library(wrinkle_engine STATIC
   geometry/bake.cpp
   geometry/tangents.cpp
   gltf/export.cpp
+  gltf/extensions.cpp
   gltf/import.cpp
   gltf/primitive.cpp
   gltf/source.cpp
