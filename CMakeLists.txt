@@ -33,6 +33,8 @@ find_package(glm REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CLI11 CONFIG REQUIRED)
+# EXT_meshopt_compression decoder (libmeshoptimizer-dev 0.18).
+find_package(meshoptimizer CONFIG REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(tools)

@@ -22,6 +22,7 @@ add_library(wrinkle_engine STATIC
   gltf/export.cpp
   gltf/extensions.cpp
   gltf/import.cpp
+  gltf/meshopt.cpp
   gltf/primitive.cpp
   gltf/source.cpp
   render/renderer.cpp
@@ -36,7 +37,7 @@ set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
   COMPILE_DEFINITIONS "WRINKLE_SOURCE_SHADER_DIR=\"${PROJECT_SOURCE_DIR}/shaders\"")
 target_link_libraries(wrinkle_engine
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE meshoptimizer::meshoptimizer glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(wrinkle_cli STATIC
   cli/front_end.cpp

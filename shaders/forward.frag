@@ -10,7 +10,9 @@
 // WRINKLE_METHOD_SURFACE_GRADIENT; WRINKLE_METHOD_BLINN_ANALYTIC and WRINKLE_METHOD_EXACT (need UVs);
 // WRINKLE_BASE_COLOR_TEXTURE (needs UVs),
 // WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV; WRINKLE_NORMAL_MAP_RG (two-channel map, z rebuilt),
-// WRINKLE_SAMPLE_LEVEL0 (the bump texture read at LOD 0), WRINKLE_FP16 (precision.glsl).
+// WRINKLE_SAMPLE_LEVEL0 (the bump texture read at LOD 0), WRINKLE_FP16 (precision.glsl),
+// WRINKLE_UV_TRANSFORM (textures placed by KHR_texture_transform; the normal map's frame turns
+// and mirrors with its texture: scene/uv_transform.h).
 #include "wrinkle_shared.h"
 #include "precision.glsl"
 #include "lighting.glsl"
@@ -38,16 +40,32 @@ layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_FRAME, std140) uniform
 #else
 #define sampleBump(s, uv) texture(s, uv)
 #endif
+// A texture's coordinates from the mesh's UV set (rows of its affine map, FrameUniforms).
+#ifdef WRINKLE_UV_TRANSFORM
+vec2 placeUv(vec4 row0, vec4 row1, vec2 uv) {
+  vec3 h = vec3(uv, 1.0);
+  return vec2(dot(row0.xyz, h), dot(row1.xyz, h));
+}
+#else
+#define placeUv(row0, row1, uv) (uv)
+#endif
 #ifdef WRINKLE_NORMAL_MAP
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_NORMAL_MAP) uniform sampler2D normalMap;
-// The tangent-space normal at uv; false where the texel holds no direction.
+// The tangent-space normal at the mesh's uv, in the mesh's tangent frame; false where the texel
+// holds no direction. With a texture transform the texel's direction is turned and mirrored into
+// the mesh frame (frame.normalFrame), so the relief turns with its texture.
 bool normalMapAt(vec2 uv, out real3 n) {
+  vec2 texUv = placeUv(frame.normalUv0, frame.normalUv1, uv);
 #ifdef WRINKLE_NORMAL_MAP_RG
-  n = decodeTangentNormalRg(sampleBump(normalMap, uv).rg, frame.options.y);
-  return true;
+  n = decodeTangentNormalRg(sampleBump(normalMap, texUv).rg, frame.options.y);
+  bool ok = true;
 #else
-  return decodeTangentNormal(sampleBump(normalMap, uv).rgb, frame.options.y, n);
+  bool ok = decodeTangentNormal(sampleBump(normalMap, texUv).rgb, frame.options.y, n);
 #endif
+#ifdef WRINKLE_UV_TRANSFORM
+  n.xy = real2x2(mat2(frame.normalFrame.xy, frame.normalFrame.zw)) * n.xy;
+#endif
+  return ok;
 }
 #endif
 #ifdef WRINKLE_HEIGHT_MAP
@@ -127,7 +145,8 @@ void main() {
 
   vec3 baseColor = frame.baseColor.rgb;
 #ifdef WRINKLE_BASE_COLOR_TEXTURE
-  baseColor *= texture(baseColorMap, vUv).rgb;  // sRGB view: sampled in linear light
+  // sRGB view: sampled in linear light.
+  baseColor *= texture(baseColorMap, placeUv(frame.baseColorUv0, frame.baseColorUv1, vUv)).rgb;
 #endif
 
   vec3 L = frame.lightPositionView.w > 0.5 ? normalize(frame.lightPositionView.xyz - vPositionView)

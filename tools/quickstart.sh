@@ -17,10 +17,12 @@ case "$mode" in
     LP_NUM_THREADS=${LP_NUM_THREADS:-2} build/bin/wrinkle render --size 1024x1024 --out build/wrinkle.png
     ;;
   test)
-    # Independent test oracles from npm (the reference MikkTSpace, Khronos' glTF validator),
+    # Independent test oracles from npm (the reference MikkTSpace, Khronos' glTF validator) and
+    # gltfpack (a real pipeline whose outputs the glTF tests load),
     # pinned by their lock files.
     npm ci --prefix tests/oracle --no-audit --no-fund
     npm ci --prefix tests/validator --no-audit --no-fund
+    npm ci --prefix tests/gltfpack --no-audit --no-fund
     ctest --test-dir build --output-on-failure --timeout 900
     ;;
 esac

@@ -14,8 +14,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "gltf/internal.h"
 #include "geometry/tangents.h"
+#include "gltf/internal.h"
 
 namespace wrinkle {
 namespace {
@@ -66,6 +66,31 @@ SamplerDesc samplerDesc(const tinygltf::Sampler& s, bool* mipmaps) {
   return d;
 }
 
+// A textureInfo's KHR_texture_transform (its JSON types checked by source.cpp), with its texCoord
+// override applied to `texCoord`; `path` names the textureInfo.
+Result<UvTransform> textureTransform(const Source& s, const tinygltf::ExtensionMap& extensions,
+                                     const std::string& path, int& texCoord) {
+  UvTransform t;
+  auto it = extensions.find("KHR_texture_transform");
+  if (it == extensions.end() || !it->second.IsObject()) return t;
+  const tinygltf::Value& v = it->second;
+  auto pair = [](const tinygltf::Value& a, glm::vec2& out) {
+    if (a.IsArray() && a.ArrayLen() == 2) {
+      out = {float(a.Get(0).GetNumberAsDouble()), float(a.Get(1).GetNumberAsDouble())};
+    }
+  };
+  if (v.Has("offset")) pair(v.Get("offset"), t.offset);
+  if (v.Has("scale")) pair(v.Get("scale"), t.scale);
+  if (v.Has("rotation")) t.rotation = float(v.Get("rotation").GetNumberAsDouble());
+  if (v.Has("texCoord")) texCoord = v.Get("texCoord").GetNumberAsInt();
+  for (float x : {t.offset.x, t.offset.y, t.scale.x, t.scale.y, t.rotation}) {
+    if (!std::isfinite(x)) {
+      return fail(s, path + ".extensions.KHR_texture_transform", "a value is not finite");
+    }
+  }
+  return t;
+}
+
 // Builds the Scene; caches decoded images and converted materials by index.
 class SceneBuilder {
  public:
@@ -106,6 +131,15 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
   const std::string p = "images[" + std::to_string(index) + "]";
   const std::string by = " (used by " + usedBy + ")";
   const auto& bytes = s_.embeddedImages[std::size_t(index)];
+  const bool ktx2 =
+      image.mimeType == "image/ktx2" ||
+      (image.uri.size() > 5 && image.uri.compare(image.uri.size() - 5, 5, ".ktx2") == 0);
+  if (ktx2) {
+    return fail(s_, p,
+                "is a KTX2 image (KHR_texture_basisu), which wrinkle cannot decode: Debian 12 "
+                "packages no KTX2 / Basis Universal decoder" +
+                    by);
+  }
   Result<ImageData> decoded = Error{};
   if (!bytes.empty()) {
     decoded = readImageFromMemory(bytes, s_.name + ": " + p);
@@ -137,6 +171,12 @@ Result<SceneBuilder::Texture> SceneBuilder::texture(int index, const std::string
   }
   const tinygltf::Texture& t = textures[std::size_t(index)];
   const std::string p = "textures[" + std::to_string(index) + "]";
+  if (t.source < 0 && t.extensions.count("KHR_texture_basisu")) {
+    return fail(s_, p,
+                "has only a KHR_texture_basisu (KTX2) source, which wrinkle cannot decode: Debian "
+                "12 packages no KTX2 / Basis Universal decoder (used by " +
+                    usedBy + ")");
+  }
   if (t.source < 0 || std::size_t(t.source) >= s_.model.images.size()) {
     return fail(s_, p + ".source",
                 "image " + std::to_string(t.source) + " does not exist (the file has " +
@@ -217,6 +257,10 @@ Result<SceneBuilder::MaterialInfo> SceneBuilder::material(int index) {
     mat.baseColorTexture = t->image;
     mat.baseColorSampler = t->sampler;
     info.baseUv = base.texCoord;
+    Result<UvTransform> placed = textureTransform(
+        s_, base.extensions, p + ".pbrMetallicRoughness.baseColorTexture", info.baseUv);
+    if (!placed) return placed.error();
+    mat.baseColorUv = *placed;
   }
   const auto& normal = m.normalTexture;
   if (normal.index >= 0) {
@@ -230,6 +274,10 @@ Result<SceneBuilder::MaterialInfo> SceneBuilder::material(int index) {
     mat.normalMapFormat =
         t->image->type == PixelType::U16 ? VK_FORMAT_R16G16B16A16_UNORM : VK_FORMAT_R8G8B8A8_UNORM;
     info.normalUv = normal.texCoord;
+    Result<UvTransform> placed =
+        textureTransform(s_, normal.extensions, p + ".normalTexture", info.normalUv);
+    if (!placed) return placed.error();
+    mat.normalUv = *placed;
     if (info.baseUv >= 0 && info.baseUv != info.normalUv) {
       s_.warnings.push_back(p + ": baseColorTexture uses TEXCOORD_" + std::to_string(info.baseUv) +
                             " but the normal map TEXCOORD_" + std::to_string(info.normalUv) +
@@ -323,6 +371,10 @@ Status SceneBuilder::addPrimitives(int nodeIndex, const glm::mat4& world, Scene&
       if (read->hadTangents) {
         ++report_.suppliedTangentPrimitives;
       } else {
+        // From the primitive's own TEXCOORD, not the texture's transformed one: the frame belongs
+        // to the UV set (as a supplied TANGENT does), and the shader turns the texel into it by
+        // the texture transform's frame (UvTransform::normalFrame). For gltfpack's dequantization
+        // (offset and positive scales) both give the same frame.
         data.tangents.clear();
         data = generateTangents(data);
         ++report_.generatedTangentPrimitives;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct Source {
   tinygltf::Model model;
   std::vector<std::vector<std::byte>> embeddedImages;  // by image index; empty: not embedded
   std::vector<std::string> warnings;
+  bool meshQuantization = false;  // KHR_mesh_quantization in extensionsUsed: its attribute types
+  // Dense copies of sparse accessors (viewAccessor); a deque, so views into them stay valid.
+  mutable std::deque<std::vector<unsigned char>> denseAccessors;
 };
 
 /// "<file>: <json path>: <what>".

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "gltf/internal.h"
 #include "core/huge_pages.h"
+#include "gltf/internal.h"
 
 namespace wrinkle {
 namespace gltf {
@@ -107,13 +107,49 @@ std::uint32_t indexValue(const AccessorView& v, std::size_t i) {
   }
 }
 
-// Which accessor formats an attribute may have (glTF 2.0 §3.7.2.1, the table of attributes).
+// The component types an attribute may have: one bit per (componentType, normalized).
+constexpr unsigned bit(int componentType, bool normalized) {
+  return 1u << unsigned(2 * (componentType - TINYGLTF_COMPONENT_TYPE_BYTE) + (normalized ? 1 : 0));
+}
+constexpr unsigned kFloat = bit(TINYGLTF_COMPONENT_TYPE_FLOAT, false);
+constexpr unsigned kSignedNormalized =
+    bit(TINYGLTF_COMPONENT_TYPE_BYTE, true) | bit(TINYGLTF_COMPONENT_TYPE_SHORT, true);
+constexpr unsigned kUnsignedNormalized = bit(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true) |
+                                         bit(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true);
+constexpr unsigned kAnyEightOrSixteen =
+    kSignedNormalized | kUnsignedNormalized | bit(TINYGLTF_COMPONENT_TYPE_BYTE, false) |
+    bit(TINYGLTF_COMPONENT_TYPE_SHORT, false) | bit(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, false) |
+    bit(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, false);
+
+// Which accessor formats an attribute may have: glTF 2.0 §3.7.2.1 (the table of attributes), and
+// with KHR_mesh_quantization the table of its README ("Extending Mesh Attributes").
 struct Format {
   int components;
-  bool allowFloat;
-  bool allowNormalizedU8U16;
-  const char* text;
+  unsigned core;       // bits of `bit()`
+  unsigned quantized;  // what KHR_mesh_quantization allows
 };
+constexpr Format kPosition{3, kFloat, kFloat | kAnyEightOrSixteen};
+constexpr Format kNormal{3, kFloat, kFloat | kSignedNormalized};
+constexpr Format kTangent{4, kFloat, kFloat | kSignedNormalized};
+constexpr Format kTexcoord{2, kFloat | kUnsignedNormalized, kFloat | kAnyEightOrSixteen};
+
+// "VEC3 of FLOAT, normalized BYTE or normalized SHORT" (FLOAT first, as the tables list it).
+std::string formatText(int components, unsigned allowed) {
+  std::vector<std::string> names;
+  for (int type : {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}) {
+    for (bool normalized : {false, true}) {
+      if (!(allowed & bit(type, normalized))) continue;
+      names.push_back((normalized ? "normalized " : "") + std::string(componentName(type)));
+    }
+  }
+  std::string text = std::string(typeName(components)) + " of ";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  }
+  return text;
+}
 
 Result<AccessorView> viewAttribute(const Source& s, const tinygltf::Primitive& prim,
                                    const std::string& semantic, const std::string& path,
@@ -123,15 +159,21 @@ Result<AccessorView> viewAttribute(const Source& s, const tinygltf::Primitive& p
   if (!v) return v;
   const int accessor = prim.attributes.at(semantic);
   const bool isFloat = v->componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-  const bool isNormU8U16 =
-      v->normalized && (v->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                        v->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  const unsigned allowed = s.meshQuantization ? format.quantized : format.core;
+  const bool known = v->componentType >= TINYGLTF_COMPONENT_TYPE_BYTE &&
+                     v->componentType <= TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (v->components != format.components ||
-      !((format.allowFloat && isFloat) || (format.allowNormalizedU8U16 && isNormU8U16))) {
-    return fail(s, p,
-                accessorPath(accessor) + " is " + typeName(v->components) + " of " +
-                    componentName(v->componentType) + (v->normalized ? " (normalized)" : "") +
-                    "; " + semantic + " must be " + format.text);
+      !(known && (allowed & bit(v->componentType, v->normalized)))) {
+    std::string why = accessorPath(accessor) + " is " + typeName(v->components) + " of " +
+                      componentName(v->componentType) + (v->normalized ? " (normalized)" : "") +
+                      "; " + semantic + " must be " + formatText(format.components, allowed);
+    if (!s.meshQuantization && known && v->components == format.components &&
+        (format.quantized & bit(v->componentType, v->normalized))) {
+      why += " (KHR_mesh_quantization would allow it, but the file does not use that extension)";
+    } else if (s.meshQuantization) {
+      why += " (the types KHR_mesh_quantization allows)";
+    }
+    return fail(s, p, why);
   }
   if (vertexCount != 0 && v->count != vertexCount) {
     return fail(s, p,
@@ -188,9 +230,8 @@ void readVectors(const AccessorView& v, std::vector<glm::vec<N, float>>& out) {
   }
 }
 
-}  // namespace
-
-Result<AccessorView> viewAccessor(const Source& s, int index, const std::string& usedBy) {
+// The accessor's elements as stored (glTF 2.0 §3.6.2): its bufferView, or zeros without one.
+Result<AccessorView> viewDense(const Source& s, int index, const std::string& usedBy) {
   const auto& accessors = s.model.accessors;
   if (index < 0 || std::size_t(index) >= accessors.size()) {
     return fail(s, usedBy,
@@ -200,9 +241,6 @@ Result<AccessorView> viewAccessor(const Source& s, int index, const std::string&
   const tinygltf::Accessor& a = accessors[std::size_t(index)];
   const std::string p = accessorPath(index);
   const std::string by = " (used by " + usedBy + ")";
-  if (a.sparse.isSparse) {
-    return fail(s, p + ".sparse", "sparse accessors are not supported" + by);
-  }
   AccessorView v;
   v.componentType = a.componentType;
   v.normalized = a.normalized;
@@ -258,6 +296,95 @@ Result<AccessorView> viewAccessor(const Source& s, int index, const std::string&
   return v;
 }
 
+// A bufferView range of `bytes` bytes from `byteOffset`, for the parts of a sparse accessor.
+Result<const unsigned char*> sparseRange(const Source& s, int bufferView, std::size_t byteOffset,
+                                         std::size_t bytes, const std::string& p,
+                                         const std::string& by) {
+  const auto& views = s.model.bufferViews;
+  if (bufferView < 0 || std::size_t(bufferView) >= views.size()) {
+    return fail(s, p + ".bufferView",
+                "bufferView " + std::to_string(bufferView) + " does not exist (the file has " +
+                    std::to_string(views.size()) + " bufferViews)" + by);
+  }
+  const tinygltf::BufferView& view = views[std::size_t(bufferView)];
+  const std::string vp = "bufferViews[" + std::to_string(bufferView) + "]";
+  if (view.buffer < 0 || std::size_t(view.buffer) >= s.model.buffers.size()) {
+    return fail(s, vp + ".buffer",
+                "buffer " + std::to_string(view.buffer) + " does not exist" + by);
+  }
+  const auto& data = s.model.buffers[std::size_t(view.buffer)].data;
+  if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset ||
+      byteOffset > view.byteLength || bytes > view.byteLength - byteOffset) {
+    return fail(s, p,
+                "byteOffset " + std::to_string(byteOffset) + " + " + std::to_string(bytes) +
+                    " bytes runs past the end of " + vp + by);
+  }
+  return data.data() + view.byteOffset + byteOffset;
+}
+
+// glTF 2.0 §3.6.2.3: a dense copy of the base elements with the sparse ones substituted; the
+// indices must increase strictly and stay below the accessor's count.
+Result<AccessorView> applySparse(const Source& s, int index, AccessorView v,
+                                 const std::string& usedBy) {
+  const tinygltf::Accessor& a = s.model.accessors[std::size_t(index)];
+  const std::string p = accessorPath(index) + ".sparse";
+  const std::string by = " (used by " + usedBy + ")";
+  const std::size_t count = std::size_t(std::max(a.sparse.count, 0));
+  if (count == 0 || count > v.count) {
+    return fail(s, p + ".count",
+                "count " + std::to_string(a.sparse.count) +
+                    " is not between 1 and the accessor's " + std::to_string(v.count) + by);
+  }
+  const int indexType = a.sparse.indices.componentType;
+  const std::size_t indexSize = indexType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                                : indexType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                                : indexType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                                      : 0;
+  if (indexSize == 0) {
+    return fail(s, p + ".indices.componentType",
+                std::string(componentName(indexType)) +
+                    " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT" + by);
+  }
+  Result<const unsigned char*> indices =
+      sparseRange(s, a.sparse.indices.bufferView, std::size_t(a.sparse.indices.byteOffset),
+                  count * indexSize, p + ".indices", by);
+  if (!indices) return indices.error();
+  Result<const unsigned char*> values =
+      sparseRange(s, a.sparse.values.bufferView, std::size_t(a.sparse.values.byteOffset),
+                  count * v.elementSize, p + ".values", by);
+  if (!values) return values.error();
+  std::vector<unsigned char>& dense = s.denseAccessors.emplace_back(v.count * v.elementSize);
+  for (std::size_t i = 0; v.data && i < v.count; ++i) {
+    std::memcpy(&dense[i * v.elementSize], v.data + i * v.stride, v.elementSize);
+  }
+  const AccessorView indexView{*indices, indexSize, count, indexSize, indexType, 1, false};
+  std::uint32_t previous = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t at = indexValue(indexView, k);
+    if (at >= v.count || (k > 0 && at <= previous)) {
+      return fail(
+          s, p + ".indices",
+          "element " + std::to_string(k) + " is " + std::to_string(at) +
+              (at >= v.count ? ", past the accessor's " + std::to_string(v.count) + " elements"
+                             : ", not above the one before it") +
+              by);
+    }
+    std::memcpy(&dense[at * v.elementSize], *values + k * v.elementSize, v.elementSize);
+    previous = at;
+  }
+  v.data = dense.data();
+  v.stride = v.elementSize;
+  return v;
+}
+
+}  // namespace
+
+Result<AccessorView> viewAccessor(const Source& s, int index, const std::string& usedBy) {
+  Result<AccessorView> v = viewDense(s, index, usedBy);
+  if (!v || !s.model.accessors[std::size_t(index)].sparse.isSparse) return v;
+  return applySparse(s, index, *v, usedBy);
+}
+
 Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex, int uvSet,
                                     bool readTangents) {
   const tinygltf::Primitive& prim =
@@ -274,15 +401,13 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
   if (!prim.attributes.count("POSITION")) return fail(s, path + ".attributes", "no POSITION");
   PrimitiveRead out;
   MeshData& mesh = out.mesh;
-  Result<AccessorView> pos =
-      viewAttribute(s, prim, "POSITION", path, {3, true, false, "VEC3 of FLOAT"}, 0);
+  Result<AccessorView> pos = viewAttribute(s, prim, "POSITION", path, kPosition, 0);
   if (!pos) return pos.error();
   const std::size_t n = pos->count;
   readVectors(*pos, mesh.positions);
   out.hadNormals = prim.attributes.count("NORMAL") != 0;
   if (out.hadNormals) {
-    Result<AccessorView> nor =
-        viewAttribute(s, prim, "NORMAL", path, {3, true, false, "VEC3 of FLOAT"}, n);
+    Result<AccessorView> nor = viewAttribute(s, prim, "NORMAL", path, kNormal, n);
     if (!nor) return nor.error();
     readVectors(*nor, mesh.normals);
     for (glm::vec3& normal : mesh.normals) {
@@ -292,16 +417,13 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
   }
   const std::string uvName = "TEXCOORD_" + std::to_string(uvSet);
   if (uvSet >= 0 && prim.attributes.count(uvName)) {
-    Result<AccessorView> uv =
-        viewAttribute(s, prim, uvName, path,
-                      {2, true, true, "VEC2 of FLOAT or normalized UNSIGNED_BYTE/SHORT"}, n);
+    Result<AccessorView> uv = viewAttribute(s, prim, uvName, path, kTexcoord, n);
     if (!uv) return uv.error();
     readVectors(*uv, mesh.uvs);
   }
   out.hadTangents = readTangents && out.hadNormals && prim.attributes.count("TANGENT");
   if (out.hadTangents) {
-    Result<AccessorView> tan =
-        viewAttribute(s, prim, "TANGENT", path, {4, true, false, "VEC4 of FLOAT"}, n);
+    Result<AccessorView> tan = viewAttribute(s, prim, "TANGENT", path, kTangent, n);
     if (!tan) return tan.error();
     mesh.tangents.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -328,7 +450,8 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
     }
     reserveHuge(raw, idx->count);
     raw.resize(idx->count);
-    if (idx->data && idx->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && idx->stride == 4) {
+    if (idx->data && idx->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
+        idx->stride == 4) {
       std::memcpy(raw.data(), idx->data, 4 * idx->count);
     } else {
       for (std::size_t i = 0; i < idx->count; ++i) raw[i] = indexValue(*idx, i);

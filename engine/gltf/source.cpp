@@ -24,6 +24,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/huge_pages.h"
+#include "gltf/extensions.h"
+#include "gltf/meshopt.h"
 
 namespace wrinkle {
 namespace gltf {
@@ -52,6 +54,9 @@ class JsonCheck {
 
   void fail(const std::string& path, const std::string& what) {
     if (error_.empty()) error_ = path + ": " + what;
+  }
+  void failWith(const std::string& message) {
+    if (error_.empty()) error_ = message;
   }
   // Returns the member or nullptr; a missing required member is an error.
   const Json* member(const Json& o, const char* key, const std::string& path, bool required) {
@@ -131,6 +136,16 @@ class JsonCheck {
       index(*t, "index", p, true);
       index(*t, "texCoord", p);
       number(*t, "scale", p);
+      if (const Json* exts = object(*t, "extensions", p)) {
+        const std::string ep = p + ".extensions";
+        if (const Json* tt = object(*exts, "KHR_texture_transform", ep)) {
+          const std::string tp = ep + ".KHR_texture_transform";
+          numbers(*tt, "offset", tp, 2);
+          number(*tt, "rotation", tp);
+          numbers(*tt, "scale", tp, 2);
+          index(*tt, "texCoord", tp);
+        }
+      }
     }
   }
 
@@ -177,7 +192,19 @@ void checkTypes(JsonCheck& c, const Json& root) {
     c.string(o, "type", p, true);
     c.numbers(o, "min", p);
     c.numbers(o, "max", p);
-    c.object(o, "sparse", p);
+    if (const Json* sparse = c.object(o, "sparse", p)) {
+      const std::string sp = p + ".sparse";
+      c.index(*sparse, "count", sp, true);
+      if (const Json* indices = c.object(*sparse, "indices", sp, true)) {
+        c.index(*indices, "bufferView", sp + ".indices", true);
+        c.index(*indices, "byteOffset", sp + ".indices");
+        c.index(*indices, "componentType", sp + ".indices", true);
+      }
+      if (const Json* values = c.object(*sparse, "values", sp, true)) {
+        c.index(*values, "bufferView", sp + ".values", true);
+        c.index(*values, "byteOffset", sp + ".values");
+      }
+    }
   });
   forEach(c, root, "meshes", [&](const Json& o, const std::string& p) {
     const Json* prims = c.array(
@@ -308,7 +335,8 @@ std::optional<std::uint64_t> dataUriSize(const std::string& uri) {
 
 // Buffers against the data they claim (before tinygltf allocates or reads them) and bufferViews
 // against their buffers.
-void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb* glb) {
+void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb* glb,
+                  const std::vector<bool>& placeholders) {
   std::vector<std::uint64_t> lengths;
   if (auto it = root.find("buffers"); it != root.end()) {
     for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
@@ -322,6 +350,8 @@ void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb
                                       std::to_string(kMaxBufferBytes >> 20) + " MiB");
         return;
       }
+      // An EXT_meshopt_compression fallback: filled by decoding, its own data never read.
+      if (placeholders[i]) continue;
       std::uint64_t available = 0;
       std::string what;
       auto uriIt = buffer.find("uri");
@@ -454,21 +484,69 @@ void checkReferences(JsonCheck& c, const Json& root) {
   if (auto it = root.find("scene"); it != root.end()) ref(*it, "scene", "scenes", "scene");
 }
 
-// wrinkle supports no extension: a required one cannot be rendered right, a used one is ignored.
+// Required extensions must be ones wrinkle implements (gltf/extensions.h); each used one that it
+// does not implement is ignored with one warning line.
 void checkExtensions(JsonCheck& c, const Json& root, std::vector<std::string>& warnings) {
   if (auto it = root.find("extensionsRequired"); it != root.end()) {
-    for (std::size_t i = 0; i < it->size(); ++i) {
+    for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
+      const std::string name = (*it)[i].get<std::string>();
+      const ExtensionInfo* info = findExtension(name);
+      if (info && info->support == ExtensionSupport::Supported) continue;
       c.fail("extensionsRequired[" + std::to_string(i) + "]",
-             "extension '" + (*it)[i].get<std::string>() +
-                 "' is required but wrinkle supports no glTF extensions");
+             "extension '" + name + "' is required but wrinkle does not implement it" +
+                 (info ? " (" + std::string(info->note) + ")" : ""));
     }
   }
   if (auto it = root.find("extensionsUsed"); it != root.end()) {
     for (const Json& e : *it) {
-      warnings.push_back("extensionsUsed: '" + e.get<std::string>() +
-                         "' is not supported and is ignored");
+      const std::string name = e.get<std::string>();
+      const ExtensionInfo* info = findExtension(name);
+      if (info && info->support == ExtensionSupport::Supported) continue;
+      warnings.push_back("extensionsUsed: '" + name + "' is ignored: " +
+                         (info ? std::string(info->note) : "wrinkle does not implement it"));
     }
   }
+}
+
+// The JSON tinygltf parses: the file's own, except that meshopt placeholder buffers become 4-byte
+// data URIs (tinygltf refuses a buffer without uri, and must not load a fallback); they get
+// their byteLength back, as zeros, when the file is parsed.
+Json withoutPlaceholders(Json root, const std::vector<bool>& placeholders) {
+  for (std::size_t i = 0; i < placeholders.size(); ++i) {
+    if (!placeholders[i]) continue;
+    Json& b = root["buffers"][i];
+    b.erase("extensions");
+    b["uri"] = "data:application/octet-stream;base64,AAAAAA==";
+    b["byteLength"] = 4;
+  }
+  return root;
+}
+
+// A GLB container of `json` and `bin` (glTF 2.0 section 4.4).
+std::vector<std::byte> makeGlb(const std::string& json, std::span<const std::byte> bin,
+                               bool hasBin) {
+  auto put32 = [](std::vector<std::byte>& out, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) out.push_back(std::byte((v >> (8 * k)) & 0xff));
+  };
+  const std::size_t jsonLength = (json.size() + 3) & ~std::size_t{3};
+  const std::size_t binLength = (bin.size() + 3) & ~std::size_t{3};
+  const std::size_t total = 12 + 8 + jsonLength + (hasBin ? 8 + binLength : 0);
+  std::vector<std::byte> out;
+  out.reserve(total);
+  put32(out, 0x46546C67u);
+  put32(out, 2);
+  put32(out, std::uint32_t(total));
+  put32(out, std::uint32_t(jsonLength));
+  put32(out, 0x4E4F534Au);
+  for (char ch : json) out.push_back(std::byte(ch));
+  out.resize(20 + jsonLength, std::byte{' '});
+  if (hasBin) {
+    put32(out, std::uint32_t(binLength));
+    put32(out, 0x004E4942u);
+    out.insert(out.end(), bin.begin(), bin.end());
+    out.resize(total, std::byte{0});
+  }
+  return out;
 }
 
 // tinygltf's own messages end in newlines and name no file; one line, prefixed.
@@ -581,8 +659,26 @@ Result<Source> loadSource(const fs::path& path) {
   checkTypes(check, root);
   if (!check.failed()) checkExtensions(check, root, source.warnings);
   if (!check.failed()) checkReferences(check, root);
-  if (!check.failed()) checkBuffers(check, root, source.dir, binary ? &glb : nullptr);
+  const std::vector<bool> placeholders =
+      check.failed() ? std::vector<bool>{} : meshoptPlaceholders(root, binary);
+  if (!check.failed()) {
+    checkBuffers(check, root, source.dir, binary ? &glb : nullptr, placeholders);
+  }
+  if (!check.failed()) {
+    if (std::string error = checkMeshopt(root, placeholders); !error.empty()) check.failWith(error);
+  }
   if (check.failed()) return Error{source.name + ": " + check.error()};
+  const bool rewrite =
+      std::find(placeholders.begin(), placeholders.end(), true) != placeholders.end();
+  if (rewrite) {
+    const std::string json = withoutPlaceholders(root, placeholders).dump();
+    if (binary) {
+      bytes = makeGlb(json, glb.bin ? *glb.bin : std::span<const std::byte>{}, glb.bin.has_value());
+    } else {
+      bytes.assign(reinterpret_cast<const std::byte*>(json.data()),
+                   reinterpret_cast<const std::byte*>(json.data() + json.size()));
+    }
+  }
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keepImageBytes, &source.embeddedImages);
@@ -599,7 +695,22 @@ Result<Source> loadSource(const fs::path& path) {
                                                    static_cast<unsigned int>(bytes.size()), base);
   if (!warn.empty()) source.warnings.push_back("tinygltf: " + oneLine(warn));
   if (!ok) return Error{source.name + ": tinygltf: " + oneLine(err.empty() ? "load failed" : err)};
+  for (std::size_t i = 0; i < placeholders.size(); ++i) {
+    if (!placeholders[i]) continue;
+    auto& decoded = source.model.buffers[i].data;
+    const std::size_t length = root["buffers"][i]["byteLength"].get<std::size_t>();
+    decoded.clear();
+    reserveHuge(decoded, length);
+    decoded.resize(length);
+    source.model.buffers[i].uri.clear();
+  }
+  if (std::string error = decodeMeshopt(root, source.model); !error.empty()) {
+    return Error{source.name + ": " + error};
+  }
   source.embeddedImages.resize(source.model.images.size());
+  const auto& used = source.model.extensionsUsed;
+  source.meshQuantization =
+      std::find(used.begin(), used.end(), "KHR_mesh_quantization") != used.end();
   return source;
 }
 

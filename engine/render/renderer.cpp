@@ -14,7 +14,8 @@ namespace wrinkle {
 namespace {
 
 // The shared header's structs must have the layout GLSL gives them (std140 / std430).
-static_assert(sizeof(gpu::FrameUniforms) == 64 + 9 * 16);
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 14 * 16);
+static_assert(offsetof(gpu::FrameUniforms, normalFrame) == 64 + 13 * 16);
 static_assert(offsetof(gpu::FrameUniforms, lightPositionView) == 64);
 static_assert(offsetof(gpu::FrameUniforms, options) == 64 + 5 * 16);
 static_assert(sizeof(gpu::DrawConstants) == 128, "lavapipe's maxPushConstantsSize is 128");
@@ -74,6 +75,7 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
   if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
   if (flipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
+  if (req.uvTransform) v.fragmentDefines.push_back({"WRINKLE_UV_TRANSFORM", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
   if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
   // The key names every define and its value: variants differing only in a value (blinn-height's
@@ -329,6 +331,15 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
     if (m.heightMap)
       u.heightMap = {m.heightScale, m.heightOffset, 1.0f / float(m.heightMap->width),
                      1.0f / float(m.heightMap->height)};
+    glm::vec3 r0, r1;
+    m.baseColorUv.rows(r0, r1);
+    u.baseColorUv0 = glm::vec4(r0, 0.0f);
+    u.baseColorUv1 = glm::vec4(r1, 0.0f);
+    m.normalUv.rows(r0, r1);
+    u.normalUv0 = glm::vec4(r0, 0.0f);
+    u.normalUv1 = glm::vec4(r1, 0.0f);
+    const glm::mat2 frame = m.normalUv.normalFrame();
+    u.normalFrame = {frame[0], frame[1]};
     std::memcpy(d.uniforms.mapped(), &u, sizeof(u));
   }
 }

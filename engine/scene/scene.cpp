@@ -100,6 +100,8 @@ DrawRequirements requirementsOf(const Material& material) {
     r.uvs = true;
     r.analyticSurface = true;
   }
+  r.uvTransform = (r.normalMap && !material.normalUv.isIdentity()) ||
+                  (r.baseColorTexture && !material.baseColorUv.isIdentity());
   r.normalMapTwoChannel = r.normalMap && material.normalMapFormat == VK_FORMAT_R8G8_UNORM;
   if (r.normalMap || r.heightMap) r.bumpSampling = material.bumpSampling;
   r.fp16 = material.precision == ShadingPrecision::Fp16;

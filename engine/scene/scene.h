@@ -14,6 +14,7 @@
 #include "scene/height.h"
 #include "image/image_data.h"
 #include "scene/mesh_data.h"
+#include "scene/uv_transform.h"
 #include "gpu/texture.h"
 
 namespace wrinkle {
@@ -75,6 +76,7 @@ struct Material {
   // Base colour texture (glTF baseColorTexture, sRGB), multiplied with baseColor; none: white.
   std::shared_ptr<const ImageData> baseColorTexture;
   SamplerDesc baseColorSampler;
+  UvTransform baseColorUv;  // where the base colour texture lies on the UV set
   // glTF doubleSided: back faces are drawn, with the whole frame flipped so a back face is lit
   // as seen from its own side. Single-sided materials cull back faces.
   bool doubleSided = false;
@@ -100,6 +102,9 @@ struct Material {
   float normalScale = 1.0f;  // glTF normalTexture.scale
   SamplerDesc normalSampler;
   bool normalMipmaps = true;
+  // Where the normal map lies on the UV set; its tangent frame turns and mirrors with it
+  // (UvTransform::normalFrame).
+  UvTransform normalUv;
   // Test switch: the wrong sign for Vulkan's screen-space Y in the derivative-based methods (a
   // test shows it fails).
   bool debugFlipScreenY = false;
@@ -149,6 +154,7 @@ struct DrawRequirements {
   bool heightMap = false;
   bool normalMapTwoChannel = false;  // RG normal map: z rebuilt
   bool tessellated = false;          // Material::tessellationLevel > 0
+  bool uvTransform = false;  // a sampled texture lies on its UV set by a non-identity UvTransform
   TextureSampling bumpSampling = TextureSampling::Trilinear;  // only with a bump texture
   bool fp16 = false;
   BumpMethod method = BumpMethod::Flat;

@@ -11,6 +11,7 @@
 #define real3 f16vec3
 #define real4 f16vec4
 #define real3x3 f16mat3
+#define real2x2 f16mat2
 // The smallest squared length normalized: fp16's normal range starts at 6.1e-5, and below 1e-6
 // inversesqrt() overflows past 65504.
 const real kTinyLength2 = real(1e-6);
@@ -20,6 +21,7 @@ const real kTinyLength2 = real(1e-6);
 #define real3 vec3
 #define real4 vec4
 #define real3x3 mat3
+#define real2x2 mat2
 const real kTinyLength2 = 1e-20;
 #endif
 

@@ -34,6 +34,13 @@ struct FrameUniforms {
   vec4 height;             // analytic height: x = function (heights.glsl), y = amplitude, z = frequency
   vec4 surface;            // analytic surface: x = shape (surfaces.glsl), y, z = its parameters
   vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v
+  // Texture placement (KHR_texture_transform), as rows: u' = dot(uv0.xyz, (u, v, 1)), v' likewise
+  // with uv1; identity unless the variant defines WRINKLE_UV_TRANSFORM.
+  vec4 baseColorUv0;
+  vec4 baseColorUv1;
+  vec4 normalUv0;
+  vec4 normalUv1;
+  vec4 normalFrame;        // mat2 (columns xy, zw): texel tangent-plane normal -> mesh frame
 };
 
 // Per draw, 128 bytes: lavapipe's maxPushConstantsSize.
