@@ -24,6 +24,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_height.cpp
   image/test_image_data.cpp
   gltf/test_gltf_import.cpp
+  gltf/test_gltf_extensions.cpp
   geometry/test_tangents.cpp
   geometry/test_bake.cpp
   scene/test_scene.cpp
@@ -34,6 +35,7 @@ target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_ORACLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/oracle"
   WRINKLE_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/validator"
+  WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 
@@ -44,12 +46,15 @@ add_executable(wrinkle-gpu-tests
   render/test_normal_map.cpp
   render/test_requirements.cpp
   gltf/test_gltf_frames.cpp
+  gltf/test_texture_transform.cpp
+  gltf/test_gltfpack_renders.cpp
   render/test_bump_methods.cpp
 )
 target_include_directories(wrinkle-gpu-tests PRIVATE support)
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 # One process (one instance and device) for all GPU tests: lavapipe start-up is not free.
 add_test(NAME gpu.all COMMAND wrinkle-gpu-tests)

@@ -5,6 +5,7 @@ set -u
 # other tools of this script are not instrumented and must not).
 wrinkle_bin=$1
 wrinkle() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@"; }
+corpus=$(cd "$(dirname "$0")/../data/gltf-bad" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
@@ -44,6 +45,14 @@ expect_refused "wrong extension"       render --out a.jpg
 expect_refused "normals not exr"       render --out a.png --normals-out n.png
 expect_refused "normals missing dir"   render --out a.png --normals-out nope/n.exr
 expect_refused "missing scene"         render --scene model.gltf --out a.png
+# Every file of the bad-glTF corpus: refused, naming the file.
+for file in "$corpus"/*.gltf "$corpus"/*.glb; do
+  name=$(basename "$file")
+  expect_refused "corpus $name" render --scene "$file" --out a.png
+  if ! wrinkle render --scene "$file" --out a.png 2>&1 | grep -q "$name: "; then
+    echo "FAIL corpus $name: the message does not name the file"; failures=$((failures + 1))
+  fi
+done
 expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png

@@ -297,6 +297,10 @@ const BadCase kBadCases[] = {
     {"required_extension.gltf", "extensionsRequired[0]", "KHR_draco_mesh_compression"},
     {"not_json.gltf", "", "not valid JSON"},
     {"bad_chunk_length.glb", "GLB chunk 0", "runs past the end"},
+    {"quantized_type_not_allowed.gltf", "meshes[0].primitives[0].attributes.NORMAL",
+     "normalized BYTE or normalized SHORT"},
+    {"meshopt_does_not_decode.gltf", "bufferViews[0].extensions.EXT_meshopt_compression",
+     "does not decode"},
 };
 
 TEST(GltfImport, BadCorpusGivesErrorsWithFileAndPath) {
@@ -335,9 +339,13 @@ int validatorErrors(const fs::path& file) {
   return std::atoi(line);
 }
 
-// Files the validator accepts although wrinkle refuses them: valid glTF that wrinkle cannot draw.
+// Files the validator accepts although wrinkle refuses them: valid glTF that wrinkle cannot draw,
+// and a meshopt stream that does not decode: glTF-Validator 2.0.0-dev.3.10 does not implement
+// EXT_meshopt_compression (it reports UNSUPPORTED_EXTENSION, an info, and reads no compressed
+// data), so it cannot see that the stream is broken.
 bool validatorCallsValid(const std::string& name) {
-  return name == "lines_mode.gltf" || name == "required_extension.gltf";
+  return name == "lines_mode.gltf" || name == "required_extension.gltf" ||
+         name == "meshopt_does_not_decode.gltf";
 }
 
 TEST(GltfValidator, JudgesCorpusAndAssets) {

@@ -141,6 +141,35 @@ def main():
     with open(os.path.join(HERE, "not_json.gltf"), "w") as f:
         f.write("this is not JSON { \"asset\": \n")
 
+    # KHR_mesh_quantization is used, but NORMAL is normalized UNSIGNED_BYTE, a type its table does
+    # not allow (NORMAL: FLOAT, normalized BYTE, normalized SHORT). Normals (0, 0, 1) stored as
+    # (0, 0, 255) with the stride of 4 the extension asks for.
+    quantized = data[:36] + b"".join(struct.pack("<4B", 0, 0, 255, 0) for _ in range(3)) + data[72:]
+    doc = triangle_gltf(quantized)
+    doc["extensionsUsed"] = ["KHR_mesh_quantization"]
+    doc["extensionsRequired"] = ["KHR_mesh_quantization"]
+    doc["accessors"][1].update({"componentType": 5121, "normalized": True})
+    doc["bufferViews"][1].update({"byteLength": 12, "byteStride": 4})
+    doc["bufferViews"][2]["byteOffset"] = 48
+    doc["bufferViews"][3]["byteOffset"] = 72
+    write_json("quantized_type_not_allowed.gltf", doc)
+
+    # EXT_meshopt_compression: POSITION's bufferView lives in a fallback buffer (no data of its
+    # own) and its compressed stream in buffer 0 is 40 bytes that are not an ATTRIBUTES stream (the
+    # header byte must be 0xa0).
+    junk = bytes(range(40))
+    doc = triangle_gltf(data + junk)
+    doc["extensionsUsed"] = ["EXT_meshopt_compression"]
+    doc["extensionsRequired"] = ["EXT_meshopt_compression"]
+    doc["buffers"].append({"byteLength": 36,
+                           "extensions": {"EXT_meshopt_compression": {"fallback": True}}})
+    doc["bufferViews"][0] = {
+        "buffer": 1, "byteOffset": 0, "byteLength": 36, "byteStride": 12, "target": 34962,
+        "extensions": {"EXT_meshopt_compression": {
+            "buffer": 0, "byteOffset": len(data), "byteLength": len(junk), "byteStride": 12,
+            "count": 3, "mode": "ATTRIBUTES"}}}
+    write_json("meshopt_does_not_decode.gltf", doc)
+
     # GLB whose JSON chunk claims 1000 bytes more than the file holds.
     doc = triangle_gltf(data)
     del doc["buffers"][0]["uri"]
