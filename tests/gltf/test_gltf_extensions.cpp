@@ -565,7 +565,9 @@ TEST(GltfMeshopt, GltfpackCompressedFilesDecodeToTheUncompressedOnes) {
     SCOPED_TRACE(model);
     TempDir dir;
     Result<Scene> plain = loadGltf(gltfpack(model, "", dir, "plain.gltf"));
-    Result<Scene> packed = loadGltf(gltfpack(model, "-cc", dir, "packed.gltf"));
+    // OrientationTest (no images) packed as a .glb: its fallback buffer is buffer 1 there.
+    const std::string out = std::string(model) == "OrientationTest" ? "packed.glb" : "packed.gltf";
+    Result<Scene> packed = loadGltf(gltfpack(model, "-cc", dir, out));
     ASSERT_TRUE(plain.ok()) << plain.error().message;
     ASSERT_TRUE(packed.ok()) << packed.error().message;
     ASSERT_EQ(plain->objects.size(), packed->objects.size());

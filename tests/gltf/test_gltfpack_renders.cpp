@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 const fs::path kAssets = fs::path(WRINKLE_ASSETS_DIR) / "gltf";
 const fs::path kGltfpack = fs::path(WRINKLE_GLTFPACK_DIR) / "node_modules" / "gltfpack" / "cli.js";
-constexpr int kSize = 512;
+constexpr int kSize = 384;
 
 struct Model {
   const char* name;
