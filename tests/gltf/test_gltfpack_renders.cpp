@@ -1,9 +1,11 @@
 // Files from a real pipeline: gltfpack 1.3 (npm, pinned by tests/gltfpack/package-lock.json) run
 // here on the shared Khronos models, in its default mode (KHR_mesh_quantization with the UV
 // dequantization in KHR_texture_transform and the position dequantization in the node) and with
-// -cc (EXT_meshopt_compression on top). Each must render, and its eye-space normals (the normal
-// AOV) must stay within 0.5 degrees mean of the original file's render from the same camera
-// (issue 10; three.js keeps 0.22 degrees on this quantization).
+// -cc (EXT_meshopt_compression on top), also over float attributes (-vpf -vtf -vnf). Each must
+// render, and its eye-space normals (the normal AOV) must stay within 0.5 degrees mean of the
+// original file's render from the same camera (issue 10; three.js keeps 0.22 degrees on this
+// quantization).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,10 +98,12 @@ TEST_F(GltfpackRenders, QuantizedAndMeshoptCopiesMatchTheOriginalsNormals) {
     TempDir dir;
     const fs::path out = keep ? fs::path(keep) : dir.path();
     if (keep) (void)writeImage(out / (std::string(model.name) + ".png"), reference->color);
-    for (const char* mode : {"", "-cc"}) {
+    // The default, meshopt, and meshopt over float attributes (its EXPONENTIAL filter).
+    for (const char* mode : {"", "-cc", "-cc -vpf -vtf -vnf"}) {
       SCOPED_TRACE(std::string(model.name) + " " + mode);
-      const fs::path packed =
-          out / (std::string(model.name) + (*mode ? mode : "-default") + ".gltf");
+      std::string tag = *mode ? mode : "-default";
+      std::replace(tag.begin(), tag.end(), ' ', '_');
+      const fs::path packed = out / (std::string(model.name) + tag + ".gltf");
       const std::string command = "node '" + kGltfpack.string() + "' -i '" + original.string() +
                                   "' -o '" + packed.string() + "' " + mode + " >/dev/null 2>&1";
       ASSERT_EQ(std::system(command.c_str()), 0) << command;
