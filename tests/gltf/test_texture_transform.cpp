@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -202,6 +203,46 @@ TEST_F(TextureTransformFrame, APatternThatMapsOntoItselfUnderAQuarterTurnRenders
   EXPECT_LT(c.maxDegrees, 0.05);
   EXPECT_LE(maxCode, 1);
   EXPECT_GT(naive.meanDegrees, 5.0);  // the comparison can fail
+}
+
+// The base colour texture is placed by its own transform: a 2x2 texture (red, green / blue, white)
+// sampled nearest, scaled by a half about the top-right texel's corner, shows only that texel
+// (green); turned a quarter about the texture's centre, the plane's top-left quadrant shows the
+// texel the turn brings there.
+TEST_F(TextureTransformFrame, BaseColourTextureIsPlacedByItsTransform) {
+  ImageData colours = ImageData::make(2, 2, 4, PixelType::U8);
+  const std::uint8_t texels[16] = {255, 0, 0,   255, 0,   255, 0,   255,
+                                   0,   0, 255, 255, 255, 255, 255, 255};
+  std::memcpy(colours.data<std::uint8_t>(), texels, sizeof texels);
+  auto centreColour = [&](const UvTransform& t, int px, int py) {
+    Scene scene =
+        planeScene(constantNormalMap(2, 2, {32768, 32768, 65535}, NormalMapFormat::Rgb16), {});
+    Material& m = scene.objects[0].material;
+    m.method = BumpMethod::Flat;
+    m.normalMap.reset();
+    m.baseColor = glm::vec3(1.0f);
+    m.ka = 1.0f, m.kd = 0.0f, m.ks = 0.0f;  // ambient only: the texture's colour as it is
+    m.baseColorTexture = std::make_shared<ImageData>(colours);
+    m.baseColorSampler = {.magFilter = VK_FILTER_NEAREST,
+                          .minFilter = VK_FILTER_NEAREST,
+                          .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST};
+    m.baseColorUv = t;
+    const RenderResult r = render(scene);
+    return pixelRgb(r.color, px, py);
+  };
+  auto dominant = [](glm::vec3 c) {
+    return c.r > 128 && c.g > 128 && c.b > 128 ? 3 : c.r > c.g && c.r > c.b ? 0 : c.g > c.b ? 1 : 2;
+  };
+  // Plain: the top-left quadrant of the plane is the top-left texel (red).
+  EXPECT_EQ(dominant(centreColour({}, kSize / 4, kSize / 4)), 0);
+  // u' = 0.5 + 0.5 u, v' = 0.5 v: the whole plane on the top-right texel (green).
+  const UvTransform half{.offset = {0.5f, 0.0f}, .scale = {0.5f, 0.5f}};
+  EXPECT_EQ(dominant(centreColour(half, kSize / 4, kSize / 4)), 1);
+  EXPECT_EQ(dominant(centreColour(half, 3 * kSize / 4, 3 * kSize / 4)), 1);
+  // A quarter turn about the centre: (u, v) -> (v, 1 - u); the top-left quadrant (u, v < 0.5)
+  // reads u' < 0.5, v' > 0.5: the bottom-left texel (blue).
+  const UvTransform quarter{.offset = {0.0f, 1.0f}, .rotation = float(kPi / 2)};
+  EXPECT_EQ(dominant(centreColour(quarter, kSize / 4, kSize / 4)), 2);
 }
 
 }  // namespace
