@@ -25,6 +25,7 @@ add_executable(wrinkle-cpu-tests
   image/test_image_data.cpp
   gltf/test_gltf_import.cpp
   gltf/test_gltf_extensions.cpp
+  gltf/test_gltf_images.cpp
   geometry/test_tangents.cpp
   geometry/test_bake.cpp
   scene/test_scene.cpp

@@ -11,6 +11,7 @@ packages=(
   libcli11-dev libfmt-dev libgtest-dev
   libglfw3-dev libimgui-dev xvfb x11-apps xdotool
   chromium
+  python3  # test inputs (tests/data/*/make_*.py, tests/support/pack_glb.py) and e2e checks
 )
 
 missing=()

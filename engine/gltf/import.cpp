@@ -2,20 +2,25 @@
 // is parsed and checked by source.cpp; this file turns the checked model into plain values.
 #include "gltf/import.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "geometry/tangents.h"
 #include "gltf/internal.h"
+#include "image/image_header.h"
 
 namespace wrinkle {
 namespace {
@@ -91,6 +96,18 @@ Result<UvTransform> textureTransform(const Source& s, const tinygltf::ExtensionM
   return t;
 }
 
+// 16-bit samples rounded to the nearest 8-bit value: v / 65535 = w / 255.
+ImageData narrowTo8Bit(const ImageData& wide) {
+  ImageData narrow = ImageData::make(wide.width, wide.height, wide.channels, PixelType::U8);
+  const std::size_t samples = narrow.pixels.size();
+  const std::uint16_t* from = wide.data<std::uint16_t>();
+  std::uint8_t* to = narrow.data<std::uint8_t>();
+  for (std::size_t i = 0; i < samples; ++i) {
+    to[i] = std::uint8_t((std::uint32_t(from[i]) * 255u + 32767u) / 65535u);
+  }
+  return narrow;
+}
+
 // Builds the Scene; caches decoded images and converted materials by index.
 class SceneBuilder {
  public:
@@ -126,6 +143,31 @@ class SceneBuilder {
   std::map<int, MaterialInfo> materials_;
 };
 
+// glTF images are PNG or JPEG (glTF 2.0 §3.8.4.1; other formats come with extensions wrinkle
+// lacks): refused by their first bytes before a decoder sees them, so that a GIF or a corrupt
+// payload gets a message about the file, not one from whichever decoder OIIO would pick.
+std::optional<std::string> notPngOrJpeg(std::span<const std::byte> head) {
+  if (sniffImageFormat(head)) return std::nullopt;
+  std::string hex;
+  for (std::size_t i = 0; i < std::min<std::size_t>(head.size(), 4); ++i) {
+    static const char* digits = "0123456789abcdef";
+    const unsigned b = std::to_integer<unsigned>(head[i]);
+    hex += std::string(hex.empty() ? "" : " ") + digits[b >> 4] + digits[b & 15];
+  }
+  return "the image is neither PNG nor JPEG (" +
+         (hex.empty() ? std::string("it is empty") : "it starts with " + hex) +
+         "; glTF 2.0 images are PNG or JPEG)";
+}
+
+// The first bytes of a file, for notPngOrJpeg.
+std::vector<std::byte> fileHead(const fs::path& file) {
+  std::vector<std::byte> head(8);
+  std::ifstream in(file, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+  head.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
+  return head;
+}
+
 Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy) {
   const tinygltf::Image& image = s_.model.images[std::size_t(index)];
   const std::string p = "images[" + std::to_string(index) + "]";
@@ -142,14 +184,22 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
   }
   Result<ImageData> decoded = Error{};
   if (!bytes.empty()) {
-    decoded = readImageFromMemory(bytes, s_.name + ": " + p);
+    const std::string where = image.bufferView >= 0 ? p : p + ".uri";
+    if (auto why = notPngOrJpeg(bytes)) return fail(s_, where, *why + by);
+    decoded = readImageFromMemory(bytes, s_.name + ": " + where);
+  } else if (image.bufferView >= 0) {
+    return fail(s_, p + ".bufferView", "the image's bufferView is empty" + by);
   } else if (!image.uri.empty() && image.uri.rfind("data:", 0) == 0) {
-    return fail(s_, p + ".uri", "unsupported data URI (wrinkle reads base64 PNG and JPEG)" + by);
+    // source.cpp refuses the data URIs tinygltf would not decode; kept as a guard.
+    return fail(s_, p + ".uri", "data URI that wrinkle cannot decode" + by);
   } else if (!image.uri.empty()) {
     const fs::path file = s_.dir / gltf::uriToPath(image.uri);
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
       return fail(s_, p + ".uri", "image file '" + image.uri + "' does not exist" + by);
+    }
+    if (auto why = notPngOrJpeg(fileHead(file))) {
+      return fail(s_, p + ".uri", "'" + image.uri + "': " + *why + by);
     }
     decoded = readImage(file);
     if (!decoded) return fail(s_, p, decoded.error().message + by);
@@ -213,7 +263,12 @@ Result<SceneBuilder::Texture> SceneBuilder::texture(int index, const std::string
         }
       }
     }
-  } else if (img.channels <= 2) {
+  } else if (img.type == PixelType::U16) {
+    // The base colour is an 8-bit sRGB texture on the GPU (renderer.cpp): 16-bit colour is
+    // rounded to 8 bits here rather than refused at upload.
+    img = narrowTo8Bit(img);
+  }
+  if (!normalMap && img.channels <= 2) {
     // Grey (+ alpha) as RGB(A): the texture upload takes 3 or 4 channels.
     ImageData rgb = ImageData::make(img.width, img.height, img.channels + 2, img.type);
     const std::size_t size = pixelTypeSize(img.type);

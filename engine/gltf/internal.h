@@ -28,6 +28,7 @@ namespace wrinkle::gltf {
 struct Source {
   std::string name;           // file name as messages start with it
   std::filesystem::path dir;  // folder that relative URIs start from
+  bool binary = false;        // a GLB container
   tinygltf::Model model;
   std::vector<std::vector<std::byte>> embeddedImages;  // by image index; empty: not embedded
   std::vector<std::string> warnings;

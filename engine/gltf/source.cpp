@@ -167,6 +167,7 @@ void forEach(JsonCheck& check, const Json& root, const char* key, Each each) {
 void checkTypes(JsonCheck& c, const Json& root) {
   if (const Json* asset = c.object(root, "asset", "(root)", true)) {
     c.string(*asset, "version", "asset", true);
+    c.string(*asset, "minVersion", "asset");
   }
   c.index(root, "scene", "(root)");
   auto isString = [](const Json& e) { return e.is_string(); };
@@ -422,6 +423,57 @@ void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb
   }
 }
 
+// Why a data URI cannot be a glTF image, or "" when it can. tinygltf decodes base64 data URIs of
+// a few MIME types it knows, silently skipping characters outside the alphabet, and takes any
+// other data URI for a file name; an empty payload makes it throw. So wrinkle decides first.
+std::string dataUriImageProblem(const std::string& uri) {
+  const std::size_t comma = uri.find(',');
+  if (comma == std::string::npos) return "data URI has no ',' before its data";
+  std::string header = uri.substr(5, comma - 5);
+  const std::string base64Suffix = ";base64";
+  if (header.size() < base64Suffix.size() ||
+      header.compare(header.size() - base64Suffix.size(), base64Suffix.size(), base64Suffix) != 0) {
+    return "data URI is not base64 ('data:" + header + ",...'; wrinkle reads base64 data URIs)";
+  }
+  header.resize(header.size() - base64Suffix.size());
+  if (header != "image/png" && header != "image/jpeg" && header != "application/octet-stream") {
+    return "data URI of type '" + header + "' (glTF images are image/png or image/jpeg)";
+  }
+  const std::size_t begin = comma + 1, size = uri.size() - begin;
+  if (size == 0) return "data URI holds no data";
+  std::size_t end = uri.size();  // the data without its '=' padding (at most two)
+  while (end > begin && uri[end - 1] == '=' && uri.size() - end < 2) --end;
+  for (std::size_t i = begin; i < end; ++i) {
+    const char ch = uri[i];
+    const bool alphabet = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') ||
+                          (ch >= '0' && ch <= '9') || ch == '+' || ch == '/';
+    if (!alphabet) {
+      return "data URI is not valid base64: character " + std::to_string(i - begin) +
+             " of its data is '" + std::string(1, ch) + "'";
+    }
+  }
+  if ((end - begin) % 4 == 1 || (end < uri.size() && size % 4 != 0)) {
+    return "data URI is not valid base64: its data has " + std::to_string(size) +
+           " characters, which no base64 encoding has";
+  }
+  return "";
+}
+
+// Data URIs of images, before tinygltf decodes them (external files are checked when a material
+// uses them).
+void checkImageUris(JsonCheck& c, const Json& root) {
+  auto it = root.find("images");
+  for (std::size_t i = 0; it != root.end() && i < it->size() && !c.failed(); ++i) {
+    auto uri = (*it)[i].find("uri");
+    if (uri == (*it)[i].end()) continue;
+    const std::string text = uri->get<std::string>();
+    if (text.rfind("data:", 0) != 0) continue;
+    if (const std::string problem = dataUriImageProblem(text); !problem.empty()) {
+      c.fail("images[" + std::to_string(i) + "].uri", problem);
+    }
+  }
+}
+
 // Indices into the top-level arrays, checked before tinygltf (which refuses some of them with a
 // message that names neither the file nor the element).
 void checkReferences(JsonCheck& c, const Json& root) {
@@ -482,6 +534,47 @@ void checkReferences(JsonCheck& c, const Json& root) {
     refMember(t, "sampler", p, "samplers", "sampler");
   });
   if (auto it = root.find("scene"); it != root.end()) ref(*it, "scene", "scenes", "scene");
+}
+
+// "<major>.<minor>" (the schema's pattern ^[0-9]+\.[0-9]+$) as two numbers; nullopt otherwise.
+std::optional<std::pair<unsigned long, unsigned long>> parseVersion(const std::string& text) {
+  const std::size_t dot = text.find('.');
+  auto digits = [](const std::string& part) {
+    return !part.empty() && part.size() <= 9 &&
+           std::all_of(part.begin(), part.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  };
+  if (dot == std::string::npos || !digits(text.substr(0, dot)) || !digits(text.substr(dot + 1))) {
+    return std::nullopt;
+  }
+  return std::make_pair(std::stoul(text.substr(0, dot)), std::stoul(text.substr(dot + 1)));
+}
+
+// glTF 2.0 §3.2 (asset): a loader refuses a major version it does not know and an asset whose
+// minVersion is newer than what it implements (2.0); a newer minor version alone (2.1 without
+// minVersion) is promised to be readable as 2.0.
+void checkAssetVersion(JsonCheck& c, const Json& root) {
+  const Json& asset = root["asset"];
+  const std::string version = asset["version"].get<std::string>();
+  const auto v = parseVersion(version);
+  if (!v) {
+    c.fail("asset.version", "'" + version + "' is not a version of the form <major>.<minor>");
+    return;
+  }
+  if (v->first != 2) {
+    c.fail("asset.version", "glTF " + version + ": wrinkle reads glTF 2.0 (major version 2) only");
+    return;
+  }
+  if (auto it = asset.find("minVersion"); it != asset.end()) {
+    const std::string minVersion = it->get<std::string>();
+    const auto m = parseVersion(minVersion);
+    if (!m) {
+      c.fail("asset.minVersion",
+             "'" + minVersion + "' is not a version of the form <major>.<minor>");
+    } else if (m->first != 2 || m->second > 0) {
+      c.fail("asset.minVersion",
+             "the file needs a glTF " + minVersion + " loader; wrinkle implements glTF 2.0");
+    }
+  }
 }
 
 // Required extensions must be ones wrinkle implements (gltf/extensions.h); each used one that it
@@ -639,6 +732,7 @@ Result<Source> loadSource(const fs::path& path) {
   }
 
   const bool binary = fileSize >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  source.binary = binary;
   Glb glb;
   std::span<const std::byte> jsonBytes(bytes);
   if (binary) {
@@ -657,6 +751,7 @@ Result<Source> loadSource(const fs::path& path) {
   if (!root.is_object()) return Error{source.name + ": (root): expected a JSON object"};
   JsonCheck check;
   checkTypes(check, root);
+  if (!check.failed()) checkAssetVersion(check, root);
   if (!check.failed()) checkExtensions(check, root, source.warnings);
   if (!check.failed()) checkReferences(check, root);
   const std::vector<bool> placeholders =
@@ -667,6 +762,7 @@ Result<Source> loadSource(const fs::path& path) {
   if (!check.failed()) {
     if (std::string error = checkMeshopt(root, placeholders); !error.empty()) check.failWith(error);
   }
+  if (!check.failed()) checkImageUris(check, root);
   if (check.failed()) return Error{source.name + ": " + check.error()};
   const bool rewrite =
       std::find(placeholders.begin(), placeholders.end(), true) != placeholders.end();

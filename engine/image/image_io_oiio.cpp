@@ -77,8 +77,14 @@ __attribute__((visibility("default"))) bool wrinkle_oiio_read(const char* name, 
   std::unique_ptr<OIIO::ImageInput> in;
   if (bytes) {
     // OIIO reads from memory through an IOProxy but picks the reader by the name's extension.
+    // OIIO 2.4's open(name, &config, &proxy) drops the proxy whenever config is non-null (it
+    // then looks for a file called `name`: NOTES-debian12.md, Reading from memory); the proxy
+    // passed as the config attribute "oiio:ioproxy" (a pointer to the proxy pointer) reaches the
+    // reader together with the other options.
     OIIO::Filesystem::IOMemReader proxy(const_cast<void*>(bytes), size);
-    in = OIIO::ImageInput::open(name, &config, &proxy);
+    void* proxyPointer = &proxy;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxyPointer);
+    in = OIIO::ImageInput::open(name, &config);
     if (!in) {
       *error = "cannot decode image: " + oiioError({});
       return false;

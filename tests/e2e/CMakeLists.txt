@@ -5,5 +5,8 @@ add_test(NAME e2e.render_default
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_default.sh $<TARGET_FILE:wrinkle>)
 add_test(NAME e2e.bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.sh $<TARGET_FILE:wrinkle>)
-set_tests_properties(e2e.cli_bad_input e2e.render_default e2e.bench_quick PROPERTIES
+add_test(NAME e2e.render_embedded_glb
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_embedded_glb.sh $<TARGET_FILE:wrinkle>
+                 ${WRINKLE_ASSETS_DIR})
+set_tests_properties(e2e.cli_bad_input e2e.render_default e2e.bench_quick e2e.render_embedded_glb PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")

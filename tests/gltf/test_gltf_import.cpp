@@ -301,6 +301,10 @@ const BadCase kBadCases[] = {
      "normalized BYTE or normalized SHORT"},
     {"meshopt_does_not_decode.gltf", "bufferViews[0].extensions.EXT_meshopt_compression",
      "does not decode"},
+    {"version_3.gltf", "asset.version", "glTF 3.0"},
+    {"min_version_2_1.gltf", "asset.minVersion", "2.1"},
+    {"image_data_uri_not_base64.gltf", "images[0].uri", "not base64"},
+    {"image_not_png_or_jpeg.gltf", "images[0]", "neither PNG nor JPEG", false},
 };
 
 TEST(GltfImport, BadCorpusGivesErrorsWithFileAndPath) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -268,6 +269,72 @@ TEST_F(ImageFileTest, WriteRefusesInconsistentImages) {
   EXPECT_FALSE(
       writeImage(dir_ / "unknown.notaformat", ImageData::make(2, 2, 1, PixelType::U8)).ok());
   EXPECT_TRUE(listFolder(dir_).empty());
+}
+
+std::vector<std::byte> fileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> bytes(chars.size());
+  std::memcpy(bytes.data(), chars.data(), chars.size());
+  return bytes;
+}
+
+// Encoded bytes in memory (a glTF data URI or bufferView image) decode to the same texels as the
+// same bytes read from a file, for every kind of image glTF allows. OpenImageIO 2.4 dropped the
+// memory reader whenever read options were given (NOTES-debian12.md, Reading from memory): every
+// embedded image failed with 'Could not open file "memory.png"'.
+TEST_F(ImageFileTest, MemoryReadsMatchFileReads) {
+  struct Case {
+    const char* name;
+    ImageData image;
+  };
+  const Case cases[] = {
+      {"grey8.png",
+       pattern<std::uint8_t>(7, 5, 1, PixelType::U8, [](int i) { return std::uint8_t(i * 37); })},
+      {"rgb8.png", pattern<std::uint8_t>(7, 5, 3, PixelType::U8,
+                                         [](int i) { return std::uint8_t(i * 53 + 1); })},
+      // Colour above alpha: premultiplied on read unless the options reach the memory reader.
+      {"rgba8.png",
+       pattern<std::uint8_t>(7, 5, 4, PixelType::U8,
+                             [](int i) { return std::uint8_t(i % 4 == 3 ? 40 : 250); })},
+      {"rgb16.png", pattern<std::uint16_t>(7, 5, 3, PixelType::U16,
+                                           [](int i) { return std::uint16_t(0x0102 * i + 1); })},
+      {"rgb8.jpg",
+       pattern<std::uint8_t>(16, 8, 3, PixelType::U8, [](int i) { return std::uint8_t(i * 11); })},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path path = dir_ / c.name;
+    ASSERT_TRUE(writeImage(path, c.image).ok());
+    const Result<ImageData> fromFile = readImage(path);
+    ASSERT_TRUE(fromFile.ok()) << fromFile.error().message;
+    const std::vector<std::byte> bytes = fileBytes(path);
+    const Result<ImageData> fromMemory = readImageFromMemory(bytes, "embedded");
+    ASSERT_TRUE(fromMemory.ok()) << fromMemory.error().message;
+    expectSameImage(*fromMemory, *fromFile);
+    // Lossless formats also give back what was written (JPEG only the file's decoding).
+    if (path.extension() == ".png") expectSameImage(*fromMemory, c.image);
+  }
+}
+
+TEST_F(ImageFileTest, MemoryReadOfGarbageNamesTheImage) {
+  std::vector<std::byte> bytes(100);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::byte(i * 7919 & 0xff);
+  const Result<ImageData> read = readImageFromMemory(bytes, "scene.glb: images[3]");
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.error().message.rfind("scene.glb: images[3]: ", 0), 0u) << read.error().message;
+  // A PNG signature over a truncated file: the PNG reader's own error, still named.
+  const fs::path path = dir_ / "t.png";
+  ASSERT_TRUE(writeImage(path, pattern<std::uint8_t>(
+                                   32, 32, 3, PixelType::U8,
+                                   [](int i) { return std::uint8_t((i * 2654435761u) >> 24); }))
+                  .ok());
+  std::vector<std::byte> png = fileBytes(path);
+  png.resize(png.size() / 2);
+  const Result<ImageData> truncated = readImageFromMemory(png, "scene.glb: images[4]");
+  ASSERT_FALSE(truncated.ok());
+  EXPECT_EQ(truncated.error().message.rfind("scene.glb: images[4]: ", 0), 0u)
+      << truncated.error().message;
 }
 
 }  // namespace

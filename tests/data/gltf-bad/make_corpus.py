@@ -138,6 +138,36 @@ def main():
     doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]
     write_json("required_extension.gltf", doc)
 
+    # A future major version (glTF 2.0 section 3.2: refused, UNKNOWN_ASSET_MAJOR_VERSION).
+    doc = triangle_gltf(data)
+    doc["asset"]["version"] = "3.0"
+    write_json("version_3.gltf", doc)
+
+    # An asset that needs a glTF 2.1 loader.
+    doc = triangle_gltf(data)
+    doc["asset"]["minVersion"] = "2.1"
+    write_json("min_version_2_1.gltf", doc)
+
+    # A normal map whose data URI is percent-encoded text, not base64.
+    doc = triangle_gltf(data)
+    doc["materials"] = [{"normalTexture": {"index": 0}}]
+    doc["textures"] = [{"source": 0}]
+    doc["images"] = [{"uri": "data:image/png,%89PNG%0D%0A%1A%0A"}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    write_json("image_data_uri_not_base64.gltf", doc)
+
+    # A base colour image in a bufferView whose bytes are a GIF (mimeType honest), not PNG or JPEG.
+    gif = (b"GIF89a\x01\x00\x01\x00\x80\x00\x00\xff\xff\xff\x00\x00\x00!\xf9\x04\x01\x00"
+           b"\x00\x00\x00,\x00\x00\x00\x00\x01\x00\x01\x00\x00\x02\x02D\x01\x00;")
+    with_image = data + gif
+    doc = triangle_gltf(with_image)
+    doc["bufferViews"].append({"buffer": 0, "byteOffset": len(data), "byteLength": len(gif)})
+    doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    doc["textures"] = [{"source": 0}]
+    doc["images"] = [{"bufferView": 4, "mimeType": "image/gif"}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    write_json("image_not_png_or_jpeg.gltf", doc)
+
     with open(os.path.join(HERE, "not_json.gltf"), "w") as f:
         f.write("this is not JSON { \"asset\": \n")
 

@@ -1,0 +1,33 @@
+// What an encoded PNG or JPEG holds (size, channels, bits), read from its header without decoding
+// it and without OpenImageIO: `wrinkle info` reports the textures a render would decode, and
+// loading OIIO alone costs ~0.4 s.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+
+namespace wrinkle {
+
+enum class ImageFormat { Png, Jpeg };
+
+struct ImageHeader {
+  ImageFormat format = ImageFormat::Png;
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // 1 grey, 2 grey + alpha, 3 RGB (or YCbCr JPEG), 4 RGBA (or CMYK JPEG)
+  int bits = 8;      // per channel
+};
+
+/// The format from the first bytes: PNG (its 8-byte signature) or JPEG (FF D8 FF); nullopt for
+/// anything else.
+std::optional<ImageFormat> sniffImageFormat(std::span<const std::byte> bytes);
+
+/// The PNG IHDR chunk or the first JPEG frame header (SOFn); nullopt when the bytes are neither
+/// format or the header is cut off or malformed.
+std::optional<ImageHeader> readImageHeader(std::span<const std::byte> bytes);
+
+/// "PNG" or "JPEG".
+const char* imageFormatName(ImageFormat format);
+
+}  // namespace wrinkle
