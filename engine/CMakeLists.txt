@@ -26,6 +26,7 @@ add_library(wrinkle_engine STATIC
   gltf/meshopt.cpp
   gltf/primitive.cpp
   gltf/source.cpp
+  gltf/summary.cpp
   render/renderer.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)

@@ -8,5 +8,8 @@ add_test(NAME e2e.bench_quick
 add_test(NAME e2e.render_embedded_glb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_embedded_glb.sh $<TARGET_FILE:wrinkle>
                  ${WRINKLE_ASSETS_DIR})
-set_tests_properties(e2e.cli_bad_input e2e.render_default e2e.bench_quick e2e.render_embedded_glb PROPERTIES
+add_test(NAME e2e.info_gltf
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/info_gltf.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
+set_tests_properties(e2e.cli_bad_input e2e.render_default e2e.bench_quick e2e.render_embedded_glb
+                     e2e.info_gltf PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")

@@ -21,5 +21,6 @@ Command addRenderCommand(CLI::App& app);
 Command addTangentsCommand(CLI::App& app);
 Command addBakeCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addInfoCommand(CLI::App& app);
 
 }  // namespace wrinkle::cli
