@@ -42,6 +42,23 @@ assert glb["meshes"] == ntt["meshes"]
 print("ok   known values of NormalTangentTest and NormalTangentMirrorTest")
 EOF
 
+# Extensions: the loader's table (gltf/extensions.h) says what wrinkle does with each.
+python3 - "$data/gltf-images/datauri.gltf" "$work/extensions.gltf" <<'EOF'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["extensionsUsed"] = ["KHR_materials_emissive_strength", "EXT_made_up_by_a_test"]
+json.dump(doc, open(sys.argv[2], "w"))
+EOF
+wrinkle info --json "$work/extensions.gltf" > "$work/extensions.json"
+python3 - "$work/extensions.json" <<'EOF'
+import json, sys
+e = {x["name"]: x for x in json.load(open(sys.argv[1]))["extensions"]}
+assert e["KHR_materials_emissive_strength"]["support"] == "ignored", e
+assert e["EXT_made_up_by_a_test"]["support"] == "unknown", e
+assert not any(x["required"] for x in e.values()), e
+print("ok   extensions reported from the loader's table")
+EOF
+
 # Plain text: one line per primitive with its counts.
 wrinkle info "$assets/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf" | tee "$work/text.txt"
 grep -q "primitives\[0\]: triangles, 3983 vertices, 23322 indices, 7774 triangles, material 0, tangents generated" "$work/text.txt"
