@@ -162,7 +162,8 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
   return o;
 }
 
-Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnings) {
+Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnings,
+                         GltfLoadReport* gltfReport) {
   Result<Scene> scene = Error{};
   if (o.gltfPath.empty()) {
     scene = makeProceduralScene(o.procedural);
@@ -170,6 +171,7 @@ Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnin
     GltfLoadReport report;
     scene = loadGltf(o.gltfPath, {.aspect = o.procedural.aspect}, &report);
     if (warnings) warnings->insert(warnings->end(), report.warnings.begin(), report.warnings.end());
+    if (gltfReport) *gltfReport = report;
   }
   if (!scene) return scene;
   const BumpMethod method = o.procedural.method;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "gpu/context.h"
 #include "scene/procedural_scene.h"
+#include "gltf/import.h"
 #include "scene/scene.h"
 
 namespace CLI {
@@ -89,8 +90,10 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& values);
 
 /// The scene the options describe: the procedural one, or the glTF file (its warnings are added to
 /// `warnings`) with --method and the material options applied to its materials; light and camera are
-/// the options' where they name one (sceneCamera, sceneLight).
-Result<Scene> buildScene(const SceneOptions& options, std::vector<std::string>* warnings = nullptr);
+/// the options' where they name one (sceneCamera, sceneLight). With `gltfReport`, a glTF load's
+/// report (tangents, image decode times) is copied there.
+Result<Scene> buildScene(const SceneOptions& options, std::vector<std::string>* warnings = nullptr,
+                         GltfLoadReport* gltfReport = nullptr);
 
 /// The camera the options ask for at this aspect, or `fallback` when they name none.
 Camera sceneCamera(const SceneOptions& options, float aspect, const Camera& fallback);

@@ -3,6 +3,8 @@
 #include "gltf/import.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -12,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -28,6 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 using gltf::fail;
 using gltf::Source;
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // Sampler enums (glTF 2.0 §5.26, the WebGL values) -> Vulkan. No sampler: repeat, linear,
 // mipmapped (the spec leaves filtering to the implementation).
@@ -130,6 +137,8 @@ class SceneBuilder {
 
   Result<Texture> texture(int index, const std::string& usedBy, bool normalMap);
   Result<ImageData> decodeImage(int index, const std::string& usedBy);
+  Result<ImageData> readImageData(int index) const;
+  void prefetchImages(const std::vector<int>& roots);
   Result<MaterialInfo> material(int index);
   Status addPrimitives(int nodeIndex, const glm::mat4& world, Scene& scene);
   Result<glm::mat4> localMatrix(int nodeIndex);
@@ -141,6 +150,7 @@ class SceneBuilder {
   GltfLoadReport& report_;
   std::map<std::pair<int, bool>, Texture> textures_;
   std::map<int, MaterialInfo> materials_;
+  std::map<int, Result<ImageData>> prefetched_;  // by image index, from prefetchImages
 };
 
 // glTF images are PNG or JPEG (glTF 2.0 §3.8.4.1; other formats come with extensions wrinkle
@@ -168,10 +178,11 @@ std::vector<std::byte> fileHead(const fs::path& file) {
   return head;
 }
 
-Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy) {
+// The image's pixels; errors name the image, decodeImage adds who uses it. Reads the Source only,
+// so that prefetchImages may run it on several threads.
+Result<ImageData> SceneBuilder::readImageData(int index) const {
   const tinygltf::Image& image = s_.model.images[std::size_t(index)];
   const std::string p = "images[" + std::to_string(index) + "]";
-  const std::string by = " (used by " + usedBy + ")";
   const auto& bytes = s_.embeddedImages[std::size_t(index)];
   const bool ktx2 =
       image.mimeType == "image/ktx2" ||
@@ -185,29 +196,103 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
   Result<ImageData> decoded = Error{};
   if (!bytes.empty()) {
     const std::string where = image.bufferView >= 0 ? p : p + ".uri";
-    if (auto why = notPngOrJpeg(bytes)) return fail(s_, where, *why + by);
+    if (auto why = notPngOrJpeg(bytes)) return fail(s_, where, *why);
     decoded = readImageFromMemory(bytes, s_.name + ": " + where);
   } else if (image.bufferView >= 0) {
-    return fail(s_, p + ".bufferView", "the image's bufferView is empty" + by);
+    return fail(s_, p + ".bufferView", "the image's bufferView is empty");
   } else if (!image.uri.empty() && image.uri.rfind("data:", 0) == 0) {
     // source.cpp refuses the data URIs tinygltf would not decode; kept as a guard.
-    return fail(s_, p + ".uri", "data URI that wrinkle cannot decode" + by);
+    return fail(s_, p + ".uri", "data URI that wrinkle cannot decode");
   } else if (!image.uri.empty()) {
     const fs::path file = s_.dir / gltf::uriToPath(image.uri);
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
-      return fail(s_, p + ".uri", "image file '" + image.uri + "' does not exist" + by);
+      return fail(s_, p + ".uri", "image file '" + image.uri + "' does not exist");
     }
     if (auto why = notPngOrJpeg(fileHead(file))) {
-      return fail(s_, p + ".uri", "'" + image.uri + "': " + *why + by);
+      return fail(s_, p + ".uri", "'" + image.uri + "': " + *why);
     }
     decoded = readImage(file);
-    if (!decoded) return fail(s_, p, decoded.error().message + by);
+    if (!decoded) return fail(s_, p, decoded.error().message);
   } else {
-    return fail(s_, p, "has neither uri nor bufferView" + by);
+    return fail(s_, p, "has neither uri nor bufferView");
   }
-  if (!decoded) return Error{decoded.error().message + by};
   return decoded;
+}
+
+Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy) {
+  Result<ImageData> decoded = Error{};
+  if (auto it = prefetched_.find(index); it != prefetched_.end()) {
+    decoded = std::move(it->second);  // taken once; a second use (rare) decodes again
+    prefetched_.erase(it);
+  } else {
+    decoded = readImageData(index);
+  }
+  if (!decoded) return Error{decoded.error().message + " (used by " + usedBy + ")"};
+  return decoded;
+}
+
+// The images that the materials of the drawn primitives sample (base colour and normal
+// textures), decoded at once on up to one thread per core: decoding (PNG inflate, JPEG IDCT) is
+// most of a textured asset's load and each image is independent. Failures are kept and reported
+// by decodeImage when a material asks for the image, as a sequential load would.
+void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
+  const tinygltf::Model& model = s_.model;
+  std::vector<int> images;
+  auto addTexture = [&](int texture) {
+    if (texture < 0 || std::size_t(texture) >= model.textures.size()) return;
+    const int image = model.textures[std::size_t(texture)].source;
+    if (image < 0 || std::size_t(image) >= model.images.size()) return;
+    if (std::find(images.begin(), images.end(), image) == images.end()) images.push_back(image);
+  };
+  std::vector<int> stack(roots.rbegin(), roots.rend());
+  std::vector<bool> visited(model.nodes.size(), false);
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    if (n < 0 || std::size_t(n) >= model.nodes.size() || visited[std::size_t(n)]) continue;
+    visited[std::size_t(n)] = true;
+    const tinygltf::Node& node = model.nodes[std::size_t(n)];
+    if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size()) {
+      for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) {
+        if (prim.material < 0 || std::size_t(prim.material) >= model.materials.size()) continue;
+        const tinygltf::Material& m = model.materials[std::size_t(prim.material)];
+        addTexture(m.pbrMetallicRoughness.baseColorTexture.index);
+        addTexture(m.normalTexture.index);
+      }
+    }
+    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
+  }
+  if (images.empty()) return;
+
+  // The module's load (~0.4 s of dynamic linking) is timed apart from the decoding; a failure to
+  // load is reported by each image's decode.
+  auto start = std::chrono::steady_clock::now();
+  (void)loadImageIo();
+  report_.imageIoLoadMs = msSince(start);
+  start = std::chrono::steady_clock::now();
+  std::vector<Result<ImageData>> results(images.size(), Error{});
+  std::vector<double> ms(images.size(), 0.0);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < images.size(); i = next++) {
+      const auto t0 = std::chrono::steady_clock::now();
+      results[i] = readImageData(images[i]);
+      ms[i] = msSince(t0);
+    }
+  };
+  const std::size_t threads =
+      std::min<std::size_t>(images.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  report_.imageDecodeWallMs = msSince(start);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    report_.imageDecodeSumMs += ms[i];
+    prefetched_.emplace(images[i], std::move(results[i]));
+  }
+  report_.imagesDecoded = int(images.size());
 }
 
 Result<SceneBuilder::Texture> SceneBuilder::texture(int index, const std::string& usedBy,
@@ -514,6 +599,7 @@ Result<Scene> SceneBuilder::build() {
     }
     roots = model.scenes[std::size_t(si)].nodes;
     rootsPath = "scenes[" + std::to_string(si) + "].nodes";
+    prefetchImages(roots);
   } else {
     s_.warnings.push_back("the file has no scenes: nothing to draw");
   }

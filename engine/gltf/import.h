@@ -26,6 +26,10 @@ struct GltfLoadReport {
   int primitives = 0;
   int generatedTangentPrimitives = 0;  // primitives whose tangents wrinkle generated
   int suppliedTangentPrimitives = 0;   // primitives that used the file's TANGENT
+  int imagesDecoded = 0;               // images the drawn materials sample, decoded in parallel
+  double imageDecodeWallMs = 0;        // the parallel decode, start to end
+  double imageDecodeSumMs = 0;         // each image's decode time, summed (one core's worth)
+  double imageIoLoadMs = 0;            // loading OpenImageIO before the decode (image_data.h)
 };
 
 /// Loads the default scene (or scene 0) of the file: every mesh primitive of every node under the

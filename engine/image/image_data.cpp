@@ -204,6 +204,12 @@ void preloadImageIo() {
   std::call_once(started, [] { std::thread([] { (void)module(); }).detach(); });
 }
 
+Status loadImageIo() {
+  const Module& m = module();
+  if (!m.read) return Error{m.error};
+  return {};
+}
+
 Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   const std::string name = path.string();
   std::error_code ec;

@@ -74,6 +74,10 @@ struct ImageReadOptions {
 /// the Vulkan loader's own dlopen of the driver should not queue behind OpenImageIO's).
 void preloadImageIo();
 
+/// Loads the module now (or waits for preloadImageIo's load) and says why it cannot be loaded.
+/// Image calls do this themselves; callers that time their decoding call it first.
+Status loadImageIo();
+
 /// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});
 

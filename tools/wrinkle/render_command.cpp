@@ -47,6 +47,7 @@ struct RenderArgs {
 struct CommandTimes {
   Clock::time_point start;
   double parseMs = 0, sceneMs = 0, contextMs = 0, writeMs = 0;
+  GltfLoadReport gltf;  // its image decode times are part of sceneMs
 };
 
 // Everything the user typed is checked before Vulkan starts.
@@ -74,6 +75,11 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Context& 
               ctx.validationEnabled() ? " (validation on)" : "");
   std::printf("  %-22s %8.2f ms\n", "options", t.parseMs);
   std::printf("  %-22s %8.2f ms\n", "scene (mesh, bake)", t.sceneMs);
+  if (t.gltf.imagesDecoded > 0)
+    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another; "
+                "OpenImageIO load before it %.2f ms)\n",
+                "  image decode", t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded,
+                t.gltf.imageDecodeSumMs, t.gltf.imageIoLoadMs);
   std::printf("  %-22s %8.2f ms\n", "instance + device", t.contextMs);
   std::printf("  %-22s %8.2f ms  (%d compiled, %d cached)\n", "shader compile", st.shaderCompileMs,
               st.shadersCompiled, st.shadersCached);
@@ -96,7 +102,7 @@ int runRender(const RenderArgs& a) {
 
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
-  auto scene = buildScene(o, &warnings);
+  auto scene = buildScene(o, &warnings, &times.gltf);
   for (const std::string& w : warnings) warn(w);
   if (!scene) return fail(scene.error().message);
   times.sceneMs = msSince(t0);
