@@ -22,6 +22,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "geometry/tangents.h"
+#include "core/clock.h"
 #include "gltf/internal.h"
 #include "image/image_header.h"
 
@@ -31,10 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using gltf::fail;
 using gltf::Source;
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Sampler enums (glTF 2.0 §5.26, the WebGL values) -> Vulkan. No sampler: repeat, linear,
 // mipmapped (the spec leaves filtering to the implementation).
@@ -267,16 +264,16 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
 
   // The module's load (~0.4 s of dynamic linking) is timed apart from the decoding; a failure to
   // load is reported by each image's decode.
-  auto start = std::chrono::steady_clock::now();
+  auto start = Clock::now();
   (void)loadImageIo();
   report_.imageIoLoadMs = msSince(start);
-  start = std::chrono::steady_clock::now();
+  start = Clock::now();
   std::vector<Result<ImageData>> results(images.size(), Error{});
   std::vector<double> ms(images.size(), 0.0);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i = next++; i < images.size(); i = next++) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = Clock::now();
       results[i] = readImageData(images[i]);
       ms[i] = msSince(t0);
     }
