@@ -21,8 +21,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "geometry/tangents.h"
 #include "core/clock.h"
+#include "geometry/tangents.h"
 #include "gltf/internal.h"
 #include "image/image_header.h"
 
@@ -187,8 +187,7 @@ Result<ImageData> SceneBuilder::readImageData(int index) const {
   if (ktx2) {
     return fail(s_, p,
                 "is a KTX2 image (KHR_texture_basisu), which wrinkle cannot decode: Debian 12 "
-                "packages no KTX2 / Basis Universal decoder" +
-                    by);
+                "packages no KTX2 / Basis Universal decoder");
   }
   Result<ImageData> decoded = Error{};
   if (!bytes.empty()) {
