@@ -1,6 +1,6 @@
 add_executable(wrinkle wrinkle/main.cpp wrinkle/render_command.cpp wrinkle/tangents_command.cpp
                wrinkle/bake_command.cpp wrinkle/bench_command.cpp wrinkle/bench_report.cpp
-               wrinkle/info_command.cpp)
+               wrinkle/info_command.cpp wrinkle/golden_command.cpp wrinkle/golden_manifest.cpp)
 target_link_libraries(wrinkle PRIVATE wrinkle::cli)
 
 # Benchmarks: tools that print numbers (never run as tests).

@@ -110,6 +110,7 @@ namespace {
 struct Module {
   WrinkleOiioReadFn* read = nullptr;
   WrinkleOiioWriteFn* write = nullptr;
+  WrinkleOiioCompareFn* compare = nullptr;
   std::string error;  // why it could not be loaded, when read == nullptr
 };
 
@@ -156,7 +157,8 @@ void loadModule(Module& m) {
     auto* abi = reinterpret_cast<WrinkleOiioAbiFn*>(::dlsym(handle, "wrinkle_oiio_abi"));
     auto* read = reinterpret_cast<WrinkleOiioReadFn*>(::dlsym(handle, "wrinkle_oiio_read"));
     auto* write = reinterpret_cast<WrinkleOiioWriteFn*>(::dlsym(handle, "wrinkle_oiio_write"));
-    if (!abi || !read || !write) {
+    auto* compare = reinterpret_cast<WrinkleOiioCompareFn*>(::dlsym(handle, "wrinkle_oiio_compare"));
+    if (!abi || !read || !write || !compare) {
       const char* why = ::dlerror();
       tried += std::string("not a wrinkle OpenImageIO module: ") + (why ? why : "missing symbols");
       continue;
@@ -167,6 +169,7 @@ void loadModule(Module& m) {
     }
     m.read = read;
     m.write = write;
+    m.compare = compare;
     return;
   }
   m.error = "cannot load the OpenImageIO module " WRINKLE_OIIO_MODULE_NAME " (" + tried +
@@ -275,6 +278,22 @@ Status writeImage(const fs::path& path, const ImageData& image) {
   if (ec) return Error{name + ": cannot rename the temporary file into place: " + ec.message()};
   temp.release();
   return {};
+}
+
+Result<ImageComparison> compareImages(const ImageData& a, const ImageData& b, double failThreshold,
+                                      ImageData* diff, float diffGain) {
+  if (a.width != b.width || a.height != b.height || a.channels != b.channels || a.type != b.type)
+    return Error{"the images differ in layout: " + std::to_string(a.width) + "x" + std::to_string(a.height) + "x" +
+                 std::to_string(a.channels) + " " + pixelTypeName(a.type) + " against " + std::to_string(b.width) +
+                 "x" + std::to_string(b.height) + "x" + std::to_string(b.channels) + " " + pixelTypeName(b.type)};
+  if (a.pixels.size() != a.byteSize() || b.pixels.size() != b.byteSize() || a.pixels.empty())
+    return Error{"an image to compare holds no pixels or the wrong number of bytes"};
+  const Module& m = module();
+  if (!m.compare) return Error{m.error};
+  ImageComparison out;
+  std::string error;
+  if (!m.compare(&a, &b, failThreshold, diff, diffGain, &out, &error)) return Error{error};
+  return out;
 }
 
 }  // namespace wrinkle

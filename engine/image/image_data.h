@@ -92,4 +92,21 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
 /// half-written file. Fails with a clear message if the folder does not exist.
 Status writeImage(const std::filesystem::path& path, const ImageData& image);
 
+/// Two images compared channel by channel in [0, 1] units (8-bit codes / 255) by OpenImageIO's
+/// ImageBufAlgo::compare.
+struct ImageComparison {
+  double meanError = 0;
+  double rmsError = 0;
+  double psnr = 0;
+  double maxError = 0;            // the largest per-channel difference
+  std::size_t failPixels = 0;     // pixels with a channel differing by more than the threshold
+  std::size_t pixels = 0;
+  int maxX = 0, maxY = 0, maxChannel = 0;  // where maxError is
+};
+
+/// Compares `a` with `b` (same size, channel count and pixel type); `failThreshold` in [0, 1]
+/// units. With `diff`, also writes |a - b| of the colour channels, scaled by `diffGain`, as RGB8.
+Result<ImageComparison> compareImages(const ImageData& a, const ImageData& b, double failThreshold,
+                                      ImageData* diff = nullptr, float diffGain = 8.0f);
+
 }  // namespace wrinkle

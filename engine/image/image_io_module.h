@@ -15,11 +15,12 @@
 #define WRINKLE_OIIO_MODULE_NAME "libwrinkle-oiio.so"
 
 // Bump whenever a signature below or the layout of ImageData changes.
-#define WRINKLE_OIIO_ABI_VERSION 1
+#define WRINKLE_OIIO_ABI_VERSION 2
 
 extern "C" {
 
-/// WRINKLE_OIIO_ABI_VERSION * 1000003 + sizeof(ImageData), as the module was built.
+/// WRINKLE_OIIO_ABI_VERSION * 1000003 + sizeof(ImageData) + 7 * sizeof(ImageComparison), as the
+/// module was built.
 using WrinkleOiioAbiFn = std::size_t();
 
 /// Reads `name` (a file, or with `bytes` non-null the `size` encoded bytes; `name` then picks the
@@ -33,10 +34,17 @@ using WrinkleOiioReadFn = bool(const char* name, const void* bytes, std::size_t 
 using WrinkleOiioWriteFn = bool(const char* realName, const char* tempPath,
                                 const wrinkle::ImageData* image, std::string* error);
 
+/// ImageBufAlgo::compare of two images of one layout (checked by the engine); with `diff`, also
+/// |a - b| of the first three channels times `diffGain`, as RGB8.
+using WrinkleOiioCompareFn = bool(const wrinkle::ImageData* a, const wrinkle::ImageData* b,
+                                  double failThreshold, wrinkle::ImageData* diff, float diffGain,
+                                  wrinkle::ImageComparison* out, std::string* error);
+
 WrinkleOiioAbiFn wrinkle_oiio_abi;
 WrinkleOiioReadFn wrinkle_oiio_read;
 WrinkleOiioWriteFn wrinkle_oiio_write;
+WrinkleOiioCompareFn wrinkle_oiio_compare;
 }
 
 inline constexpr std::size_t kWrinkleOiioAbi =
-    std::size_t{WRINKLE_OIIO_ABI_VERSION} * 1000003u + sizeof(wrinkle::ImageData);
+    std::size_t{WRINKLE_OIIO_ABI_VERSION} * 1000003u + sizeof(wrinkle::ImageData) + 7 * sizeof(wrinkle::ImageComparison);

@@ -3,10 +3,13 @@
 // (the dynamic loader resolving ~250 libraries), also for commands that never touch an image.
 // Only the calls into OIIO live here; argument checks, temporary names and renames stay in
 // image_data.cpp. Needs no symbol from the executable (ImageData's helpers are inline).
+#include <algorithm>
 #include <memory>
 #include <string>
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
@@ -128,6 +131,47 @@ __attribute__((visibility("default"))) bool wrinkle_oiio_write(const char* realN
   const bool closed = out->close();
   if (!written || !closed) {
     *error = "cannot write: " + oiioError(out->geterror());
+    return false;
+  }
+  return true;
+}
+
+__attribute__((visibility("default"))) bool wrinkle_oiio_compare(const ImageData* a, const ImageData* b,
+                                                                 double failThreshold, ImageData* diff,
+                                                                 float diffGain,
+                                                                 wrinkle::ImageComparison* out,
+                                                                 std::string* error) {
+  // Both buffers are wrapped, not copied; ImageBuf only reads them here.
+  const OIIO::ImageSpec spec(a->width, a->height, a->channels, toTypeDesc(a->type));
+  const OIIO::ImageBuf A(spec, const_cast<std::byte*>(a->pixels.data()));
+  const OIIO::ImageBuf B(spec, const_cast<std::byte*>(b->pixels.data()));
+  const auto r = OIIO::ImageBufAlgo::compare(A, B, float(failThreshold), float(failThreshold));
+  // OIIO 2.4 also sets r.error when pixels fail the threshold; only a message means it failed.
+  if (const std::string message = OIIO::geterror(); r.error && !message.empty()) {
+    *error = "cannot compare the images: " + message;
+    return false;
+  }
+  out->meanError = r.meanerror;
+  out->rmsError = r.rms_error;
+  out->psnr = r.PSNR;
+  out->maxError = r.maxerror;
+  out->failPixels = r.nfail;
+  out->pixels = std::size_t(a->width) * std::size_t(a->height);
+  out->maxX = r.maxx;
+  out->maxY = r.maxy;
+  out->maxChannel = r.maxc;
+  if (!diff) return true;
+  OIIO::ROI colour = A.roi();
+  colour.chend = std::min(a->channels, 3);
+  OIIO::ImageBuf d = OIIO::ImageBufAlgo::absdiff(A, B, colour);
+  d = OIIO::ImageBufAlgo::mul(d, diffGain);
+  if (colour.chend < 3) d = OIIO::ImageBufAlgo::channels(d, 3, {0, 0, 0});  // grey to RGB
+  *diff = ImageData::make(a->width, a->height, 3, PixelType::U8);
+  OIIO::ROI rgb = d.roi();  // exactly three channels, whatever absdiff kept
+  rgb.chbegin = 0;
+  rgb.chend = 3;
+  if (d.has_error() || d.nchannels() < 3 || !d.get_pixels(rgb, OIIO::TypeDesc::UINT8, diff->pixels.data())) {
+    *error = "cannot build the difference image: " + d.geterror();
     return false;
   }
   return true;

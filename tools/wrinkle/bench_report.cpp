@@ -70,41 +70,10 @@ std::string quoted(const std::string& s) {
   }
   return out + "\"";
 }
-std::string html(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
 
 std::string size(const BenchRow& r) { return std::to_string(r.width) + "x" + std::to_string(r.height_px); }
 std::string label(const BenchRow& r) { return benchLabel(r); }
 
-Status writeAtomic(const fs::path& path, const std::string& content) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    if (!out.flush()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return Error{"cannot write '" + tmp.string() + "'"};
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return Error{"cannot rename to '" + path.string() + "': " + ec.message()};
-  }
-  return {};
-}
 
 Result<std::string> pngDataUri(const fs::path& dir, const ImageData& img) {
   const fs::path tmp = dir / ".bench-image.png";
@@ -189,7 +158,7 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   std::ostringstream s;
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
     << "' font-family='sans-serif' font-size='12'><rect width='100%' height='100%' fill='white'/>"
-    << "<text x='" << L << "' y='20' font-size='14' font-weight='bold'>" << html(title) << "</text>"
+    << "<text x='" << L << "' y='20' font-size='14' font-weight='bold'>" << htmlEscape(title) << "</text>"
     << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>"
     << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>";
   for (double lt = std::ceil(lx0 * 4) / 4; lt <= lx1 + 1e-9; lt += 0.25) {
@@ -235,7 +204,7 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
       });
       if (!free || b.y1 > H - B) continue;
       placed.push_back(b);
-      s << "<text x='" << b.x0 << "' y='" << ly << "' fill='" << colour << "'>" << html(text) << "</text>";
+      s << "<text x='" << b.x0 << "' y='" << ly << "' fill='" << colour << "'>" << htmlEscape(text) << "</text>";
       return;
     }
   };
@@ -243,13 +212,13 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
     if (std::find(front.begin(), front.end(), p) != front.end()) continue;
     const bool fp16 = p->precision == "fp16";
     s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='4' fill='"
-      << (fp16 ? "white" : "#1f77b4") << "' stroke='#1f77b4' stroke-width='1.5'><title>" << html(label(*p)) << ": "
+      << (fp16 ? "white" : "#1f77b4") << "' stroke='#1f77b4' stroke-width='1.5'><title>" << htmlEscape(label(*p)) << ": "
       << fmt(benchTime(*p), 2) << " ms, " << fmt(p->normalError.mean) << " deg</title></circle>";
   }
   for (auto* p : front) {
     const bool fp16 = p->precision == "fp16";
     s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='5' fill='"
-      << (fp16 ? "white" : "#d62728") << "' stroke='#d62728' stroke-width='2'><title>" << html(label(*p))
+      << (fp16 ? "white" : "#d62728") << "' stroke='#d62728' stroke-width='2'><title>" << htmlEscape(label(*p))
       << "</title></circle>";
     place(X(benchTime(*p)), Y(p->normalError.mean), label(*p), "black");
   }
@@ -289,20 +258,20 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
        "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+9){text-align:left}"
        "th{background:#eee}figure{display:inline-block;margin:6px;text-align:center}"
        "figure img{width:256px;image-rendering:pixelated;border:1px solid #999}.pair{display:inline-block;margin-right:16px}</style></head><body>"
-    << "<h1>wrinkle bench</h1><p>Device: <b>" << html(m.device) << "</b>; LP_NUM_THREADS: <b>"
-    << html(m.lpThreads) << "</b>; " << m.warmupFrames << " warm-up + " << m.timedFrames
+    << "<h1>wrinkle bench</h1><p>Device: <b>" << htmlEscape(m.device) << "</b>; LP_NUM_THREADS: <b>"
+    << htmlEscape(m.lpThreads) << "</b>; " << m.warmupFrames << " warm-up + " << m.timedFrames
     << " timed frames per case, medians per frame. Precision: the shading arithmetic (fp16 = float16_t for the "
        "normal's construction and Phong; inputs stay fp32). With AOV: the same case also writing the RGBA32F "
        "normal output. CPU ms: the process's CPU time per frame, all threads (on lavapipe the raster work "
        "itself, steadier than timestamps when other work shares the cores). Normal error: angle to the exact normal of the displaced surface per "
        "covered pixel (for <i>displaced</i>: to the exact normal on the same dense mesh). PSNR / SSIM: the lit "
        "8-bit sRGB image against the <i>displaced</i> render (256 segments).</p><p><code>"
-    << html(m.command) << "</code></p><h2>Results</h2><table><tr><th>method</th><th>format</th><th>sampling</th>"
+    << htmlEscape(m.command) << "</code></p><h2>Results</h2><table><tr><th>method</th><th>format</th><th>sampling</th>"
     << "<th>filter</th><th>segments</th><th>displacement</th><th>precision</th><th>surface</th><th>height</th><th>resolution</th>"
     << "<th>GPU ms</th><th>wall ms</th><th>GPU ms with AOV</th><th>CPU ms</th><th>x flat</th><th>x flat (CPU)</th><th>err mean&deg;</th>"
     << "<th>err p95&deg;</th><th>err max&deg;</th><th>PSNR dB</th><th>SSIM</th></tr>";
   for (const BenchRow& r : rows)
-    h << "<tr><td>" << html(r.method) << "</td><td>" << r.format << "</td><td>" << r.sampling << "</td><td>"
+    h << "<tr><td>" << htmlEscape(r.method) << "</td><td>" << r.format << "</td><td>" << r.sampling << "</td><td>"
       << r.filter << "</td><td>" << r.segments << "</td><td>" << r.displacement << "</td><td>" << r.precision << "</td><td>" << r.shape << "</td><td>"
       << r.height << "</td><td>" << size(r) << "</td><td>" << fmt(r.gpuMs, 2) << "</td><td>" << fmt(r.wallMs, 2)
       << "</td><td>" << fmt(r.gpuMsAov, 2) << "</td><td>" << fmt(r.cpuMs, 2) << "</td><td>" << fmt(r.xFlat, 2)
@@ -318,7 +287,7 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
     if (!color) return color.error();
     auto heat = pngDataUri(dir, img.heat);
     if (!heat) return heat.error();
-    h << "<div class='pair'><h3>" << html(img.label) << "</h3><figure><img src='" << *color << "'><figcaption>image</figcaption>"
+    h << "<div class='pair'><h3>" << htmlEscape(img.label) << "</h3><figure><img src='" << *color << "'><figcaption>image</figcaption>"
       << "</figure><figure><img src='" << *heat << "'><figcaption>error heat map</figcaption></figure></div>";
   }
   h << "</body></html>\n";
@@ -326,6 +295,39 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
 }
 
 }  // namespace
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+Status writeAtomic(const fs::path& path, const std::string& content) {
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    if (!out.flush()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return Error{"cannot write '" + tmp.string() + "'"};
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Error{"cannot rename to '" + path.string() + "': " + ec.message()};
+  }
+  return {};
+}
 
 std::string benchLabel(const BenchRow& r) {
   std::string out = r.method;

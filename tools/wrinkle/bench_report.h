@@ -29,6 +29,11 @@ double ssimLuma8(const ImageData& a, const ImageData& b);
 constexpr double kHeatFullScale = 64.0;
 ImageData errorHeatMap(const ImageData& a, const ImageData& b);
 
+/// `s` with HTML's special characters escaped.
+std::string htmlEscape(const std::string& s);
+/// Writes `content` to a temporary name beside `path`, then renames it into place.
+Status writeAtomic(const std::filesystem::path& path, const std::string& content);
+
 struct BenchRow {
   std::string method, shape, height;
   // The method's options; "-" where the method has no such option: the normal map's format, the

@@ -22,5 +22,6 @@ Command addTangentsCommand(CLI::App& app);
 Command addBakeCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
+Command addGoldenCommand(CLI::App& app);
 
 }  // namespace wrinkle::cli

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   bool listDevices = false;
   app.add_flag("--list-devices", listDevices, "List the Vulkan devices and exit");
   std::vector<Command> commands = {addRenderCommand(app), addTangentsCommand(app),
-                                   addBakeCommand(app), addBenchCommand(app), addInfoCommand(app)};
+                                   addBakeCommand(app), addBenchCommand(app), addInfoCommand(app),
+                                   addGoldenCommand(app)};
 
   try {
     app.parse(argc, argv);

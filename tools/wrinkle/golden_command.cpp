@@ -1,0 +1,416 @@
+// wrinkle golden MANIFEST.json: render every case of a manifest in one process (one instance,
+// device and shader compiler) and compare each with its goldens; or, with --bless, write them.
+// Exit codes: 0 all pass, 1 any fails (or a render fails), 2 the manifest or a case is bad.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_report.h"
+#include "cli/scene_options.h"
+#include "cli/text_values.h"
+#include "commands.h"
+#include "golden_manifest.h"
+#include "gpu/context.h"
+#include "gpu/shader_compiler.h"
+#include "image/image_data.h"
+#include "render/renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace wrinkle::cli {
+namespace {
+
+struct GoldenArgs {
+  std::string manifest;
+  std::string outDir;
+  std::string junit;
+  std::string cases;
+  std::string shard;
+  bool bless = false;
+  bool quiet = false;
+  SceneOptionValues device;  // --device and --validation only
+};
+
+// The bound a blessed procedural case's mean normal error (against the `exact` method, same
+// scene) must stay within: the error class the README's ladder table states for each method at
+// 256² or less, with room for the views a manifest may choose. `flat` states none (its error is
+// the whole bump), nor does `exact` need one (it is the reference).
+std::optional<double> blessBoundDeg(BumpMethod method) {
+  switch (method) {
+    case BumpMethod::BlinnAnalytic:
+      return 0.25;  // second order in phi times curvature: <= 0.09 deg on the sphere at 0.04
+    case BumpMethod::BlinnHeight:
+    case BumpMethod::NormalMap:
+    case BumpMethod::SurfaceGradient:
+      return 1.0;  // texel and quantisation error: 0.03-0.4 deg measured
+    case BumpMethod::NormalMapCotangent:
+      return 2.0;  // the per-pixel frame's derivative noise: 0.6-0.8 deg measured
+    case BumpMethod::Displaced:
+      return 3.0;  // tessellation error: 2.2 deg at 16 segments, 0.07 at 128
+    case BumpMethod::Flat:
+    case BumpMethod::Exact:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// One case, ready to render: its checked options and the scene they describe.
+struct PreparedCase {
+  const GoldenCase* c = nullptr;
+  SceneOptions options;
+};
+
+// The case's render object through the same parser as `wrinkle render`'s command line, so a
+// manifest takes exactly the options the CLI does, with the CLI's checks and messages.
+Result<SceneOptions> caseOptions(const GoldenCase& c, const fs::path& manifest) {
+  const std::string where = manifest.string() + ": case '" + c.name + "'";
+  SceneOptionValues values;
+  CLI::App app{"golden case"};
+  addSceneOptions(app, values, kAllSceneOptions & ~(kDeviceOptions | kValidationOptions));
+  std::vector<std::string> argv;
+  for (const GoldenCase::Option& o : c.render) {
+    if (!app.get_option_no_throw("--" + o.key))
+      return Error{where + ".render." + o.key + ": not an option this runner takes (a `wrinkle render` scene option; "
+                   "the runner writes the outputs and picks the device)"};
+    argv.push_back("--" + o.key);
+    if (o.value) argv.push_back(*o.value);
+  }
+  try {
+    std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 parses a reversed vector
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    return Error{where + ".render: " + e.what()};
+  }
+  auto options = checkSceneOptions(values);
+  if (!options) return Error{where + ".render: " + options.error().message};
+  return options;
+}
+
+struct CaseResult {
+  std::string name;
+  bool passed = false;
+  std::string message;  // why it failed, or what bless did
+  double seconds = 0;
+  std::optional<ImageComparison> colour;
+  std::optional<AngleStats> normals;
+  std::string actual, diff, normalsHeat;  // files in --out-dir, relative to it
+  fs::path golden;
+};
+
+// Angle between two normal AOVs per covered pixel, false coloured: black 0, white at 2 degrees.
+ImageData angleHeatMap(const ImageData& a, const ImageData& b) {
+  ImageData out = ImageData::make(a.width, a.height, 3, PixelType::U8);
+  const float* pa = a.data<float>();
+  const float* pb = b.data<float>();
+  for (std::size_t i = 0; i < std::size_t(a.width) * a.height; ++i) {
+    if (pa[4 * i + 3] < 0.5f || pb[4 * i + 3] < 0.5f) continue;
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += double(pa[4 * i + k]) * pb[4 * i + k];
+    const double deg = std::acos(std::clamp(d, -1.0, 1.0)) * 180.0 / M_PI;
+    const double t = std::min(deg / 2.0, 1.0);
+    auto* px = out.data<std::uint8_t>() + 3 * i;
+    px[0] = std::uint8_t(255 * std::min(1.0, 2 * t));
+    px[1] = std::uint8_t(255 * std::max(0.0, 2 * t - 1));
+    px[2] = std::uint8_t(255 * (t > 0 ? 0.3 * (1 - t) : 0));
+  }
+  return out;
+}
+
+class GoldenRun {
+ public:
+  GoldenRun(const GoldenArgs& a, Context& ctx, ShaderCompiler& compiler) : a_(a), ctx_(ctx), compiler_(compiler) {}
+
+  CaseResult run(const PreparedCase& p) {
+    CaseResult r{.name = p.c->name, .golden = p.c->golden};
+    const auto start = Clock::now();
+    if (Status s = a_.bless ? bless(p, r) : check(p, r); !s) {
+      r.passed = false;
+      r.message = s.error().message;
+    }
+    r.seconds = msSince(start) / 1000.0;
+    return r;
+  }
+
+  bool blessRefused() const { return blessRefused_; }
+
+ private:
+  Result<RenderResult> render(const SceneOptions& o, bool aov) {
+    auto scene = buildScene(o);
+    if (!scene) return scene.error();
+    return renderOffscreen(ctx_, compiler_, *scene, {.width = o.width, .height = o.height, .normalAov = aov});
+  }
+
+  Status check(const PreparedCase& p, CaseResult& r) {
+    const GoldenCase& c = *p.c;
+    auto golden = readImage(c.golden);
+    if (!golden) return Error{golden.error().message + " (write it with --bless)"};
+    auto result = render(p.options, !c.normalsGolden.empty());
+    if (!result) return Error{"render failed: " + result.error().message};
+    if (golden->width != int(p.options.width) || golden->height != int(p.options.height) || golden->channels != 4 ||
+        golden->type != PixelType::U8)
+      return Error{c.golden.string() + ": " + std::to_string(golden->width) + "x" + std::to_string(golden->height) +
+                   " " + pixelTypeName(golden->type) + ", the render is " + std::to_string(p.options.width) + "x" +
+                   std::to_string(p.options.height) + " 8-bit RGBA"};
+    ImageData diff;
+    // OIIO compares in [0, 1]; half a code of slack keeps "at most N codes" exact under rounding.
+    auto cmp = compareImages(result->color, *golden, (c.tolerance.maxCodes + 0.5) / 255.0, &diff);
+    if (!cmp) return cmp.error();
+    r.colour = *cmp;
+    const double fraction = double(cmp->failPixels) / double(cmp->pixels);
+    std::ostringstream why;
+    if (fraction > c.tolerance.maxFraction)
+      why << cmp->failPixels << " pixels (" << 100.0 * fraction << "%) differ by more than " << c.tolerance.maxCodes
+          << " codes (allowed " << 100.0 * c.tolerance.maxFraction << "%); largest " << std::lround(cmp->maxError * 255)
+          << " codes at (" << cmp->maxX << ", " << cmp->maxY << ")";
+    std::optional<ImageData> normalsHeat;
+    if (!c.normalsGolden.empty()) {
+      auto ng = readImage(c.normalsGolden);
+      if (!ng) return Error{ng.error().message + " (write it with --bless)"};
+      if (ng->width != result->normals.width || ng->height != result->normals.height || ng->channels != 4 ||
+          ng->type != PixelType::F32)
+        return Error{c.normalsGolden.string() + ": not a " + std::to_string(result->normals.width) + "x" +
+                     std::to_string(result->normals.height) + " RGBA float normal AOV"};
+      const AngleStats angles = normalAngleError(result->normals, *ng);
+      r.normals = angles;
+      if (angles.mean > c.tolerance.normalMeanDeg || angles.max > c.tolerance.normalMaxDeg) {
+        why << (why.tellp() > 0 ? "; " : "") << "normals " << angles.mean << " deg mean, " << angles.max
+            << " deg max (allowed " << c.tolerance.normalMeanDeg << " / " << c.tolerance.normalMaxDeg << ")";
+        normalsHeat = angleHeatMap(result->normals, *ng);
+      }
+    }
+    r.passed = why.tellp() == 0;
+    r.message = why.str();
+    if (!r.passed && !a_.outDir.empty()) return writeFailure(c, *result, diff, normalsHeat, r);
+    return {};
+  }
+
+  Status writeFailure(const GoldenCase& c, const RenderResult& result, const ImageData& diff,
+                      const std::optional<ImageData>& normalsHeat, CaseResult& r) {
+    const fs::path dir = a_.outDir;
+    r.actual = c.name + ".actual.png";
+    r.diff = c.name + ".diff.png";
+    if (Status s = writeImage(dir / r.actual, result.color); !s) return s;
+    if (Status s = writeImage(dir / r.diff, diff); !s) return s;
+    if (normalsHeat) {
+      r.normalsHeat = c.name + ".normals-diff.png";
+      if (Status s = writeImage(dir / r.normalsHeat, *normalsHeat); !s) return s;
+    }
+    return {};
+  }
+
+  // Writes the goldens. A procedural case is checked first against the exact normal of its scene:
+  // a golden must not record a method beyond the error it states.
+  Status bless(const PreparedCase& p, CaseResult& r) {
+    const GoldenCase& c = *p.c;
+    const BumpMethod method = p.options.procedural.method;
+    const bool checkable = p.c->procedural && blessBoundDeg(method).has_value();
+    auto result = render(p.options, checkable || !c.normalsGolden.empty());
+    if (!result) return Error{"render failed: " + result.error().message};
+    std::string figure;
+    if (checkable) {
+      SceneOptions exact = p.options;
+      exact.procedural.method = BumpMethod::Exact;
+      exact.procedural.displaceMesh = method == BumpMethod::Displaced;  // the exact normal of that geometry
+      auto truth = render(exact, true);
+      if (!truth) return Error{"exact reference: " + truth.error().message};
+      const AngleStats e = normalAngleError(result->normals, truth->normals);
+      r.normals = e;
+      std::ostringstream f;
+      f << "{\"method\": \"" << bumpMethodName(method) << "\", \"normal_mean_deg\": " << e.mean
+        << ", \"normal_p95_deg\": " << e.p95 << ", \"normal_max_deg\": " << e.max
+        << ", \"bound_mean_deg\": " << *blessBoundDeg(method) << "}\n";
+      figure = f.str();
+      if (e.mean > *blessBoundDeg(method)) {
+        blessRefused_ = true;
+        std::ostringstream why;
+        why << "refused: " << e.mean << " deg mean off the exact normal, beyond " << bumpMethodName(method)
+            << "'s bound of " << *blessBoundDeg(method) << " deg";
+        return Error{why.str()};
+      }
+    }
+    if (Status s = writeImage(c.golden, result->color); !s) return s;
+    if (!c.normalsGolden.empty())
+      if (Status s = writeImage(c.normalsGolden, result->normals); !s) return s;
+    fs::path figurePath = c.golden;
+    figurePath.replace_extension(".error.json");
+    if (!figure.empty())
+      if (Status s = writeAtomic(figurePath, figure); !s) return s;
+    r.passed = true;
+    r.message = !p.c->procedural ? "blessed as rendered (a glTF scene has no exact reference)"
+                : checkable      ? "blessed; " + figure.substr(0, figure.size() - 1)
+                                 : "blessed as rendered (" + std::string(bumpMethodName(method)) + " states no bound)";
+    return {};
+  }
+
+  const GoldenArgs& a_;
+  Context& ctx_;
+  ShaderCompiler& compiler_;
+  bool blessRefused_ = false;
+};
+
+std::string xml(const std::string& s) { return htmlEscape(s); }
+
+std::string junitXml(const std::vector<CaseResult>& results, const fs::path& manifest) {
+  int failures = 0;
+  double seconds = 0;
+  for (const CaseResult& r : results) failures += r.passed ? 0 : 1, seconds += r.seconds;
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n<testsuite name=\"wrinkle golden "
+    << xml(manifest.string()) << "\" tests=\"" << results.size() << "\" failures=\"" << failures << "\" time=\""
+    << seconds << "\">\n";
+  for (const CaseResult& r : results) {
+    x << "  <testcase classname=\"golden\" name=\"" << xml(r.name) << "\" time=\"" << r.seconds << "\"";
+    if (r.passed) {
+      x << "/>\n";
+    } else {
+      x << ">\n    <failure message=\"" << xml(r.message) << "\"/>\n  </testcase>\n";
+    }
+  }
+  x << "</testsuite>\n</testsuites>\n";
+  return x.str();
+}
+
+std::string reportHtml(const std::vector<CaseResult>& results, const GoldenArgs& a) {
+  std::ostringstream h;
+  const fs::path outDir = fs::absolute(a.outDir);
+  h << "<!doctype html><meta charset='utf-8'><title>wrinkle golden</title><style>body{font-family:sans-serif;"
+       "max-width:100%}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px}"
+       ".fail{color:#b00}img{max-width:30vw;image-rendering:pixelated}figure{display:inline-block;margin:4px}"
+       "</style><h1>wrinkle golden</h1><p>"
+    << htmlEscape(a.manifest) << (a.bless ? " (bless)" : "") << "</p><table><tr><th>case</th><th>result</th>"
+    << "<th>max codes</th><th>pixels over</th><th>normals mean / max (deg)</th><th>note</th></tr>";
+  for (const CaseResult& r : results) {
+    h << "<tr><td>" << htmlEscape(r.name) << "</td><td class='" << (r.passed ? "" : "fail") << "'>"
+      << (r.passed ? "pass" : "FAIL") << "</td><td>"
+      << (r.colour ? std::to_string(std::lround(r.colour->maxError * 255)) : "") << "</td><td>"
+      << (r.colour ? std::to_string(r.colour->failPixels) : "") << "</td><td>";
+    if (r.normals) h << r.normals->mean << " / " << r.normals->max;
+    h << "</td><td>" << htmlEscape(r.message) << "</td></tr>";
+  }
+  h << "</table>";
+  for (const CaseResult& r : results) {
+    if (r.actual.empty()) continue;
+    const std::string golden = fs::relative(fs::absolute(r.golden), outDir).string();
+    h << "<h2>" << htmlEscape(r.name) << "</h2><figure><img src='" << htmlEscape(golden)
+      << "'><figcaption>golden</figcaption></figure><figure><img src='" << htmlEscape(r.actual)
+      << "'><figcaption>actual</figcaption></figure><figure><img src='" << htmlEscape(r.diff)
+      << "'><figcaption>|actual - golden| x 8</figcaption></figure>";
+    if (!r.normalsHeat.empty())
+      h << "<figure><img src='" << htmlEscape(r.normalsHeat)
+        << "'><figcaption>normal angle, white at 2 deg</figcaption></figure>";
+  }
+  return h.str();
+}
+
+// Every selected case is checked before anything renders: a bad one stops the run with exit 2.
+Result<std::vector<PreparedCase>> prepare(const GoldenArgs& a, const GoldenManifest& m) {
+  auto selected = selectCases(m, a.cases);
+  if (!selected) return selected.error();
+  Shard shard;
+  if (!a.shard.empty()) {
+    auto s = parseShard(a.shard);
+    if (!s) return s.error();
+    shard = *s;
+  }
+  std::vector<PreparedCase> out;
+  for (std::size_t i = 0; i < selected->size(); ++i) {
+    if (!inShard(i, shard)) continue;
+    auto options = caseOptions(*(*selected)[i], m.path);
+    if (!options) return options.error();
+    out.push_back({(*selected)[i], std::move(*options)});
+  }
+  return out;
+}
+
+Status checkOutputs(const GoldenArgs& a) {
+  if (!a.outDir.empty()) {
+    const fs::path parent = fs::absolute(a.outDir).parent_path();
+    if (!fs::is_directory(parent)) return Error{"--out-dir '" + a.outDir + "': folder '" + parent.string() + "' does not exist"};
+    std::error_code ec;
+    fs::create_directories(a.outDir, ec);
+    if (ec) return Error{"--out-dir '" + a.outDir + "': " + ec.message()};
+  }
+  if (!a.junit.empty()) {
+    const fs::path parent = fs::absolute(a.junit).parent_path();
+    if (!fs::is_directory(parent)) return Error{"--junit '" + a.junit + "': folder '" + parent.string() + "' does not exist"};
+  }
+  return {};
+}
+
+void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, const CaseResult& r) {
+  if (terminal && !quiet) {
+    std::fprintf(stderr, "\r[%zu/%zu] %-40.40s %s", i + 1, n, r.name.c_str(), r.passed ? "pass" : "FAIL");
+    if (!r.passed) std::fprintf(stderr, "\n  %s\n", r.message.c_str());
+    std::fflush(stderr);
+  } else if (!quiet || !r.passed) {
+    std::printf("%s %s%s%s\n", r.passed ? "pass" : "FAIL", r.name.c_str(), r.message.empty() ? "" : ": ",
+                r.message.c_str());
+  }
+}
+
+int runGolden(const GoldenArgs& a) {
+  auto manifest = readGoldenManifest(a.manifest);
+  if (!manifest) return fail(manifest.error().message);
+  auto cases = prepare(a, *manifest);
+  if (!cases) return fail(cases.error().message);
+  if (Status s = checkOutputs(a); !s) return fail(s.error().message);
+  auto device = checkSceneOptions(a.device);
+  if (!device) return fail(device.error().message);
+  auto ctx = Context::create(device->context);
+  if (!ctx) return fail(ctx.error().message, a.device.device.empty() ? kExitFailure : kExitBadInput);
+  preloadImageIo();
+  ShaderCompiler compiler({.diskCacheDir = defaultSpirvCacheDir()});
+  GoldenRun run(a, **ctx, compiler);
+
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  std::vector<CaseResult> results;
+  int failed = 0;
+  for (std::size_t i = 0; i < cases->size(); ++i) {
+    results.push_back(run.run((*cases)[i]));
+    failed += results.back().passed ? 0 : 1;
+    printProgress(terminal, a.quiet, i, cases->size(), results.back());
+  }
+  if (terminal && !a.quiet) std::fprintf(stderr, "\n");
+  if (!a.outDir.empty())
+    if (Status s = writeAtomic(fs::path(a.outDir) / "report.html", reportHtml(results, a)); !s)
+      return fail(s.error().message, kExitFailure);
+  if (!a.junit.empty())
+    if (Status s = writeAtomic(a.junit, junitXml(results, manifest->path)); !s) return fail(s.error().message, kExitFailure);
+  std::printf("golden: %zu passed, %d failed%s\n", results.size() - std::size_t(failed), failed,
+              a.bless ? " (bless)" : "");
+  if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
+    return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
+  if (run.blessRefused()) return kExitFailure;
+  return failed ? kExitFailure : kExitOk;
+}
+
+}  // namespace
+
+Command addGoldenCommand(CLI::App& app) {
+  auto a = std::make_shared<GoldenArgs>();
+  CLI::App* cmd = app.add_subcommand("golden", "Render the cases of a manifest and compare them with their golden images");
+  cmd->footer(
+      "\nA manifest: {\"cases\": [{\"name\": \"sphere-nm\", \"render\": {\"shape\": \"sphere\", \"size\": \"128x128\"},\n"
+      "  \"golden\": \"sphere-nm.png\", \"normals_golden\": \"sphere-nm.exr\",\n"
+      "  \"tolerance\": {\"max_codes\": 5, \"max_fraction\": 0.001, \"normal_mean_deg\": 0.05, \"normal_max_deg\": 1}}]}\n"
+      "render takes `wrinkle render`'s scene options by their long names; paths are relative to the manifest.\n"
+      "Exit codes: 0 all pass, 1 any fails, 2 a bad manifest or case.");
+  cmd->add_option("MANIFEST", a->manifest, "The manifest (.json)")->required();
+  cmd->add_option("--out-dir", a->outDir, "For each failing case: NAME.actual.png, NAME.diff.png; and report.html");
+  cmd->add_option("--junit", a->junit, "Write JUnit XML, one testcase per case");
+  cmd->add_option("--cases", a->cases, "Only these cases (comma-separated names)");
+  cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
+  cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing");
+  cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
+  addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions);
+  return {cmd, [a] { return runGolden(*a); }};
+}
+
+}  // namespace wrinkle::cli
