@@ -9,7 +9,7 @@ packages=(
   glslang-dev glslang-tools spirv-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libmeshoptimizer-dev libopenimageio-dev openimageio-tools
   libcli11-dev libfmt-dev libgtest-dev
-  libglfw3-dev libimgui-dev xvfb x11-apps xdotool
+  libglfw3-dev libimgui-dev xvfb x11-apps xdotool netpbm python3-openimageio python3-numpy
   chromium
 )
 

@@ -1,5 +1,6 @@
 # The windowed samples on a private Xvfb: each script starts its own server and ends everything
-# it started. They need Xvfb, xdotool and xwd (tools/setup-debian12.sh installs them).
+# it started. They need Xvfb, xdotool, xwd, xwdtopnm and OpenImageIO's Python module
+# (tools/setup-debian12.sh installs them).
 set(_window_env "LP_NUM_THREADS=2")
 set(_here ${CMAKE_CURRENT_SOURCE_DIR})
 

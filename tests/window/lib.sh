@@ -3,12 +3,19 @@
 # every process the test started (by their ids) however the test exits.
 set -euo pipefail
 
-for tool in Xvfb xdotool xwd python3; do
+# Debian's python3 (not whatever `python3` is first on PATH): python3-openimageio installs for it.
+PYTHON_OIIO=/usr/bin/python3
+for tool in Xvfb xdotool xwd xwdtopnm pamdepth python3 "$PYTHON_OIIO"; do
   if ! command -v "$tool" >/dev/null; then
     echo "SKIP: $tool is not installed (tools/setup-debian12.sh installs it)"
     exit 77
   fi
 done
+if ! "$PYTHON_OIIO" -c 'import OpenImageIO, numpy' 2>/dev/null; then
+  echo "SKIP: $PYTHON_OIIO cannot import OpenImageIO and numpy (tools/setup-debian12.sh installs" \
+    "python3-openimageio and python3-numpy)"
+  exit 77
+fi
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 WORK="$(mktemp -d /tmp/wrinkle-window-test.XXXXXX)"
@@ -16,17 +23,29 @@ export XDG_RUNTIME_DIR="$WORK/run"
 mkdir -m 700 "$XDG_RUNTIME_DIR"
 export LP_NUM_THREADS=2
 export XDG_CACHE_HOME="$WORK/cache"  # no SPIR-V cache shared with other runs
+# Nothing of the caller's X session: start_xvfb sets DISPLAY, and no cookie file is sent.
+unset DISPLAY
+export XAUTHORITY="$WORK/no-xauthority"
 PIDS=()
 XVFB_PID=""
+
+# Ends a process we started and reaps it: SIGTERM, up to 5 s to exit, then SIGKILL.
+end_process() {
+  local pid=$1
+  kill -TERM "$pid" 2>/dev/null || true
+  for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+}
 
 cleanup() {
   local code=$?
   for pid in "${PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null || true; done
-  if [ -n "$XVFB_PID" ]; then
-    kill "$XVFB_PID" 2>/dev/null || true
-    wait "$XVFB_PID" 2>/dev/null || true
-  fi
+  # Xvfb removes its own socket when it exits on SIGTERM. A stale /tmp/.X11-unix/X<n> (after a
+  # SIGKILL) is not removed here: another server may already own that number again, and the next
+  # server that picks it replaces the file itself. -displayfd servers write no /tmp/.X<n>-lock.
+  if [ -n "$XVFB_PID" ]; then end_process "$XVFB_PID"; fi
   if [ "$code" -eq 0 ]; then rm -rf "$WORK"; else echo "test files kept in $WORK" >&2; fi
   exit "$code"
 }
@@ -37,29 +56,104 @@ fail() {
   exit 1
 }
 
+# Starts the test's own X server and exports its DISPLAY once it answers a client.
+# -noreset: by default an X server resets when its last client disconnects, and a reset closes
+# every connection accepted but not yet set up. A test's short-lived clients (xdotool polling for a
+# window, this function's probe) then drop a viewer that connects at the same moment: "Failed to
+# open display" on a display that exists (issue 17). Without resets, a connection queued on the
+# listening socket is always served. -displayfd: the server picks a free number itself (it binds
+# the abstract socket @/tmp/.X11-unix/X<n>, which only one process can hold, so parallel tests
+# never share one) and reports it only once its sockets listen.
 start_xvfb() {
   local fdfile="$WORK/display"
-  Xvfb -displayfd 3 -screen 0 1280x720x24 -nolisten tcp 3>"$fdfile" >"$WORK/xvfb.log" 2>&1 &
+  Xvfb -displayfd 3 -noreset -nolisten tcp -screen 0 1280x720x24 \
+    3>"$fdfile" >"$WORK/xvfb.log" 2>&1 &
   XVFB_PID=$!
-  for _ in $(seq 100); do
-    [ -s "$fdfile" ] && break
+  # The number arrives as one line; wait for its newline, not merely for a non-empty file.
+  for _ in $(seq 600); do
+    [ "$(wc -l <"$fdfile")" -ge 1 ] && break
     kill -0 "$XVFB_PID" 2>/dev/null || fail "Xvfb did not start: $(cat "$WORK/xvfb.log")"
     sleep 0.05
   done
-  [ -s "$fdfile" ] || fail "Xvfb did not report a display"
-  export DISPLAY=":$(head -n1 "$fdfile")"
+  [ "$(wc -l <"$fdfile")" -ge 1 ] || fail "Xvfb reported no display within 30 s"
+  local number
+  number=$(head -n1 "$fdfile")
+  [[ "$number" =~ ^[0-9]+$ ]] || fail "Xvfb reported display '$number'"
+  export DISPLAY=":$number"
+  # A client must get through before the test starts its own: otherwise a failure there would
+  # blame the program under test for a server that is not up.
+  local geometry=""
+  for _ in $(seq 100); do
+    geometry=$(xdotool getdisplaygeometry 2>/dev/null) && break
+    kill -0 "$XVFB_PID" 2>/dev/null || fail "Xvfb on $DISPLAY exited: $(cat "$WORK/xvfb.log")"
+    sleep 0.1
+  done
+  [ "$geometry" = "1280 720" ] ||
+    fail "no client could use Xvfb on $DISPLAY (got '$geometry'): $(cat "$WORK/xvfb.log")"
 }
 
-imgtool() { python3 "$HERE/imgtool.py" "$@"; }
+# Image facts through OpenImageIO (PNG, and PPM from `xwdtopnm | pamdepth 255`), 8-bit files
+# only, codes as stored (alpha neither applied nor compared; grey counts as r = g = b):
+#   imgtool size FILE             -> "W H"
+#   imgtool maxdiff A B           -> largest per-channel difference in codes (RGB); 255 and a
+#                                    message on stderr when the sizes differ
+#   imgtool mean FILE X Y W H     -> "r g b", the mean of the region, two decimals
+imgtool() {
+  "$PYTHON_OIIO" - "$@" <<'PY'
+import sys
+import numpy as np
+import OpenImageIO as oiio
 
-# Waits until a window whose name is $1 is mapped; prints its id.
+
+def read(path):
+    config = oiio.ImageSpec()
+    config.attribute('oiio:UnassociatedAlpha', 1)  # as stored: no premultiplication on read
+    inp = oiio.ImageInput.open(path, config)
+    if inp is None:
+        raise SystemExit(f'{path}: {oiio.geterror()}')
+    spec = inp.spec()
+    if spec.format != oiio.UINT8:
+        raise SystemExit(f'{path}: {spec.format} channels, only 8-bit images')
+    pixels = inp.read_image(oiio.UINT8)
+    inp.close()
+    if pixels is None:
+        raise SystemExit(f'{path}: cannot read the pixels')
+    if spec.nchannels >= 3:
+        return pixels[:, :, :3].astype(np.int32)
+    return np.repeat(pixels[:, :, :1], 3, axis=2).astype(np.int32)
+
+
+cmd, args = sys.argv[1], sys.argv[2:]
+if cmd == 'size':
+    h, w, _ = read(args[0]).shape
+    print(w, h)
+elif cmd == 'maxdiff':
+    a, b = read(args[0]), read(args[1])
+    if a.shape != b.shape:
+        print(f'sizes differ: {a.shape[1]}x{a.shape[0]} and {b.shape[1]}x{b.shape[0]}',
+              file=sys.stderr)
+        print(255)
+    else:
+        print(int(np.abs(a - b).max()))
+elif cmd == 'mean':
+    rgb = read(args[0])
+    x, y, w, h = map(int, args[1:5])
+    if x < 0 or y < 0 or w < 1 or h < 1 or x + w > rgb.shape[1] or y + h > rgb.shape[0]:
+        raise SystemExit(f'{args[0]}: region {x} {y} {w} {h} outside {rgb.shape[1]}x{rgb.shape[0]}')
+    print(' '.join(f'{v:.2f}' for v in rgb[y:y + h, x:x + w].reshape(-1, 3).mean(axis=0)))
+else:
+    raise SystemExit(f'imgtool: unknown command {cmd}')
+PY
+}
+
+# Waits (up to 60 s) until a window whose name is $1 is mapped; prints its id.
 wait_for_window() {
-  for _ in $(seq 200); do
+  for _ in $(seq 600); do
     if id=$(xdotool search --onlyvisible --name "$1" 2>/dev/null | head -n1) && [ -n "$id" ]; then
       echo "$id"
       return 0
     fi
-    sleep 0.05
+    sleep 0.1
   done
   return 1
 }

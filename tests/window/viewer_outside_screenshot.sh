@@ -17,6 +17,10 @@ xdotool key --window "$wid" p
 for _ in $(seq 100); do [ -s "$WORK/wrinkle-viewer-000.png" ] && break; sleep 0.05; done
 [ -s "$WORK/wrinkle-viewer-000.png" ] || fail "the P key wrote no screenshot: $(cat "$WORK/viewer.log")"
 xwd -root -silent -display "$DISPLAY" >"$WORK/root.xwd"
+# OpenImageIO reads no XWD: xwdtopnm turns the dump into a PPM (16 bits a sample, the colour
+# masks' 8-bit codes times 257), pamdepth back into the 8-bit codes themselves.
+{ xwdtopnm "$WORK/root.xwd" | pamdepth 255 >"$WORK/root.ppm"; } 2>"$WORK/netpbm.log" ||
+  fail "xwdtopnm: $(cat "$WORK/netpbm.log")"
 # The key-up may reach a window that is already gone: only the exit below counts.
 xdotool key --window "$wid" Escape 2>/dev/null || true
 for _ in $(seq 100); do kill -0 "$VIEWER_PID" 2>/dev/null || break; sleep 0.05; done
@@ -29,7 +33,7 @@ oy=${Y:-0}
 for region in "130 90 60 60" "0 0 12 12" "300 220 16 16" "40 100 40 40"; do
   read -r x y w h <<<"$region"
   own=$(imgtool mean "$WORK/wrinkle-viewer-000.png" "$x" "$y" "$w" "$h")
-  outside=$(imgtool mean "$WORK/root.xwd" $((ox + x)) $((oy + y)) "$w" "$h")
+  outside=$(imgtool mean "$WORK/root.ppm" $((ox + x)) $((oy + y)) "$w" "$h")
   echo "region $region: viewer $own, X server $outside"
   python3 - "$own" "$outside" <<'PY' || fail "region $region differs"
 import sys
