@@ -120,7 +120,7 @@ void main() {
 #ifdef WRINKLE_OBJECT_SPACE_BUMP
   Surface surface = evaluateSurface(int(frame.surface.x), vUv, vec4(frame.surface.yz, 0.0, 0.0));
 #if defined(WRINKLE_METHOD_BLINN_HEIGHT)
-  vec3 h = heightWithGradient(vUv);
+  vec3 h = heightWithGradient(vUv, frame.heightMap.zw);  // one texel
 #else
   vec3 h = evaluateHeight(int(frame.height.x), vUv, frame.height.y, frame.height.z);
 #endif

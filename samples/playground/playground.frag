@@ -1,9 +1,9 @@
 #version 460
 // The playground's fragment stage: the user's `float height(vec2 uv)` (in surface units, like
-// wrinkle's HeightDesc) bumps the plane or sphere. The normal comes from central differences of
-// the height in uv, turned into slopes per surface unit with the same convention as the engine's
-// bake (engine/scene/height.h: x = u * uSize, y = -v * vSize, n = normalize(-dphi/dx, -dphi/dy, 1)), then
-// moved by the vertex tangent frame and Phong-lit exactly like the forward pass.
+// wrinkle's HeightDesc) bumps the shape. The bump is the engine's own (shaders/include): central
+// differences of the height in uv (bump_height.glsl, as `--height-filter central` takes them),
+// the tangent-space normal a bake stores (tangentNormalFromGradient), moved by the vertex tangent
+// frame (tangent_frame.glsl) and Phong-lit (lighting.glsl) exactly like the forward pass.
 // The user's file may also `#define PLAYGROUND_BASE_COLOR` and define `vec3 baseColor(vec2 uv)`
 // (linear rgb).
 #include "wrinkle_shared.h"
@@ -23,18 +23,28 @@ layout(location = 3) in vec4 vTangentView;
 
 layout(location = 0) out vec4 outColor;
 
+// What the user's file must define, declared first: a file without it then fails at the link
+// with "No function definition (body) found: height(vf2;", which the playground turns into a
+// message about the user's file instead of an error on a line of this one.
+float height(vec2 uv);
+
 // The playground replaces the next line with an #include of the user's file, so glslang itself
 // reports errors there with the user's file name and line.
 #include "PLAYGROUND_USER_FILE"
 
+#ifdef PLAYGROUND_BASE_COLOR
+vec3 baseColor(vec2 uv);
+#endif
+
+#define WRINKLE_HEIGHT_FUNCTION height
+#define WRINKLE_METHOD_BLINN_HEIGHT 1  // heightWithGradient's central differences
+#include "bump_height.glsl"
+
 void main() {
   vec3 V = safeNormalize(-vPositionView, vec3(0.0, 0.0, 1.0));
   mat3 TBN = tangentFrame(vNormalView, vTangentView, V);
-  float e = pg.surface.z;
-  float dhdu = (height(vUv + vec2(e, 0.0)) - height(vUv - vec2(e, 0.0))) / (2.0 * e);
-  float dhdv = (height(vUv + vec2(0.0, e)) - height(vUv - vec2(0.0, e))) / (2.0 * e);
-  vec3 nTangent = normalize(vec3(-dhdu / pg.surface.x, dhdv / pg.surface.y, 1.0));
-  vec3 N = safeNormalize(TBN * nTangent, V);
+  vec3 h = heightWithGradient(vUv, vec2(pg.surface.z));
+  vec3 N = safeNormalize(TBN * tangentNormalFromGradient(h.yz, pg.surface.xy), V);
 
   vec3 base = frame.baseColor.rgb;
 #ifdef PLAYGROUND_BASE_COLOR

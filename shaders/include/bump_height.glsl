@@ -1,28 +1,33 @@
-// Bumps from a height texture: Blinn's derivatives by finite differences on the texel grid, and
-// Mikkelsen's surface gradient from screen-space derivatives. Include after declaring `frame`
-// (FrameUniforms), `heightMap` (sampler2D) and sampleBump() (forward.frag: the variant's
-// sampling): phi = frame.heightMap.y + frame.heightMap.x * t.
+// Bumps from a height: Blinn's derivatives by finite differences on the texel grid, Mikkelsen's
+// surface gradient from screen-space derivatives, and the tangent-space normal a bake stores.
+// The height is a texture unless the includer names its own `float f(vec2 uv)` in
+// WRINKLE_HEIGHT_FUNCTION (the playground: the user's height()). For the texture, include after
+// declaring `frame` (FrameUniforms), `heightMap` (sampler2D) and sampleBump() (forward.frag: the
+// variant's sampling): phi = frame.heightMap.y + frame.heightMap.x * t.
 #ifndef WRINKLE_BUMP_HEIGHT_GLSL
 #define WRINKLE_BUMP_HEIGHT_GLSL
 
+#ifndef WRINKLE_HEIGHT_FUNCTION
 float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleBump(heightMap, uv).r; }
+#define WRINKLE_HEIGHT_FUNCTION heightAt
+#endif
 
 #ifdef WRINKLE_METHOD_BLINN_HEIGHT
-// (phi, phi_u, phi_v) in uv units: forward differences (3 taps, biased by half a texel), central
-// (4 taps; phi itself is a fifth, which Blinn's N + D does not read and the compiler drops), Sobel
-// (8 taps, smoothed across the difference direction), or gather (one textureGather: the exact
-// derivative of the bilinear interpolant of the 2x2 texels around uv). The chain rule through the
-// uv scale is the division by the texel size in uv.
-vec3 heightWithGradient(vec2 uv) {
-  vec2 t = frame.heightMap.zw;
+// (phi, phi_u, phi_v) in uv units, with steps t in u and v (a texel): forward differences (3 taps,
+// biased by half a step), central (4 taps; phi itself is a fifth, which Blinn's N + D does not read
+// and the compiler drops), Sobel (8 taps, smoothed across the difference direction), or gather (one
+// textureGather: the exact derivative of the bilinear interpolant of the 2x2 texels around uv; the
+// texture only). The chain rule through the uv scale is the division by the step.
+vec3 heightWithGradient(vec2 uv, vec2 t) {
 #if WRINKLE_METHOD_BLINN_HEIGHT != 3
-  float h = heightAt(uv);
+  float h = WRINKLE_HEIGHT_FUNCTION(uv);
 #endif
 #if WRINKLE_METHOD_BLINN_HEIGHT == 0
-  return vec3(h, (heightAt(uv + vec2(t.x, 0.0)) - h) / t.x, (heightAt(uv + vec2(0.0, t.y)) - h) / t.y);
+  return vec3(h, (WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - h) / t.x,
+              (WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - h) / t.y);
 #elif WRINKLE_METHOD_BLINN_HEIGHT == 1
-  float du = heightAt(uv + vec2(t.x, 0.0)) - heightAt(uv - vec2(t.x, 0.0));
-  float dv = heightAt(uv + vec2(0.0, t.y)) - heightAt(uv - vec2(0.0, t.y));
+  float du = WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(t.x, 0.0));
+  float dv = WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(0.0, t.y));
   return vec3(h, du / (2.0 * t.x), dv / (2.0 * t.y));
 #elif WRINKLE_METHOD_BLINN_HEIGHT == 3
   // Texels (i0, j0) .. (i1, j1) around uv, with (a, b) the bilinear weights; the gather's order is
@@ -41,7 +46,8 @@ vec3 heightWithGradient(vec2 uv) {
 #else
   float s[9];
   for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) s[j * 3 + i] = heightAt(uv + vec2(float(i - 1) * t.x, float(j - 1) * t.y));
+    for (int i = 0; i < 3; ++i)
+      s[j * 3 + i] = WRINKLE_HEIGHT_FUNCTION(uv + vec2(float(i - 1) * t.x, float(j - 1) * t.y));
   // Weights 1 2 1 across, -1 0 1 along: sum of weights times a unit ramp is 8 texels.
   float du = (s[2] + 2.0 * s[5] + s[8]) - (s[0] + 2.0 * s[3] + s[6]);
   float dv = (s[6] + 2.0 * s[7] + s[8]) - (s[0] + 2.0 * s[1] + s[2]);
@@ -49,5 +55,12 @@ vec3 heightWithGradient(vec2 uv) {
 #endif
 }
 #endif
+
+// The tangent-space normal of a height whose gradient per unit of uv is `gradientUv`, on a surface
+// where one unit of u (v) is unitSize.x (.y) long: what the engine's bake stores (geometry/bake.h,
+// scene/height.h): x along +u, y image-up (along -v), n = normalize(-dphi/dx, -dphi/dy, 1).
+vec3 tangentNormalFromGradient(vec2 gradientUv, vec2 unitSize) {
+  return normalize(vec3(-gradientUv.x / unitSize.x, gradientUv.y / unitSize.y, 1.0));
+}
 
 #endif
