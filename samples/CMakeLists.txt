@@ -19,6 +19,7 @@ target_link_libraries(wrinkle_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan
 # ImGui set-up and the option parsers.
 add_library(wrinkle_window_common STATIC
   common/options.cpp
+  common/panel.cpp
   common/swapchain.cpp
   common/presenter.cpp
   common/window.cpp)
@@ -30,7 +31,7 @@ target_link_libraries(wrinkle-viewer PRIVATE wrinkle_window_common CLI11::CLI11)
 
 add_executable(wrinkle-playground
   playground/main.cpp playground/shader_builder.cpp playground/worker.cpp
-  playground/worker_client.cpp playground/window.cpp)
+  playground/worker_client.cpp playground/window.cpp playground/panel.cpp)
 target_link_libraries(wrinkle-playground PRIVATE wrinkle_window_common CLI11::CLI11)
 target_compile_definitions(wrinkle-playground PRIVATE
   WRINKLE_PLAYGROUND_DIR="${CMAKE_CURRENT_SOURCE_DIR}/playground")

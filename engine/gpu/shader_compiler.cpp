@@ -213,13 +213,23 @@ std::string formatLog(const char* log, const std::string& mainName) {
   static const std::regex kSummary(R"(^\d+ compilation errors)");
   std::istringstream in(log != nullptr ? log : "");
   std::string out;
+  bool inError = false;
   for (std::string line; std::getline(in, line);) {
     while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.pop_back();
+    // The linker puts what an error is about on the next, indented line ("No function definition
+    // (body) found:" then "    height(vf2;"): it belongs to the error.
+    if (inError && !line.empty() && (line[0] == ' ' || line[0] == '\t')) {
+      out += ' ';
+      out.append(line, line.find_first_not_of(" \t"), std::string::npos);
+      continue;
+    }
+    inError = false;
     if (line.rfind("ERROR: ", 0) != 0) continue;  // warnings and blank lines
     line.erase(0, 7);
     if (std::regex_search(line, kSummary)) continue;  // "N compilation errors.  No code..."
     if (!std::regex_search(line, kLocated)) line = mainName + ": " + line;
     out += (out.empty() ? "" : "\n") + line;
+    inError = true;
   }
   if (out.empty()) out = mainName + ": glslang failed without a message: " + (log ? log : "");
   return out;

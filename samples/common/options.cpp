@@ -1,12 +1,14 @@
 #include "options.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
+#include "cli/text_values.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
-#include "cli/text_values.h"
 
 namespace wrinkle::samples {
 
@@ -27,5 +29,18 @@ std::vector<std::string> availableBumpMethods() {
 }
 
 std::filesystem::path defaultCacheDir() { return defaultSpirvCacheDir(); }
+
+Status checkPngOutput(const std::string& option, const std::string& file) {
+  const std::filesystem::path path(file);
+  if (path.extension() != ".png")
+    return Error{option + " '" + file + "': the file name must end in .png"};
+  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    return Error{option + " '" + file + "': folder '" + dir.string() + "' does not exist"};
+  if (::access(dir.c_str(), W_OK) != 0)
+    return Error{option + " '" + file + "': folder '" + dir.string() + "' is not writable"};
+  return {};
+}
 
 }  // namespace wrinkle::samples

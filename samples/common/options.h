@@ -11,9 +11,9 @@
 
 #include <glm/glm.hpp>
 
+#include "cli/text_values.h"
 #include "core/clock.h"
 #include "core/error.h"
-#include "cli/text_values.h"
 
 namespace wrinkle::samples {
 
@@ -31,5 +31,10 @@ std::vector<std::string> availableBumpMethods();
 std::filesystem::path defaultCacheDir();
 
 using wrinkle::msSince;
+
+/// An image the user names for output (--screenshot, --out, --watch-out): PNG only, as
+/// `wrinkle render --out` takes, with its message; the folder must exist and be writable. Checked
+/// before any work, so a run that cannot save fails at once (bad input, exit 2) and writes nothing.
+Status checkPngOutput(const std::string& option, const std::string& file);
 
 }  // namespace wrinkle::samples

@@ -1,7 +1,8 @@
 // wrinkle-playground: write `float height(vec2 uv)` in a GLSL file and see it bump a plane, a
-// sphere or a torus, lit like the engine's forward pass. The window redraws on every save; a compile error
-// keeps the last good image and names FILE:LINE; a shader that never finishes is killed at a
-// deadline (it renders in a worker process). `--once --out FILE` does one render, no window.
+// sphere or a torus, lit like the engine's forward pass. The window redraws on every save; a
+// compile error keeps the last good image and names FILE:LINE; a shader that never finishes is
+// killed at a deadline (it renders in a worker process). `--once --out FILE` does one render, no
+// window.
 //
 // Exit codes: 0 success; 1 a render failed or timed out (or validation messages); 2 a compile
 // error, bad options or no display.
@@ -10,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "image/image_data.h"
+#include "options.h"
 #include "playground.h"
 #include "window.h"
 
@@ -87,6 +89,15 @@ int main(int argc, char** argv) {
     if (!request) {
       std::fprintf(stderr, "wrinkle-playground: error: %s\n", request.error().message.c_str());
       return kExitCompileError;
+    }
+    // The images it writes follow `wrinkle render --out`'s rule: PNG only, checked up front.
+    for (auto [option, file] :
+         {std::pair{"--out", &a.out}, std::pair{"--watch-out", &a.watchOut}}) {
+      if (file->empty()) continue;
+      if (Status s = samples::checkPngOutput(option, *file); !s) {
+        std::fprintf(stderr, "wrinkle-playground: error: %s\n", s.error().message.c_str());
+        return kExitCompileError;
+      }
     }
     if (a.once) {
       if (a.out.empty()) {

@@ -1,6 +1,8 @@
 // wrinkle-playground: the pieces main.cpp (--once) and window.cpp (the window) share.
 #pragma once
 
+#include <sys/types.h>
+
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -60,6 +62,17 @@ Result<RenderRequest> makeRequest(const Args& args);
 
 /// Prints one parseable line on stdout (flushed at once: tests read it while the program runs).
 void report(const std::string& line);
+
+/// What the window's panel shows besides the options.
+struct PanelState {
+  std::string status = "starting";
+  std::string error;  // the last compile error, timeout or failure, whole
+  int renders = 0;
+  double renderMs = 0;
+};
+
+/// Draws the window's panel (panel.cpp) inside an ImGui frame.
+void drawPanel(const Args& args, const PanelState& state, pid_t workerPid);
 
 /// Runs the window; returns the exit code.
 int runWindow(const Args& args, const RenderRequest& request);

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "options.h"
 #include "playground.h"
@@ -20,6 +21,25 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
        at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
   return text;
+}
+
+// playground.frag declares what the user's file must define; a definition missing from it is a
+// link error on the wrapper ("No function definition (body) found: height(vf2;"). Said as what it
+// is: the user's file lacks the function.
+std::string explainMissing(const std::string& line, const std::string& userFile) {
+  static constexpr std::string_view kNoBody = "No function definition (body) found: ";
+  const std::size_t at = line.find(kNoBody);
+  if (at == std::string::npos) return line;
+  const std::string function = line.substr(at + kNoBody.size());
+  if (function.rfind("height(", 0) == 0)
+    return userFile +
+           ": defines no `float height(vec2 uv)`: the playground needs it (the height in "
+           "surface units at uv)";
+  if (function.rfind("baseColor(", 0) == 0)
+    return userFile +
+           ": #defines PLAYGROUND_BASE_COLOR but defines no `vec3 baseColor(vec2 uv)` (linear "
+           "rgb at uv)";
+  return line;
 }
 
 }  // namespace
@@ -59,7 +79,7 @@ Status ShaderBuilder::build() {
     std::string out;
     for (std::string line; std::getline(lines, line);) {
       if (!out.empty()) out += '\n';
-      out.append("error: ").append(line);
+      out.append("error: ").append(explainMissing(line, userFile_.string()));
     }
     return Error{out};
   }

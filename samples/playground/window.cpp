@@ -47,41 +47,15 @@ ImageData blankImage(std::uint32_t width, std::uint32_t height) {
   return img;
 }
 
-struct PanelState {
-  std::string status = "starting";
-  std::string error;
-  int renders = 0;
-  double renderMs = 0;
-};
-
-void drawPanel(const Args& a, const PanelState& s, pid_t workerPid) {
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(380, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("wrinkle-playground");
-  ImGui::TextWrapped("%s", a.file.c_str());
-  ImGui::Text("%s, %s; renders: %d (last %.1f ms)", a.scene.shape.c_str(), a.scene.size.c_str(), s.renders,
-              s.renderMs);
-  ImGui::Text("worker pid %d, deadline %d ms", int(workerPid), a.deadlineMs);
-  ImGui::TextWrapped("%s", s.status.c_str());
-  if (!s.error.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.35f, 1.0f));
-    ImGui::TextWrapped("%s", s.error.c_str());
-    ImGui::PopStyleColor();
-    ImGui::TextDisabled("showing the last good image");
-  }
-  ImGui::TextDisabled("H: hide panel, Esc: quit");
-  ImGui::End();
-}
-
 }  // namespace
 
 int runWindow(const Args& a, const RenderRequest& request) {
-  auto window = samples::Window::create(
-      {.width = int(request.width),
-       .height = int(request.height),
-       .title = "wrinkle-playground - " + a.file,
-       .context = {
-           .validation = a.scene.validation, .device = a.scene.device, .appName = "wrinkle-playground"}});
+  auto window = samples::Window::create({.width = int(request.width),
+                                         .height = int(request.height),
+                                         .title = "wrinkle-playground - " + a.file,
+                                         .context = {.validation = a.scene.validation,
+                                                     .device = a.scene.device,
+                                                     .appName = "wrinkle-playground"}});
   if (!window) {
     std::fprintf(stderr, "wrinkle-playground: error: %s\n", window.error().message.c_str());
     return kExitRenderFailed;
@@ -125,8 +99,7 @@ int runWindow(const Args& a, const RenderRequest& request) {
       if (Status s = builder.build(); !s) {
         panel.error = s.error().message;
         panel.status = "compile error";
-        report(s.error().message);  // "error: FILE:LINE: ..." lines
-        std::fprintf(stderr, "%s\n", s.error().message.c_str());
+        report(s.error().message);  // "error: FILE:LINE: ..." lines, once (stdout only)
       } else if (Status sent =
                      worker.submit(request, builder.vertexSpirv(), builder.fragmentSpirv());
                  !sent) {

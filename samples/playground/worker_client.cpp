@@ -156,7 +156,8 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
     return RenderOutcome{.kind = RenderOutcome::Kind::TimedOut,
                          .message = "shader did not finish within " +
                                     std::to_string(options_.deadline.count()) +
-                                    " ms (endless loop?)",
+                                    " ms (endless loop?); if it is only slow (a large "
+                                    "--size), raise --deadline-ms",
                          .killedPid = killed};
   }
   // The reply has begun: the rest follows at once (the worker writes it in one go).

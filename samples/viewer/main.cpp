@@ -39,8 +39,9 @@ int runViewer(const Args& a) {
   if (a.frames < 0) return fail("--frames must be 0 (run until closed) or more");
   if (!a.screenshot.empty() && a.frames == 0)
     return fail("--screenshot needs --frames N (the screenshot is of frame N)");
-  if (!a.screenshot.empty() && std::filesystem::path(a.screenshot).extension() != ".png")
-    return fail("--screenshot '" + a.screenshot + "': the file name must end in .png");
+  // Before the window opens: a run that cannot save its screenshot fails now, not after it.
+  if (!a.screenshot.empty())
+    if (Status s = checkPngOutput("--screenshot", a.screenshot); !s) return fail(s.error().message);
   o.base = *scene;
   o.scene.shape = scene->procedural.shape;
   if (!scene->gltfPath.empty()) {
@@ -66,13 +67,12 @@ int runViewer(const Args& a) {
     return kExitNoDisplay;
   int code = 0;
   {
-    auto window = Window::create(
-        {.width = int(size.first),
-         .height = int(size.second),
-         .title = "wrinkle-viewer",
-         .context = {.validation = scene->context.validation,
-                     .device = scene->context.device,
-                     .appName = "wrinkle-viewer"}});
+    auto window = Window::create({.width = int(size.first),
+                                  .height = int(size.second),
+                                  .title = "wrinkle-viewer",
+                                  .context = {.validation = scene->context.validation,
+                                              .device = scene->context.device,
+                                              .appName = "wrinkle-viewer"}});
     if (!window) {
       glfwTerminate();
       return fail(window.error().message, kExitFailure);
@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
       "Drag to orbit, wheel to zoom, right-drag or arrow keys to move the light,\n"
       "H to hide the panel, P or F12 for a screenshot."};
   Args a;
-  app.add_option("gltf", a.scene.scene, "glTF scene file to show (or drop one on the window; as --scene)");
+  app.add_option("gltf", a.scene.scene,
+                 "glTF scene file to show (or drop one on the window; as --scene)");
   addSceneOptions(app, a.scene, kViewerSceneOptions, "Initial window size WIDTHxHEIGHT");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
   app.add_option("--frames", a.frames, "Render this many frames, then exit (0: until closed)");

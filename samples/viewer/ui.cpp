@@ -5,15 +5,14 @@
 
 #include <imgui.h>
 
+#include "panel.h"
 #include "viewer.h"
 
 namespace wrinkle::samples {
 
 bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
   const SceneSettings before = s;
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(390, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("wrinkle");
+  beginPanel("wrinkle", 390.0f);
 
   // Entries 0-2 are the procedural shapes in ShapeKind's order, the last one the glTF file.
   const char* sources[] = {"plane", "sphere", "torus", "glTF file"};

@@ -9,9 +9,9 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
+#include "gltf/import.h"
 #include "options.h"
 #include "swapchain.h"
-#include "gltf/import.h"
 
 namespace wrinkle::samples {
 namespace {
@@ -119,7 +119,8 @@ Status Viewer::rebuildScene() {
   o.procedural.aspect = aspect;
   std::vector<std::string> warnings;
   auto scene = buildScene(o, &warnings);
-  for (const std::string& w : warnings) std::fprintf(stderr, "wrinkle-viewer: warning: %s\n", w.c_str());
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "wrinkle-viewer: warning: %s\n", w.c_str());
   if (!scene) return scene.error();
   if (!target_)
     target_ = std::make_unique<OffscreenTarget>(window_.context(),
@@ -241,14 +242,15 @@ void Viewer::onDrop(const std::string& path) {
   options_.scene.gltfPath = path;
 }
 
-void Viewer::saveScreenshot(const std::string& path) {
+bool Viewer::saveScreenshot(const std::string& path) {
   if (Status s = writeImage(path, pixels_); !s) {
     info_.message = s.error().message;
-    std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
-    return;
+    std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+    return false;
   }
   info_.message = "saved " + path;
   std::printf("wrinkle-viewer: wrote %s (%dx%d)\n", path.c_str(), pixels_.width, pixels_.height);
+  return true;
 }
 
 void Viewer::runScript() {
@@ -269,17 +271,11 @@ void Viewer::runScript() {
 }
 
 int Viewer::run() {
-  if (Status s = rebuildScene(); !s && options_.scene.showGltf) {
-    // A file that cannot be shown is reported in the panel; the viewer starts on the procedural shape.
-    info_.message = s.error().message;
-    std::fprintf(stderr, "wrinkle-viewer: %s\n", s.error().message.c_str());
-    options_.scene.showGltf = false;
-  }
-  if (!scene_) {
-    if (Status s = rebuildScene(); !s) {
-      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
-      return 2;
-    }
+  // The scene of the command line must load: a run that shows (or saves) another one would
+  // pass for a success. Files dropped later are reported in the panel instead.
+  if (Status s = rebuildScene(); !s) {
+    std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+    return 2;
   }
   GLFWwindow* w = window_.handle();
   int idle = 0;  // loop turns without a frame, to end a scripted run whose window never shows
@@ -348,7 +344,8 @@ int Viewer::run() {
     if (options_.frames > 0 && frame_ >= options_.frames) break;
   }
   vkDeviceWaitIdle(window_.context().device());
-  if (!options_.screenshot.empty()) saveScreenshot(options_.screenshot);
+  // main() checked the folder before the window opened; a write that fails now is the run's.
+  const bool saved = options_.screenshot.empty() || saveScreenshot(options_.screenshot);
   const VkExtent2D size = presenter_.framebufferSize();
   std::printf(
       "wrinkle-viewer: %d frames at %ux%u on %s, %s; median frame %.2f ms, offscreen render "
@@ -360,7 +357,7 @@ int Viewer::run() {
     std::fprintf(stderr, "wrinkle-viewer: %zu validation messages (see above)\n", messages);
     return 1;
   }
-  return 0;
+  return saved ? 0 : 1;
 }
 
 }  // namespace wrinkle::samples

@@ -13,12 +13,12 @@
 #include <glm/glm.hpp>
 
 #include "cli/scene_options.h"
-#include "scene/height.h"
 #include "gpu/offscreen.h"
-#include "presenter.h"
-#include "scene/procedural_scene.h"
-#include "render/renderer.h"
 #include "gpu/shader_compiler.h"
+#include "presenter.h"
+#include "render/renderer.h"
+#include "scene/height.h"
+#include "scene/procedural_scene.h"
 #include "window.h"
 
 namespace wrinkle::samples {
@@ -47,7 +47,7 @@ Result<std::vector<ScriptStep>> parseScript(const std::string& text);
 struct ViewerOptions {
   SceneOptions base;    // every scene option as given (cli/scene_options.h)
   SceneSettings scene;  // the part of it the panel edits
-  int frames = 0;     // 0: until the window closes
+  int frames = 0;       // 0: until the window closes
   std::string screenshot;
   std::vector<ScriptStep> script;
   bool showUi = true;
@@ -94,7 +94,7 @@ class Viewer {
   void makeCameraExplicit();
   void runScript();
   Camera currentCamera(float aspect) const;
-  void saveScreenshot(const std::string& path);
+  bool saveScreenshot(const std::string& path);  // false (and reported) when it cannot be written
 
   Window& window_;
   Presenter& presenter_;

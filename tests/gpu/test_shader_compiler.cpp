@@ -71,6 +71,22 @@ TEST(ShaderCompiler, BrokenShaderReportsFileLineAndMessage) {
   EXPECT_EQ(msg.find("compilation errors"), std::string::npos) << msg;  // glslang's summary
 }
 
+TEST(ShaderCompiler, LinkErrorNamesTheFunctionItIsAbout) {
+  // glslang's linker puts the function on the line after the error; the message keeps it.
+  ShaderCompiler compiler({});
+  Result<CompiledShader> shader = compiler.compileSource(
+      "#version 460\nfloat helper(vec2 uv);\nlayout(location = 0) out vec4 o;\n"
+      "void main() { o = vec4(helper(vec2(0.5))); }\n",
+      "prototype_only.frag", ShaderStage::Fragment);
+  ASSERT_FALSE(shader.ok());
+  const std::string& msg = shader.error().message;
+  EXPECT_NE(msg.find("prototype_only.frag: Linking fragment stage: No function definition (body) "
+                     "found: helper(vf2;"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;  // one error, one line
+}
+
 TEST(ShaderCompiler, InjectedDefinesKeepOriginalLineNumbers) {
   ShaderCompiler compiler({});
   Result<CompiledShader> shader = compiler.compileFile(

@@ -19,6 +19,22 @@ add_test(NAME window.playground_once
          COMMAND bash ${_here}/playground_once.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.playground_watch
          COMMAND bash ${_here}/playground_watch.sh $<TARGET_FILE:wrinkle-playground>)
+add_test(NAME window.viewer_scripted_failures
+         COMMAND bash ${_here}/viewer_scripted_failures.sh $<TARGET_FILE:wrinkle-viewer>)
+add_test(NAME window.playground_messages
+         COMMAND bash ${_here}/playground_messages.sh $<TARGET_FILE:wrinkle-playground>
+                 $<TARGET_FILE:wrinkle>)
 set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_resize
                      window.viewer_outside_screenshot window.playground_once window.playground_watch
+                     window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# The panels' layout, through Dear ImGui alone (no window, no display, no GPU): one ctest entry per
+# test, named window.Panels.*.
+add_executable(wrinkle-panel-tests test_panels.cpp
+               ${PROJECT_SOURCE_DIR}/samples/viewer/ui.cpp
+               ${PROJECT_SOURCE_DIR}/samples/playground/panel.cpp)
+target_include_directories(wrinkle-panel-tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer
+                                                       ${PROJECT_SOURCE_DIR}/samples/playground)
+target_link_libraries(wrinkle-panel-tests PRIVATE wrinkle_window_common GTest::gtest_main)
+gtest_discover_tests(wrinkle-panel-tests TEST_PREFIX "window." DISCOVERY_TIMEOUT 60)
