@@ -8,7 +8,9 @@ unset DISPLAY
 PG=$1
 EX="$HERE/../../samples/playground/examples"
 
-"$PG" "$EX/ripples.glsl" --once --out "$WORK/ripples.png" --validation --size 256x256 >"$WORK/ok.log" 2>&1 ||
+# A deadline far above the render's time: the default (2 s) is not, on a loaded machine.
+"$PG" "$EX/ripples.glsl" --once --out "$WORK/ripples.png" --validation --size 256x256 \
+  --deadline-ms 60000 >"$WORK/ok.log" 2>&1 ||
   fail "ripples: exit $?: $(cat "$WORK/ok.log")"
 grep -q "^rendered 1" "$WORK/ok.log" || fail "ripples: no 'rendered' line: $(cat "$WORK/ok.log")"
 read -r r g b < <(imgtool mean "$WORK/ripples.png" 96 96 64 64)
