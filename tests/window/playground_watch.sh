@@ -29,9 +29,7 @@ wait_line() {
 }
 
 edit "$EX/ripples.glsl"
-# The deadline is far above any real render here: a first render (pipeline compiled by lavapipe,
-# validation on) took over 2 s on a loaded machine and was killed as if it never ended.
-"$PG" "$USER_FILE" --watch-out "$OUT" --size 256x256 --validation --deadline-ms 15000 >"$LOG" 2>"$WORK/stderr.log" &
+"$PG" "$USER_FILE" --watch-out "$OUT" --size 256x256 --validation --deadline-ms 2000 >"$LOG" 2>"$WORK/stderr.log" &
 PG_PID=$!
 PIDS+=("$PG_PID")
 wait_line "^rendered 1$" 60
@@ -54,7 +52,7 @@ wait_line "^rendered 3$"
 
 t0=$SECONDS
 edit "$EX/endless.glsl"
-wait_line "^timeout: shader did not finish within 15000 ms (endless loop?)" 60
+wait_line "^timeout: shader did not finish within 2000 ms (endless loop?)" 20
 pid=$(sed -n 's/.*killed worker pid \([0-9]*\).*/\1/p' "$LOG" | tail -n1)
 [ -n "$pid" ] && [ ! -e "/proc/$pid" ] || fail "the endless worker $pid still exists"
 echo "endless loop reported after $((SECONDS - t0)) s, worker $pid gone"
