@@ -1,11 +1,18 @@
 #include "gpu/context.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <cstring>
 
 #include "gpu/vk_check.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 namespace wrinkle {
 namespace {
@@ -207,6 +214,21 @@ Status Context::choosePhysicalDevice(const ContextOptions& options) {
   caps.shaderFloat16 = has12.shaderFloat16;
   caps.timestamps = family->timestampValidBits > 0;
   caps.timestampPeriodNs = properties_.limits.timestampPeriod;
+  VkPhysicalDeviceMaintenance4Properties m4{
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+  VkPhysicalDeviceMaintenance3Properties m3{
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, .pNext = &m4};
+  VkPhysicalDeviceProperties2 props2{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
+                                     .pNext = &m3};
+  vkGetPhysicalDeviceProperties2(physicalDevice_, &props2);
+  caps.maxMemoryAllocationSize = m3.maxMemoryAllocationSize;
+  caps.maxBufferSize = m4.maxBufferSize;
+  VkPhysicalDeviceMemoryProperties memory;
+  vkGetPhysicalDeviceMemoryProperties(physicalDevice_, &memory);
+  for (std::uint32_t i = 0; i < memory.memoryHeapCount; ++i)
+    if (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+      caps.largestDeviceLocalHeap =
+          std::max(caps.largestDeviceLocalHeap, memory.memoryHeaps[i].size);
 
   return {};
 }
@@ -261,11 +283,45 @@ void Context::createCommandObjects() {
   setName(fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
 }
 
+namespace {
+
+// What timed-out work still reads, kept for the rest of the process. The list is reachable from a
+// global, so leak checkers do not report what is kept on purpose.
+std::vector<std::shared_ptr<void>>& hungResources() {
+  static auto* kept = new std::vector<std::shared_ptr<void>>;
+  return *kept;
+}
+
+std::atomic<bool> anyContextHung{false};
+
+}  // namespace
+
+void Context::keepWhileHung(std::shared_ptr<void> resources) {
+  hungResources().push_back(std::move(resources));
+}
+
+int exitCodeAfterGpuWork(int code) {
+  if (!anyContextHung) return code;
+  std::fflush(nullptr);
+#if defined(__SANITIZE_ADDRESS__)
+  __lsan_do_leak_check();
+#endif
+  _exit(code);
+}
+
 Context::~Context() {
+  if (hung_) {
+    // The timed-out work is still running: waiting here would hang with it, and destroying the
+    // device or instance under it crashes (NOTES-debian12.md). Both stay, reachable from the
+    // loader, until the process exits. The messenger goes: its user data is this object.
+    if (messenger_) {
+      auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+      destroy(instance_, messenger_, nullptr);
+    }
+    return;
+  }
   if (device_) {
-    // After a timeout the work is still running: waiting here would hang with it. The process is
-    // expected to exit; leaking the device is the lesser harm (NOTES-debian12.md).
-    if (hung_) return;
     vkDeviceWaitIdle(device_);
     vkDestroyFence(device_, fence_, nullptr);
     vkDestroyCommandPool(device_, commandPool_, nullptr);
@@ -315,8 +371,9 @@ Status Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record
   VkResult r = vkWaitForFences(device_, 1, &fence_, VK_TRUE, static_cast<std::uint64_t>(ns));
   if (r == VK_TIMEOUT) {
     hung_ = true;
-    return Error{"GPU work did not finish within " + std::to_string(timeout.count()) +
-                 " ms on '" + summary_.name + "'"};
+    anyContextHung = true;
+    return Error{"GPU work did not finish within " + std::to_string(timeout.count()) + " ms on '" +
+                 summary_.name + "'"};
   }
   VK_CHECK(r);
   return {};

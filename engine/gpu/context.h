@@ -38,6 +38,10 @@ struct Capabilities {
   bool shaderFloat16 = false;
   bool timestamps = false;  // timestampValidBits > 0 on the queue
   float timestampPeriodNs = 1.0f;
+  // Size limits, for checking a render's allocations before any is made.
+  VkDeviceSize maxMemoryAllocationSize = 0;  // one vkAllocateMemory (Vulkan 1.1)
+  VkDeviceSize maxBufferSize = 0;            // one buffer (Vulkan 1.3)
+  VkDeviceSize largestDeviceLocalHeap = 0;   // bytes
 };
 
 struct PhysicalDeviceSummary {
@@ -48,6 +52,14 @@ struct PhysicalDeviceSummary {
 };
 
 const char* deviceTypeName(VkPhysicalDeviceType type);
+
+/// What a front end's main() returns through: `code`, or, once a submit of any Context in this
+/// process has timed out, the process ends here with `code` via _exit. The driver's threads still
+/// run the lost work then, and a normal exit's static destructors (LLVM's, which lavapipe compiles
+/// with) free what they use: a double free or a segfault. stdio is flushed first, and under
+/// LeakSanitizer the leak check runs first (what the lost work holds is reachable, kept on
+/// purpose).
+int exitCodeAfterGpuWork(int code);
 
 class Context {
  public:
@@ -67,6 +79,11 @@ class Context {
   const VkPhysicalDeviceProperties& properties() const { return properties_; }
   const Capabilities& capabilities() const { return caps_; }
   bool validationEnabled() const { return messenger_ != VK_NULL_HANDLE; }
+  /// True after a submit timed out: the device may still be reading every resource it was given.
+  bool hung() const { return hung_; }
+  /// Keeps `resources` (the objects the timed-out work uses) alive for the rest of the process:
+  /// destroying them under running work is a use after free in the driver.
+  void keepWhileHung(std::shared_ptr<void> resources);
 
   /// Validation warnings and errors seen since creation (or the last reset), as printed.
   std::vector<std::string> validationMessages() const;
@@ -75,7 +92,7 @@ class Context {
 
   /// Records with `record` into a one-time command buffer, submits it and waits on a fence.
   /// A wait longer than `timeout` returns an Error instead of hanging; the context is then
-  /// unusable for further submits (lavapipe cannot cancel work in flight).
+  /// unusable for further submits (lavapipe cannot cancel work in flight), and hung() is true.
   Status submitAndWait(const std::function<void(VkCommandBuffer)>& record,
                        std::chrono::milliseconds timeout = std::chrono::seconds(30));
 

@@ -1,10 +1,86 @@
 #include "gpu/offscreen.h"
 
+#include <cstdio>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "gpu/context.h"
 
 namespace wrinkle {
+namespace {
+
+constexpr VkImageUsageFlags kAttachUsage =
+    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+
+std::string gib(VkDeviceSize bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
+  return text;
+}
+
+// What the device would allocate for one attachment, asked without creating it (Vulkan 1.3).
+VkDeviceSize imageBytes(const Context& ctx, const OffscreenDesc& desc, VkFormat format,
+                        VkImageUsageFlags usage) {
+  VkImageCreateInfo info{.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
+                         .imageType = VK_IMAGE_TYPE_2D,
+                         .format = format,
+                         .extent = {desc.width, desc.height, 1},
+                         .mipLevels = 1,
+                         .arrayLayers = 1,
+                         .samples = VK_SAMPLE_COUNT_1_BIT,
+                         .tiling = VK_IMAGE_TILING_OPTIMAL,
+                         .usage = usage};
+  VkDeviceImageMemoryRequirements query{.sType = VK_STRUCTURE_TYPE_DEVICE_IMAGE_MEMORY_REQUIREMENTS,
+                                        .pCreateInfo = &info};
+  VkMemoryRequirements2 req{.sType = VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+  vkGetDeviceImageMemoryRequirements(ctx.device(), &query, &req);
+  return req.memoryRequirements.size;
+}
+
+}  // namespace
+
+Status checkOffscreenTarget(const Context& ctx, const OffscreenDesc& desc) {
+  const std::string size = std::to_string(desc.width) + "x" + std::to_string(desc.height);
+  const std::string device = "device '" + ctx.deviceSummary().name + "'";
+  const std::uint32_t maxSide = ctx.properties().limits.maxImageDimension2D;
+  if (desc.width > maxSide || desc.height > maxSide)
+    return Error{"image size " + size + " exceeds " + device + "'s limit of " +
+                 std::to_string(maxSide) + " pixels per side"};
+  struct Allocation {
+    const char* what;
+    VkDeviceSize bytes;
+    bool buffer;
+  };
+  const VkDeviceSize pixels = VkDeviceSize(desc.width) * desc.height;
+  std::vector<Allocation> all = {
+      {"the colour attachment (RGBA8)", imageBytes(ctx, desc, kColorFormat, kAttachUsage), false},
+      {"the depth attachment (D32)",
+       imageBytes(ctx, desc, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT), false},
+      {"the colour readback buffer", pixels * 4, true}};
+  if (desc.normalAov) {
+    all.push_back({"the normal attachment (RGBA32F, for the normals output)",
+                   imageBytes(ctx, desc, kNormalFormat, kAttachUsage), false});
+    all.push_back({"the normal readback buffer (for the normals output)", pixels * 16, true});
+  }
+  const Capabilities& caps = ctx.capabilities();
+  VkDeviceSize total = 0;
+  for (const Allocation& a : all) {
+    if (!a.buffer) total += a.bytes;  // readback buffers may live in host memory, another heap
+    if (caps.maxMemoryAllocationSize && a.bytes > caps.maxMemoryAllocationSize)
+      return Error{"image size " + size + ": " + a.what + " needs " + gib(a.bytes) + ", above " +
+                   device + "'s largest allocation (maxMemoryAllocationSize " +
+                   gib(caps.maxMemoryAllocationSize) + ")"};
+    if (a.buffer && caps.maxBufferSize && a.bytes > caps.maxBufferSize)
+      return Error{"image size " + size + ": " + a.what + " needs " + gib(a.bytes) + ", above " +
+                   device + "'s largest buffer (maxBufferSize " + gib(caps.maxBufferSize) + ")"};
+  }
+  if (caps.largestDeviceLocalHeap && total > caps.largestDeviceLocalHeap)
+    return Error{"image size " + size + ": the attachments need " + gib(total) +
+                 " together, more than " + device + "'s memory (" +
+                 gib(caps.largestDeviceLocalHeap) + ")"};
+  return {};
+}
 
 OffscreenTarget::OffscreenTarget(const Context& ctx, const OffscreenDesc& desc) : desc_(desc) {
   const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;

@@ -31,6 +31,12 @@ struct OffscreenDesc {
   bool normalAov = false;
 };
 
+/// Whether this device can hold every attachment and readback buffer of `desc`: each within
+/// maxImageDimension2D, maxMemoryAllocationSize and maxBufferSize, the attachments together within
+/// the largest device-local heap. Checked before anything is allocated; the error names the
+/// attachment, what it needs and the limit.
+Status checkOffscreenTarget(const Context& ctx, const OffscreenDesc& desc);
+
 class OffscreenTarget {
  public:
   OffscreenTarget(const Context& ctx, const OffscreenDesc& desc);

@@ -371,10 +371,15 @@ void GpuScene::record(VkCommandBuffer cmd) const {
 Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
                                      const RenderOptions& options) {
   if (Status s = checkTargetSize(options.width, options.height); !s) return s.error();
-  OffscreenTarget target(ctx, {options.width, options.height, options.normalAov});
-  auto gpuScene = GpuScene::create(ctx, compiler, scene, {target.colorFormats(), kDepthFormat});
-  if (!gpuScene) return gpuScene.error();
-  GpuScene& gs = **gpuScene;
+  if (Status s = checkOffscreenTarget(ctx, {options.width, options.height, options.normalAov}); !s)
+    return s.error();
+  // Shared, so that a frame that times out can hand them to the context (see below).
+  auto target = std::make_shared<OffscreenTarget>(
+      ctx, OffscreenDesc{options.width, options.height, options.normalAov});
+  auto created = GpuScene::create(ctx, compiler, scene, {target->colorFormats(), kDepthFormat});
+  if (!created) return created.error();
+  std::shared_ptr<GpuScene> gpuScene = std::move(*created);
+  GpuScene& gs = *gpuScene;
 
   RenderResult result;
   result.times = gs.buildTimes();
@@ -399,14 +404,22 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
             vkCmdResetQueryPool(cmd, queries, 0, 2);
             vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, 0);
           }
-          target.beginRendering(cmd, scene.background);
+          target->beginRendering(cmd, scene.background);
           gs.record(cmd);
-          target.endRenderingAndCopy(cmd);
-          if (timed && timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries, 1);
+          target->endRenderingAndCopy(cmd);
+          if (timed && timestamps)
+            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries, 1);
         },
         options.timeout);
     if (!s) {
-      if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+      // Timed out: the device still reads the target, the scene's buffers and the query pool.
+      // They stay alive (and the pool undestroyed) for the rest of the process.
+      if (ctx.hung()) {
+        ctx.keepWhileHung(target);
+        ctx.keepWhileHung(gpuScene);
+      } else if (queries) {
+        vkDestroyQueryPool(ctx.device(), queries, nullptr);
+      }
       return s.error();
     }
     const double wall = msSince(t0);
@@ -424,8 +437,8 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
   if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
 
   const auto t0 = Clock::now();
-  result.color = target.readColor();
-  result.normals = target.readNormals();
+  result.color = target->readColor();
+  result.normals = target->readNormals();
   result.times.readbackMs = msSince(t0);
   return result;
 }

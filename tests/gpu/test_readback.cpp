@@ -17,6 +17,35 @@ class Readback : public GpuTest {};
 
 // Timed rendering records one GPU (timestamp), wall and CPU time per timed frame, none for the
 // warm-up, and reads back the last frame (the same image as an untimed render).
+// Every attachment and readback buffer against the device's own limits, before anything is
+// allocated: RGBA32F normals at 11585^2 (2.0 GiB) pass the 16384 per-side limit but not lavapipe's
+// 2 GiB maxMemoryAllocationSize (they failed late in vkBindImageMemory). The figures come from
+// the device, so the test asks it rather than assuming lavapipe's.
+TEST_F(Readback, TargetSizeIsCheckedAgainstTheDevicesLimitsForEveryAttachment) {
+  const Capabilities& caps = gpu().capabilities();
+  ASSERT_GT(caps.maxMemoryAllocationSize, 0u);
+  // The smallest square whose RGBA32F attachment exceeds one allocation, if within the side limit.
+  const auto side =
+      std::uint32_t(std::ceil(std::sqrt(double(caps.maxMemoryAllocationSize) / 16.0))) + 1;
+  if (side > kMaxTargetSize)
+    GTEST_SKIP() << "this device allocates " << caps.maxMemoryAllocationSize << " bytes at once";
+  EXPECT_TRUE(checkOffscreenTarget(gpu(), {512, 512, true}));
+  EXPECT_TRUE(checkOffscreenTarget(gpu(), {side, side, false})) << "RGBA8 and D32 at that size fit";
+  Status s = checkOffscreenTarget(gpu(), {side, side, true});
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("normal"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("maxMemoryAllocationSize"), std::string::npos)
+      << s.error().message;
+  // And renderOffscreen refuses it the same way instead of failing in the driver.
+  auto scene = makeProceduralScene({.method = BumpMethod::Flat});
+  ASSERT_TRUE(scene);
+  auto r = renderOffscreen(gpu(), compiler(), *scene,
+                           {.width = side, .height = side, .normalAov = true});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("maxMemoryAllocationSize"), std::string::npos)
+      << r.error().message;
+}
+
 TEST_F(Readback, TimedFramesRecordEachTimeOncePerFrame) {
   auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = BumpMethod::Flat});
   ASSERT_TRUE(scene);
