@@ -14,6 +14,7 @@ add_library(wrinkle_engine STATIC
   gpu/texture.cpp
   gpu/vk_check.cpp
   scene/height.cpp
+  scene/normal_map_file.cpp
   scene/procedural_scene.cpp
   scene/scene.cpp
   scene/shapes.cpp
@@ -41,6 +42,7 @@ target_link_libraries(wrinkle_engine
 
 add_library(wrinkle_cli STATIC
   cli/front_end.cpp
+  cli/outputs.cpp
   cli/scene_options.cpp
   cli/text_values.cpp
 )

@@ -155,6 +155,8 @@ void main() {
                               real3(frame.lightColor.rgb), real4(frame.phong), frame.options.x > 0.5);
   outColor = vec4(vec3(color), 1.0);
 #ifdef WRINKLE_NORMAL_AOV
-  outNormal = vec4(vec3(N), 1.0);
+  // Normalized again in float: a float16_t N is unit only to fp16's rounding (|N| off by up to
+  // 4e-4), and users take acos(dot()) of two AOVs.
+  outNormal = vec4(normalize(vec3(N)), 1.0);
 #endif
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <system_error>
 #include <utility>
 
@@ -229,6 +230,22 @@ glm::vec3 decodeNormal(const ImageData& image, int x, int y, NormalConvention co
   return n;
 }
 
+namespace {
+
+// A two-channel map is written as RGB with B = 0: a grey + alpha PNG (what two channels are to
+// other tools) gets premultiplied by readers that honour alpha, and the zero third channel marks
+// "z rebuilt" to wrinkle's reader (scene/normal_map_file.h).
+ImageData withZeroThirdChannel(const ImageData& rg) {
+  ImageData rgb = ImageData::make(rg.width, rg.height, 3, rg.type);
+  const std::size_t texels = std::size_t(rg.width) * std::size_t(rg.height);
+  const std::size_t size = pixelTypeSize(rg.type);
+  for (std::size_t i = 0; i < texels; ++i)
+    std::memcpy(rgb.pixels.data() + i * 3 * size, rg.pixels.data() + i * 2 * size, 2 * size);
+  return rgb;
+}
+
+}  // namespace
+
 fs::path mipPath(const fs::path& out, int level) {
   fs::path name = out.stem();
   name += "-mip" + std::to_string(level);
@@ -256,7 +273,9 @@ Result<std::vector<fs::path>> writeNormalMaps(const fs::path& out, const NormalF
   for (int k = 0; k <= mipLevels; ++k) {
     if (k > 0) level = downsampleNormals(level);
     const fs::path path = k == 0 ? out : mipPath(out, k);
-    const Status s = writeImage(path, encodeNormals(level, format, convention));
+    ImageData encoded = encodeNormals(level, format, convention);
+    if (format == BakeFormat::Rg8) encoded = withZeroThirdChannel(encoded);
+    const Status s = writeImage(path, encoded);
     if (!s) {
       removeWritten();
       return s.error();

@@ -103,7 +103,9 @@ glm::vec3 decodeNormal(const ImageData& image, int x, int y, NormalConvention co
 std::filesystem::path mipPath(const std::filesystem::path& out, int level);
 
 /// Writes the base level to `out` and levels 1..mipLevels to mipPath(out, k), each atomically
-/// (writeImage). If any write fails, the files written before it are removed again.
+/// (writeImage). RG8 is written as an 8-bit RGB PNG holding (x, y, 0): other tools read it as
+/// what it is, and wrinkle's normal-map reader takes the zero third channel as "z rebuilt".
+/// If any write fails, the files written before it are removed again.
 /// Returns the paths written.
 Result<std::vector<std::filesystem::path>> writeNormalMaps(const std::filesystem::path& out,
                                                            const NormalField& base, int mipLevels,

@@ -114,29 +114,106 @@ class Appender {
   Pieces& pieces_;
 };
 
-// The old buffers as the first pieces, concatenated 8-byte aligned so that every old bufferView
-// keeps its alignment; returns where each starts. Their bytes stay where they are.
-std::vector<std::size_t> layOutOldBuffers(const tinygltf::Model& model, Pieces& pieces) {
+// Every accessor index the model holds, for `visit(int&)`. Extensions that refer to accessors or
+// buffer data (compression, GPU instancing) are not rewritten: see keepsEveryView().
+template <class Visit>
+void visitAccessorRefs(tinygltf::Model& m, Visit&& visit) {
+  for (tinygltf::Mesh& mesh : m.meshes)
+    for (tinygltf::Primitive& p : mesh.primitives) {
+      for (auto& [name, a] : p.attributes) visit(a);
+      visit(p.indices);
+      for (auto& target : p.targets)
+        for (auto& [name, a] : target) visit(a);
+    }
+  for (tinygltf::Skin& skin : m.skins) visit(skin.inverseBindMatrices);
+  for (tinygltf::Animation& animation : m.animations)
+    for (tinygltf::AnimationSampler& sampler : animation.samplers) {
+      visit(sampler.input);
+      visit(sampler.output);
+    }
+}
+
+// Every bufferView index the model holds.
+template <class Visit>
+void visitViewRefs(tinygltf::Model& m, Visit&& visit) {
+  for (tinygltf::Accessor& a : m.accessors) {
+    visit(a.bufferView);
+    if (a.sparse.isSparse) {
+      visit(a.sparse.indices.bufferView);
+      visit(a.sparse.values.bufferView);
+    }
+  }
+  for (tinygltf::Image& image : m.images) visit(image.bufferView);
+}
+
+// Keeps the items something refers to, in their order, and renumbers the references.
+template <class T, class VisitRefs>
+void dropUnreferenced(std::vector<T>& items, VisitRefs&& visitRefs) {
+  std::vector<int> newIndex(items.size(), -1);
+  auto valid = [&](int i) { return i >= 0 && std::size_t(i) < items.size(); };
+  visitRefs([&](int& i) {
+    if (valid(i)) newIndex[std::size_t(i)] = 0;
+  });
+  std::vector<T> kept;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (newIndex[i] < 0) continue;
+    newIndex[i] = int(kept.size());
+    kept.push_back(std::move(items[i]));
+  }
+  visitRefs([&](int& i) {
+    if (valid(i)) i = newIndex[std::size_t(i)];
+  });
+  items = std::move(kept);
+}
+
+// Files whose extensions point into buffers from places visitAccessorRefs does not see keep
+// every old bufferView and accessor as they were.
+bool keepsEveryView(const tinygltf::Model& m) {
+  for (const std::string& e : m.extensionsUsed)
+    if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" ||
+        e == "EXT_mesh_gpu_instancing")
+      return true;
+  return false;
+}
+
+// The output's one buffer: the bytes of the old bufferViews still referred to (each 4-byte
+// aligned: no glTF component is wider, so every accessor keeps its alignment, and a pass over
+// its own output lays it out the same), then `added` (the new arrays, whose views
+// were numbered from `firstNewView` and laid out from 0). The old buffers move to `keep`: the
+// pieces point into them.
+// With `wholeBuffers` the old buffers are laid out whole instead, bytes no view covers included.
+Pieces layOutBuffer(tinygltf::Model& model, std::size_t firstNewView, Pieces&& added,
+                    bool wholeBuffers, std::vector<tinygltf::Buffer>& keep) {
+  Pieces pieces;
   std::vector<std::size_t> base;
   for (const tinygltf::Buffer& b : model.buffers) {
+    if (!wholeBuffers) break;
     pieces.pad(8);
     base.push_back(pieces.size);
     pieces.append(b.data.data(), b.data.size());
   }
-  return base;
-}
-
-// Then the first `oldViews` bufferViews refer to buffer 0 as laid out, which becomes the only
-// buffer; the old buffers move to `keep` (the pieces point into them).
-void mergeBuffers(tinygltf::Model& model, const std::vector<std::size_t>& base,
-                  std::size_t oldViews, std::vector<tinygltf::Buffer>& keep) {
-  for (std::size_t i = 0; i < oldViews; ++i) {
+  for (std::size_t i = 0; i < firstNewView; ++i) {
     tinygltf::BufferView& v = model.bufferViews[i];
-    v.byteOffset += base[std::size_t(v.buffer)];
+    if (wholeBuffers) {
+      v.byteOffset += base[std::size_t(v.buffer)];
+    } else {
+      pieces.pad(4);
+      const std::size_t at = pieces.size;
+      pieces.append(model.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset, v.byteLength);
+      v.byteOffset = at;
+    }
     v.buffer = 0;
   }
+  pieces.pad(4);
+  const std::size_t shift = pieces.size;
+  for (std::size_t i = firstNewView; i < model.bufferViews.size(); ++i)
+    model.bufferViews[i].byteOffset += shift;
+  pieces.parts.insert(pieces.parts.end(), added.parts.begin(), added.parts.end());
+  pieces.size += added.size;
+  for (auto& bytes : added.owned) pieces.owned.push_back(std::move(bytes));  // moving keeps .data()
   keep = std::move(model.buffers);
   model.buffers.assign(1, tinygltf::Buffer{});
+  return pieces;
 }
 
 // Tangents generated for one primitive, before anything is appended (so that the buffer can be
@@ -368,7 +445,9 @@ std::string uniqueSuffix() {
 
 }  // namespace
 
-Status writeGltfWithTangents(const fs::path& in, const fs::path& out) {
+Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
+                             const TangentsExportOptions& options,
+                             std::vector<std::string>* warnings) {
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -396,26 +475,46 @@ Status writeGltfWithTangents(const fs::path& in, const fs::path& out) {
   }
 
   std::vector<Generated> generated;
+  int kept = 0;  // primitives whose own TANGENT stays (--keep-tangents)
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
     for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      const std::string path = gltf::primitivePath(int(m), int(p));
+      if (model.meshes[m].primitives[p].attributes.count("TANGENT")) {
+        if (options.keepTangents) {
+          ++kept;
+          continue;
+        }
+        s.warnings.push_back(
+            path + ": its own TANGENT is replaced by generated ones (--keep-tangents keeps it)");
+      }
       if (Result<bool> r = generateFor(s, int(m), int(p), generated); !r) return r.error();
     }
   }
-  if (generated.empty()) {
+  if (generated.empty() && kept == 0) {
     return Error{s.name + ": no primitive has both NORMAL and TEXCOORD_0: no tangents to write"};
   }
-  // The pieces point into the old buffers and `generated` until the file is written. New
-  // bufferViews index the merged buffer from the start; the old ones (which remapAccessor still
-  // reads through) are rebased after.
-  Pieces pieces;
-  const std::vector<std::size_t> base = layOutOldBuffers(model, pieces);
-  const std::size_t oldViews = model.bufferViews.size();
-  Appender appender(model, pieces);
+  // The pieces point into the old buffers and `generated` until the file is written. The new
+  // arrays are laid out from 0 while remapAccessor still reads the old views; then what nothing
+  // refers to any more (the replaced accessors, their views) goes, and the old views that stay
+  // are put before the new arrays.
+  Pieces added;
+  Appender appender(model, added);
+  const std::size_t oldViewCount = model.bufferViews.size();
   for (const Generated& g : generated) {
     if (Status st = addTangents(s, g, appender); !st) return st;
   }
+  std::size_t firstNewView = oldViewCount;
+  const bool keepAll = keepsEveryView(model);
+  if (!keepAll) {
+    dropUnreferenced(model.accessors, [&](auto&& visit) { visitAccessorRefs(model, visit); });
+    // Every new view is referred to (by its new accessor): only old ones are dropped.
+    std::size_t newViews = model.bufferViews.size() - oldViewCount;
+    dropUnreferenced(model.bufferViews, [&](auto&& visit) { visitViewRefs(model, visit); });
+    firstNewView = model.bufferViews.size() - newViews;
+  }
   std::vector<tinygltf::Buffer> oldBuffers;
-  mergeBuffers(model, base, oldViews, oldBuffers);
+  Pieces pieces = layOutBuffer(model, firstNewView, std::move(added), keepAll, oldBuffers);
+  if (warnings) warnings->insert(warnings->end(), s.warnings.begin(), s.warnings.end());
 
   // Written into a fresh hidden folder beside OUT, then renamed into place: the .bin first, so
   // the new .gltf never names a missing buffer.

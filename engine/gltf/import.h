@@ -37,9 +37,19 @@ struct GltfLoadReport {
 Result<Scene> loadGltf(const std::filesystem::path& path, const GltfLoadOptions& options = {},
                        GltfLoadReport* report = nullptr);
 
+struct TangentsExportOptions {
+  /// Leave primitives that already have TANGENT as they are (default: regenerate them, with a
+  /// warning per primitive).
+  bool keepTangents = false;
+};
+
 /// `wrinkle tangents`: writes a copy of the asset with generated TANGENT accessors for every
 /// primitive that has NORMAL and TEXCOORD_0 (what glTF-Transform's `tangents` command does).
-/// Writes to a temporary name, then renames.
-Status writeGltfWithTangents(const std::filesystem::path& in, const std::filesystem::path& out);
+/// Only what the output refers to is written: the replaced accessors and their bytes go, so a
+/// second pass over the output gives a file of the same size. Writes to a temporary name, then
+/// renames. `warnings` (when given) receives what was dropped or replaced.
+Status writeGltfWithTangents(const std::filesystem::path& in, const std::filesystem::path& out,
+                             const TangentsExportOptions& options = {},
+                             std::vector<std::string>* warnings = nullptr);
 
 }  // namespace wrinkle

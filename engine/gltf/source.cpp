@@ -10,6 +10,7 @@
 #include "gltf/internal.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -646,6 +647,21 @@ Result<Source> loadSource(const fs::path& path) {
     if (!parsed) return parsed.error();
     glb = parsed.value();
     jsonBytes = glb.json;
+  }
+  // Not text at all (an image, a .bin given as the scene): say what it looks like instead of
+  // quoting the parser's first unexpected byte, which is unprintable.
+  if (!binary && fileSize > 0) {
+    const auto starts = [&](const char* magic, std::size_t n) {
+      return fileSize >= n && std::memcmp(bytes.data(), magic, n) == 0;
+    };
+    const unsigned char c0 = static_cast<unsigned char>(bytes[0]);
+    const char* kind = starts("\x89PNG", 4)        ? "it is a PNG image"
+                       : starts("\xFF\xD8\xFF", 3) ? "it is a JPEG image"
+                       : (c0 < 0x20 && !std::isspace(c0)) || (c0 >= 0x80 && c0 != 0xEF)
+                           ? "a binary file"
+                           : nullptr;
+    if (kind)
+      return Error{source.name + ": not valid JSON (" + kind + "); give a .gltf or .glb scene"};
   }
   Json root;
   try {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/enum_names.h"
+#include "scene/normal_map_file.h"
 #include "scene/shapes.h"
 
 namespace wrinkle {
@@ -131,15 +132,11 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   obj.material.baseColor = {0.75f, 0.55f, 0.35f};
   if (req.normalMap) {
     if (!desc.normalMapFile.empty()) {
-      auto img = readImage(desc.normalMapFile);
-      if (!img) return img.error();
-      if (img->channels < 3)
-        return Error{desc.normalMapFile.string() + ": a normal map needs 3 or 4 channels, it has " +
-                     std::to_string(img->channels)};
-      obj.material.normalMapFormat = img->type == PixelType::U8 ? VK_FORMAT_R8G8B8A8_UNORM
-                                     : img->type == PixelType::U16 ? VK_FORMAT_R16G16B16A16_UNORM
-                                                                   : VK_FORMAT_R16G16B16A16_SFLOAT;
-      obj.material.normalMap = std::make_shared<ImageData>(std::move(*img));
+      auto file = readNormalMapFile(desc.normalMapFile);
+      if (!file) return file.error();
+      obj.material.normalMapFormat = file->format;
+      obj.material.normalMap = std::move(file->image);
+      if (file->warning) scene.warnings.push_back(*file->warning);
     } else {
       obj.material.normalMap = std::make_shared<ImageData>(bakeNormalMap(
           desc.height, desc.normalMapSize, desc.normalMapSize, uSize, vSize, desc.normalMapFormat));

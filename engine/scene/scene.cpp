@@ -51,17 +51,39 @@ const char* shadingPrecisionName(ShadingPrecision precision) {
   return enumName<ShadingPrecision>(kPrecisions, precision);
 }
 
+namespace {
+
+// glm::lookAt with an up vector parallel to the view direction builds a singular (NaN) view and
+// the picture is empty. Then the up is the limit of the nearby views instead: a camera looking
+// straight down, reached from the default side (+Z), has -Z at the top of the image; looking
+// straight up, +Z. For an up vector other than +Y the fallback is the axis least aligned with it.
+glm::mat4 lookAtView(glm::vec3 eye, glm::vec3 target, glm::vec3 up) {
+  const glm::vec3 forward = target - eye;
+  const float scale = glm::length(forward) * glm::length(up);
+  if (glm::length(glm::cross(forward, up)) <= 1e-6f * scale) {
+    const glm::vec3 a = glm::abs(up);
+    const glm::vec3 axis = a.z <= a.x && a.z <= a.y ? glm::vec3(0, 0, 1)
+                           : a.x <= a.y             ? glm::vec3(1, 0, 0)
+                                                    : glm::vec3(0, 1, 0);
+    up = glm::dot(forward, up) < 0.0f ? -axis : axis;
+  }
+  return glm::lookAt(eye, target, up);
+}
+
+}  // namespace
+
 Camera perspectiveCamera(glm::vec3 eye, glm::vec3 target, float fovYDegrees, float aspect,
                          float zNear, float zFar, glm::vec3 up) {
   // GLM_FORCE_DEPTH_ZERO_TO_ONE gives Vulkan's depth range; +Y stays up because the viewport
   // has a negative height (gpu/offscreen.cpp).
-  return {glm::lookAt(eye, target, up), glm::perspective(glm::radians(fovYDegrees), aspect, zNear, zFar)};
+  return {lookAtView(eye, target, up),
+          glm::perspective(glm::radians(fovYDegrees), aspect, zNear, zFar)};
 }
 
 Camera orthographicCamera(glm::vec3 eye, glm::vec3 target, float halfHeight, float aspect,
                           float zNear, float zFar, glm::vec3 up) {
   const float halfWidth = halfHeight * aspect;
-  return {glm::lookAt(eye, target, up),
+  return {lookAtView(eye, target, up),
           glm::ortho(-halfWidth, halfWidth, -halfHeight, halfHeight, zNear, zFar)};
 }
 
@@ -106,6 +128,38 @@ DrawRequirements requirementsOf(const Material& material) {
   if (r.normalMap || r.heightMap) r.bumpSampling = material.bumpSampling;
   r.fp16 = material.precision == ShadingPrecision::Fp16;
   return r;
+}
+
+Status overrideMethod(Scene& scene, BumpMethod method, std::vector<std::string>& warnings) {
+  const bool mapMethod =
+      method == BumpMethod::NormalMap || method == BumpMethod::NormalMapCotangent;
+  if (method != BumpMethod::Flat && !mapMethod && !scene.objects.empty()) {
+    const bool analytic = method == BumpMethod::BlinnAnalytic || method == BumpMethod::Exact;
+    return Error{std::string(bumpMethodName(method)) + " cannot apply to object '" +
+                 scene.objects[0].name + "' (nor any material from a file): it needs " +
+                 (analytic ? "the exact surface under the mesh" : "a height function") +
+                 ", which only the procedural shapes have; for a file use flat, normal-map or "
+                 "normal-map-cotangent"};
+  }
+  std::vector<std::string> flat;
+  for (SceneObject& obj : scene.objects) {
+    if (mapMethod && !obj.material.normalMap) {
+      obj.material.method = BumpMethod::Flat;
+      flat.push_back(obj.name);
+    } else {
+      obj.material.method = method;
+    }
+  }
+  if (!flat.empty()) {
+    std::string names;
+    for (std::size_t i = 0; i < flat.size() && i < 3; ++i)
+      names += (i ? ", '" : "'") + flat[i] + "'";
+    if (flat.size() > 3) names += " and " + std::to_string(flat.size() - 3) + " more";
+    warnings.push_back(std::string(bumpMethodName(method)) + ": " + std::to_string(flat.size()) +
+                       " of " + std::to_string(scene.objects.size()) +
+                       " objects have no normal map and are drawn flat (" + names + ")");
+  }
+  return {};
 }
 
 }  // namespace wrinkle

@@ -122,7 +122,9 @@ struct Camera {
   glm::mat4 projection{1.0f};  // clip from eye, Vulkan depth range [0, 1], +Y up
 };
 
-/// A perspective camera at `eye` looking at `target`; fovY in degrees.
+/// A perspective camera at `eye` looking at `target`; fovY in degrees. Every direction renders:
+/// with `up` parallel to the view (the default +Y, looking straight down or up) the image's top is
+/// -Z looking down and +Z looking up, the limit of the views next to it.
 Camera perspectiveCamera(glm::vec3 eye, glm::vec3 target, float fovYDegrees, float aspect,
                          float zNear = 0.05f, float zFar = 100.0f, glm::vec3 up = {0, 1, 0});
 /// An orthographic camera showing `halfHeight` above and below the view axis.
@@ -141,6 +143,7 @@ struct Scene {
   Light light;
   Camera camera;
   glm::vec4 background{0.02f, 0.02f, 0.03f, 1.0f};  // linear
+  std::vector<std::string> warnings;  // what building it noticed, for the front end to print
 };
 
 /// What one draw needs, derived from its material: the engine builds exactly this.
@@ -161,5 +164,13 @@ struct DrawRequirements {
 };
 
 DrawRequirements requirementsOf(const Material& material);
+
+/// An explicit bump method for a scene read from a file, whose materials chose their own: the one
+/// rule every front end applies. flat applies to every material; normal-map and
+/// normal-map-cotangent to those with a normal map, and the others are drawn flat with a warning
+/// naming them. The methods that need what no file material has (the exact surface under the
+/// mesh: blinn-analytic, exact; a height: blinn-height, surface-gradient, displaced) are an Error
+/// naming the material; the scene is then unchanged.
+Status overrideMethod(Scene& scene, BumpMethod method, std::vector<std::string>& warnings);
 
 }  // namespace wrinkle

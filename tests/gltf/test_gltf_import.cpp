@@ -267,6 +267,49 @@ TEST(GltfImport, GlbRoundTripWithGeneratedTangents) {
   EXPECT_EQ(again.suppliedTangentPrimitives, 1);
 }
 
+// A pass over its own output gives the same file size: the replaced accessors and their bytes are
+// not carried along (they were: 415 kB -> 654 kB -> 892 kB, accessors 4 -> 9 -> 14). Replacing a
+// file's own TANGENT says so; keepTangents leaves it.
+TEST(GltfImport, TangentsPassesDoNotGrowTheFile) {
+  TempDir dir;
+  const fs::path first = dir.path() / "first.glb", second = dir.path() / "second.glb",
+                 third = dir.path() / "third.glb", keptFile = dir.path() / "kept.glb";
+  std::vector<std::string> warnings;
+  Status st = writeGltfWithTangents(asset("NormalTangentTest"), first, {}, &warnings);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  for (const std::string& w : warnings)
+    EXPECT_FALSE(contains(w, "TANGENT")) << "the input has no TANGENT: " << w;
+  warnings.clear();
+  st = writeGltfWithTangents(first, second, {}, &warnings);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(contains(warnings[0], "mesh") && contains(warnings[0], "TANGENT is replaced") &&
+              contains(warnings[0], "--keep-tangents"))
+      << warnings[0];
+  st = writeGltfWithTangents(second, third);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  EXPECT_EQ(fs::file_size(second), fs::file_size(first));
+  EXPECT_EQ(fs::file_size(third), fs::file_size(first));
+  // The first output holds only what it refers to: per vertex a position, normal, UV and tangent
+  // (48 bytes), 16-bit indices, and the JSON (a few kB), not the input's 174 kB of replaced data.
+  GltfLoadReport firstReport;
+  const Scene firstScene = loadOrFail(first, &firstReport);
+  const MeshData& mesh = firstScene.objects.at(0).mesh;
+  const std::uintmax_t needed = mesh.positions.size() * 48 + mesh.indices.size() * 2;
+  EXPECT_LT(fs::file_size(first), needed + 16384)
+      << "vertex and index data: " << needed << " bytes";
+
+  warnings.clear();
+  st = writeGltfWithTangents(first, keptFile, {.keepTangents = true}, &warnings);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(fs::file_size(keptFile), fs::file_size(first));
+  GltfLoadReport report;
+  const Scene scene = loadOrFail(keptFile, &report);
+  EXPECT_EQ(report.suppliedTangentPrimitives, 1);
+  EXPECT_EQ(scene.objects.at(0).mesh.indices.size(), 23322u);
+}
+
 TEST(GltfImport, WriteRefusesBadOutput) {
   Status st = writeGltfWithTangents(asset("NormalTangentTest"), "/nonexistent-folder/x.gltf");
   ASSERT_FALSE(st.ok());

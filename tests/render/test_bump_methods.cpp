@@ -350,6 +350,32 @@ TEST_F(BumpMethods, Fp16ShadingStaysWithinItsRoundingBoundOfFp32) {
   }
 }
 
+// The normal AOV is unit length in fp32 whatever the shading precision: users compare two AOVs by
+// acos(dot()), and a float16_t normal is unit only to fp16's rounding (up to 4e-4 off). fp32
+// normalization leaves a few float ulps: 1e-5 separates the two by a factor of 40.
+TEST_F(BumpMethods, NormalAovIsUnitLengthInFp16Variants) {
+  ProceduralSceneDesc desc{.shape = ShapeKind::Sphere};
+  desc.height = {.function = HeightFunction::Bumps, .amplitude = 0.03f, .frequency = 6.0f};
+  desc.precision = ShadingPrecision::Fp16;
+  desc.normalMapSize = 256;
+  for (BumpMethod method : {BumpMethod::Flat, BumpMethod::NormalMap, BumpMethod::BlinnAnalytic}) {
+    const RenderResult r = render(desc, method);
+    double worst = 0;
+    int covered = 0;
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        const glm::vec4 n = pixelNormal(r.normals, x, y);
+        if (n.w < 0.5f) continue;
+        ++covered;
+        worst = std::max(worst, std::abs(double(glm::length(glm::vec3(n))) - 1.0));
+      }
+    std::printf("%-16s fp16: worst | |n| - 1 | = %.2e over %d pixels\n", bumpMethodName(method),
+                worst, covered);
+    EXPECT_GT(covered, kSize * kSize / 4);
+    EXPECT_LE(worst, 1e-5) << bumpMethodName(method);
+  }
+}
+
 // The cotangent frame must match the vertex tangent frame, and only with the right sign of
 // Vulkan's screen-space y (which grows downward): with the other sign it fails.
 TEST_F(BumpMethods, CotangentFrameMatchesVertexFrameOnlyWithVulkansScreenY) {

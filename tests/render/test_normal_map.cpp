@@ -2,12 +2,14 @@
 // 16-bit map, within the tilt that 8-bit quantisation implies for (128,128,255), and a texel that
 // decodes to nearly nothing must fall back to the geometric normal without NaN.
 #include <cmath>
+#include <map>
 #include <memory>
 
+#include "geometry/bake.h"
 #include "gpu_test.h"
 #include "oracle.h"
 #include "scene/procedural_scene.h"
-#include "render/renderer.h"
+#include "temp_dir.h"
 
 namespace wrinkle::test {
 namespace {
@@ -145,6 +147,73 @@ TEST_F(FlatNormalMap, NearZeroTexelsFallBackToTheGeometricNormalWithoutNaN) {
   EXPECT_EQ(d.nonFinite, 0);
   EXPECT_LE(d.maxCode, 1.0);
   EXPECT_LT(d.maxAngle, 1e-3);
+}
+
+}  // namespace
+}  // namespace wrinkle::test
+
+namespace wrinkle::test {
+namespace {
+
+// `wrinkle bake` -> `wrinkle render --normal-map`, for every format: the file written must be one
+// the renderer reads (rg8 used to be a grey + alpha PNG that it refused, and that other tools
+// premultiply), and each must render the relief the rgb16 bake renders, within its quantisation.
+class BakedNormalMapFile : public GpuTest {};
+
+TEST_F(BakedNormalMapFile, EveryBakeFormatRendersBackFromItsFile) {
+  TempDir dir;
+  const HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 4.0f};
+  const NormalField normals = bakeNormals(*sampleHeightField(height, 128), {.strength = 128.0f});
+  std::map<BakeFormat, RenderResult> rendered;
+  for (BakeFormat format : {BakeFormat::Rgb16, BakeFormat::Rgb8, BakeFormat::Rg8}) {
+    const std::filesystem::path file = dir.path() / ("map-" + std::to_string(int(format)) + ".png");
+    auto written = writeNormalMaps(file, normals, 0, format, NormalConvention::OpenGl);
+    ASSERT_TRUE(written) << written.error().message;
+    auto onDisk =
+        readImage(file, {.unassociatedAlpha = false});  // as a tool that honours alpha reads it
+    ASSERT_TRUE(onDisk) << onDisk.error().message;
+    EXPECT_EQ(onDisk->channels, 3) << "no alpha channel for others to premultiply";
+    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap};
+    desc.normalMapFile = file;
+    auto scene = makeProceduralScene(desc);
+    ASSERT_TRUE(scene) << scene.error().message;
+    EXPECT_TRUE(scene->warnings.empty()) << scene->warnings.front();
+    EXPECT_EQ(scene->objects[0].material.normalMapFormat,
+              format == BakeFormat::Rg8
+                  ? VK_FORMAT_R8G8_UNORM
+                  : normalMapVkFormat(format == BakeFormat::Rgb8 ? NormalMapFormat::Rgb8
+                                                                 : NormalMapFormat::Rgb16));
+    rendered.emplace(format, render(*scene));
+  }
+  const Diff flat =
+      difference(render(sphereScene(BumpMethod::Flat)), rendered.at(BakeFormat::Rgb16));
+  for (BakeFormat format : {BakeFormat::Rgb8, BakeFormat::Rg8}) {
+    const Diff d = difference(rendered.at(BakeFormat::Rgb16), rendered.at(format));
+    std::printf(
+        "bake format %d from its file vs rgb16: mean %.3f max %.3f deg (the relief: mean %.2f "
+        "deg)\n",
+        int(format), d.sumAngle / d.covered, d.maxAngle, flat.sumAngle / flat.covered);
+    EXPECT_GT(d.covered, kSize * kSize / 4);
+    EXPECT_EQ(d.nonFinite, 0);
+    // 8-bit codes move a direction by up to atan(sqrt(2)/255) = 0.32 deg (z rebuilt: a little more
+    // where steep); the relief itself tilts the normals by degrees.
+    EXPECT_LT(d.sumAngle / d.covered, 0.5);
+    EXPECT_GT(flat.sumAngle / flat.covered, 2.0);
+  }
+}
+
+// A map whose texels are not unit normals (a colour texture given as --normal-map) is read, with a
+// warning that gives the figure.
+TEST_F(BakedNormalMapFile, AColourTextureAsANormalMapIsWarnedAbout) {
+  auto scene = makeProceduralScene({.shape = ShapeKind::Sphere,
+                                    .method = BumpMethod::NormalMap,
+                                    .normalMapFile = std::filesystem::path(WRINKLE_ASSETS_DIR) /
+                                                     "textures" / "crate01_color.png"});
+  ASSERT_TRUE(scene) << scene.error().message;
+  ASSERT_EQ(scene->warnings.size(), 1u);
+  EXPECT_NE(scene->warnings[0].find("crate01_color.png"), std::string::npos) << scene->warnings[0];
+  EXPECT_NE(scene->warnings[0].find("% of the texels"), std::string::npos) << scene->warnings[0];
+  EXPECT_NE(scene->warnings[0].find("mean length"), std::string::npos) << scene->warnings[0];
 }
 
 }  // namespace

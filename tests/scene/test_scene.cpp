@@ -2,6 +2,10 @@
 // bump texture's options only where the material has a bump texture.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <glm/gtc/matrix_access.hpp>
+
 #include "scene/scene.h"
 
 namespace wrinkle {
@@ -54,6 +58,29 @@ TEST(RequirementsTest, BumpTextureOptionsOnlyWithABumpTexture) {
   EXPECT_TRUE(r.normalMapTwoChannel);
   m.normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
   EXPECT_FALSE(requirementsOf(m).normalMapTwoChannel);
+}
+
+// A camera looking straight down or up (the default up +Y parallel to the view) must still see
+// its target, with the image's top where the nearby views put it: -Z looking down, +Z up.
+TEST(CameraTest, StraightDownAndUpStillSeeTheTarget) {
+  struct Case {
+    glm::vec3 eye;
+    glm::vec3 worldUpOnScreen;  // the world direction that ends up at the image's top
+  };
+  for (const Case& c : {Case{{0, 5, 0}, {0, 0, -1}}, Case{{0, -5, 0}, {0, 0, 1}},
+                        Case{{0, 5, 0.001f}, {0, 0, -1}}}) {
+    for (const Camera& cam : {perspectiveCamera(c.eye, {0, 0, 0}, 40.0f, 1.0f),
+                              orthographicCamera(c.eye, {0, 0, 0}, 1.0f, 1.0f)}) {
+      const glm::vec4 target = cam.view * glm::vec4(0, 0, 0, 1);
+      ASSERT_TRUE(std::isfinite(target.x) && std::isfinite(target.y) && std::isfinite(target.z))
+          << "eye " << c.eye.y << ": the view matrix is not finite";
+      EXPECT_NEAR(target.x, 0.0f, 1e-4f);
+      EXPECT_NEAR(target.y, 0.0f, 1e-4f);
+      EXPECT_NEAR(target.z, -5.0f, 1e-3f) << "the target is 5 units down the view axis";
+      const glm::vec3 up = glm::vec3(cam.view * glm::vec4(c.worldUpOnScreen, 0));
+      EXPECT_NEAR(up.y, 1.0f, 1e-3f) << "eye " << c.eye.y;
+    }
+  }
 }
 
 }  // namespace
