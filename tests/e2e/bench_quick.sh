@@ -46,3 +46,17 @@ echo "$stats" | grep -E "Stats (Min|Max|Avg|StdDev)"
 # Not blank: some channel varies.
 echo "$stats" | awk '/Stats StdDev/ { for (i = 3; i <= NF; ++i) if ($i + 0 > 0.01) ok = 1 } END { exit !ok }'
 if [ -n "${WRINKLE_BENCH_SCREENSHOT:-}" ]; then cp "$tmp/report.png" "$WRINKLE_BENCH_SCREENSHOT"; fi
+# Every case has its image and heat map (the quick sweep is one scene), and the results table fits
+# a 1300 px wide window: a copy of the page records the table's right edge after layout.
+cases=$(( $(wc -l < "$out/results.csv") - 1 ))
+pairs=$(grep -o "<div class='pair'>" "$out/report.html" | wc -l)
+[ "$pairs" -eq "$cases" ] || { echo "report.html shows $pairs image pairs for $cases cases" >&2; exit 1; }
+sed 's|</body>|<script>document.body.setAttribute("data-table-right", Math.ceil(document.querySelector("table").getBoundingClientRect().right))</script></body>|' \
+  "$out/report.html" > "$out/measure.html"
+right=$(timeout 60 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+  --disable-background-networking --disable-component-update --disable-sync \
+  --user-data-dir="$profile" --window-size=1300,2000 --dump-dom "file://$out/measure.html" 2>/dev/null |
+  grep -o 'data-table-right="[0-9]*"' | grep -o '[0-9]*')
+[ -n "$right" ] || { echo "could not measure the table" >&2; exit 1; }
+echo "results table: right edge at $right px in a 1300 px window"
+[ "$right" -le 1300 ] || { echo "the results table is wider than a 1300 px window ($right px)" >&2; exit 1; }

@@ -57,6 +57,24 @@ expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png
 expect_refused "bad fov"               render --fov 0 --out a.png
+# Issue 16: outputs that cannot be written are refused before any work, with exit 2 in every
+# command (as root, permissions do not stop a write; /sys takes no new files whoever asks), and a
+# refused second output leaves no first one.
+expect_refused "unwritable out"        render --out /sys/a.png
+expect_refused "unwritable normals"    render --out a.png --normals-out /sys/n.exr
+expect_refused "bake unwritable"       bake --height bumps --out /sys/b.png
+expect_refused "bench unwritable"      bench --quick --out-dir /sys/bench-out
+expect_refused "unknown command"       rendr --out a.png
+# The device's limits for every attachment: RGBA32F normals at 11585^2 pass the per-side limit but
+# need more than lavapipe's 2 GiB maxMemoryAllocationSize.
+expect_refused "normals beyond device" render --size 11585x11585 --normals-out n.exr --out a.png
+# Values that cannot make a picture.
+expect_refused "ortho zero"            render --ortho 0 --out a.png
+expect_refused "ortho negative"        render --ortho -1 --out a.png
+expect_refused "zero light direction"  render --light-dir 0,0,0 --out a.png
+expect_refused "eye at target"         render --eye 0,0,3 --target 0,0,3 --out a.png
+expect_refused "fov 180"               render --fov 180 --out a.png
+expect_refused "fov negative"          render --fov -5 --out a.png
 
 # --help is not an error.
 if ! wrinkle render --help | grep -q -- '--normals-out'; then

@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include "cli/outputs.h"
+#include "commands.h"
 #include "geometry/bake.h"
 #include "commands.h"
 #include "scene/height.h"
@@ -78,10 +80,7 @@ int runBake(const BakeArgs& a) {
   }
 
   const fs::path out(a.out);
-  if (out.extension() != ".png") return fail("'" + a.out + "': the output must end in .png");
-  if (!out.parent_path().empty() && !fs::is_directory(out.parent_path())) {
-    return fail("'" + a.out + "': folder '" + out.parent_path().string() + "' does not exist");
-  }
+  if (Status s = checkOutputPath("--out", out, {".png"}); !s) return fail(s.error().message);
   std::error_code ec;
   if (!a.in.empty() && fs::exists(out, ec) && fs::equivalent(out, a.in, ec)) {
     return fail("'" + a.out + "': would overwrite the input");
@@ -129,7 +128,8 @@ int runBake(const BakeArgs& a) {
   const NormalField normals = bakeNormals(heights, options);
   Result<std::vector<fs::path>> written =
       writeNormalMaps(out, normals, *mipLevels, *format, *convention);
-  if (!written) return fail(written.error().message, kExitBadInput);
+  if (!written)
+    return fail(written.error().message, kExitFailure);  // the path was checked: a failed run
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {

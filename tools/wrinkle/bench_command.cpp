@@ -16,6 +16,7 @@
 
 #include "bench_report.h"
 #include "commands.h"
+#include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "gpu/context.h"
@@ -58,7 +59,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 Result<Size> parseSize(const std::string& text) {
-  auto s = parseImageSize("--sizes", text);
+  auto s = parseImageSize("size", text);  // parseList names the option: not twice
   if (!s) return s.error();
   return Size{s->first, s->second};
 }
@@ -338,11 +339,9 @@ struct BenchRun {
     return refs;
   }
 
-  // One picture per method: the representative scene, each option at its first value.
-  bool pictured(const Case& c, ShapeKind shape, HeightFunction height, Size size) const {
-    return shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h &&
-           c.format == s.formats[0] && c.sampling == s.samplings[0] && c.filter == s.filters[0] &&
-           c.segments == s.segments[0] && c.displacement == s.displacements[0] && c.precision == s.precisions[0];
+  // One picture per case, of the representative scene (the first height and size).
+  bool pictured(const Case&, ShapeKind shape, HeightFunction height, Size size) const {
+    return shape == repShape && height == s.heights[0] && size.w == s.sizes[0].w && size.h == s.sizes[0].h;
   }
 
   // Every case of the scene is timed once per round, the rounds interleaved, so that a slow spell
@@ -420,17 +419,26 @@ void printRows(const BenchMeta& meta, const BenchArgs& a, const std::vector<Benc
   std::printf("%-41s %-6s %-7s %-9s %8s %8s %8s %8s %6s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height",
               "size", "gpu_ms", "wall_ms", "aov_ms", "cpu_ms", "xflat", "xfcpu", "err_mean", "err_p95", "err_max",
               "psnr", "ssim");
+  // A ratio to flat without a flat case in the sweep (--methods exact) is "-", not "nan".
+  auto ratio = [](double v) {
+    char text[16];
+    if (std::isnan(v)) return std::string("-");
+    std::snprintf(text, sizeof text, "%.2f", v);
+    return std::string(text);
+  };
   for (const BenchRow& r : rows)
-    std::printf("%-41s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %8.2f %6.2f %6.2f %8.3f %8.3f %8.3f %7.2f %6.4f\n",
+    std::printf("%-41s %-6s %-7s %4dx%-4d %8.2f %8.2f %8.2f %8.2f %6s %6s %8.3f %8.3f %8.3f %7.2f %6.4f\n",
                 benchLabel(r).c_str(), r.shape.c_str(), r.height.c_str(), r.width, r.height_px, r.gpuMs, r.wallMs,
-                r.gpuMsAov, r.cpuMs, r.xFlat, r.xFlatCpu, r.normalError.mean, r.normalError.p95, r.normalError.max,
-                r.psnr, r.ssim);
+                r.gpuMsAov, r.cpuMs, ratio(r.xFlat).c_str(), ratio(r.xFlatCpu).c_str(), r.normalError.mean,
+                r.normalError.p95, r.normalError.max, r.psnr, r.ssim);
 }
 
 int runBench(BenchArgs a) {
   auto sweep = parseSweep(a);
   if (!sweep) return fail(sweep.error().message);
   Sweep& s = *sweep;
+  // The output folder before any work: a sweep takes minutes.
+  if (Status st = checkOutputFolder("--out-dir", a.outDir); !st) return fail(st.error().message);
   int failCode = kExitFailure;
   auto ctx = openDevice(a, s, failCode);
   if (!ctx) return fail(ctx.error().message, failCode);

@@ -286,7 +286,7 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
   std::ostringstream h;
   h << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>wrinkle bench</title><style>"
        "body{font-family:sans-serif;margin:20px}table{border-collapse:collapse;font-size:13px}"
-       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+9){text-align:left}"
+       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}td:nth-child(-n+2){text-align:left}"
        "th{background:#eee}figure{display:inline-block;margin:6px;text-align:center}"
        "figure img{width:256px;image-rendering:pixelated;border:1px solid #999}.pair{display:inline-block;margin-right:16px}</style></head><body>"
     << "<h1>wrinkle bench</h1><p>Device: <b>" << html(m.device) << "</b>; LP_NUM_THREADS: <b>"
@@ -297,17 +297,19 @@ Result<std::string> htmlDoc(const fs::path& dir, const BenchMeta& m, const std::
        "itself, steadier than timestamps when other work shares the cores). Normal error: angle to the exact normal of the displaced surface per "
        "covered pixel (for <i>displaced</i>: to the exact normal on the same dense mesh). PSNR / SSIM: the lit "
        "8-bit sRGB image against the <i>displaced</i> render (256 segments).</p><p><code>"
-    << html(m.command) << "</code></p><h2>Results</h2><table><tr><th>method</th><th>format</th><th>sampling</th>"
-    << "<th>filter</th><th>segments</th><th>displacement</th><th>precision</th><th>surface</th><th>height</th><th>resolution</th>"
-    << "<th>GPU ms</th><th>wall ms</th><th>GPU ms with AOV</th><th>CPU ms</th><th>x flat</th><th>x flat (CPU)</th><th>err mean&deg;</th>"
+    << html(m.command) << "</code></p><h2>Results</h2>"
+    << "<p>Case: the method and its options, which <code>results.csv</code> has in columns (tess: GPU "
+       "tessellation; seg: segments of the displaced mesh).</p>"
+    << "<table><tr><th>case</th><th>scene</th><th>resolution</th><th>GPU ms</th><th>wall ms</th>"
+    << "<th>GPU ms with AOV</th><th>CPU ms</th><th>x flat</th><th>x flat (CPU)</th><th>err mean&deg;</th>"
     << "<th>err p95&deg;</th><th>err max&deg;</th><th>PSNR dB</th><th>SSIM</th></tr>";
   for (const BenchRow& r : rows)
-    h << "<tr><td>" << html(r.method) << "</td><td>" << r.format << "</td><td>" << r.sampling << "</td><td>"
-      << r.filter << "</td><td>" << r.segments << "</td><td>" << r.displacement << "</td><td>" << r.precision << "</td><td>" << r.shape << "</td><td>"
-      << r.height << "</td><td>" << size(r) << "</td><td>" << fmt(r.gpuMs, 2) << "</td><td>" << fmt(r.wallMs, 2)
-      << "</td><td>" << fmt(r.gpuMsAov, 2) << "</td><td>" << fmt(r.cpuMs, 2) << "</td><td>" << fmt(r.xFlat, 2)
-      << "</td><td>" << fmt(r.xFlatCpu, 2) << "</td><td>" << fmt(r.normalError.mean) << "</td><td>" << fmt(r.normalError.p95)
-      << "</td><td>" << fmt(r.normalError.max) << "</td><td>" << fmt(r.psnr, 2) << "</td><td>" << fmt(r.ssim, 4)
+    h << "<tr><td>" << html(label(r)) << "</td><td>" << html(r.shape + " " + r.height)
+      << "</td><td>" << size(r) << "</td><td>" << fmt(r.gpuMs, 2) << "</td><td>" << fmt(r.wallMs, 2)
+      << "</td><td>" << fmt(r.gpuMsAov, 2) << "</td><td>" << fmt(r.cpuMs, 2) << "</td><td>"
+      << fmt(r.xFlat, 2) << "</td><td>" << fmt(r.xFlatCpu, 2) << "</td><td>"
+      << fmt(r.normalError.mean) << "</td><td>" << fmt(r.normalError.p95) << "</td><td>"
+      << fmt(r.normalError.max) << "</td><td>" << fmt(r.psnr, 2) << "</td><td>" << fmt(r.ssim, 4)
       << "</td></tr>";
   h << "</table><h2>Time against normal error</h2>";
   for (const auto& [key, svg] : charts(rows)) h << "<div>" << svg << "</div>";

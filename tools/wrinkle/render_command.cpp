@@ -9,6 +9,7 @@
 
 #include "commands.h"
 
+#include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "gpu/context.h"
@@ -21,17 +22,6 @@ namespace fs = std::filesystem;
 
 namespace wrinkle::cli {
 namespace {
-
-// An output path must have the right extension and an existing folder: checked up front, so a
-// bad path costs nothing and leaves nothing behind.
-Status checkOutput(const std::string& option, const fs::path& path, const char* ext) {
-  if (path.extension() != ext)
-    return Error{option + " '" + path.string() + "': the file name must end in " + ext};
-  fs::path dir = path.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir))
-    return Error{option + " '" + path.string() + "': folder '" + dir.string() + "' does not exist"};
-  return {};
-}
 
 struct RenderArgs {
   SceneOptionValues scene;
@@ -53,25 +43,50 @@ struct CommandTimes {
 Result<SceneOptions> checkArgs(const RenderArgs& a) {
   auto options = checkSceneOptions(a.scene);
   if (!options) return options;
-  if (Status s = checkOutput("--out", a.out, ".png"); !s) return s.error();
+  // Outputs up front: a folder that takes no files costs nothing and leaves nothing behind.
+  if (Status s = checkOutputPath("--out", a.out, {".png"}); !s) return s.error();
   if (!a.normalsOut.empty())
-    if (Status s = checkOutput("--normals-out", a.normalsOut, ".exr"); !s) return s.error();
+    if (Status s = checkOutputPath("--normals-out", a.normalsOut, {".exr"}); !s) return s.error();
   if (a.timeoutMs <= 0) return Error{"--timeout-ms must be positive"};
   return options;
 }
 
+// All outputs or none: a run that fails writes none of them.
 Status writeOutputs(const RenderArgs& a, const RenderResult& result) {
-  if (Status s = writeImage(a.out, result.color); !s) return s;
-  if (!a.normalsOut.empty()) return writeImage(a.normalsOut, result.normals);
-  return {};
+  OutputBatch outputs;
+  if (Status s = outputs.writeImage(a.out, result.color); !s) return s;
+  if (!a.normalsOut.empty())
+    if (Status s = outputs.writeImage(a.normalsOut, result.normals); !s) return s;
+  return outputs.commit();
 }
 
-void printStageTable(const RenderArgs& a, const SceneOptions& o, const Context& ctx,
+// How the scene's bump textures are sampled, as drawn (a file's own samplers; see --sampling).
+std::string samplingUsed(const Scene& scene) {
+  std::string out;
+  for (const SceneObject& obj : scene.objects) {
+    if (!obj.material.normalMap && !obj.material.heightMap) continue;
+    const std::string d = "'" + obj.name + "' " + describeBumpSampling(obj.material);
+    out += (out.empty() ? "" : "; ") + d;
+  }
+  return out.empty() ? "no bump textures" : out;
+}
+
+// The methods the scene's materials use, as drawn (a file's materials may differ from --method).
+std::string methodsUsed(const Scene& scene) {
+  std::string out;
+  for (const SceneObject& obj : scene.objects) {
+    const std::string name = bumpMethodName(obj.material.method);
+    if (("/" + out + "/").find("/" + name + "/") == std::string::npos) out += (out.empty() ? "" : "/") + name;
+  }
+  return out;
+}
+
+void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& scene, const Context& ctx,
                      const StageTimes& st, const CommandTimes& t) {
   std::printf("wrinkle render: %s, %s, %ux%u on %s%s\n",
-              o.gltfPath.empty() ? shapeName(o.procedural.shape) : o.gltfPath.c_str(),
-              bumpMethodName(o.procedural.method), o.width, o.height, ctx.deviceSummary().name.c_str(),
-              ctx.validationEnabled() ? " (validation on)" : "");
+              o.gltfPath.empty() ? shapeName(o.procedural.shape) : o.gltfPath.c_str(), methodsUsed(scene).c_str(),
+              o.width, o.height, ctx.deviceSummary().name.c_str(), ctx.validationEnabled() ? " (validation on)" : "");
+  if (!o.gltfPath.empty()) std::printf("  sampling: %s\n", samplingUsed(scene).c_str());
   std::printf("  %-22s %8.2f ms\n", "options", t.parseMs);
   std::printf("  %-22s %8.2f ms\n", "scene (mesh, bake)", t.sceneMs);
   std::printf("  %-22s %8.2f ms\n", "instance + device", t.contextMs);
@@ -106,6 +121,10 @@ int runRender(const RenderArgs& a) {
   if (!ctx) return fail(ctx.error().message, o.context.device.empty() ? kExitFailure : kExitBadInput);
   preloadImageIo();  // OIIO's dlopen (~0.4 s) overlaps the render; after the driver's dlopen
   times.contextMs = msSince(t0);
+  // Every attachment the render allocates, against this device's limits: a size it cannot hold
+  // is bad input, refused before anything is allocated.
+  if (Status s = checkOffscreenTarget(**ctx, {o.width, o.height, !a.normalsOut.empty()}); !s)
+    return fail(std::string(a.normalsOut.empty() ? "--size: " : "--size with --normals-out: ") + s.error().message);
 
   ShaderCompilerOptions compilerOptions;
   if (!a.noCache) compilerOptions.diskCacheDir = a.cacheDir.empty() ? defaultSpirvCacheDir() : fs::path(a.cacheDir);
@@ -121,7 +140,7 @@ int runRender(const RenderArgs& a) {
   if (Status s = writeOutputs(a, *result); !s) return fail(s.error().message, kExitFailure);
   times.writeMs = msSince(t0);
 
-  if (!a.quiet) printStageTable(a, o, **ctx, result->times, times);
+  if (!a.quiet) printStageTable(a, o, *scene, **ctx, result->times, times);
   if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
     return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   return kExitOk;
@@ -142,7 +161,9 @@ Command addRenderCommand(CLI::App& app) {
   addSceneOptions(*render, a->scene, kAllSceneOptions);
   render->add_option("--out", a->out, "Output PNG (8-bit sRGB)")->capture_default_str();
   render->add_option("--normals-out", a->normalsOut, "Also write the eye-space shading normals (RGBA32F EXR; alpha = coverage)");
-  render->add_option("--timeout-ms", a->timeoutMs, "Give up on the GPU after this long")->capture_default_str();
+  render->add_option("--timeout-ms", a->timeoutMs,
+                     "Give up on the GPU after this long: one error line, exit 1, no output")
+      ->capture_default_str();
   render->add_option("--cache-dir", a->cacheDir, "SPIR-V cache folder (default ~/.cache/wrinkle)");
   render->add_flag("--no-cache", a->noCache, "Do not read or write the on-disk SPIR-V cache");
   render->add_flag("--quiet", a->quiet, "Print nothing on success");

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "cli/outputs.h"
 #include "commands.h"
 #include "gltf/import.h"
 
@@ -17,20 +19,21 @@ namespace {
 struct TangentsArgs {
   std::string in;
   std::string out;
+  bool keepTangents = false;
   bool quiet = false;
 };
 
 int runTangents(const TangentsArgs& a) {
   if (!fs::is_regular_file(a.in)) return fail("'" + a.in + "': no such file");
   const fs::path out(a.out);
-  if (out.extension() != ".gltf" && out.extension() != ".glb")
-    return fail("'" + a.out + "': the output must end in .gltf or .glb");
-  if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
-    return fail("'" + a.out + "': folder '" + out.parent_path().string() + "' does not exist");
-  if (fs::exists(out) && fs::equivalent(out, a.in)) return fail("'" + a.out + "': would overwrite the input");
+  if (Status s = checkOutputPath("OUT", out, {".gltf", ".glb"}); !s) return fail(s.error().message);
+  if (fs::exists(out) && fs::equivalent(out, a.in))
+    return fail("'" + a.out + "': would overwrite the input");
 
   const auto t0 = std::chrono::steady_clock::now();
-  Status s = writeGltfWithTangents(a.in, a.out);
+  std::vector<std::string> warnings;
+  Status s = writeGltfWithTangents(a.in, a.out, {.keepTangents = a.keepTangents}, &warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "wrinkle: warning: %s\n", w.c_str());
   if (!s) return fail(s.error().message, kExitFailure);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) std::printf("wrote %s in %.1f ms (load, generate, write)\n", fs::absolute(out).c_str(), ms);
@@ -46,6 +49,9 @@ Command addTangentsCommand(CLI::App& app) {
   cmd->footer("\nExample:\n  wrinkle tangents model.gltf model-with-tangents.glb");
   cmd->add_option("IN", a->in, "Input .gltf or .glb")->required();
   cmd->add_option("OUT", a->out, "Output .gltf (with a .bin beside it) or .glb")->required();
+  cmd->add_flag("--keep-tangents", a->keepTangents,
+                "Leave primitives that already have TANGENT as they are (default: regenerate them, "
+                "with a warning)");
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   return {cmd, [a] { return runTangents(*a); }};
 }

@@ -1,0 +1,45 @@
+// A run's output files, the same way in every front end: each path is checked before any work
+// (extension, folder, that a file can be created there), and the files are written all or none
+// (each to a hidden temporary beside it, renamed into place only once every one is written).
+#pragma once
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "image/image_data.h"
+
+namespace wrinkle {
+
+/// `option 'path': ...` when `path` cannot be written: its extension (compared without case) is
+/// none of `extensions` (".png"...; empty list: any), its folder does not exist, or a file cannot
+/// be created there (the system's reason: read-only, permission denied...), or it names a folder.
+/// Creates and removes a probe file: root passes permission bits, not a read-only file system.
+Status checkOutputPath(const std::string& option, const std::filesystem::path& path,
+                       std::initializer_list<const char*> extensions);
+
+/// The same for a folder that a run creates or fills (bench --out-dir): its parent must exist
+/// and take new files.
+Status checkOutputFolder(const std::string& option, const std::filesystem::path& dir);
+
+/// Outputs written all or none. write() puts each into a temporary beside its path; commit()
+/// renames them all into place. Without commit() (an error, an exception) the destructor removes
+/// every temporary, so a failed run leaves none of its outputs.
+class OutputBatch {
+ public:
+  OutputBatch() = default;
+  ~OutputBatch();
+  OutputBatch(const OutputBatch&) = delete;
+  OutputBatch& operator=(const OutputBatch&) = delete;
+
+  Status writeImage(const std::filesystem::path& path, const ImageData& image);
+  Status commit();
+
+ private:
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
+};
+
+}  // namespace wrinkle
