@@ -17,7 +17,9 @@ namespace {
 void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
   app.add_option("--method", v.method,
                  "Bump method: flat, blinn-analytic, blinn-height, normal-map, normal-map-cotangent, "
-                 "surface-gradient, displaced, or exact (the ground truth)")
+                 "surface-gradient, displaced, or exact (the ground truth). On a glTF scene it replaces "
+                 "the materials' own: flat, normal-map and normal-map-cotangent only (materials without "
+                 "a normal map are then drawn flat, with a warning); the others need a procedural shape")
       ->capture_default_str()
       ->each([&v](const std::string&) { v.methodGiven = true; });
   app.add_option("--normal-map", v.normalMapFile, "Read this tangent-space normal map instead of baking one");
@@ -30,7 +32,9 @@ void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
                  "blinn-height's differences: forward, central, sobel or gather")
       ->capture_default_str();
   app.add_option("--sampling", v.sampling,
-                 "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest")
+                 "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest. A glTF "
+                 "material samples as its file's sampler says unless --sampling is given (which then "
+                 "replaces it, with a note); nearest stripes surface-gradient (a warning)")
       ->capture_default_str();
   app.add_option("--precision", v.precision, "Shading arithmetic: fp32 or fp16 (float16_t)")
       ->capture_default_str();
@@ -45,12 +49,15 @@ void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
 
 void addCameraAndLightOptions(CLI::App& app, SceneOptionValues& v, unsigned groups) {
   if (groups & kCameraOptions) {
-    app.add_option("--eye", v.eye, "Camera position x,y,z (world)");
+    app.add_option("--eye", v.eye,
+                   "Camera position x,y,z (world); looking straight down the image's top is -Z, up +Z");
     app.add_option("--target", v.target, "Point the camera looks at, x,y,z (default 0,0,0)");
-    app.add_option("--fov", v.fov, "Vertical field of view in degrees (perspective)")->capture_default_str();
+    app.add_option("--fov", v.fov, "Vertical field of view in degrees, above 0 and below 180 (perspective)")
+        ->capture_default_str();
   }
   if (groups & kOrthoOption)
-    app.add_option("--ortho", v.ortho, "Orthographic camera showing this half-height instead of perspective");
+    app.add_option("--ortho", v.ortho,
+                   "Orthographic camera showing this half-height (above 0) instead of perspective");
   if (groups & kLightOptions) {
     app.add_option("--light", v.light, "Point light position x,y,z (world)");
     app.add_option("--light-dir", v.lightDir,
@@ -70,8 +77,61 @@ Status checkRanges(const SceneOptionValues& v) {
     return Error{"--normal-map '" + v.normalMapFile + "': no such file"};
   if (!std::isfinite(v.amplitude) || !std::isfinite(v.frequency) || v.frequency <= 0)
     return Error{"--amplitude and --frequency must be finite, --frequency above 0"};
-  if (!(v.fov > 1.0f && v.fov < 179.0f)) return Error{"--fov must be between 1 and 179 degrees"};
+  if (!(v.fov > 0.0f && v.fov < 180.0f)) return Error{"--fov must be above 0 and below 180 degrees"};
+  if (v.given.count("--ortho") && !(std::isfinite(v.ortho) && v.ortho > 0.0f))
+    return Error{"--ortho must be above 0 (the half-height of the view, in world units)"};
   return {};
+}
+
+// Eye and target as the camera will use them, when the options name a camera.
+Status checkCamera(const SceneOptions& o) {
+  if (!o.eye && !o.target) return {};
+  const glm::vec3 eye = o.eye.value_or(glm::vec3(0, 0, 3.2f)), target = o.target.value_or(glm::vec3(0));
+  if (eye == target) return Error{"--eye and --target are the same point: the camera has no direction to look in"};
+  return {};
+}
+
+bool readsNormalMap(BumpMethod m) { return m == BumpMethod::NormalMap || m == BumpMethod::NormalMapCotangent; }
+bool readsBumpTexture(BumpMethod m) {
+  return readsNormalMap(m) || m == BumpMethod::BlinnHeight || m == BumpMethod::SurfaceGradient;
+}
+
+// Options given that change nothing in this run, and the combination that works badly: a
+// warning each, naming the option and what it needs.
+std::vector<std::string> uselessOptionWarnings(const SceneOptionValues& v, const SceneOptions& o) {
+  std::vector<std::string> w;
+  const BumpMethod m = o.procedural.method;
+  const bool file = !o.gltfPath.empty();
+  auto given = [&](const char* option) { return v.given.count(option) > 0; };
+  auto noEffect = [&](const char* option, const std::string& why) {
+    if (given(option)) w.push_back(std::string(option) + " has no effect: " + why);
+  };
+  const std::string method = std::string("--method ") + bumpMethodName(m);
+  if (m != BumpMethod::Displaced) {
+    noEffect("--displacement", "only --method displaced uses it, not " + method);
+    noEffect("--displaced-segments", "only --method displaced uses it, not " + method);
+  }
+  if (m != BumpMethod::BlinnHeight) noEffect("--height-filter", "only --method blinn-height uses it, not " + method);
+  if (file) {
+    for (const char* option : {"--shape", "--height", "--amplitude", "--frequency", "--normal-map",
+                               "--normal-map-size", "--normal-map-format"})
+      noEffect(option, "--scene draws the file's meshes and materials");
+  } else {
+    if (!readsNormalMap(m)) noEffect("--normal-map", "only normal-map and normal-map-cotangent read one, not " + method);
+    if (!readsNormalMap(m) || !v.normalMapFile.empty())
+      noEffect("--normal-map-format", v.normalMapFile.empty() ? "only normal-map and normal-map-cotangent bake one"
+                                                              : "--normal-map reads the map instead of baking one");
+    if (!readsBumpTexture(m) || !v.normalMapFile.empty())
+      noEffect("--normal-map-size", v.normalMapFile.empty() ? method + " bakes no texture"
+                                                            : "--normal-map reads the map instead of baking one");
+  }
+  if (!readsBumpTexture(m)) noEffect("--sampling", method + " samples no bump texture");
+  if (o.ortho > 0) noEffect("--fov", "--ortho makes an orthographic camera");
+  if (m == BumpMethod::SurfaceGradient && o.procedural.bumpSampling == TextureSampling::Nearest)
+    w.push_back("--method surface-gradient with --sampling nearest: the screen derivatives of a height that is "
+                "constant over each texel are zero inside it and spikes at its edges, so every bump is striped; "
+                "use --sampling level0 or trilinear");
+  return w;
 }
 
 // The enum-valued options, each through its engine parser, into the procedural description.
@@ -109,6 +169,15 @@ Status parseEnums(const SceneOptionValues& v, ProceduralSceneDesc& d) {
 
 }  // namespace
 
+// Records every option of `app` that is on the command line in v.given, by its long name.
+void recordGiven(CLI::App& app, SceneOptionValues& v) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string name = "--" + option->get_single_name();
+    if (option->get_lnames().empty()) continue;
+    option->each([&v, name](const std::string&) { v.given.insert(name); });
+  }
+}
+
 void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const std::string& sizeHelp) {
   if (groups & kShapeOptions)
     app.add_option("--shape", v.shape, "Procedural shape: plane, sphere or torus")->capture_default_str();
@@ -129,6 +198,7 @@ void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const
                  "Enable the Vulkan validation layer (on by default in Debug builds); any message fails the run");
     app.add_flag("--no-validation", v.noValidation, "Disable the validation layer in Debug builds");
   }
+  recordGiven(app, v);
 }
 
 Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
@@ -148,6 +218,9 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
     *dst = *parsed;
   }
   if (o.light && o.lightDir) return Error{"--light and --light-dir exclude each other"};
+  if (o.lightDir && *o.lightDir == glm::vec3(0))
+    return Error{"--light-dir 0,0,0: a direction towards the light must not be zero"};
+  if (Status s = checkCamera(o); !s) return s.error();
   o.gltfPath = v.scene;
   o.methodGiven = v.methodGiven;
   o.fov = v.fov;
@@ -159,6 +232,8 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
   o.context.validation = v.validation;
 #endif
   o.context.device = v.device;
+  o.samplingGiven = v.given.count("--sampling") > 0;
+  o.warnings = uselessOptionWarnings(v, o);
   return o;
 }
 
@@ -172,12 +247,15 @@ Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnin
     if (warnings) warnings->insert(warnings->end(), report.warnings.begin(), report.warnings.end());
   }
   if (!scene) return scene;
-  const BumpMethod method = o.procedural.method;
+  std::vector<std::string> notes = o.warnings;
+  notes.insert(notes.end(), scene->warnings.begin(), scene->warnings.end());
+  if (!o.gltfPath.empty() && o.methodGiven) {
+    if (Status s = overrideMethod(*scene, o.procedural.method, notes); !s)
+      return Error{std::string("--method ") + bumpMethodName(o.procedural.method) + ": " + s.error().message};
+  }
+  if (!o.gltfPath.empty() && o.samplingGiven) overrideBumpSampling(*scene, o.procedural.bumpSampling, notes);
+  if (warnings) warnings->insert(warnings->end(), notes.begin(), notes.end());
   for (auto& obj : scene->objects) {
-    // An explicit --method on a glTF scene overrides its materials: flat everywhere, or the normal
-    // map wherever a material has one.
-    if (!o.gltfPath.empty() && o.methodGiven && (method == BumpMethod::Flat || obj.material.normalMap))
-      obj.material.method = method;
     obj.material.blinnPhong = o.blinnPhong;
     // Material options apply to glTF materials too (the procedural scene already has them).
     obj.material.bumpSampling = o.procedural.bumpSampling;

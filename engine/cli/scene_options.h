@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,7 @@ struct SceneOptionValues {
   bool validation = false;
   bool noValidation = false;
   bool methodGiven = false;  // --method was on the command line (it then overrides glTF materials)
+  std::set<std::string> given;  // every option on the command line, by its long name ("--ortho")
 };
 
 /// Groups of options; a front end registers the groups it honours.
@@ -82,14 +84,21 @@ struct SceneOptions {
   bool blinnPhong = false;
   std::uint32_t width = 1024, height = 1024;
   ContextOptions context;
+  bool samplingGiven = false;  // --sampling was on the command line (it then replaces a file's samplers)
+  /// Options that change nothing in this run, and combinations that work badly: for the front end
+  /// to print (buildScene adds them to its warnings).
+  std::vector<std::string> warnings;
 };
 
 /// Checks every value before anything is allocated; an Error names the option and what it takes.
 Result<SceneOptions> checkSceneOptions(const SceneOptionValues& values);
 
 /// The scene the options describe: the procedural one, or the glTF file (its warnings are added to
-/// `warnings`) with --method and the material options applied to its materials; light and camera are
-/// the options' where they name one (sceneCamera, sceneLight).
+/// `warnings`) with the material options applied to its materials; light and camera are the
+/// options' where they name one (sceneCamera, sceneLight). On a file's materials an explicit
+/// --method follows overrideMethod() (scene.h): refused for what needs a procedural surface,
+/// replaced by flat with a warning where a material has no normal map; an explicit --sampling
+/// replaces the file's samplers, with a note naming what the file asked for.
 Result<Scene> buildScene(const SceneOptions& options, std::vector<std::string>* warnings = nullptr);
 
 /// The camera the options ask for at this aspect, or `fallback` when they name none.

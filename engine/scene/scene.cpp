@@ -135,7 +135,7 @@ Status overrideMethod(Scene& scene, BumpMethod method, std::vector<std::string>&
       method == BumpMethod::NormalMap || method == BumpMethod::NormalMapCotangent;
   if (method != BumpMethod::Flat && !mapMethod && !scene.objects.empty()) {
     const bool analytic = method == BumpMethod::BlinnAnalytic || method == BumpMethod::Exact;
-    return Error{std::string(bumpMethodName(method)) + " cannot apply to object '" +
+    return Error{"cannot apply to object '" +
                  scene.objects[0].name + "' (nor any material from a file): it needs " +
                  (analytic ? "the exact surface under the mesh" : "a height function") +
                  ", which only the procedural shapes have; for a file use flat, normal-map or "
@@ -160,6 +160,40 @@ Status overrideMethod(Scene& scene, BumpMethod method, std::vector<std::string>&
                        " objects have no normal map and are drawn flat (" + names + ")");
   }
   return {};
+}
+
+namespace {
+
+bool isTrilinear(const Material& m) {
+  const SamplerDesc& d = m.normalSampler;
+  return d.magFilter == VK_FILTER_LINEAR && d.minFilter == VK_FILTER_LINEAR &&
+         d.mipmapMode == VK_SAMPLER_MIPMAP_MODE_LINEAR && m.normalMipmaps;
+}
+
+const char* filterName(VkFilter f) { return f == VK_FILTER_NEAREST ? "nearest" : "linear"; }
+
+}  // namespace
+
+std::string describeBumpSampling(const Material& m) {
+  if (m.bumpSampling != TextureSampling::Trilinear || isTrilinear(m)) return textureSamplingName(m.bumpSampling);
+  const SamplerDesc& d = m.normalSampler;
+  std::string mips = !m.normalMipmaps ? "no mips"
+                     : d.mipmapMode == VK_SAMPLER_MIPMAP_MODE_NEAREST ? "nearest mip"
+                                                                      : "linear between mips";
+  return std::string("the file's sampler: mag ") + filterName(d.magFilter) + ", min " + filterName(d.minFilter) +
+         ", " + mips;
+}
+
+void overrideBumpSampling(Scene& scene, TextureSampling sampling, std::vector<std::string>& notes) {
+  for (SceneObject& obj : scene.objects) {
+    Material& m = obj.material;
+    m.bumpSampling = sampling;
+    if (!m.normalMap || sampling != TextureSampling::Trilinear || isTrilinear(m)) continue;
+    notes.push_back("--sampling trilinear replaces object '" + obj.name + "''s " + describeBumpSampling(m));
+    m.normalSampler.magFilter = m.normalSampler.minFilter = VK_FILTER_LINEAR;
+    m.normalSampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    m.normalMipmaps = true;
+  }
 }
 
 }  // namespace wrinkle

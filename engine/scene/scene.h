@@ -173,4 +173,13 @@ DrawRequirements requirementsOf(const Material& material);
 /// naming the material; the scene is then unchanged.
 Status overrideMethod(Scene& scene, BumpMethod method, std::vector<std::string>& warnings);
 
+/// How a material's bump texture is sampled, as drawn: "trilinear", "level0", "nearest", or for
+/// Trilinear what the file's sampler says ("the file's sampler: mag nearest, min linear, no mips").
+std::string describeBumpSampling(const Material& material);
+
+/// An explicit --sampling for a scene read from a file: trilinear replaces the file's samplers
+/// (linear, mipmapped; their wrap modes stay), with a note naming each material whose file asked
+/// for something else. level0 and nearest apply as they do everywhere.
+void overrideBumpSampling(Scene& scene, TextureSampling sampling, std::vector<std::string>& notes);
+
 }  // namespace wrinkle

@@ -76,6 +76,29 @@ check "glTF without normal maps: one warning saying they are drawn flat ($err)" 
 run render --scene "$orientation" --method normal-map --size 64x64 --out o.png
 check "the header names the method used ($out)" has "$out" 'wrinkle render: .*OrientationTest.gltf, flat,'
 
+# 13. A glTF material's sampling is named in the header; an explicit --sampling replaces it.
+run render --scene "$ntt" --size 32x32 --out s.png
+check "the header names a glTF material's sampling ($out)" has "$out" "sampling: 'NormalTangentTest_low' trilinear"
+run render --quiet --scene "$ntt" --sampling nearest --size 32x32 --out s.png
+check "--sampling nearest on a glTF scene (rc $rc)" test "$rc" -eq 0
+
+# 12, 14. Options that change nothing, and surface-gradient with nearest, are warned about.
+run render --quiet --method normal-map --displacement tessellation --height-filter gather --size 32x32 --out w.png
+check "no-effect options: rendered (rc $rc)" test "$rc" -eq 0
+check "--displacement without displaced is warned about ($err)" has "$err" 'warning: --displacement has no effect: only --method displaced'
+check "--height-filter without blinn-height is warned about ($err)" has "$err" 'warning: --height-filter has no effect'
+run render --quiet --scene "$ntt" --shape torus --normal-map "crate-rgb8.png" --size 32x32 --out w.png
+check "--shape and --normal-map with --scene are warned about ($err)" \
+  test "$(lines "$err" 'has no effect: --scene draws the file')" -eq 2
+run render --quiet --method flat --normal-map "crate-rgb8.png" --size 32x32 --out w.png
+check "--normal-map with --method flat is warned about ($err)" has "$err" 'warning: --normal-map has no effect: only normal-map'
+run render --quiet --method surface-gradient --sampling nearest --size 32x32 --out w.png
+check "surface-gradient with nearest is warned about ($err)" has "$err" 'warning: --method surface-gradient with --sampling nearest'
+run bake "$height" --size 1024 --amplitude 3 --out w-bake.png --quiet
+check "bake --size/--amplitude with IN are warned about ($err)" test "$(lines "$err" 'has no effect: IN')" -eq 2
+run render --quiet --size 32x32 --out quiet.png
+check "a plain render warns about nothing ($err)" test -z "$err"
+
 # 2. Straight down and up: the sphere covers the middle of the image.
 for eye in 0,5,0 0,-5,0; do
   run render --quiet --eye "$eye" --size 64x64 --out "eye$eye.png"

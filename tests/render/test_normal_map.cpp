@@ -8,6 +8,7 @@
 #include "geometry/bake.h"
 #include "gpu_test.h"
 #include "oracle.h"
+#include "render/renderer.h"
 #include "scene/procedural_scene.h"
 #include "temp_dir.h"
 

@@ -10,7 +10,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "cli/front_end.h"
 #include "cli/outputs.h"
 #include "commands.h"
 #include "geometry/bake.h"
@@ -35,6 +37,7 @@ struct BakeArgs {
   std::string mipLevels = "0";
   std::string out;
   bool quiet = false;
+  std::vector<std::string> proceduralGiven;  // --size, --amplitude, --frequency as typed
 };
 
 // Numbers are parsed here rather than by CLI11 so that a bad value gives the same one-line
@@ -86,6 +89,10 @@ int runBake(const BakeArgs& a) {
     return fail("'" + a.out + "': would overwrite the input");
   }
 
+  // The procedural options change nothing when the heights come from IN: said, not ignored.
+  if (!a.in.empty())
+    for (const std::string& option : a.proceduralGiven)
+      warn(option + " has no effect: IN '" + a.in + "' gives the heights (and their size); it applies to --height");
   HeightField heights;
   double defaultStrength = 1.0;
   if (!a.in.empty()) {
@@ -179,7 +186,11 @@ Command addBakeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output .png")->required();
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
-  return {cmd, [a] { return runBake(*a); }};
+  return {cmd, [a, cmd] {
+            for (const char* option : {"--size", "--amplitude", "--frequency"})
+              if (cmd->get_option(option)->count() > 0) a->proceduralGiven.push_back(option);
+            return runBake(*a);
+          }};
 }
 
 }  // namespace wrinkle::cli

@@ -33,7 +33,7 @@ int runTangents(const TangentsArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> warnings;
   Status s = writeGltfWithTangents(a.in, a.out, {.keepTangents = a.keepTangents}, &warnings);
-  for (const std::string& w : warnings) std::fprintf(stderr, "wrinkle: warning: %s\n", w.c_str());
+  for (const std::string& w : warnings) warn(w);
   if (!s) return fail(s.error().message, kExitFailure);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) std::printf("wrote %s in %.1f ms (load, generate, write)\n", fs::absolute(out).c_str(), ms);
