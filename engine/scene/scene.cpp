@@ -189,7 +189,9 @@ void overrideBumpSampling(Scene& scene, TextureSampling sampling, std::vector<st
     Material& m = obj.material;
     m.bumpSampling = sampling;
     if (!m.normalMap || sampling != TextureSampling::Trilinear || isTrilinear(m)) continue;
-    notes.push_back("--sampling trilinear replaces object '" + obj.name + "''s " + describeBumpSampling(m));
+    const std::string fileSampler = describeBumpSampling(m).substr(std::string("the file's sampler: ").size());
+    notes.push_back("--sampling trilinear replaces the file's sampler of object '" + obj.name + "' (" + fileSampler +
+                    ")");
     m.normalSampler.magFilter = m.normalSampler.minFilter = VK_FILTER_LINEAR;
     m.normalSampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
     m.normalMipmaps = true;

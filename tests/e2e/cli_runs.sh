@@ -77,10 +77,13 @@ run render --scene "$orientation" --method normal-map --size 64x64 --out o.png
 check "the header names the method used ($out)" has "$out" 'wrinkle render: .*OrientationTest.gltf, flat,'
 
 # 13. A glTF material's sampling is named in the header; an explicit --sampling replaces it.
+# NormalTangentTest's sampler: magFilter 9729 (LINEAR), minFilter 9986 (NEAREST_MIPMAP_LINEAR).
 run render --scene "$ntt" --size 32x32 --out s.png
-check "the header names a glTF material's sampling ($out)" has "$out" "sampling: 'NormalTangentTest_low' trilinear"
-run render --quiet --scene "$ntt" --sampling nearest --size 32x32 --out s.png
-check "--sampling nearest on a glTF scene (rc $rc)" test "$rc" -eq 0
+check "the header names a glTF material's sampling ($out)" \
+  has "$out" "sampling: 'NormalTangentTest_low' the file's sampler: mag linear, min nearest, linear between mips"
+run render --quiet --scene "$ntt" --sampling trilinear --size 32x32 --out s.png
+check "--sampling trilinear on a glTF scene replaces the file's, with a note (rc $rc: $err)" \
+  has "$err" "warning: --sampling trilinear replaces the file's sampler of object 'NormalTangentTest_low' (mag linear, min nearest, linear between mips)"
 
 # 12, 14. Options that change nothing, and surface-gradient with nearest, are warned about.
 run render --quiet --method normal-map --displacement tessellation --height-filter gather --size 32x32 --out w.png
