@@ -10,7 +10,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "cli/front_end.h"
+#include "cli/outputs.h"
+#include "commands.h"
 #include "geometry/bake.h"
 #include "commands.h"
 #include "scene/height.h"
@@ -33,6 +37,7 @@ struct BakeArgs {
   std::string mipLevels = "0";
   std::string out;
   bool quiet = false;
+  std::vector<std::string> proceduralGiven;  // --size, --amplitude, --frequency as typed
 };
 
 // Numbers are parsed here rather than by CLI11 so that a bad value gives the same one-line
@@ -78,15 +83,16 @@ int runBake(const BakeArgs& a) {
   }
 
   const fs::path out(a.out);
-  if (out.extension() != ".png") return fail("'" + a.out + "': the output must end in .png");
-  if (!out.parent_path().empty() && !fs::is_directory(out.parent_path())) {
-    return fail("'" + a.out + "': folder '" + out.parent_path().string() + "' does not exist");
-  }
+  if (Status s = checkOutputPath("--out", out, {".png"}); !s) return fail(s.error().message);
   std::error_code ec;
   if (!a.in.empty() && fs::exists(out, ec) && fs::equivalent(out, a.in, ec)) {
     return fail("'" + a.out + "': would overwrite the input");
   }
 
+  // The procedural options change nothing when the heights come from IN: said, not ignored.
+  if (!a.in.empty())
+    for (const std::string& option : a.proceduralGiven)
+      warn(option + " has no effect: IN '" + a.in + "' gives the heights (and their size); it applies to --height");
   HeightField heights;
   double defaultStrength = 1.0;
   if (!a.in.empty()) {
@@ -129,7 +135,8 @@ int runBake(const BakeArgs& a) {
   const NormalField normals = bakeNormals(heights, options);
   Result<std::vector<fs::path>> written =
       writeNormalMaps(out, normals, *mipLevels, *format, *convention);
-  if (!written) return fail(written.error().message, kExitBadInput);
+  if (!written)
+    return fail(written.error().message, kExitFailure);  // the path was checked: a failed run
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
@@ -179,7 +186,11 @@ Command addBakeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output .png")->required();
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
-  return {cmd, [a] { return runBake(*a); }};
+  return {cmd, [a, cmd] {
+            for (const char* option : {"--size", "--amplitude", "--frequency"})
+              if (cmd->get_option(option)->count() > 0) a->proceduralGiven.push_back(option);
+            return runBake(*a);
+          }};
 }
 
 }  // namespace wrinkle::cli
