@@ -5,6 +5,7 @@
 #   exit codes and messages; a library of its own, wrinkle::cli, as it needs CLI11)
 add_library(wrinkle_engine STATIC
   image/image_data.cpp
+  image/normal_map.cpp
   gpu/buffer.cpp
   gpu/context.cpp
   gpu/descriptors.cpp

@@ -2,6 +2,8 @@
 // rgb = 0.5 n + 0.5, and a renormalized mip chain.
 #include "geometry/bake.h"
 
+#include "core/enum_names.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,19 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class E, std::size_t N>
-Result<E> parseName(std::string_view what, std::string_view name,
-                    const std::array<std::pair<const char*, E>, N>& table) {
-  std::string valid;
-  for (const auto& [text, value] : table) {
-    if (name == text) return value;
-    valid += valid.empty() ? "" : ", ";
-    valid += text;
-  }
-  std::string message = "unknown ";
-  message.append(what).append(" '").append(name).append("' (valid: ").append(valid).append(")");
-  return Error{message};
-}
+constexpr std::pair<BakeFilter, const char*> kFilters[] = {{BakeFilter::Central, "central"},
+                                                           {BakeFilter::Sobel, "sobel"}};
 
 std::string sizeText(int width, int height) {
   return std::to_string(width) + "x" + std::to_string(height);
@@ -41,29 +32,10 @@ int wrap(int i, int n) {
   return m < 0 ? m + n : m;
 }
 
-std::uint16_t encodeComponent(float c, float maxValue) {
-  const float e = std::round(maxValue * (0.5f * c + 0.5f));
-  return static_cast<std::uint16_t>(std::clamp(e, 0.0f, maxValue));
-}
-
 }  // namespace
 
 Result<BakeFilter> parseBakeFilter(std::string_view name) {
-  static constexpr std::array<std::pair<const char*, BakeFilter>, 2> kTable = {
-      {{"central", BakeFilter::Central}, {"sobel", BakeFilter::Sobel}}};
-  return parseName("filter", name, kTable);
-}
-
-Result<NormalConvention> parseNormalConvention(std::string_view name) {
-  static constexpr std::array<std::pair<const char*, NormalConvention>, 2> kTable = {
-      {{"opengl", NormalConvention::OpenGl}, {"directx", NormalConvention::DirectX}}};
-  return parseName("normal-map convention", name, kTable);
-}
-
-Result<BakeFormat> parseBakeFormat(std::string_view name) {
-  static constexpr std::array<std::pair<const char*, BakeFormat>, 3> kTable = {
-      {{"rgb8", BakeFormat::Rgb8}, {"rg8", BakeFormat::Rg8}, {"rgb16", BakeFormat::Rgb16}}};
-  return parseName("normal-map format", name, kTable);
+  return parseEnum<BakeFilter>(kFilters, "filter", name);
 }
 
 float HeightField::at(int x, int y) const {
@@ -148,87 +120,6 @@ NormalField bakeNormals(const HeightField& heights, const BakeOptions& options) 
   return out;
 }
 
-NormalField downsampleNormals(const NormalField& level) {
-  NormalField out{std::max(level.width / 2, 1), std::max(level.height / 2, 1), {}};
-  out.normals.resize(std::size_t(out.width) * std::size_t(out.height));
-  for (int y = 0; y < out.height; ++y) {
-    for (int x = 0; x < out.width; ++x) {
-      glm::vec3 sum(0.0f);
-      for (int dy = 0; dy < 2; ++dy) {
-        for (int dx = 0; dx < 2; ++dx) {
-          sum += level.at(wrap(2 * x + dx, level.width), wrap(2 * y + dy, level.height));
-        }
-      }
-      // The mean of unit vectors is shorter than 1 where they disagree; the shader normalizes
-      // after decoding anyway, but a stored unit vector keeps the quantisation error bounded.
-      // Normals of a height field have z > 0, so the sum cannot vanish; guard it all the same.
-      const float length = glm::length(sum);
-      out.normals[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] =
-          length > 0.0f ? sum / length : glm::vec3(0.0f, 0.0f, 1.0f);
-    }
-  }
-  return out;
-}
-
-int maxMipLevels(int width, int height) {
-  int levels = 0;
-  while (width > 1 || height > 1) {
-    width = std::max(width / 2, 1);
-    height = std::max(height / 2, 1);
-    ++levels;
-  }
-  return levels;
-}
-
-ImageData encodeNormals(const NormalField& field, BakeFormat format, NormalConvention convention) {
-  const bool wide = format == BakeFormat::Rgb16;
-  const int channels = format == BakeFormat::Rg8 ? 2 : 3;
-  ImageData image =
-      ImageData::make(field.width, field.height, channels, wide ? PixelType::U16 : PixelType::U8);
-  const float maxValue = wide ? 65535.0f : 255.0f;
-  const auto maxCode = static_cast<std::uint16_t>(maxValue);
-  for (int y = 0; y < field.height; ++y) {
-    for (int x = 0; x < field.width; ++x) {
-      const glm::vec3 n = field.at(x, y);
-      std::array<std::uint16_t, 3> code = {encodeComponent(n.x, maxValue),
-                                           encodeComponent(n.y, maxValue),
-                                           encodeComponent(n.z, maxValue)};
-      // DirectX stores -y. max - code (not the rounding of -y) makes the flip exact: the decode
-      // 2 (max - c) / max - 1 is exactly minus the OpenGL decode, ties included.
-      if (convention == NormalConvention::DirectX) code[1] = maxCode - code[1];
-      const std::size_t base =
-          (std::size_t(y) * std::size_t(field.width) + std::size_t(x)) * std::size_t(channels);
-      for (int c = 0; c < channels; ++c) {
-        if (wide) {
-          image.data<std::uint16_t>()[base + std::size_t(c)] = code[std::size_t(c)];
-        } else {
-          image.data<std::uint8_t>()[base + std::size_t(c)] =
-              static_cast<std::uint8_t>(code[std::size_t(c)]);
-        }
-      }
-    }
-  }
-  return image;
-}
-
-glm::vec3 decodeNormal(const ImageData& image, int x, int y, NormalConvention convention) {
-  glm::vec3 n(0.0f);
-  const int stored = std::min(image.channels, 3);
-  // (2 code - max) / max is 2 rgb - 1 computed from the integer code: exact in float up to the
-  // final division, so the DirectX code max - c decodes to exactly minus the OpenGL one.
-  const float maxCode = image.type == PixelType::U8 ? 255.0f : 65535.0f;
-  for (int c = 0; c < stored; ++c) {
-    n[c] = image.type == PixelType::F32
-               ? 2.0f * image.at(x, y, c) - 1.0f
-               : (2.0f * std::round(image.at(x, y, c) * maxCode) - maxCode) / maxCode;
-  }
-  if (convention == NormalConvention::DirectX) n.y = -n.y;
-  // RG: the normal is unit with z >= 0, so z = sqrt(1 - x^2 - y^2); rounding can push x^2 + y^2
-  // just over 1 at grazing angles, hence the clamp.
-  if (stored == 2) n.z = std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y));
-  return n;
-}
-
 fs::path mipPath(const fs::path& out, int level) {
   fs::path name = out.stem();
   name += "-mip" + std::to_string(level);
@@ -237,7 +128,7 @@ fs::path mipPath(const fs::path& out, int level) {
 }
 
 Result<std::vector<fs::path>> writeNormalMaps(const fs::path& out, const NormalField& base,
-                                              int mipLevels, BakeFormat format,
+                                              int mipLevels, NormalMapFormat format,
                                               NormalConvention convention) {
   const int available = maxMipLevels(base.width, base.height);
   if (mipLevels < 0 || mipLevels > available) {

@@ -16,8 +16,9 @@
 #include <glm/glm.hpp>
 
 #include "core/error.h"
-#include "scene/height.h"
 #include "image/image_data.h"
+#include "image/normal_map.h"
+#include "scene/height.h"
 
 namespace wrinkle {
 
@@ -29,20 +30,7 @@ enum class BakeFilter {
   Sobel,    // 3x3 Sobel / 8: central differences smoothed across; exact on linear ramps
 };
 
-enum class NormalConvention {
-  OpenGl,   // +Y = image-up (glTF, wrinkle)
-  DirectX,  // +Y = image-down: the green code is max - the OpenGL code
-};
-
-enum class BakeFormat {
-  Rgb8,   // 3 x 8-bit
-  Rg8,    // 2 x 8-bit (x, y); z = sqrt(1 - x^2 - y^2) is rebuilt when decoding
-  Rgb16,  // 3 x 16-bit
-};
-
 Result<BakeFilter> parseBakeFilter(std::string_view name);
-Result<NormalConvention> parseNormalConvention(std::string_view name);
-Result<BakeFormat> parseBakeFormat(std::string_view name);
 
 /// Heights, one float per texel, row-major, row 0 at the top.
 struct HeightField {
@@ -66,38 +54,14 @@ Result<HeightField> readHeightField(const std::filesystem::path& path);
 /// of a unit patch. Fails for size outside [1, kMaxBakeSize].
 Result<HeightField> sampleHeightField(const HeightDesc& desc, int size);
 
-/// Unit normals, row-major like the height field they came from.
-struct NormalField {
-  int width = 0;
-  int height = 0;
-  std::vector<glm::vec3> normals;
-
-  const glm::vec3& at(int x, int y) const {
-    return normals[std::size_t(y) * std::size_t(width) + std::size_t(x)];
-  }
-};
-
 struct BakeOptions {
   float strength = 1.0f;  // s: slope = s * (height difference per texel)
   BakeFilter filter = BakeFilter::Central;
 };
 
+/// Unit normals of the height field by finite differences (the filter), slope = strength x the
+/// height difference per texel; the height field wraps at its borders.
 NormalField bakeNormals(const HeightField& heights, const BakeOptions& options);
-
-/// The next mip level: each texel the renormalized mean of a 2 x 2 block (wrapping for odd sizes),
-/// half the size rounded down, at least 1. Averaged in float, before quantisation, so rounding
-/// does not accumulate down the chain.
-NormalField downsampleNormals(const NormalField& level);
-
-/// Number of levels below the base that downsampleNormals can make before reaching 1 x 1.
-int maxMipLevels(int width, int height);
-
-/// rgb = round(max * (0.5 n + 0.5)) per channel (RG8: x, y only).
-ImageData encodeNormals(const NormalField& field, BakeFormat format, NormalConvention convention);
-
-/// 2 c - 1 per channel, green negated back for DirectX, z = sqrt(max(0, 1 - x^2 - y^2)) for a
-/// 2-channel image. Not normalized (the caller decides, as the shader does).
-glm::vec3 decodeNormal(const ImageData& image, int x, int y, NormalConvention convention);
 
 /// "dir/name-mipK.ext" for level k >= 1 of "dir/name.ext".
 std::filesystem::path mipPath(const std::filesystem::path& out, int level);
@@ -107,7 +71,7 @@ std::filesystem::path mipPath(const std::filesystem::path& out, int level);
 /// Returns the paths written.
 Result<std::vector<std::filesystem::path>> writeNormalMaps(const std::filesystem::path& out,
                                                            const NormalField& base, int mipLevels,
-                                                           BakeFormat format,
+                                                           NormalMapFormat format,
                                                            NormalConvention convention);
 
 }  // namespace wrinkle

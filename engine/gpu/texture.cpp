@@ -11,6 +11,7 @@
 #include "gpu/buffer.h"
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
+#include "image/normal_map.h"
 
 namespace wrinkle {
 namespace {
@@ -205,7 +206,7 @@ const SrgbTables& srgbTables() {
   return tables;
 }
 
-Level downsample(const Level& src, int channels, MipFilter filter) {
+Level downsample(const Level& src, int channels) {
   Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), {}};
   dst.texels.resize(std::size_t(dst.width) * dst.height * channels);
   for (std::uint32_t y = 0; y < dst.height; ++y)
@@ -213,40 +214,37 @@ Level downsample(const Level& src, int channels, MipFilter filter) {
       const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
       const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
       float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
-      if (filter == MipFilter::NormalMap && channels == 2) {
-        // Two-channel normal maps hold x, y of a unit normal with z >= 0: rebuild each z, average
-        // the full vectors, renormalize and keep x, y (the shader rebuilds z the same way).
-        glm::vec3 sum(0.0f);
-        for (auto sy : ys)
-          for (auto sx : xs) {
-            const float* t = &src.texels[(std::size_t(sy) * src.width + sx) * 2];
-            const glm::vec2 xy(2 * t[0] - 1, 2 * t[1] - 1);
-            sum += glm::vec3(xy, std::sqrt(std::max(0.0f, 1.0f - glm::dot(xy, xy))));
-          }
-        const float len = glm::length(sum);
-        const glm::vec3 n = len > 0.0f ? sum / len : glm::vec3(0, 0, 1);
-        out[0] = 0.5f * n.x + 0.5f;
-        out[1] = 0.5f * n.y + 0.5f;
-        continue;
-      }
       for (int c = 0; c < channels; ++c) {
         float sum = 0;
         for (auto sy : ys)
           for (auto sx : xs) sum += src.texels[(std::size_t(sy) * src.width + sx) * channels + c];
         out[c] = sum * 0.25f;
       }
-      if (filter == MipFilter::NormalMap && channels >= 3) {
-        // Values are encoded 0.5 n + 0.5: decode, renormalize, re-encode. An average with no
-        // direction (texels that were already "no normal", or opposite normals cancelling) is
-        // left short, so the shader's decode falls back to the geometric normal as it does for
-        // level 0 (the threshold is kMinDecodedLength in shaders/include/normal_decode.glsl).
-        glm::vec3 n(2 * out[0] - 1, 2 * out[1] - 1, 2 * out[2] - 1);
-        const float len = glm::length(n);
-        if (len > 0.03f)
-          for (int c = 0; c < 3; ++c) out[c] = 0.5f * n[c] / len + 0.5f;
-      }
     }
   return dst;
+}
+
+// A normal map's level as vectors: n = 2 rgb - 1 (two channels: x, y, and z >= 0 rebuilt, as the
+// shader does), so that its mips come from the same reduction as the bake's (image/normal_map.h).
+NormalField decodeNormalLevel(const Level& level, int channels) {
+  NormalField field{int(level.width), int(level.height), {}};
+  field.normals.resize(std::size_t(level.width) * level.height);
+  for (std::size_t i = 0; i < field.normals.size(); ++i) {
+    const float* t = &level.texels[i * channels];
+    glm::vec3 n(2 * t[0] - 1, 2 * t[1] - 1, 0.0f);
+    n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : 2 * t[2] - 1;
+    field.normals[i] = n;
+  }
+  return field;
+}
+
+// Writes rgb = 0.5 n + 0.5 (x, y for two channels) over the level's normal channels; alpha keeps
+// its box average.
+void storeNormalLevel(const NormalField& field, int channels, Level& level) {
+  const int stored = std::min(channels, 3);
+  for (std::size_t i = 0; i < field.normals.size(); ++i)
+    for (int c = 0; c < stored; ++c)
+      level.texels[i * channels + c] = 0.5f * field.normals[i][c] + 0.5f;
 }
 
 // Quantizes linear level values into the format's texel bytes.
@@ -322,8 +320,14 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
         }
         level.texels[i * fi.channels + c] = v;
       }
+    const bool normalMap = desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2;
+    NormalField normals = normalMap ? decodeNormalLevel(level, fi.channels) : NormalField{};
     for (std::uint32_t m = 1; m < mips; ++m) {
-      level = downsample(level, fi.channels, desc.mipFilter);
+      level = downsample(level, fi.channels);
+      if (normalMap) {
+        normals = downsampleNormals(normals);
+        storeNormalLevel(normals, fi.channels, level);
+      }
       // Vulkan wants buffer offsets aligned to the texel size (and 4 bytes).
       while (bytes.size() % 8) bytes.push_back(std::byte{0});
       regions.push_back({bytes.size(), m, level.width, level.height});

@@ -70,7 +70,7 @@ struct SamplerDesc {
 
 enum class MipFilter {
   Box,        // 2x2 average (in linear light for sRGB formats)
-  NormalMap,  // decode n = 2 rgb - 1, average, renormalize, encode: each level holds unit normals
+  NormalMap,  // decode 2 rgb - 1 (RG8: z rebuilt), downsampleNormals() (image/normal_map.h)
 };
 
 struct TextureDesc {

@@ -1,4 +1,4 @@
-// Procedural heights with exact derivatives, and the CPU normal-map bake.
+// Procedural heights with exact derivatives, and their normal maps.
 #include "scene/height.h"
 
 #include "core/enum_names.h"
@@ -110,43 +110,6 @@ HeightSample evaluateBricks(double a, double f, double u, double v) {
   return s;
 }
 
-std::uint16_t encodeUnorm(float component, float maxValue) {
-  const float e = std::round(maxValue * (0.5f * component + 0.5f));
-  return static_cast<std::uint16_t>(std::clamp(e, 0.0f, maxValue));
-}
-
-template <class T>
-void storeTexel(ImageData& image, int x, int y, glm::u16vec3 rgb, std::uint16_t alpha) {
-  const auto channels = static_cast<std::size_t>(image.channels);
-  T* texel = image.data<T>() + (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * channels;
-  texel[0] = static_cast<T>(rgb.r);
-  texel[1] = static_cast<T>(rgb.g);
-  if (channels == 2) return;  // RG: x, y only
-  texel[2] = static_cast<T>(rgb.b);
-  texel[3] = static_cast<T>(alpha);
-}
-
-// Shared by both bakes: four channels with alpha at the format's maximum (two for RG8: x, y),
-// rgb from rgbAt(x, y).
-template <class F>
-ImageData fillNormalMap(int width, int height, NormalMapFormat format, F&& rgbAt) {
-  const bool eight = format != NormalMapFormat::Rgb16;
-  ImageData image = ImageData::make(width, height, format == NormalMapFormat::Rg8 ? 2 : 4,
-                                    eight ? PixelType::U8 : PixelType::U16);
-  const std::uint16_t alpha = eight ? 255 : 65535;
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const glm::u16vec3 rgb = rgbAt(x, y, static_cast<float>(alpha));
-      if (eight) {
-        storeTexel<std::uint8_t>(image, x, y, rgb, alpha);
-      } else {
-        storeTexel<std::uint16_t>(image, x, y, rgb, alpha);
-      }
-    }
-  }
-  return image;
-}
-
 }  // namespace
 
 Result<HeightFunction> parseHeightFunction(std::string_view name) {
@@ -187,16 +150,6 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
   return {};
 }
 
-constexpr std::pair<NormalMapFormat, const char*> kNormalMapFormats[] = {
-    {NormalMapFormat::Rgb8, "rgb8"}, {NormalMapFormat::Rg8, "rg8"}, {NormalMapFormat::Rgb16, "rgb16"}};
-
-Result<NormalMapFormat> parseNormalMapFormat(std::string_view name) {
-  return parseEnum<NormalMapFormat>(kNormalMapFormats, "normal-map format", name);
-}
-const char* normalMapFormatName(NormalMapFormat format) {
-  return enumName<NormalMapFormat>(kNormalMapFormats, format);
-}
-
 VkFormat normalMapVkFormat(NormalMapFormat format) {
   switch (format) {
     case NormalMapFormat::Rgb8: return VK_FORMAT_R8G8B8A8_UNORM;
@@ -234,23 +187,44 @@ glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
   return length > 0.0f ? n / length : s.normal;
 }
 
+NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize) {
+  NormalField field{width, height, {}};
+  field.normals.reserve(std::size_t(width) * std::size_t(height));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+                         (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
+      field.normals.push_back(tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize));
+    }
+  }
+  return field;
+}
+
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
                         NormalMapFormat format) {
-  return fillNormalMap(width, height, format, [&](int x, int y, float maxValue) {
-    const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
-                       (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
-    const glm::vec3 n = tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize);
-    // rgb = 0.5 n + 0.5 (the glTF normal-texture encoding), rounded to the nearest code.
-    return glm::u16vec3(encodeUnorm(n.x, maxValue), encodeUnorm(n.y, maxValue),
-                        encodeUnorm(n.z, maxValue));
-  });
+  return encodeNormals(sampleNormals(desc, width, height, uSize, vSize), format,
+                       NormalConvention::OpenGl, NormalMapAlpha::Opaque);
 }
 
 ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format) {
-  return fillNormalMap(width, height, format, [rgb](int, int, float maxValue) {
-    const auto m = static_cast<std::uint16_t>(maxValue);
-    return glm::u16vec3(std::min(rgb.r, m), std::min(rgb.g, m), std::min(rgb.b, m));
-  });
+  const bool eight = format != NormalMapFormat::Rgb16;
+  const int channels = format == NormalMapFormat::Rg8 ? 2 : 4;
+  ImageData image =
+      ImageData::make(width, height, channels, eight ? PixelType::U8 : PixelType::U16);
+  const std::uint16_t maxCode = eight ? 255 : 65535;
+  const std::uint16_t texel[4] = {std::min(rgb.r, maxCode), std::min(rgb.g, maxCode),
+                                  std::min(rgb.b, maxCode), maxCode};
+  for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i) {
+    for (int c = 0; c < channels; ++c) {
+      if (eight) {
+        image.data<std::uint8_t>()[i * std::size_t(channels) + std::size_t(c)] =
+            static_cast<std::uint8_t>(texel[c]);
+      } else {
+        image.data<std::uint16_t>()[i * std::size_t(channels) + std::size_t(c)] = texel[c];
+      }
+    }
+  }
+  return image;
 }
 
 }  // namespace wrinkle

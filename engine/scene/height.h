@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "image/image_data.h"
+#include "image/normal_map.h"
 #include "scene/shapes.h"
 
 namespace wrinkle {
@@ -54,18 +55,16 @@ glm::vec3 displacedNormal(const SurfacePoint& s, const HeightSample& h);
 /// tilt * phi * curvature on a curved surface.
 glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h);
 
-enum class NormalMapFormat {
-  Rgb8,    // RGBA8 texels (alpha 255): rgb = round(255 * (0.5 n + 0.5))
-  Rgb16,   // RGBA16 texels: rgb = round(65535 * (0.5 n + 0.5))
-  Rg8,     // RG8 texels: x, y as Rgb8; z = sqrt(1 - x^2 - y^2) is rebuilt when decoding
-};
-Result<NormalMapFormat> parseNormalMapFormat(std::string_view name);
-const char* normalMapFormatName(NormalMapFormat format);
 /// The Vulkan format a normal map of this kind is uploaded as.
 VkFormat normalMapVkFormat(NormalMapFormat format);
 
-/// Bakes an width x height tangent-space normal map of the height at texel centres
-/// ((x + 0.5) / width, (y + 0.5) / height), row 0 at v = 0. Four channels, alpha = 1 (two: Rg8).
+/// The exact tangent-space normals (tangentSpaceNormal of evaluateHeight) at the texel centres
+/// ((x + 0.5) / width, (y + 0.5) / height) of a width x height map, row 0 at v = 0.
+NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize);
+
+/// A width x height tangent-space normal map of those normals, as a texture holds it:
+/// encodeNormals(sampleNormals(...), format, OpenGl, Opaque), four channels with alpha at the
+/// maximum code (two for Rg8).
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
                         NormalMapFormat format);
 

@@ -50,8 +50,8 @@ TEST(BakeTest, CentralDifferencesOfSinesMatchAnalyticNormal) {
   const float fdBound = (w * d) * (w * d) / 6.0f * gMax;
   const NormalField normals =
       bakeNormals(sampled(desc, n), {.strength = float(n), .filter = BakeFilter::Central});
-  const ImageData rgb8 = encodeNormals(normals, BakeFormat::Rgb8, NormalConvention::OpenGl);
-  const ImageData rgb16 = encodeNormals(normals, BakeFormat::Rgb16, NormalConvention::OpenGl);
+  const ImageData rgb8 = encodeNormals(normals, NormalMapFormat::Rgb8, NormalConvention::OpenGl);
+  const ImageData rgb16 = encodeNormals(normals, NormalMapFormat::Rgb16, NormalConvention::OpenGl);
   ASSERT_EQ(rgb8.channels, 3);
   ASSERT_EQ(rgb16.type, PixelType::U16);
   const float sigma = std::sin(w * d) / (w * d);
@@ -103,10 +103,11 @@ TEST(BakeTest, SobelIsExactOnARamp) {
 TEST(BakeTest, DirectXFlipsGreenExactly) {
   const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = 0.01f, .frequency = 2.0f};
   const NormalField normals = bakeNormals(sampled(desc, 64), {.strength = 64.0f});
-  for (BakeFormat format : {BakeFormat::Rgb8, BakeFormat::Rg8, BakeFormat::Rgb16}) {
+  for (NormalMapFormat format :
+       {NormalMapFormat::Rgb8, NormalMapFormat::Rg8, NormalMapFormat::Rgb16}) {
     const ImageData gl = encodeNormals(normals, format, NormalConvention::OpenGl);
     const ImageData dx = encodeNormals(normals, format, NormalConvention::DirectX);
-    const float maxCode = format == BakeFormat::Rgb16 ? 65535.0f : 255.0f;
+    const float maxCode = format == NormalMapFormat::Rgb16 ? 65535.0f : 255.0f;
     for (int y = 0; y < 64; ++y) {
       for (int x = 0; x < 64; ++x) {
         EXPECT_EQ(gl.at(x, y, 0), dx.at(x, y, 0));
@@ -129,7 +130,7 @@ TEST(BakeTest, Rg8RebuildsZWithinBound) {
   // So |n' - n| <= sqrt(e^2 + ((2|h| + e) e / z)^2): tight where the normal is steep.
   const HeightDesc desc{.function = HeightFunction::Sines, .amplitude = 0.1f, .frequency = 2.0f};
   const NormalField normals = bakeNormals(sampled(desc, 128), {.strength = 128.0f});
-  const ImageData rg = encodeNormals(normals, BakeFormat::Rg8, NormalConvention::OpenGl);
+  const ImageData rg = encodeNormals(normals, NormalMapFormat::Rg8, NormalConvention::OpenGl);
   ASSERT_EQ(rg.channels, 2);
   ASSERT_EQ(rg.type, PixelType::U8);
   const float e = std::sqrt(2.0f) / 255.0f;
@@ -157,7 +158,7 @@ TEST(BakeTest, MipLevelsAreUnitAfterDecode) {
   EXPECT_EQ(maxMipLevels(1, 1), 0);
   const fs::path out = dir.path() / "n.png";
   Result<std::vector<fs::path>> written =
-      writeNormalMaps(out, base, 3, BakeFormat::Rgb8, NormalConvention::OpenGl);
+      writeNormalMaps(out, base, 3, NormalMapFormat::Rgb8, NormalConvention::OpenGl);
   ASSERT_TRUE(written.ok()) << written.error().message;
   ASSERT_EQ(written->size(), 4u);
   EXPECT_EQ((*written)[2], dir.path() / "n-mip2.png");
@@ -184,8 +185,8 @@ TEST(BakeTest, MipLevelsAreUnitAfterDecode) {
     }
   }
   // Too many levels is an error naming the file; nothing is written.
-  Result<std::vector<fs::path>> tooMany =
-      writeNormalMaps(dir.path() / "m.png", base, 7, BakeFormat::Rgb8, NormalConvention::OpenGl);
+  Result<std::vector<fs::path>> tooMany = writeNormalMaps(
+      dir.path() / "m.png", base, 7, NormalMapFormat::Rgb8, NormalConvention::OpenGl);
   ASSERT_FALSE(tooMany.ok());
   EXPECT_NE(tooMany.error().message.find("m.png"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir.path() / "m.png"));
@@ -239,7 +240,7 @@ TEST(BakeTest, SixteenBitHeightKeepsItsPrecision) {
   EXPECT_LT(fineJump, 8.7e-3f + 1e-5f);
   EXPECT_GT(coarseJump, 0.1f);
   // And RGB16 keeps it (an 8-bit encoding would add steps of 2/255 of its own).
-  const ImageData rgb16 = encodeNormals(fine, BakeFormat::Rgb16, NormalConvention::OpenGl);
+  const ImageData rgb16 = encodeNormals(fine, NormalMapFormat::Rgb16, NormalConvention::OpenGl);
   for (int x = 0; x < w; ++x) {
     const glm::vec3 d = glm::normalize(decodeNormal(rgb16, x, 10, NormalConvention::OpenGl));
     EXPECT_LE(glm::length(d - fine.at(x, 10)), 1e-4f);
@@ -295,7 +296,7 @@ TEST(BakeTest, BadInputsReturnErrorsNamingThePath) {
   const fs::path noFolder = dir.path() / "absent" / "out.png";
   const NormalField normals = bakeNormals(sampled(desc, 8), {.strength = 8.0f});
   Result<std::vector<fs::path>> d =
-      writeNormalMaps(noFolder, normals, 2, BakeFormat::Rgb8, NormalConvention::OpenGl);
+      writeNormalMaps(noFolder, normals, 2, NormalMapFormat::Rgb8, NormalConvention::OpenGl);
   ASSERT_FALSE(d.ok());
   EXPECT_NE(d.error().message.find(noFolder.string()), std::string::npos) << d.error().message;
   EXPECT_TRUE(fs::is_empty(dir.path()) || !fs::exists(noFolder));
@@ -303,9 +304,9 @@ TEST(BakeTest, BadInputsReturnErrorsNamingThePath) {
   EXPECT_FALSE(parseBakeFilter("prewitt").ok());
   EXPECT_NE(parseBakeFilter("prewitt").error().message.find("sobel"), std::string::npos);
   EXPECT_FALSE(parseNormalConvention("vulkan").ok());
-  EXPECT_FALSE(parseBakeFormat("bc5").ok());
-  EXPECT_NE(parseBakeFormat("bc5").error().message.find("rg8"), std::string::npos);
-  EXPECT_EQ(*parseBakeFormat("rgb16"), BakeFormat::Rgb16);
+  EXPECT_FALSE(parseNormalMapFormat("bc5").ok());
+  EXPECT_NE(parseNormalMapFormat("bc5").error().message.find("rg8"), std::string::npos);
+  EXPECT_EQ(*parseNormalMapFormat("rgb16"), NormalMapFormat::Rgb16);
   EXPECT_EQ(*parseNormalConvention("directx"), NormalConvention::DirectX);
 }
 

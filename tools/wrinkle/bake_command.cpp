@@ -63,7 +63,7 @@ int runBake(const BakeArgs& a) {
   if (!filter) return fail("--filter: " + filter.error().message);
   Result<NormalConvention> convention = parseNormalConvention(a.convention);
   if (!convention) return fail("--convention: " + convention.error().message);
-  Result<BakeFormat> format = parseBakeFormat(a.format);
+  Result<NormalMapFormat> format = parseNormalMapFormat(a.format);
   if (!format) return fail("--format: " + format.error().message);
   const std::optional<int> mipLevels = parseInt(a.mipLevels);
   if (!mipLevels || *mipLevels < 0) {
