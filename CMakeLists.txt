@@ -24,8 +24,8 @@ if(WRINKLE_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
-# Debian 12 traps (NOTES-debian12.md): glslang's config needs Threads first; OpenImageIO's
-# exported target names a missing OpenCV folder, so use pkg-config for it.
+# Debian 12 traps (docs/platform.md, "Packages and CMake"): glslang's config needs Threads first;
+# OpenImageIO's exported target names a missing OpenCV folder, so use pkg-config for it.
 find_package(Threads REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(glslang CONFIG REQUIRED)

@@ -13,7 +13,11 @@ if(WRINKLE_SANITIZE)
   set(WRINKLE_GPU_PRELOAD "${WRINKLE_LIBASAN}:${WRINKLE_LVP_ICD}")
 endif()
 
-set(WRINKLE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Third-party test assets")
+# Third-party models and textures the tests render, kept in the repository unchanged (assets/CREDITS.md).
+# Not a cache variable: an old cache must not keep pointing the tests somewhere else.
+set(WRINKLE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+# The assets are byte for byte the published files: a changed or missing file fails here.
+add_test(NAME assets.sha256 COMMAND sha256sum --quiet -c SHA256SUMS WORKING_DIRECTORY ${WRINKLE_ASSETS_DIR})
 
 # Tests mirror the engine's folders (gpu/, scene/, geometry/, gltf/, image/, render/); support/
 # holds what they share. Two executables: the CPU tests (no Vulkan device; one ctest entry per

@@ -1,7 +1,7 @@
-// Expected failures as values (STYLE.md point 4): a missing file, a shader that does not compile,
-// an unsupported format. The message says what, where (file:line, path) and what to do; the caller
-// decides whether to report it, retry or fall back. Vulkan calls that should never fail throw
-// instead (see vk_check.h).
+// Expected failures as values (docs/engine.md, "Two kinds of failure"): a missing file, a shader
+// that does not compile, an unsupported format. The message says what, where (file:line, path)
+// and what to do; the caller decides whether to report it, retry or fall back. Vulkan calls that
+// should never fail throw instead (see vk_check.h).
 #pragma once
 
 #include <string>

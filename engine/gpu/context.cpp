@@ -264,7 +264,8 @@ void Context::createCommandObjects() {
 Context::~Context() {
   if (device_) {
     // After a timeout the work is still running: waiting here would hang with it. The process is
-    // expected to exit; leaking the device is the lesser harm (NOTES-debian12.md).
+    // expected to exit; leaking the device is the lesser harm (docs/platform.md, "A shader that
+    // never finishes").
     if (hung_) return;
     vkDeviceWaitIdle(device_);
     vkDestroyFence(device_, fence_, nullptr);

@@ -72,7 +72,7 @@ __attribute__((visibility("default"))) bool wrinkle_oiio_read(const char* name, 
                                                               int unassociatedAlpha,
                                                               ImageData* out, std::string* error) {
   OIIO::ImageSpec config;
-  // Without this hint OIIO multiplies colour by alpha on read (NOTES-debian12.md, Images).
+  // Without this hint OIIO multiplies colour by alpha on read (docs/platform.md, OpenImageIO).
   if (unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
   std::unique_ptr<OIIO::ImageInput> in;
   if (bytes) {

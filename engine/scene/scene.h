@@ -18,7 +18,7 @@
 
 namespace wrinkle {
 
-/// How the shading normal is made (the ladder of DESIGN.md; more arrive with the bump-method issue).
+/// How the shading normal is made (the ladder of docs/methods.md).
 enum class BumpMethod {
   Flat,           // the interpolated vertex normal
   NormalMap,      // tangent-space normal map decoded in the vertex tangent frame

@@ -77,7 +77,8 @@ SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
   p.dPdu = toVec3(2.0 * kPi * r * sinTheta * cosPhi, 0.0, -2.0 * kPi * r * sinTheta * sinPhi);
   p.dPdv = toVec3(kPi * r * cosTheta * sinPhi, -kPi * r * sinTheta, kPi * r * cosTheta * cosPhi);
   // f_u / |f_u| does not depend on theta, so its limit at the poles is the same finite direction:
-  // the frame stays defined where N = f_u x f_v vanishes (DESIGN.md, "needs N != 0").
+  // the frame stays defined where N = f_u x f_v vanishes (docs/methods.md, "The surface and its
+  // bump").
   p.tangent = glm::vec4(toVec3(cosPhi, 0.0, -sinPhi), 1.0f);
   // n = P / r, so n_u = f_u / r and n_v = f_v / r (both principal curvatures 1/r).
   p.dNdu = p.dPdu / desc.radius;

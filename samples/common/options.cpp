@@ -16,7 +16,7 @@ Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string& opt
 }
 
 std::vector<std::string> availableBumpMethods() {
-  // Every id of DESIGN.md's ladder; the engine decides which of them exist yet.
+  // Every id of the ladder (docs/methods.md); the engine decides which of them exist yet.
   static const char* const kLadder[] = {"flat",       "blinn-analytic",       "blinn-height",
                                         "normal-map", "normal-map-cotangent", "surface-gradient",
                                         "displaced"};

@@ -23,7 +23,7 @@ Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string& opt
 /// "1,2,3" -> (1, 2, 3); finite numbers only.
 using wrinkle::parseVec3;
 
-/// The bump method names parseBumpMethod() accepts today, in the ladder's order (DESIGN.md):
+/// The bump method names parseBumpMethod() accepts today, in the ladder's order (docs/methods.md):
 /// the panel lists exactly these, so methods that land in the engine appear without a change here.
 std::vector<std::string> availableBumpMethods();
 

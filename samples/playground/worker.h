@@ -1,6 +1,6 @@
 // The playground's render worker: a separate process with its own Vulkan instance and device,
 // so a shader that never finishes can be ended with SIGKILL without any Vulkan teardown
-// (lavapipe cannot cancel a draw, and a stuck device blocks vkDestroyDevice; NOTES-debian12.md).
+// (lavapipe cannot cancel a draw, and a stuck device blocks vkDestroyDevice; docs/platform.md).
 //
 // The parent runs glslang (and reports compile errors itself); the worker gets SPIR-V over a
 // pipe, draws the plane, sphere or torus offscreen with the engine and sends the RGBA8 pixels back.

@@ -1,6 +1,6 @@
 // wrinkle bench: sweeps bump methods (with their options: normal-map format, bump texture sampling,
 // blinn-height filter, displaced segments) x precision x height functions x surfaces x resolutions
-// and measures each case (DESIGN.md, "What is measured, and how"): median GPU and wall
+// and measures each case (docs/methods.md, "What is measured, and how"): median GPU and wall
 // time per frame, the normal error against the exact normal, and the image error against the
 // displaced render. Writes results.csv, results.json and a self-contained report.html.
 #include <algorithm>
