@@ -17,11 +17,11 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
                           .size = size,
                           .usage = usage,
                           .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
-  VK_CHECK(vkCreateBuffer(device_, &info, nullptr, &buffer_));
-  ctx.setName(buffer_, VK_OBJECT_TYPE_BUFFER, name);
+  VK_CHECK(vkCreateBuffer(device_, &info, nullptr, buffer_.receive(device_)));
+  ctx.setName(buffer_.get(), VK_OBJECT_TYPE_BUFFER, name);
 
   VkMemoryRequirements req;
-  vkGetBufferMemoryRequirements(device_, buffer_, &req);
+  vkGetBufferMemoryRequirements(device_, buffer_.get(), &req);
   VkMemoryPropertyFlags required = 0, preferred = 0;
   switch (memory) {
     case MemoryUsage::DeviceLocal: required = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT; break;
@@ -41,21 +41,19 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
   VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                              .allocationSize = req.size,
                              .memoryTypeIndex = type};
-  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, &memory_));
-  VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
-  if (memory != MemoryUsage::DeviceLocal) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
+  VK_CHECK(vkBindBufferMemory(device_, buffer_.get(), memory_.get(), 0));
+  if (memory != MemoryUsage::DeviceLocal)
+    VK_CHECK(vkMapMemory(device_, memory_.get(), 0, VK_WHOLE_SIZE, 0, &mapped_));
 }
-
-Buffer::~Buffer() { release(); }
 
 Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }
 
 Buffer& Buffer::operator=(Buffer&& other) noexcept {
   if (this != &other) {
-    release();
+    buffer_ = std::move(other.buffer_);  // the buffer goes before its memory
+    memory_ = std::move(other.memory_);
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-    buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
-    memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
     size_ = std::exchange(other.size_, 0);
     mapped_ = std::exchange(other.mapped_, nullptr);
     coherent_ = other.coherent_;
@@ -63,17 +61,10 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
   return *this;
 }
 
-void Buffer::release() {
-  if (!device_) return;
-  vkDestroyBuffer(device_, buffer_, nullptr);
-  vkFreeMemory(device_, memory_, nullptr);  // unmaps implicitly
-  device_ = VK_NULL_HANDLE;
-}
-
 void Buffer::invalidate() const {
   if (coherent_ || !mapped_) return;
   VkMappedMemoryRange range{.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE,
-                            .memory = memory_,
+                            .memory = memory_.get(),
                             .offset = 0,
                             .size = VK_WHOLE_SIZE};
   VK_CHECK(vkInvalidateMappedMemoryRanges(device_, 1, &range));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "gpu/device_handle.h"
 
 #include <vulkan/vulkan.h>
 
@@ -26,13 +27,12 @@ class Buffer {
   Buffer() = default;
   Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUsage memory,
          const std::string& name);
-  ~Buffer();
   Buffer(Buffer&& other) noexcept;
   Buffer& operator=(Buffer&& other) noexcept;
   Buffer(const Buffer&) = delete;
   Buffer& operator=(const Buffer&) = delete;
 
-  VkBuffer handle() const { return buffer_; }
+  VkBuffer handle() const { return buffer_.get(); }
   VkDeviceSize size() const { return size_; }
   /// Host pointer for Upload and Readback buffers; nullptr for DeviceLocal.
   void* mapped() const { return mapped_; }
@@ -40,10 +40,10 @@ class Buffer {
   void invalidate() const;
 
  private:
-  void release();
   VkDevice device_ = VK_NULL_HANDLE;
-  VkBuffer buffer_ = VK_NULL_HANDLE;
-  VkDeviceMemory memory_ = VK_NULL_HANDLE;
+  // Members are destroyed in reverse order: the buffer, then its memory (which unmaps it).
+  UniqueMemory memory_;
+  UniqueBuffer buffer_;
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
   bool coherent_ = true;

@@ -96,6 +96,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(
   const char* level = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
   std::string text = std::string("validation ") + level + ": " + (data->pMessage ? data->pMessage : "");
   std::fprintf(stderr, "%s\n", text.c_str());
+  if (self->onValidationMessage_) self->onValidationMessage_(text);
   std::lock_guard lock(self->messagesMutex_);
   self->messages_.push_back(std::move(text));
   return VK_FALSE;
@@ -115,6 +116,7 @@ Result<std::vector<PhysicalDeviceSummary>> Context::listDevices() {
 
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
   std::unique_ptr<Context> ctx(new Context());
+  ctx->onValidationMessage_ = options.onValidationMessage;
   if (Status s = ctx->createInstance(options); !s) return s.error();
   if (Status s = ctx->choosePhysicalDevice(options); !s) return s.error();
   ctx->createDevice(options);

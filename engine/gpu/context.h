@@ -27,6 +27,10 @@ struct ContextOptions {
   std::string appName = "wrinkle";
   std::vector<const char*> instanceExtensions;  // e.g. a window sample's surface extensions
   std::vector<const char*> deviceExtensions;    // e.g. VK_KHR_swapchain
+  // With validation: also called with every message, including those printed while the context is
+  // destroyed (the object tracker's list of objects never destroyed, at vkDestroyDevice), which
+  // validationMessages() can no longer be asked for. From the thread that made the Vulkan call.
+  std::function<void(const std::string&)> onValidationMessage;
 };
 
 /// Optional features, enabled when the device has them; code that needs one checks here.
@@ -119,6 +123,7 @@ class Context {
   Capabilities caps_;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
 
+  std::function<void(const std::string&)> onValidationMessage_;
   mutable std::mutex messagesMutex_;
   std::vector<std::string> messages_;
 };

@@ -4,17 +4,18 @@
 #include <utility>
 
 #include "gpu/context.h"
+#include "gpu/device_handle.h"
 #include "gpu/vk_check.h"
 
 namespace wrinkle {
 namespace {
 
-VkShaderModule createModule(VkDevice device, const std::vector<std::uint32_t>& spirv) {
+UniqueShaderModule createModule(VkDevice device, const std::vector<std::uint32_t>& spirv) {
   VkShaderModuleCreateInfo info{.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
                                 .codeSize = spirv.size() * sizeof(std::uint32_t),
                                 .pCode = spirv.data()};
-  VkShaderModule module = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module));
+  UniqueShaderModule module;
+  VK_CHECK(vkCreateShaderModule(device, &info, nullptr, module.receive(device)));
   return module;
 }
 
@@ -35,10 +36,11 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
       .pSetLayouts = desc.setLayouts.data(),
       .pushConstantRangeCount = desc.pushConstantSize ? 1u : 0u,
       .pPushConstantRanges = &push};
-  VK_CHECK(vkCreatePipelineLayout(device_, &layoutInfo, nullptr, &layout_));
-  ctx.setName(layout_, VK_OBJECT_TYPE_PIPELINE_LAYOUT, desc.name + ".layout");
+  VK_CHECK(vkCreatePipelineLayout(device_, &layoutInfo, nullptr, layout_.receive(device_)));
+  ctx.setName(layout_.get(), VK_OBJECT_TYPE_PIPELINE_LAYOUT, desc.name + ".layout");
 
-  // Modules are only needed while the pipeline is created.
+  // Modules are only needed while the pipeline is created: they go when this function returns or
+  // throws.
   std::vector<std::pair<VkShaderStageFlagBits, const std::vector<std::uint32_t>*>> code = {
       {VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv}};
   if (tessellated) {
@@ -46,13 +48,13 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
     code.push_back({VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv});
   }
   code.push_back({VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv});
-  std::vector<VkShaderModule> modules;
+  std::vector<UniqueShaderModule> modules;
   std::vector<VkPipelineShaderStageCreateInfo> stages;
   for (const auto& [stage, spirv] : code) {
     modules.push_back(createModule(device_, *spirv));
     stages.push_back({.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
                       .stage = stage,
-                      .module = modules.back(),
+                      .module = modules.back().get(),
                       .pName = "main"});
   }
   VkPipelineTessellationStateCreateInfo tessellation{
@@ -122,31 +124,21 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
                                     .pDepthStencilState = &depth,
                                     .pColorBlendState = &colorBlend,
                                     .pDynamicState = &dynamic,
-                                    .layout = layout_};
-  VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
-  for (VkShaderModule m : modules) vkDestroyShaderModule(device_, m, nullptr);
-  VK_CHECK(r);
-  ctx.setName(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
+                                    .layout = layout_.get()};
+  VK_CHECK(vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr,
+                                     pipeline_.receive(device_)));
+  ctx.setName(pipeline_.get(), VK_OBJECT_TYPE_PIPELINE, desc.name);
 }
 
-Pipeline::~Pipeline() { release(); }
 Pipeline::Pipeline(Pipeline&& other) noexcept { *this = std::move(other); }
 Pipeline& Pipeline::operator=(Pipeline&& other) noexcept {
   if (this != &other) {
-    release();
+    pipeline_ = std::move(other.pipeline_);  // the pipeline goes before its layout
+    layout_ = std::move(other.layout_);
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-    pipeline_ = std::exchange(other.pipeline_, VK_NULL_HANDLE);
-    layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
     pushStages_ = std::exchange(other.pushStages_, 0);
   }
   return *this;
-}
-
-void Pipeline::release() {
-  if (!device_) return;
-  vkDestroyPipeline(device_, pipeline_, nullptr);
-  vkDestroyPipelineLayout(device_, layout_, nullptr);
-  device_ = VK_NULL_HANDLE;
 }
 
 }  // namespace wrinkle

@@ -7,6 +7,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/device_handle.h"
+
 namespace wrinkle {
 
 class Context;
@@ -47,20 +49,19 @@ class Pipeline {
  public:
   Pipeline() = default;
   Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc);
-  ~Pipeline();
   Pipeline(Pipeline&& other) noexcept;
   Pipeline& operator=(Pipeline&& other) noexcept;
 
-  VkPipeline handle() const { return pipeline_; }
-  VkPipelineLayout layout() const { return layout_; }
+  VkPipeline handle() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
   /// The stages the push-constant range is visible to (vkCmdPushConstants must name exactly these).
   VkShaderStageFlags pushStages() const { return pushStages_; }
 
  private:
-  void release();
   VkDevice device_ = VK_NULL_HANDLE;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  // Destroyed in reverse order: the pipeline, then its layout.
+  UniquePipelineLayout layout_;
+  UniquePipeline pipeline_;
   VkShaderStageFlags pushStages_ = 0;
 };
 

@@ -10,6 +10,7 @@
 
 #include "gpu/buffer.h"
 #include "gpu/context.h"
+#include "gpu/device_handle.h"
 #include "gpu/vk_check.h"
 #include "image/normal_map.h"
 
@@ -92,48 +93,38 @@ Image::Image(const Context& ctx, const ImageDesc& desc)
                          .usage = desc.usage,
                          .sharingMode = VK_SHARING_MODE_EXCLUSIVE,
                          .initialLayout = VK_IMAGE_LAYOUT_UNDEFINED};
-  VK_CHECK(vkCreateImage(device_, &info, nullptr, &image_));
-  ctx.setName(image_, VK_OBJECT_TYPE_IMAGE, desc.name);
+  VK_CHECK(vkCreateImage(device_, &info, nullptr, image_.receive(device_)));
+  ctx.setName(image_.get(), VK_OBJECT_TYPE_IMAGE, desc.name);
   VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(device_, image_, &req);
+  vkGetImageMemoryRequirements(device_, image_.get(), &req);
   VkMemoryAllocateInfo alloc{
       .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
       .allocationSize = req.size,
       .memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
-  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, &memory_));
-  VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
+  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
+  VK_CHECK(vkBindImageMemory(device_, image_.get(), memory_.get(), 0));
   VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
-                                 .image = image_,
+                                 .image = image_.get(),
                                  .viewType = VK_IMAGE_VIEW_TYPE_2D,
                                  .format = desc.format,
                                  .subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1}};
-  VK_CHECK(vkCreateImageView(device_, &viewInfo, nullptr, &view_));
-  ctx.setName(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
+  VK_CHECK(vkCreateImageView(device_, &viewInfo, nullptr, view_.receive(device_)));
+  ctx.setName(view_.get(), VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
 }
 
-Image::~Image() { release(); }
 Image::Image(Image&& other) noexcept { *this = std::move(other); }
 Image& Image::operator=(Image&& other) noexcept {
   if (this != &other) {
-    release();
+    view_ = std::move(other.view_);  // the view goes first, the memory last
+    image_ = std::move(other.image_);
+    memory_ = std::move(other.memory_);
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-    image_ = std::exchange(other.image_, VK_NULL_HANDLE);
-    memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
-    view_ = std::exchange(other.view_, VK_NULL_HANDLE);
     format_ = other.format_;
     width_ = other.width_;
     height_ = other.height_;
     mipLevels_ = other.mipLevels_;
   }
   return *this;
-}
-
-void Image::release() {
-  if (!device_) return;
-  vkDestroyImageView(device_, view_, nullptr);
-  vkDestroyImage(device_, image_, nullptr);
-  vkFreeMemory(device_, memory_, nullptr);
-  device_ = VK_NULL_HANDLE;
 }
 
 void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,

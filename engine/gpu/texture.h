@@ -8,6 +8,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/error.h"
+#include "gpu/device_handle.h"
 #include "image/image_data.h"
 
 namespace wrinkle {
@@ -28,14 +29,13 @@ class Image {
  public:
   Image() = default;
   Image(const Context& ctx, const ImageDesc& desc);
-  ~Image();
   Image(Image&& other) noexcept;
   Image& operator=(Image&& other) noexcept;
   Image(const Image&) = delete;
   Image& operator=(const Image&) = delete;
 
-  VkImage handle() const { return image_; }
-  VkImageView view() const { return view_; }
+  VkImage handle() const { return image_.get(); }
+  VkImageView view() const { return view_.get(); }
   VkFormat format() const { return format_; }
   std::uint32_t width() const { return width_; }
   std::uint32_t height() const { return height_; }
@@ -43,11 +43,11 @@ class Image {
   VkImageAspectFlags aspect() const;
 
  private:
-  void release();
   VkDevice device_ = VK_NULL_HANDLE;
-  VkImage image_ = VK_NULL_HANDLE;
-  VkDeviceMemory memory_ = VK_NULL_HANDLE;
-  VkImageView view_ = VK_NULL_HANDLE;
+  // Destroyed in reverse order: the view, the image, then its memory.
+  UniqueMemory memory_;
+  UniqueImage image_;
+  UniqueImageView view_;
   VkFormat format_ = VK_FORMAT_UNDEFINED;
   std::uint32_t width_ = 0, height_ = 0, mipLevels_ = 1;
 };

@@ -11,4 +11,8 @@ void throwVulkanError(VkResult result, const char* call, const char* file, int l
                                 " failed with " + vkResultName(result));
 }
 
+void failNthVkCheck(int n) { detail::vkCheckFailCountdown = n > 0 ? n : 0; }
+
+long vkCheckCount() { return detail::vkChecksPassed; }
+
 }  // namespace wrinkle

@@ -6,6 +6,7 @@
 
 #include "core/clock.h"
 #include "gpu/context.h"
+#include "gpu/device_handle.h"
 #include "gpu/offscreen.h"
 #include "gpu/vk_check.h"
 #include "wrinkle_shared.h"
@@ -325,7 +326,7 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
     u.phong = {m.ka, m.kd, m.ks, m.shininess};
     u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, 0.0f, 0.0f};
     u.height = {float(int(m.height.function)), m.height.amplitude, m.height.frequency, 0.0f};
-    u.surface = {float(int(m.surface.kind)) - 1.0f, m.surface.params.x, m.surface.params.y, 0.0f};
+    u.surface = {float(int(m.surface.kind)), m.surface.params.x, m.surface.params.y, 0.0f};
     if (m.heightMap)
       u.heightMap = {m.heightScale, m.heightOffset, 1.0f / float(m.heightMap->width),
                      1.0f / float(m.heightMap->height)};
@@ -369,13 +370,13 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
   result.times = gs.buildTimes();
   result.draws = gs.draws();
   // Timestamps around the pass; a query pool only when frames are timed.
-  VkQueryPool queries = VK_NULL_HANDLE;
+  UniqueQueryPool queries;
   const bool timestamps = options.timedFrames > 0 && ctx.capabilities().timestamps;
   if (timestamps) {
     VkQueryPoolCreateInfo qi{.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
                              .queryType = VK_QUERY_TYPE_TIMESTAMP,
                              .queryCount = 2};
-    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries));
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, queries.receive(ctx.device())));
   }
   const int frames = 1 + std::max(0, options.warmupFrames) + std::max(0, options.timedFrames);
   for (int frame = 0; frame < frames; ++frame) {
@@ -385,19 +386,17 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
     Status s = ctx.submitAndWait(
         [&](VkCommandBuffer cmd) {
           if (timed && timestamps) {
-            vkCmdResetQueryPool(cmd, queries, 0, 2);
-            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, 0);
+            vkCmdResetQueryPool(cmd, queries.get(), 0, 2);
+            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries.get(), 0);
           }
           target.beginRendering(cmd, scene.background);
           gs.record(cmd);
           target.endRenderingAndCopy(cmd);
-          if (timed && timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries, 1);
+          if (timed && timestamps)
+            vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries.get(), 1);
         },
         options.timeout);
-    if (!s) {
-      if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
-      return s.error();
-    }
+    if (!s) return s.error();
     const double wall = msSince(t0);
     if (frame == 0) result.times.drawMs = wall;  // the first draw: includes the driver's shader compile
     if (!timed) continue;
@@ -405,12 +404,13 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
     result.cpuMs.push_back(processCpuMs() - cpu0);
     if (timestamps) {
       std::uint64_t ticks[2] = {};
-      VK_CHECK(vkGetQueryPoolResults(ctx.device(), queries, 0, 2, sizeof(ticks), ticks, sizeof(std::uint64_t),
+      VK_CHECK(vkGetQueryPoolResults(ctx.device(), queries.get(), 0, 2, sizeof(ticks), ticks,
+                                     sizeof(std::uint64_t),
                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
       result.gpuMs.push_back(double(ticks[1] - ticks[0]) * ctx.capabilities().timestampPeriodNs * 1e-6);
     }
   }
-  if (queries) vkDestroyQueryPool(ctx.device(), queries, nullptr);
+  queries.reset();
 
   const auto t0 = Clock::now();
   result.color = target.readColor();

@@ -11,6 +11,7 @@
 #include "image/image_data.h"
 #include "image/normal_map.h"
 #include "scene/shapes.h"
+#include "wrinkle_shared.h"
 
 namespace wrinkle {
 
@@ -20,10 +21,11 @@ struct HeightSample {
   float dhdv = 0.0f;
 };
 
+/// The values are the numbers the shaders read (shaders/include/wrinkle_shared.h).
 enum class HeightFunction {
-  Sines,     // sum of three sines, smooth everywhere
-  Bumps,     // grid of Gaussian bumps
-  Bricks,    // running-bond bricks with rounded mortar joints, C2 everywhere
+  Sines = WRINKLE_HEIGHT_SINES,    // sum of three sines, smooth everywhere
+  Bumps = WRINKLE_HEIGHT_BUMPS,    // grid of Gaussian bumps
+  Bricks = WRINKLE_HEIGHT_BRICKS,  // running-bond bricks with rounded mortar joints, C2 everywhere
 };
 
 struct HeightDesc {

@@ -32,14 +32,26 @@ enum class BumpMethod {
 
 /// Finite differences of blinn-height, on the texel grid: forward (3 taps), central (4), Sobel (9),
 /// or gather: the exact derivative of the bilinear interpolant from one textureGather (4 texels).
-enum class HeightFilter { Forward, Central, Sobel, Gather };
+/// The values are the numbers the shaders read (shaders/include/wrinkle_shared.h).
+enum class HeightFilter {
+  Forward = WRINKLE_HEIGHT_FILTER_FORWARD,
+  Central = WRINKLE_HEIGHT_FILTER_CENTRAL,
+  Sobel = WRINKLE_HEIGHT_FILTER_SOBEL,
+  Gather = WRINKLE_HEIGHT_FILTER_GATHER,
+};
 Result<HeightFilter> parseHeightFilter(std::string_view name);
 const char* heightFilterName(HeightFilter filter);
 
 /// The exact parametric surface under a procedural mesh (shapes.h), for the methods that need its
 /// derivatives at the pixel's (u, v). None for meshes from files.
 struct AnalyticSurface {
-  enum Kind { None, Plane, Sphere, Torus } kind = None;
+  // The values are the numbers the shaders read (shaders/include/wrinkle_shared.h).
+  enum Kind {
+    None = WRINKLE_SHAPE_NONE,
+    Plane = WRINKLE_SHAPE_PLANE,
+    Sphere = WRINKLE_SHAPE_SPHERE,
+    Torus = WRINKLE_SHAPE_TORUS,
+  } kind = None;
   glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius
 };
 

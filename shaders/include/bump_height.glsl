@@ -15,16 +15,16 @@ float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleB
 // uv scale is the division by the texel size in uv.
 vec3 heightWithGradient(vec2 uv) {
   vec2 t = frame.heightMap.zw;
-#if WRINKLE_METHOD_BLINN_HEIGHT != 3
+#if WRINKLE_METHOD_BLINN_HEIGHT != WRINKLE_HEIGHT_FILTER_GATHER
   float h = heightAt(uv);
 #endif
-#if WRINKLE_METHOD_BLINN_HEIGHT == 0
+#if WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_FORWARD
   return vec3(h, (heightAt(uv + vec2(t.x, 0.0)) - h) / t.x, (heightAt(uv + vec2(0.0, t.y)) - h) / t.y);
-#elif WRINKLE_METHOD_BLINN_HEIGHT == 1
+#elif WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_CENTRAL
   float du = heightAt(uv + vec2(t.x, 0.0)) - heightAt(uv - vec2(t.x, 0.0));
   float dv = heightAt(uv + vec2(0.0, t.y)) - heightAt(uv - vec2(0.0, t.y));
   return vec3(h, du / (2.0 * t.x), dv / (2.0 * t.y));
-#elif WRINKLE_METHOD_BLINN_HEIGHT == 3
+#elif WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_GATHER
   // Texels (i0, j0) .. (i1, j1) around uv, with (a, b) the bilinear weights; the gather's order is
   // x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0) (Vulkan, "Texel Gathering").
   // h(a, b) = lerp(lerp(w, z, a), lerp(x, y, a), b), so dh/da = lerp(z - w, y - x, b) and

@@ -7,9 +7,7 @@
 #define WRINKLE_TWO_PI 6.28318530718
 #endif
 
-#define WRINKLE_SHAPE_PLANE 0
-#define WRINKLE_SHAPE_SPHERE 1
-#define WRINKLE_SHAPE_TORUS 2
+#include "wrinkle_shared.h"  // WRINKLE_SHAPE_*
 
 struct Surface {
   vec3 p;       // the point f(u, v) (object space)

@@ -17,6 +17,22 @@ using mat4 = glm::mat4;
 #define WRINKLE_BINDING_BASE_COLOR 2  // combined image sampler (sRGB), only with a base colour texture
 #define WRINKLE_BINDING_HEIGHT_MAP 3  // combined image sampler, one channel, only in height-map variants
 
+// The numbers shaders read for C++ enums, which are defined from them: HeightFunction
+// (scene/height.h) in FrameUniforms.height.x, AnalyticSurface::Kind (scene/scene.h) in
+// FrameUniforms.surface.x, HeightFilter (scene/scene.h) as the value of the define
+// WRINKLE_METHOD_BLINN_HEIGHT.
+#define WRINKLE_HEIGHT_SINES 0
+#define WRINKLE_HEIGHT_BUMPS 1
+#define WRINKLE_HEIGHT_BRICKS 2
+#define WRINKLE_SHAPE_NONE -1  // no analytic surface: a mesh from a file
+#define WRINKLE_SHAPE_PLANE 0
+#define WRINKLE_SHAPE_SPHERE 1
+#define WRINKLE_SHAPE_TORUS 2
+#define WRINKLE_HEIGHT_FILTER_FORWARD 0
+#define WRINKLE_HEIGHT_FILTER_CENTRAL 1
+#define WRINKLE_HEIGHT_FILTER_SOBEL 2
+#define WRINKLE_HEIGHT_FILTER_GATHER 3
+
 // Vertex attribute locations; a stream exists only when the variant needs it.
 #define WRINKLE_LOCATION_POSITION 0
 #define WRINKLE_LOCATION_NORMAL 1
@@ -31,8 +47,8 @@ struct FrameUniforms {
   vec4 baseColor;          // diffuse (and ambient) reflectance colour, linear rgb
   vec4 phong;              // x = ka, y = kd, z = ks, w = shininess s
   vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale
-  vec4 height;             // analytic height: x = function (heights.glsl), y = amplitude, z = frequency
-  vec4 surface;            // analytic surface: x = shape (surfaces.glsl), y, z = its parameters
+  vec4 height;             // analytic height: x = WRINKLE_HEIGHT_*, y = amplitude, z = frequency
+  vec4 surface;            // analytic surface: x = WRINKLE_SHAPE_*, y, z = its parameters
   vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v
 };
 
