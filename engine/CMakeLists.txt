@@ -4,6 +4,7 @@
 #   -> render (the forward pass and its variants) -> cli (what the front ends share: their options,
 #   exit codes and messages; a library of its own, wrinkle::cli, as it needs CLI11)
 add_library(wrinkle_engine STATIC
+  core/install_dirs.cpp
   image/image_data.cpp
   image/normal_map.cpp
   gpu/buffer.cpp
@@ -27,9 +28,20 @@ add_library(wrinkle_engine STATIC
   render/renderer.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)
-target_include_directories(wrinkle_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders/include)
+set_target_properties(wrinkle_engine PROPERTIES EXPORT_NAME engine)
+# Public: the headers beside the sources (installed to include/wrinkle) and wrinkle_shared.h.
+# Private: private/, the headers no user of the engine includes (the glTF reader's and the tangent
+# generator's internals, huge pages, the OpenImageIO module's interface); never installed.
+target_include_directories(wrinkle_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+         $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/wrinkle>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/private)
 target_compile_definitions(wrinkle_engine
   PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+# The installed layout, relative to the prefix (the prefix itself is found at run time).
+set_source_files_properties(core/install_dirs.cpp PROPERTIES COMPILE_DEFINITIONS
+  "WRINKLE_INSTALL_DATADIR=\"${CMAKE_INSTALL_DATADIR}\";WRINKLE_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 # Only the compiler needs the source tree's shader folder; keeping the path out of the other files'
 # flags lets a compiler cache share their objects between checkouts.
 set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
@@ -61,10 +73,32 @@ set_target_properties(wrinkle_oiio PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(wrinkle_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(wrinkle_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/private)
 target_link_libraries(wrinkle_oiio PRIVATE PkgConfig::OIIO)
 target_link_options(wrinkle_oiio PRIVATE -Wl,--no-undefined)
 # Everything that links the engine can read images, so building it builds the module.
 add_dependencies(wrinkle_engine wrinkle_oiio)
 set_source_files_properties(image/image_data.cpp PROPERTIES
   COMPILE_DEFINITIONS "WRINKLE_OIIO_MODULE_BUILD_PATH=\"$<TARGET_FILE:wrinkle_oiio>\"")
+
+# cmake --install: the library, its public headers, the shaders it compiles at run time, the
+# OpenImageIO module it loads, and a CMake package (find_package(wrinkle CONFIG) -> wrinkle::engine).
+install(TARGETS wrinkle_engine EXPORT wrinkleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS wrinkle_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wrinkle
+        FILES_MATCHING PATTERN "*.h" PATTERN "private" EXCLUDE
+        PATTERN "cli" EXCLUDE)  # the front ends' option helpers (wrinkle::cli), not the engine
+install(FILES ${PROJECT_SOURCE_DIR}/shaders/include/wrinkle_shared.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wrinkle)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wrinkle/shaders)
+
+set(WRINKLE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wrinkle)
+install(EXPORT wrinkleTargets NAMESPACE wrinkle:: DESTINATION ${WRINKLE_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/wrinkleConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wrinkleConfig.cmake INSTALL_DESTINATION ${WRINKLE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wrinkleConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wrinkleConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/wrinkleConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/wrinkle_package_prefix.cpp.in
+        DESTINATION ${WRINKLE_CMAKE_DIR})

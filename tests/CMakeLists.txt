@@ -44,6 +44,7 @@ gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 add_executable(wrinkle-gpu-tests
   support/gpu_test_main.cpp
   gpu/test_readback.cpp
+  gpu/test_ownership.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp
   render/test_requirements.cpp
@@ -65,4 +66,13 @@ if(WRINKLE_SANITIZE)
 endif()
 
 add_subdirectory(e2e)
+
+# The engine as another project uses it: cmake --install into a temporary prefix, tests/consumer
+# built against that prefix with find_package(wrinkle), run, compared with the installed CLI.
+# Not in the sanitizer build: the consumer would need the same instrumentation flags.
+if(NOT WRINKLE_SANITIZE)
+  add_test(NAME consumer.install_build_run
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer.install_build_run PROPERTIES ENVIRONMENT "${WRINKLE_GPU_TEST_ENV}")
+endif()
 add_subdirectory(window)

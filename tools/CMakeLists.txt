@@ -1,6 +1,9 @@
 add_executable(wrinkle wrinkle/main.cpp wrinkle/render_command.cpp wrinkle/tangents_command.cpp
                wrinkle/bake_command.cpp wrinkle/bench_command.cpp wrinkle/bench_report.cpp)
 target_link_libraries(wrinkle PRIVATE wrinkle::cli)
+# Installed to <prefix>/bin, it finds the shaders in <prefix>/share/wrinkle and the image module in
+# <prefix>/lib from its own path (engine/core/install_dirs.h).
+install(TARGETS wrinkle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Benchmarks: tools that print numbers (never run as tests).
 add_executable(wrinkle-bench-tangents bench_tangents.cpp)

@@ -1,5 +1,7 @@
 #include "gpu/shader_compiler.h"
 
+#include "core/install_dirs.h"
+
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
@@ -18,7 +20,7 @@
 #include <type_traits>
 
 #ifndef WRINKLE_SOURCE_SHADER_DIR
-#define WRINKLE_SOURCE_SHADER_DIR ""  // no build-time folder: only $WRINKLE_SHADER_DIR is used
+#define WRINKLE_SOURCE_SHADER_DIR ""  // no build-time folder: $WRINKLE_SHADER_DIR or an install
 #endif
 
 namespace wrinkle {
@@ -385,6 +387,7 @@ std::filesystem::path defaultShaderDir() {
   if (const char* env = std::getenv("WRINKLE_SHADER_DIR"); env != nullptr && *env != '\0') {
     return env;
   }
+  if (fs::path installed = installedShaderDir(); !installed.empty()) return installed;
   return WRINKLE_SOURCE_SHADER_DIR;
 }
 

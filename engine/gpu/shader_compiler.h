@@ -74,8 +74,9 @@ class ShaderCompiler {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> memoryCache_;
 };
 
-/// The folder holding the project's GLSL sources: $WRINKLE_SHADER_DIR if set, else the
-/// source tree's shaders/ compiled in at build time.
+/// The folder holding the project's GLSL sources: $WRINKLE_SHADER_DIR if set, else an installed
+/// wrinkle's <prefix>/share/wrinkle/shaders (core/install_dirs.h), else the source tree's shaders/
+/// compiled in at build time.
 std::filesystem::path defaultShaderDir();
 
 }  // namespace wrinkle

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/install_dirs.h"
 #include "image/image_io_module.h"
 
 namespace wrinkle {
@@ -111,6 +112,7 @@ struct Module {
   WrinkleOiioReadFn* read = nullptr;
   WrinkleOiioWriteFn* write = nullptr;
   std::string error;  // why it could not be loaded, when read == nullptr
+  std::string path;   // the file loaded, when read != nullptr
 };
 
 Module& moduleState() {
@@ -123,11 +125,15 @@ std::once_flag& loadOnce() {
   return flag;
 }
 
-// Where the module may be: $WRINKLE_OIIO_MODULE alone when set; else <exe dir>/../lib (the build
-// tree's and an install's layout: bin/ beside lib/), then the path it was built at.
+// Where the module may be: $WRINKLE_OIIO_MODULE alone when set; else the installed one when this
+// program runs from an install (core/install_dirs.h), <exe dir>/../lib (the build tree's layout:
+// bin/ beside lib/), then the path it was built at.
 std::vector<std::string> moduleCandidates() {
   if (const char* env = std::getenv("WRINKLE_OIIO_MODULE"); env && *env) return {env};
   std::vector<std::string> out;
+  if (const fs::path lib = installedLibDir(); !lib.empty()) {
+    out.push_back((lib / WRINKLE_OIIO_MODULE_NAME).string());
+  }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -167,6 +173,7 @@ void loadModule(Module& m) {
     }
     m.read = read;
     m.write = write;
+    m.path = path;
     return;
   }
   m.error = "cannot load the OpenImageIO module " WRINKLE_OIIO_MODULE_NAME " (" + tried +
@@ -202,6 +209,12 @@ void preloadImageIo() {
   static std::once_flag started;
   // Detached: image calls wait on the load through loadOnce(), not on the thread.
   std::call_once(started, [] { std::thread([] { (void)module(); }).detach(); });
+}
+
+Result<fs::path> imageIoModulePath() {
+  const Module& m = module();
+  if (!m.read) return Error{m.error};
+  return fs::path(m.path);
 }
 
 Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {

@@ -67,12 +67,18 @@ struct ImageReadOptions {
 };
 
 /// OpenImageIO is not linked into the engine: its ~250 libraries cost ~0.4 s of process start-up.
-/// The first image call loads it (build/lib/libwrinkle-oiio.so, found from the executable's path or
-/// named by WRINKLE_OIIO_MODULE) and returns an Error naming the file if it cannot.
+/// The first image call loads it (libwrinkle-oiio.so: named by WRINKLE_OIIO_MODULE, else an
+/// installed wrinkle's (core/install_dirs.h), else <exe dir>/../lib as in the build tree, else the
+/// path it was built at) and returns an Error naming the file if it cannot.
 /// preloadImageIo() starts that load on a background thread now, so that it overlaps other work;
 /// image calls wait for it. Call it after the Vulkan instance exists (glibc serializes dlopen, and
 /// the Vulkan loader's own dlopen of the driver should not queue behind OpenImageIO's).
 void preloadImageIo();
+
+/// Loads the module now if it is not loaded yet (or waits for preloadImageIo()'s load) and
+/// returns the file it loaded, or the Error every image call would return (naming each place
+/// tried). For diagnostics: which OpenImageIO module a program uses.
+Result<std::filesystem::path> imageIoModulePath();
 
 /// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});

@@ -118,6 +118,15 @@ struct RenderResult {
 /// The size limits of a target, checked before anything is allocated.
 Status checkTargetSize(std::uint32_t width, std::uint32_t height);
 
+/// Renders `scene` once (plus any warm-up and timed frames) into a new offscreen target of
+/// options.width x options.height and reads it back: RenderResult::color is the lit image (RGBA8,
+/// sRGB, row 0 at the top), ::normals the eye-space shading normals when options.normalAov. Each
+/// material's bump method picks its shader variant, compiled through `compiler` (and cached there).
+/// Expected failures come back as an Error: a target size outside checkTargetSize(), a shader that
+/// does not compile, a texture the device cannot hold, a material without the texture its method
+/// needs, a frame that takes longer than options.timeout (the context then takes no more work).
+/// A Vulkan call that should never fail throws VulkanError (gpu/vk_check.h); every object the
+/// call created is destroyed either way.
 Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
                                      const RenderOptions& options);
 
