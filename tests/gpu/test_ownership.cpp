@@ -93,6 +93,7 @@ TEST(Ownership, PipelineDestroysWhatItCreatedWhenItsConstructorThrows) {
         Pipeline pipeline(ctx, {.vertexSpirv = &vs->spirv,
                                 .fragmentSpirv = &fs->spirv,
                                 .colorFormats = {VK_FORMAT_R8G8B8A8_UNORM},
+                                .pushConstantSize = 32,  // what triangle.vert reads
                                 .name = "ownership.pipeline"});
       },
       messages);
