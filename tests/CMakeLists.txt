@@ -13,7 +13,11 @@ if(WRINKLE_SANITIZE)
   set(WRINKLE_GPU_PRELOAD "${WRINKLE_LIBASAN}:${WRINKLE_LVP_ICD}")
 endif()
 
-set(WRINKLE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Third-party test assets")
+# Third-party models and textures the tests render, kept in the repository unchanged (assets/CREDITS.md).
+# Not a cache variable: an old cache must not keep pointing the tests somewhere else.
+set(WRINKLE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+# The assets are byte for byte the published files: a changed or missing file fails here.
+add_test(NAME assets.sha256 COMMAND sha256sum --quiet -c SHA256SUMS WORKING_DIRECTORY ${WRINKLE_ASSETS_DIR})
 
 # Tests mirror the engine's folders (gpu/, scene/, geometry/, gltf/, image/, render/); support/
 # holds what they share. Two executables: the CPU tests (no Vulkan device; one ctest entry per
@@ -43,6 +47,7 @@ gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 add_executable(wrinkle-gpu-tests
   support/gpu_test_main.cpp
   gpu/test_readback.cpp
+  gpu/test_ownership.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp
   render/test_requirements.cpp
@@ -67,4 +72,13 @@ if(WRINKLE_SANITIZE)
 endif()
 
 add_subdirectory(e2e)
+
+# The engine as another project uses it: cmake --install into a temporary prefix, tests/consumer
+# built against that prefix with find_package(wrinkle), run, compared with the installed CLI.
+# Not in the sanitizer build: the consumer would need the same instrumentation flags.
+if(NOT WRINKLE_SANITIZE)
+  add_test(NAME consumer.install_build_run
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer.install_build_run PROPERTIES ENVIRONMENT "${WRINKLE_GPU_TEST_ENV}")
+endif()
 add_subdirectory(window)

@@ -103,6 +103,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(
   const char* level = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
   std::string text = std::string("validation ") + level + ": " + (data->pMessage ? data->pMessage : "");
   std::fprintf(stderr, "%s\n", text.c_str());
+  if (self->onValidationMessage_) self->onValidationMessage_(text);
   std::lock_guard lock(self->messagesMutex_);
   self->messages_.push_back(std::move(text));
   return VK_FALSE;
@@ -122,6 +123,7 @@ Result<std::vector<PhysicalDeviceSummary>> Context::listDevices() {
 
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
   std::unique_ptr<Context> ctx(new Context());
+  ctx->onValidationMessage_ = options.onValidationMessage;
   if (Status s = ctx->createInstance(options); !s) return s.error();
   if (Status s = ctx->choosePhysicalDevice(options); !s) return s.error();
   ctx->createDevice(options);
@@ -312,7 +314,7 @@ int exitCodeAfterGpuWork(int code) {
 Context::~Context() {
   if (hung_) {
     // The timed-out work is still running: waiting here would hang with it, and destroying the
-    // device or instance under it crashes (NOTES-debian12.md). Both stay, reachable from the
+    // device or instance under it crashes (docs/platform.md, "A shader that never finishes"). Both stay, reachable from the
     // loader, until the process exits. The messenger goes: its user data is this object.
     if (messenger_) {
       auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(

@@ -75,13 +75,13 @@ __attribute__((visibility("default"))) bool wrinkle_oiio_read(const char* name, 
                                                               int unassociatedAlpha,
                                                               ImageData* out, std::string* error) {
   OIIO::ImageSpec config;
-  // Without this hint OIIO multiplies colour by alpha on read (NOTES-debian12.md, Images).
+  // Without this hint OIIO multiplies colour by alpha on read (docs/platform.md, OpenImageIO).
   if (unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
   std::unique_ptr<OIIO::ImageInput> in;
   if (bytes) {
     // OIIO reads from memory through an IOProxy but picks the reader by the name's extension.
     // OIIO 2.4's open(name, &config, &proxy) drops the proxy whenever config is non-null (it
-    // then looks for a file called `name`: NOTES-debian12.md, Reading from memory); the proxy
+    // then looks for a file called `name`: docs/platform.md, OpenImageIO 2.4); the proxy
     // passed as the config attribute "oiio:ioproxy" (a pointer to the proxy pointer) reaches the
     // reader together with the other options.
     OIIO::Filesystem::IOMemReader proxy(const_cast<void*>(bytes), size);

@@ -4,7 +4,7 @@
 // texture is compared texel by texel with the same image file read by readImage().
 //
 // Before this test no embedded image was ever decoded by the suite (the .glb round trip keeps
-// external image URIs), so OpenImageIO's dropped memory reader (NOTES-debian12.md) went unseen.
+// external image URIs), so OpenImageIO's dropped memory reader (docs/platform.md, OpenImageIO 2.4) went unseen.
 #include <cmath>
 #include <cstdint>
 #include <filesystem>

@@ -281,7 +281,7 @@ std::vector<std::byte> fileBytes(const fs::path& path) {
 
 // Encoded bytes in memory (a glTF data URI or bufferView image) decode to the same texels as the
 // same bytes read from a file, for every kind of image glTF allows. OpenImageIO 2.4 dropped the
-// memory reader whenever read options were given (NOTES-debian12.md, Reading from memory): every
+// memory reader whenever read options were given (docs/platform.md, OpenImageIO 2.4): every
 // embedded image failed with 'Could not open file "memory.png"'.
 TEST_F(ImageFileTest, MemoryReadsMatchFileReads) {
   struct Case {
