@@ -165,7 +165,7 @@ Result<std::vector<fs::path>> writeNormalMaps(const fs::path& out, const NormalF
     if (k > 0) level = downsampleNormals(level);
     const fs::path path = k == 0 ? out : mipPath(out, k);
     ImageData encoded = encodeNormals(level, format, convention);
-    if (format == BakeFormat::Rg8) encoded = withZeroThirdChannel(encoded);
+    if (format == NormalMapFormat::Rg8) encoded = withZeroThirdChannel(encoded);
     const Status s = writeImage(path, encoded);
     if (!s) {
       removeWritten();

@@ -2,6 +2,9 @@
 #include "gltf/extensions.h"
 
 #include <array>
+#include <utility>
+
+#include "core/enum_names.h"
 
 namespace wrinkle::gltf {
 namespace {
@@ -53,15 +56,9 @@ const ExtensionInfo* findExtension(std::string_view name) {
 }
 
 const char* extensionSupportName(ExtensionSupport support) {
-  switch (support) {
-    case Supported:
-      return "supported";
-    case Ignored:
-      return "ignored";
-    case Refused:
-      return "refused";
-  }
-  return "refused";
+  static constexpr std::pair<ExtensionSupport, const char*> kNames[] = {
+      {Supported, "supported"}, {Ignored, "ignored"}, {Refused, "refused"}};
+  return enumName<ExtensionSupport>(kNames, support);
 }
 
 }  // namespace wrinkle::gltf

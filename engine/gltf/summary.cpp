@@ -9,6 +9,7 @@
 #include <span>
 #include <utility>
 
+#include "core/enum_names.h"
 #include "gltf/extensions.h"
 #include "gltf/internal.h"
 #include "image/image_header.h"
@@ -18,63 +19,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A glTF code's name from its table, or `fallback` for a code the table lacks.
+std::string codeName(std::span<const std::pair<int, const char*>> names, int code, std::string fallback) {
+  for (const auto& [c, name] : names)
+    if (c == code) return name;
+  return fallback;
+}
+
 std::string typeName(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-      return "SCALAR";
-    case TINYGLTF_TYPE_VEC2:
-      return "VEC2";
-    case TINYGLTF_TYPE_VEC3:
-      return "VEC3";
-    case TINYGLTF_TYPE_VEC4:
-      return "VEC4";
-    case TINYGLTF_TYPE_MAT2:
-      return "MAT2";
-    case TINYGLTF_TYPE_MAT3:
-      return "MAT3";
-    case TINYGLTF_TYPE_MAT4:
-      return "MAT4";
-    default:
-      return "type " + std::to_string(type);
-  }
+  static constexpr std::pair<int, const char*> kNames[] = {
+      {TINYGLTF_TYPE_SCALAR, "SCALAR"}, {TINYGLTF_TYPE_VEC2, "VEC2"}, {TINYGLTF_TYPE_VEC3, "VEC3"},
+      {TINYGLTF_TYPE_VEC4, "VEC4"},     {TINYGLTF_TYPE_MAT2, "MAT2"}, {TINYGLTF_TYPE_MAT3, "MAT3"},
+      {TINYGLTF_TYPE_MAT4, "MAT4"}};
+  return codeName(kNames, type, "type " + std::to_string(type));
 }
 
 std::string componentTypeName(int componentType) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-      return "byte";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      return "unsigned byte";
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-      return "short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-      return "unsigned short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-      return "unsigned int";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-      return "float";
-    default:
-      return "component type " + std::to_string(componentType);
-  }
+  static constexpr std::pair<int, const char*> kNames[] = {
+      {TINYGLTF_COMPONENT_TYPE_BYTE, "byte"},   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, "unsigned byte"},
+      {TINYGLTF_COMPONENT_TYPE_SHORT, "short"}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, "unsigned short"},
+      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, "unsigned int"}, {TINYGLTF_COMPONENT_TYPE_FLOAT, "float"}};
+  return codeName(kNames, componentType, "component type " + std::to_string(componentType));
 }
 
 std::string modeName(int mode) {
-  switch (mode) {
-    case TINYGLTF_MODE_POINTS:
-      return "points";
-    case TINYGLTF_MODE_LINE:
-      return "lines";
-    case TINYGLTF_MODE_LINE_LOOP:
-      return "line loop";
-    case TINYGLTF_MODE_LINE_STRIP:
-      return "line strip";
-    case TINYGLTF_MODE_TRIANGLE_STRIP:
-      return "triangle strip";
-    case TINYGLTF_MODE_TRIANGLE_FAN:
-      return "triangle fan";
-    default:
-      return "triangles";  // 4, and tinygltf's -1 for an absent mode (glTF's default)
-  }
+  static constexpr std::pair<int, const char*> kNames[] = {
+      {TINYGLTF_MODE_POINTS, "points"},         {TINYGLTF_MODE_LINE, "lines"},
+      {TINYGLTF_MODE_LINE_LOOP, "line loop"},   {TINYGLTF_MODE_LINE_STRIP, "line strip"},
+      {TINYGLTF_MODE_TRIANGLE_STRIP, "triangle strip"}, {TINYGLTF_MODE_TRIANGLE_FAN, "triangle fan"}};
+  // 4, and tinygltf's -1 for an absent mode (glTF's default), are triangles.
+  return codeName(kNames, mode, "triangles");
 }
 
 std::size_t trianglesOf(int mode, std::size_t elements) {
@@ -220,17 +194,12 @@ GltfExtensionSummary extensionSummary(const std::string& name, const tinygltf::M
 }  // namespace
 
 const char* tangentSourceName(TangentSource source) {
-  switch (source) {
-    case TangentSource::None:
-      return "none";
-    case TangentSource::Supplied:
-      return "supplied";
-    case TangentSource::Generated:
-      return "generated";
-    case TangentSource::NoUvs:
-      return "none (the normal map's TEXCOORD is missing)";
-  }
-  return "none";
+  static constexpr std::pair<TangentSource, const char*> kNames[] = {
+      {TangentSource::None, "none"},
+      {TangentSource::Supplied, "supplied"},
+      {TangentSource::Generated, "generated"},
+      {TangentSource::NoUvs, "none (the normal map's TEXCOORD is missing)"}};
+  return enumName<TangentSource>(kNames, source);
 }
 
 Result<GltfSummary> summarizeGltf(const fs::path& path) {

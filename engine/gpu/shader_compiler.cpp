@@ -1,5 +1,6 @@
 #include "gpu/shader_compiler.h"
 
+#include "core/enum_names.h"
 #include "core/install_dirs.h"
 
 #include <glslang/Public/ResourceLimits.h>
@@ -376,21 +377,11 @@ void writeCacheFile(const fs::path& dir, const fs::path& path,
 }  // namespace
 
 const char* shaderStageName(ShaderStage stage) {
-  switch (stage) {
-    case ShaderStage::Vertex:
-      return "vertex";
-    case ShaderStage::TessControl:
-      return "tess_control";
-    case ShaderStage::TessEvaluation:
-      return "tess_evaluation";
-    case ShaderStage::Geometry:
-      return "geometry";
-    case ShaderStage::Fragment:
-      return "fragment";
-    case ShaderStage::Compute:
-      return "compute";
-  }
-  return "unknown";
+  static constexpr std::pair<ShaderStage, const char*> kNames[] = {
+      {ShaderStage::Vertex, "vertex"},     {ShaderStage::TessControl, "tess_control"},
+      {ShaderStage::TessEvaluation, "tess_evaluation"}, {ShaderStage::Geometry, "geometry"},
+      {ShaderStage::Fragment, "fragment"}, {ShaderStage::Compute, "compute"}};
+  return enumName<ShaderStage>(kNames, stage);
 }
 
 std::filesystem::path defaultShaderDir() {

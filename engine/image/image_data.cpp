@@ -4,6 +4,8 @@
 // and renames stay here.
 #include "image/image_data.h"
 
+#include "core/enum_names.h"
+
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -78,15 +80,9 @@ fs::path temporaryName(const fs::path& path) {
 }  // namespace
 
 const char* pixelTypeName(PixelType type) {
-  switch (type) {
-    case PixelType::U8:
-      return "8-bit";
-    case PixelType::U16:
-      return "16-bit";
-    case PixelType::F32:
-      return "32-bit float";
-  }
-  return "unknown";
+  static constexpr std::pair<PixelType, const char*> kNames[] = {
+      {PixelType::U8, "8-bit"}, {PixelType::U16, "16-bit"}, {PixelType::F32, "32-bit float"}};
+  return enumName<PixelType>(kNames, type);
 }
 
 float ImageData::at(int x, int y, int c) const {

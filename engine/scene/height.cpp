@@ -27,8 +27,8 @@ constexpr double kBumpSigma = 0.1;
 constexpr double kMortarHalf = 0.05;
 constexpr double kBevel = 0.1;
 
-constexpr std::array kAllFunctions = {HeightFunction::Sines, HeightFunction::Bumps,
-                                      HeightFunction::Bricks};
+constexpr std::pair<HeightFunction, const char*> kHeightFunctionNames[] = {
+    {HeightFunction::Sines, "sines"}, {HeightFunction::Bumps, "bumps"}, {HeightFunction::Bricks, "bricks"}};
 
 double fract(double x) { return x - std::floor(x); }
 
@@ -113,27 +113,11 @@ HeightSample evaluateBricks(double a, double f, double u, double v) {
 }  // namespace
 
 Result<HeightFunction> parseHeightFunction(std::string_view name) {
-  std::string valid;
-  for (HeightFunction function : kAllFunctions) {
-    if (name == heightFunctionName(function)) return function;
-    valid += valid.empty() ? "" : ", ";
-    valid += heightFunctionName(function);
-  }
-  std::string message = "unknown height function '";
-  message.append(name).append("' (valid: ").append(valid).append(")");
-  return Error{message};
+  return parseEnum<HeightFunction>(kHeightFunctionNames, "height function", name);
 }
 
 const char* heightFunctionName(HeightFunction function) {
-  switch (function) {
-    case HeightFunction::Sines:
-      return "sines";
-    case HeightFunction::Bumps:
-      return "bumps";
-    case HeightFunction::Bricks:
-      return "bricks";
-  }
-  return "unknown";
+  return enumName<HeightFunction>(kHeightFunctionNames, function);
 }
 
 HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {

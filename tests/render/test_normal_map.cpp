@@ -165,8 +165,8 @@ TEST_F(BakedNormalMapFile, EveryBakeFormatRendersBackFromItsFile) {
   TempDir dir;
   const HeightDesc height{.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 4.0f};
   const NormalField normals = bakeNormals(*sampleHeightField(height, 128), {.strength = 128.0f});
-  std::map<BakeFormat, RenderResult> rendered;
-  for (BakeFormat format : {BakeFormat::Rgb16, BakeFormat::Rgb8, BakeFormat::Rg8}) {
+  std::map<NormalMapFormat, RenderResult> rendered;
+  for (NormalMapFormat format : {NormalMapFormat::Rgb16, NormalMapFormat::Rgb8, NormalMapFormat::Rg8}) {
     const std::filesystem::path file = dir.path() / ("map-" + std::to_string(int(format)) + ".png");
     auto written = writeNormalMaps(file, normals, 0, format, NormalConvention::OpenGl);
     ASSERT_TRUE(written) << written.error().message;
@@ -180,16 +180,13 @@ TEST_F(BakedNormalMapFile, EveryBakeFormatRendersBackFromItsFile) {
     ASSERT_TRUE(scene) << scene.error().message;
     EXPECT_TRUE(scene->warnings.empty()) << scene->warnings.front();
     EXPECT_EQ(scene->objects[0].material.normalMapFormat,
-              format == BakeFormat::Rg8
-                  ? VK_FORMAT_R8G8_UNORM
-                  : normalMapVkFormat(format == BakeFormat::Rgb8 ? NormalMapFormat::Rgb8
-                                                                 : NormalMapFormat::Rgb16));
+              format == NormalMapFormat::Rg8 ? VK_FORMAT_R8G8_UNORM : normalMapVkFormat(format));
     rendered.emplace(format, render(*scene));
   }
   const Diff flat =
-      difference(render(sphereScene(BumpMethod::Flat)), rendered.at(BakeFormat::Rgb16));
-  for (BakeFormat format : {BakeFormat::Rgb8, BakeFormat::Rg8}) {
-    const Diff d = difference(rendered.at(BakeFormat::Rgb16), rendered.at(format));
+      difference(render(sphereScene(BumpMethod::Flat)), rendered.at(NormalMapFormat::Rgb16));
+  for (NormalMapFormat format : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8}) {
+    const Diff d = difference(rendered.at(NormalMapFormat::Rgb16), rendered.at(format));
     std::printf(
         "bake format %d from its file vs rgb16: mean %.3f max %.3f deg (the relief: mean %.2f "
         "deg)\n",
