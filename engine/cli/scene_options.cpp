@@ -23,28 +23,22 @@ void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
       ->capture_default_str()
       ->each([&v](const std::string&) { v.methodGiven = true; });
   app.add_option("--normal-map", v.normalMapFile, "Read this tangent-space normal map instead of baking one");
-  app.add_option("--normal-map-size", v.normalMapSize, "Texels per side of the baked normal map")
-      ->capture_default_str();
-  app.add_option("--normal-map-format", v.normalMapFormat,
-                 "Baked normal map format: rgb8, rg8 (z rebuilt) or rgb16")
-      ->capture_default_str();
-  app.add_option("--height-filter", v.heightFilter,
-                 "blinn-height's differences: forward, central, sobel or gather")
-      ->capture_default_str();
-  app.add_option("--sampling", v.sampling,
-                 "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest. A glTF "
-                 "material samples as its file's sampler says unless --sampling is given (which then "
-                 "replaces it, with a note); nearest stripes surface-gradient (a warning)")
-      ->capture_default_str();
-  app.add_option("--precision", v.precision, "Shading arithmetic: fp32 or fp16 (float16_t)")
-      ->capture_default_str();
-  app.add_option("--displaced-segments", v.displacedSegments,
-                 "Segments per side of the displaced method's geometry")
-      ->capture_default_str();
-  app.add_option("--displacement", v.displacement,
-                 "displaced: a dense mesh displaced on the CPU (mesh) or a coarse one tessellated on "
-                 "the GPU (tessellation: 16 segments x level up to 8, then a finer coarse mesh)")
-      ->capture_default_str();
+  // The method's options, each shown with its default in --help.
+  const auto withDefault = [&app](const char* name, auto& value, const char* help) {
+    app.add_option(name, value, help)->capture_default_str();
+  };
+  withDefault("--normal-map-size", v.normalMapSize, "Texels per side of the baked normal map");
+  withDefault("--normal-map-format", v.normalMapFormat, "Baked normal map format: rgb8, rg8 (z rebuilt) or rgb16");
+  withDefault("--height-filter", v.heightFilter, "blinn-height's differences: forward, central, sobel or gather");
+  withDefault("--sampling", v.sampling,
+              "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest. A glTF material "
+              "samples as its file's sampler says unless --sampling is given (which then replaces it, with a "
+              "note); nearest stripes surface-gradient (a warning)");
+  withDefault("--precision", v.precision, "Shading arithmetic: fp32 or fp16 (float16_t)");
+  withDefault("--displaced-segments", v.displacedSegments, "Segments per side of the displaced method's geometry");
+  withDefault("--displacement", v.displacement,
+              "displaced: a dense mesh displaced on the CPU (mesh) or a coarse one tessellated on the GPU "
+              "(tessellation: 16 segments x level up to 8, then a finer coarse mesh)");
 }
 
 void addCameraAndLightOptions(CLI::App& app, SceneOptionValues& v, unsigned groups) {

@@ -443,6 +443,37 @@ std::string uniqueSuffix() {
   return std::to_string(::getpid()) + "-" + std::to_string(counter++);
 }
 
+// Image files stay where they are: their URIs, relative to `inDir`, become relative to `outDir`.
+void rebaseImageUris(tinygltf::Model& model, const fs::path& inDir, const fs::path& outDir) {
+  for (tinygltf::Image& image : model.images) {
+    if (image.uri.empty() || image.uri.rfind("data:", 0) == 0) continue;
+    const fs::path file = (inDir / gltf::uriToPath(image.uri)).lexically_normal();
+    image.uri = pathToUri(file.lexically_relative(outDir));
+  }
+}
+
+// Tangents for every primitive that can have them (generateFor says which); a primitive's own
+// TANGENT is replaced, with a warning, unless options.keepTangents. Returns how many were kept.
+Result<int> generateAll(Source& s, const TangentsExportOptions& options, std::vector<Generated>& generated) {
+  tinygltf::Model& model = s.model;
+  int kept = 0;
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      const std::string path = gltf::primitivePath(int(m), int(p));
+      if (model.meshes[m].primitives[p].attributes.count("TANGENT")) {
+        if (options.keepTangents) {
+          ++kept;
+          continue;
+        }
+        s.warnings.push_back(
+            path + ": its own TANGENT is replaced by generated ones (--keep-tangents keeps it)");
+      }
+      if (Result<bool> r = generateFor(s, int(m), int(p), generated); !r) return r.error();
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
@@ -468,29 +499,12 @@ Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
   // Image files stay where they are; their URIs are rewritten relative to the new file.
   const fs::path inDir = fs::absolute(s.dir.empty() ? fs::path(".") : s.dir, ec);
   const fs::path outAbs = fs::absolute(outDir, ec);
-  for (tinygltf::Image& image : model.images) {
-    if (image.uri.empty() || image.uri.rfind("data:", 0) == 0) continue;
-    const fs::path file = (inDir / gltf::uriToPath(image.uri)).lexically_normal();
-    image.uri = pathToUri(file.lexically_relative(outAbs));
-  }
+  rebaseImageUris(model, inDir, outAbs);
 
   std::vector<Generated> generated;
-  int kept = 0;  // primitives whose own TANGENT stays (--keep-tangents)
-  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
-    for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
-      const std::string path = gltf::primitivePath(int(m), int(p));
-      if (model.meshes[m].primitives[p].attributes.count("TANGENT")) {
-        if (options.keepTangents) {
-          ++kept;
-          continue;
-        }
-        s.warnings.push_back(
-            path + ": its own TANGENT is replaced by generated ones (--keep-tangents keeps it)");
-      }
-      if (Result<bool> r = generateFor(s, int(m), int(p), generated); !r) return r.error();
-    }
-  }
-  if (generated.empty() && kept == 0) {
+  Result<int> kept = generateAll(s, options, generated);  // primitives whose own TANGENT stays
+  if (!kept) return kept.error();
+  if (generated.empty() && *kept == 0) {
     return Error{s.name + ": no primitive has both NORMAL and TEXCOORD_0: no tangents to write"};
   }
   // The pieces point into the old buffers and `generated` until the file is written. The new

@@ -241,24 +241,15 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
     if (image < 0 || std::size_t(image) >= model.images.size()) return;
     if (std::find(images.begin(), images.end(), image) == images.end()) images.push_back(image);
   };
-  std::vector<int> stack(roots.rbegin(), roots.rend());
-  std::vector<bool> visited(model.nodes.size(), false);
-  while (!stack.empty()) {
-    const int n = stack.back();
-    stack.pop_back();
-    if (n < 0 || std::size_t(n) >= model.nodes.size() || visited[std::size_t(n)]) continue;
-    visited[std::size_t(n)] = true;
-    const tinygltf::Node& node = model.nodes[std::size_t(n)];
-    if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size()) {
-      for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) {
-        if (prim.material < 0 || std::size_t(prim.material) >= model.materials.size()) continue;
-        const tinygltf::Material& m = model.materials[std::size_t(prim.material)];
-        addTexture(m.pbrMetallicRoughness.baseColorTexture.index);
-        addTexture(m.normalTexture.index);
-      }
+  gltf::forEachNodeOnce(model, roots, [&](const tinygltf::Node& node) {
+    if (node.mesh < 0 || std::size_t(node.mesh) >= model.meshes.size()) return;
+    for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) {
+      if (prim.material < 0 || std::size_t(prim.material) >= model.materials.size()) continue;
+      const tinygltf::Material& m = model.materials[std::size_t(prim.material)];
+      addTexture(m.pbrMetallicRoughness.baseColorTexture.index);
+      addTexture(m.normalTexture.index);
     }
-    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
-  }
+  });
   if (images.empty()) return;
 
   // The module's load (~0.4 s of dynamic linking) is timed apart from the decoding; a failure to

@@ -377,6 +377,74 @@ Result<AccessorView> viewAccessor(const Source& s, int index, const std::string&
   return applySparse(s, index, *v, usedBy);
 }
 
+namespace {
+
+// The primitive's indices (all of them checked against its n vertices), or 0 .. n-1 without any.
+Result<std::vector<std::uint32_t>> readIndices(Source& s, const tinygltf::Primitive& prim,
+                                               const std::string& path, std::size_t n) {
+  std::vector<std::uint32_t> raw;
+  if (prim.indices >= 0) {
+    const std::string ip = path + ".indices";
+    Result<AccessorView> idx = viewAccessor(s, prim.indices, ip);
+    if (!idx) return idx.error();
+    if (idx->components != 1 || idx->normalized ||
+        (idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+         idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+         idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
+      return fail(s, ip,
+                  accessorPath(prim.indices) + " is " + typeName(idx->components) + " of " +
+                      componentName(idx->componentType) +
+                      "; indices must be SCALAR of UNSIGNED_BYTE, SHORT or INT");
+    }
+    reserveHuge(raw, idx->count);
+    raw.resize(idx->count);
+    if (idx->data && idx->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
+        idx->stride == 4) {
+      std::memcpy(raw.data(), idx->data, 4 * idx->count);
+    } else {
+      for (std::size_t i = 0; i < idx->count; ++i) raw[i] = indexValue(*idx, i);
+    }
+    std::uint32_t largest = 0;
+    for (std::uint32_t index : raw) largest = std::max(largest, index);
+    for (std::size_t i = 0; i < idx->count && largest >= n; ++i) {
+      if (raw[i] >= n) {
+        return fail(s, ip,
+                    "index " + std::to_string(raw[i]) + " (element " + std::to_string(i) + " of " +
+                        accessorPath(prim.indices) + ") is out of range: the primitive has " +
+                        std::to_string(n) + " vertices");
+      }
+    }
+  } else {
+    reserveHuge(raw, n);
+    raw.resize(n);
+    for (std::size_t i = 0; i < n; ++i) raw[i] = std::uint32_t(i);
+  }
+  return raw;
+}
+
+// "When normals are not specified, client implementations MUST calculate flat normals"
+// (glTF 2.0 §3.7.2.1): one vertex per corner, the face normal on each.
+MeshData flatShaded(const MeshData& mesh) {
+  MeshData flat;
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const glm::vec3 a = mesh.positions[mesh.indices[t]], b = mesh.positions[mesh.indices[t + 1]],
+                    c = mesh.positions[mesh.indices[t + 2]];
+    glm::vec3 normal = glm::cross(b - a, c - a);
+    const float len = glm::length(normal);
+    normal = len > 1e-30f ? normal / len : glm::vec3(0, 0, 1);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = mesh.indices[t + std::size_t(k)];
+      flat.indices.push_back(std::uint32_t(flat.positions.size()));
+      flat.positions.push_back(mesh.positions[v]);
+      flat.normals.push_back(normal);
+      if (!mesh.uvs.empty()) flat.uvs.push_back(mesh.uvs[v]);
+    }
+  }
+  return flat;
+}
+
+}  // namespace
+
 Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex, int uvSet,
                                     bool readTangents) {
   const tinygltf::Primitive& prim =
@@ -426,43 +494,9 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
     }
   }
 
-  std::vector<std::uint32_t> raw;
-  if (prim.indices >= 0) {
-    const std::string ip = path + ".indices";
-    Result<AccessorView> idx = viewAccessor(s, prim.indices, ip);
-    if (!idx) return idx.error();
-    if (idx->components != 1 || idx->normalized ||
-        (idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-         idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-         idx->componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
-      return fail(s, ip,
-                  accessorPath(prim.indices) + " is " + typeName(idx->components) + " of " +
-                      componentName(idx->componentType) +
-                      "; indices must be SCALAR of UNSIGNED_BYTE, SHORT or INT");
-    }
-    reserveHuge(raw, idx->count);
-    raw.resize(idx->count);
-    if (idx->data && idx->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
-        idx->stride == 4) {
-      std::memcpy(raw.data(), idx->data, 4 * idx->count);
-    } else {
-      for (std::size_t i = 0; i < idx->count; ++i) raw[i] = indexValue(*idx, i);
-    }
-    std::uint32_t largest = 0;
-    for (std::uint32_t index : raw) largest = std::max(largest, index);
-    for (std::size_t i = 0; i < idx->count && largest >= n; ++i) {
-      if (raw[i] >= n) {
-        return fail(s, ip,
-                    "index " + std::to_string(raw[i]) + " (element " + std::to_string(i) + " of " +
-                        accessorPath(prim.indices) + ") is out of range: the primitive has " +
-                        std::to_string(n) + " vertices");
-      }
-    }
-  } else {
-    reserveHuge(raw, n);
-    raw.resize(n);
-    for (std::size_t i = 0; i < n; ++i) raw[i] = std::uint32_t(i);
-  }
+  Result<std::vector<std::uint32_t>> indices = readIndices(s, prim, path, n);
+  if (!indices) return indices.error();
+  std::vector<std::uint32_t> raw = std::move(*indices);
   // Strips and fans as lists, with the vertex order of glTF 2.0 §3.7.2.1 (front faces kept).
   if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
     if (raw.size() % 3 != 0) {
@@ -481,24 +515,7 @@ Result<PrimitiveRead> readPrimitive(Source& s, int meshIndex, int primitiveIndex
     }
   }
   if (!out.hadNormals) {
-    // "When normals are not specified, client implementations MUST calculate flat normals"
-    // (glTF 2.0 §3.7.2.1): one vertex per corner, the face normal on each.
-    MeshData flat;
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const glm::vec3 a = mesh.positions[mesh.indices[t]], b = mesh.positions[mesh.indices[t + 1]],
-                      c = mesh.positions[mesh.indices[t + 2]];
-      glm::vec3 normal = glm::cross(b - a, c - a);
-      const float len = glm::length(normal);
-      normal = len > 1e-30f ? normal / len : glm::vec3(0, 0, 1);
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = mesh.indices[t + std::size_t(k)];
-        flat.indices.push_back(std::uint32_t(flat.positions.size()));
-        flat.positions.push_back(mesh.positions[v]);
-        flat.normals.push_back(normal);
-        if (!mesh.uvs.empty()) flat.uvs.push_back(mesh.uvs[v]);
-      }
-    }
-    mesh = std::move(flat);
+    mesh = flatShaded(mesh);
     s.warnings.push_back(path + ": no NORMAL: flat normals generated (glTF 2.0 3.7.2.1)");
   }
   return out;

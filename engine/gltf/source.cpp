@@ -165,15 +165,8 @@ void forEach(JsonCheck& check, const Json& root, const char* key, Each each) {
   }
 }
 
-void checkTypes(JsonCheck& c, const Json& root) {
-  if (const Json* asset = c.object(root, "asset", "(root)", true)) {
-    c.string(*asset, "version", "asset", true);
-    c.string(*asset, "minVersion", "asset");
-  }
-  c.index(root, "scene", "(root)");
-  auto isString = [](const Json& e) { return e.is_string(); };
-  c.array(root, "extensionsUsed", "(root)", 0, isString, "a string");
-  c.array(root, "extensionsRequired", "(root)", 0, isString, "a string");
+// The types of the buffer-side objects: buffers, their views and the accessors over them.
+void checkDataTypes(JsonCheck& c, const Json& root) {
   forEach(c, root, "buffers", [&](const Json& o, const std::string& p) {
     c.string(o, "uri", p);
     c.index(o, "byteLength", p, true);
@@ -208,6 +201,11 @@ void checkTypes(JsonCheck& c, const Json& root) {
       }
     }
   });
+}
+
+// The types of what the scene is made of: meshes, nodes, scenes, materials, textures, images,
+// samplers and cameras.
+void checkSceneTypes(JsonCheck& c, const Json& root) {
   forEach(c, root, "meshes", [&](const Json& o, const std::string& p) {
     const Json* prims = c.array(
         o, "primitives", p, 0, [](const Json& e) { return e.is_object(); }, "an object", true);
@@ -271,6 +269,19 @@ void checkTypes(JsonCheck& c, const Json& root) {
       }
     }
   });
+}
+
+void checkTypes(JsonCheck& c, const Json& root) {
+  if (const Json* asset = c.object(root, "asset", "(root)", true)) {
+    c.string(*asset, "version", "asset", true);
+    c.string(*asset, "minVersion", "asset");
+  }
+  c.index(root, "scene", "(root)");
+  auto isString = [](const Json& e) { return e.is_string(); };
+  c.array(root, "extensionsUsed", "(root)", 0, isString, "a string");
+  c.array(root, "extensionsRequired", "(root)", 0, isString, "a string");
+  checkDataTypes(c, root);
+  checkSceneTypes(c, root);
 }
 
 std::uint32_t readU32(std::span<const std::byte> bytes, std::size_t at) {
@@ -715,22 +726,72 @@ fs::path uriToPath(const std::string& uri) {
   return fs::path(out);
 }
 
+namespace {
+
+// The whole file, refused past kMaxFileBytes.
+Result<std::vector<std::byte>> readSceneFile(const fs::path& path, const std::string& name) {
+  std::error_code ec;
+  const std::uint64_t fileSize = fs::file_size(path, ec);
+  if (ec) return Error{path.string() + ": cannot read: " + ec.message()};
+  if (fileSize > kMaxFileBytes) return Error{name + ": file is larger than 2 GiB"};
+  std::vector<std::byte> bytes;
+  reserveHuge(bytes, fileSize);
+  bytes.resize(fileSize);
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(fileSize)))
+    return Error{path.string() + ": cannot read the file"};
+  return bytes;
+}
+
+// Not text at all (an image, a .bin given as the scene): say what it looks like instead of
+// quoting the parser's first unexpected byte, which is unprintable.
+Status refuseNonText(std::span<const std::byte> bytes, const std::string& name) {
+  if (bytes.empty()) return {};
+  const auto starts = [&](const char* magic, std::size_t n) {
+    return bytes.size() >= n && std::memcmp(bytes.data(), magic, n) == 0;
+  };
+  const unsigned char c0 = static_cast<unsigned char>(bytes[0]);
+  const char* kind = starts("\x89PNG", 4)        ? "it is a PNG image"
+                     : starts("\xFF\xD8\xFF", 3) ? "it is a JPEG image"
+                     : (c0 < 0x20 && !std::isspace(c0)) || (c0 >= 0x80 && c0 != 0xEF)
+                         ? "a binary file"
+                         : nullptr;
+  if (kind) return Error{name + ": not valid JSON (" + kind + "); give a .gltf or .glb scene"};
+  return {};
+}
+
+// tinygltf parses the checked (and, for meshopt, rewritten) bytes; images stay encoded, kept in
+// source.embeddedImages for the engine's own decoder.
+Status loadWithTinygltf(Source& source, const std::vector<std::byte>& bytes) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&keepImageBytes, &source.embeddedImages);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readWholeFile,
+                         &tinygltf::WriteWholeFile, nullptr});
+  std::string err, warn;
+  const std::string base = source.dir.string();
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = source.binary
+                      ? loader.LoadBinaryFromMemory(&source.model, &err, &warn, data,
+                                                    static_cast<unsigned int>(bytes.size()), base)
+                      : loader.LoadASCIIFromString(&source.model, &err, &warn,
+                                                   reinterpret_cast<const char*>(data),
+                                                   static_cast<unsigned int>(bytes.size()), base);
+  if (!warn.empty()) source.warnings.push_back("tinygltf: " + oneLine(warn));
+  if (!ok) return Error{source.name + ": tinygltf: " + oneLine(err.empty() ? "load failed" : err)};
+  return {};
+}
+
+}  // namespace
+
 Result<Source> loadSource(const fs::path& path) {
   Source source;
   source.name = path.filename().string();
   source.dir = path.parent_path();
 
-  std::error_code ec;
-  const std::uint64_t fileSize = fs::file_size(path, ec);
-  if (ec) return Error{path.string() + ": cannot read: " + ec.message()};
-  if (fileSize > kMaxFileBytes) return Error{source.name + ": file is larger than 2 GiB"};
-  std::vector<std::byte> bytes;
-  reserveHuge(bytes, fileSize);
-  bytes.resize(fileSize);
-  std::ifstream in(path, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(fileSize))) {
-    return Error{path.string() + ": cannot read the file"};
-  }
+  Result<std::vector<std::byte>> read = readSceneFile(path, source.name);
+  if (!read) return read.error();
+  std::vector<std::byte> bytes = std::move(*read);
+  const std::uint64_t fileSize = bytes.size();
 
   const bool binary = fileSize >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   source.binary = binary;
@@ -742,21 +803,8 @@ Result<Source> loadSource(const fs::path& path) {
     glb = parsed.value();
     jsonBytes = glb.json;
   }
-  // Not text at all (an image, a .bin given as the scene): say what it looks like instead of
-  // quoting the parser's first unexpected byte, which is unprintable.
-  if (!binary && fileSize > 0) {
-    const auto starts = [&](const char* magic, std::size_t n) {
-      return fileSize >= n && std::memcmp(bytes.data(), magic, n) == 0;
-    };
-    const unsigned char c0 = static_cast<unsigned char>(bytes[0]);
-    const char* kind = starts("\x89PNG", 4)        ? "it is a PNG image"
-                       : starts("\xFF\xD8\xFF", 3) ? "it is a JPEG image"
-                       : (c0 < 0x20 && !std::isspace(c0)) || (c0 >= 0x80 && c0 != 0xEF)
-                           ? "a binary file"
-                           : nullptr;
-    if (kind)
-      return Error{source.name + ": not valid JSON (" + kind + "); give a .gltf or .glb scene"};
-  }
+  if (!binary)
+    if (Status s = refuseNonText(bytes, source.name); !s) return s.error();
   Json root;
   try {
     const auto* first = reinterpret_cast<const char*>(jsonBytes.data());
@@ -792,21 +840,7 @@ Result<Source> loadSource(const fs::path& path) {
     }
   }
 
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&keepImageBytes, &source.embeddedImages);
-  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readWholeFile,
-                         &tinygltf::WriteWholeFile, nullptr});
-  std::string err, warn;
-  const std::string base = source.dir.string();
-  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const bool ok = binary
-                      ? loader.LoadBinaryFromMemory(&source.model, &err, &warn, data,
-                                                    static_cast<unsigned int>(bytes.size()), base)
-                      : loader.LoadASCIIFromString(&source.model, &err, &warn,
-                                                   reinterpret_cast<const char*>(data),
-                                                   static_cast<unsigned int>(bytes.size()), base);
-  if (!warn.empty()) source.warnings.push_back("tinygltf: " + oneLine(warn));
-  if (!ok) return Error{source.name + ": tinygltf: " + oneLine(err.empty() ? "load failed" : err)};
+  if (Status s = loadWithTinygltf(source, bytes); !s) return s.error();
   for (std::size_t i = 0; i < placeholders.size(); ++i) {
     if (!placeholders[i]) continue;
     auto& decoded = source.model.buffers[i].data;
@@ -824,6 +858,21 @@ Result<Source> loadSource(const fs::path& path) {
   source.meshQuantization =
       std::find(used.begin(), used.end(), "KHR_mesh_quantization") != used.end();
   return source;
+}
+
+void forEachNodeOnce(const tinygltf::Model& model, const std::vector<int>& roots,
+                     const std::function<void(const tinygltf::Node&)>& visit) {
+  std::vector<int> stack(roots.rbegin(), roots.rend());
+  std::vector<bool> visited(model.nodes.size(), false);
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    if (n < 0 || std::size_t(n) >= model.nodes.size() || visited[std::size_t(n)]) continue;
+    visited[std::size_t(n)] = true;
+    const tinygltf::Node& node = model.nodes[std::size_t(n)];
+    visit(node);
+    stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
+  }
 }
 
 }  // namespace gltf

@@ -70,18 +70,9 @@ std::size_t trianglesOf(int mode, std::size_t elements) {
 std::vector<bool> drawnMeshes(const tinygltf::Model& model, int scene) {
   std::vector<bool> drawn(model.meshes.size(), false);
   if (scene < 0 || std::size_t(scene) >= model.scenes.size()) return drawn;
-  std::vector<int> stack = model.scenes[std::size_t(scene)].nodes;
-  std::vector<bool> visited(model.nodes.size(), false);
-  while (!stack.empty()) {
-    const int n = stack.back();
-    stack.pop_back();
-    if (n < 0 || std::size_t(n) >= model.nodes.size() || visited[std::size_t(n)]) continue;
-    visited[std::size_t(n)] = true;
-    const tinygltf::Node& node = model.nodes[std::size_t(n)];
-    if (node.mesh >= 0 && std::size_t(node.mesh) < drawn.size())
-      drawn[std::size_t(node.mesh)] = true;
-    stack.insert(stack.end(), node.children.begin(), node.children.end());
-  }
+  gltf::forEachNodeOnce(model, model.scenes[std::size_t(scene)].nodes, [&](const tinygltf::Node& node) {
+    if (node.mesh >= 0 && std::size_t(node.mesh) < drawn.size()) drawn[std::size_t(node.mesh)] = true;
+  });
   return drawn;
 }
 

@@ -19,6 +19,54 @@ UniqueShaderModule createModule(VkDevice device, const std::vector<std::uint32_t
   return module;
 }
 
+// The pipeline's stages, with the shader modules they need while the pipeline is created.
+struct ShaderStages {
+  std::vector<UniqueShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+};
+
+ShaderStages shaderStagesFor(VkDevice device, const GraphicsPipelineDesc& desc, bool tessellated) {
+  std::vector<std::pair<VkShaderStageFlagBits, const std::vector<std::uint32_t>*>> code = {
+      {VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv}};
+  if (tessellated) {
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv});
+    code.push_back({VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv});
+  }
+  code.push_back({VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv});
+  ShaderStages out;
+  for (const auto& [stage, spirv] : code) {
+    out.modules.push_back(createModule(device, *spirv));
+    out.stages.push_back({.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                          .stage = stage,
+                          .module = out.modules.back().get(),
+                          .pName = "main"});
+  }
+  return out;
+}
+
+// One binding per vertex stream (separate buffers, tightly packed), one attribute each.
+struct VertexInput {
+  std::vector<VkVertexInputBindingDescription> bindings;
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  VkPipelineVertexInputStateCreateInfo info() const {
+    return {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+            .vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size()),
+            .pVertexBindingDescriptions = bindings.data(),
+            .vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size()),
+            .pVertexAttributeDescriptions = attributes.data()};
+  }
+};
+
+VertexInput vertexInputFor(const GraphicsPipelineDesc& desc) {
+  VertexInput out;
+  for (std::uint32_t i = 0; i < desc.vertexStreams.size(); ++i) {
+    const VertexStream& s = desc.vertexStreams[i];
+    out.bindings.push_back({.binding = i, .stride = s.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX});
+    out.attributes.push_back({.location = s.location, .binding = i, .format = s.format, .offset = 0});
+  }
+  return out;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : device_(ctx.device()) {
@@ -41,39 +89,13 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
 
   // Modules are only needed while the pipeline is created: they go when this function returns or
   // throws.
-  std::vector<std::pair<VkShaderStageFlagBits, const std::vector<std::uint32_t>*>> code = {
-      {VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv}};
-  if (tessellated) {
-    code.push_back({VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv});
-    code.push_back({VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv});
-  }
-  code.push_back({VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv});
-  std::vector<UniqueShaderModule> modules;
-  std::vector<VkPipelineShaderStageCreateInfo> stages;
-  for (const auto& [stage, spirv] : code) {
-    modules.push_back(createModule(device_, *spirv));
-    stages.push_back({.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-                      .stage = stage,
-                      .module = modules.back().get(),
-                      .pName = "main"});
-  }
+  const ShaderStages stages = shaderStagesFor(device_, desc, tessellated);
   VkPipelineTessellationStateCreateInfo tessellation{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO,
       .patchControlPoints = desc.patchControlPoints};
 
-  std::vector<VkVertexInputBindingDescription> bindings;
-  std::vector<VkVertexInputAttributeDescription> attributes;
-  for (std::uint32_t i = 0; i < desc.vertexStreams.size(); ++i) {
-    const VertexStream& s = desc.vertexStreams[i];
-    bindings.push_back({.binding = i, .stride = s.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX});
-    attributes.push_back({.location = s.location, .binding = i, .format = s.format, .offset = 0});
-  }
-  VkPipelineVertexInputStateCreateInfo vertexInput{
-      .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
-      .vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size()),
-      .pVertexBindingDescriptions = bindings.data(),
-      .vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size()),
-      .pVertexAttributeDescriptions = attributes.data()};
+  const VertexInput vertex = vertexInputFor(desc);
+  const VkPipelineVertexInputStateCreateInfo vertexInput = vertex.info();
   VkPipelineInputAssemblyStateCreateInfo inputAssembly{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO, .topology = desc.topology};
   VkPipelineViewportStateCreateInfo viewport{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
@@ -113,8 +135,8 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
       .depthAttachmentFormat = desc.depthFormat};
   VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
                                     .pNext = &rendering,
-                                    .stageCount = static_cast<std::uint32_t>(stages.size()),
-                                    .pStages = stages.data(),
+                                    .stageCount = static_cast<std::uint32_t>(stages.stages.size()),
+                                    .pStages = stages.stages.data(),
                                     .pVertexInputState = &vertexInput,
                                     .pInputAssemblyState = &inputAssembly,
                                     .pTessellationState = tessellated ? &tessellation : nullptr,

@@ -1,15 +1,8 @@
 #!/usr/bin/env bash
 # Each bad invocation must print one line on stderr, exit with code 2, and leave no file behind.
 set -u
-# The binary under test; in sanitizer builds it gets the preload of tests/CMakeLists.txt (the
-# other tools of this script are not instrumented and must not).
-wrinkle_bin=$1
-wrinkle() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@"; }
 corpus=$(cd "$(dirname "$0")/../data/gltf-bad" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
+. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
 
 expect_refused() {
   local what=$1; shift

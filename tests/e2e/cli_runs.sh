@@ -3,13 +3,8 @@
 # output), every bake format renders back, `tangents` does not grow its output, a method that
 # cannot apply to a glTF material is refused or replaced with a warning, warnings carry figures.
 set -u
-wrinkle_bin=$1
 assets=$2
-wrinkle() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@"; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
+. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
 ntt=$assets/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf
 orientation=$assets/gltf/OrientationTest/glTF/OrientationTest.gltf
 check() {  # check WHAT CONDITION...: evaluates the condition, reports

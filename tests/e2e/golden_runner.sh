@@ -3,12 +3,7 @@
 # JUnit, --cases and --shard select, a bless beyond a method's bound is refused, bad manifests
 # exit 2 naming the case and key.
 set -u
-wrinkle_bin=$1
-wrinkle() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@"; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-failures=0
+. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
 check() {  # check WHAT EXPECTED_RC ACTUAL_RC [condition...]
   local what=$1 want=$2 got=$3
   if [ "$got" -ne "$want" ]; then echo "FAIL $what: exit code $got, expected $want"; failures=$((failures + 1)); return 1; fi

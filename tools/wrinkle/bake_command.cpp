@@ -57,6 +57,27 @@ std::optional<int> parseInt(const std::string& text) {
   return static_cast<int>(*value);
 }
 
+// The procedural height the options name, sampled on a size x size patch; `strength` becomes the
+// one that reproduces tangentSpaceNormal on it.
+Result<HeightField> proceduralHeights(const BakeArgs& a, double& strength) {
+  Result<HeightFunction> function = parseHeightFunction(a.height);
+  if (!function) return Error{"--height: " + function.error().message};
+  const std::optional<int> size = parseInt(a.size);
+  if (!size || *size < 1 || *size > kMaxBakeSize)
+    return Error{"--size: '" + a.size + "' is not a whole number in 1 .. " + std::to_string(kMaxBakeSize)};
+  const std::optional<double> amplitude = parseNumber(a.amplitude);
+  if (!amplitude) return Error{"--amplitude: '" + a.amplitude + "' is not a finite number"};
+  const std::optional<double> frequency = parseNumber(a.frequency);
+  if (!frequency || *frequency <= 0.0) return Error{"--frequency: '" + a.frequency + "' is not a positive number"};
+  const HeightDesc desc{.function = *function,
+                        .amplitude = static_cast<float>(*amplitude),
+                        .frequency = static_cast<float>(*frequency)};
+  // The procedural height is in surface units over a unit patch, whose texels are 1/size wide:
+  // slope = size * (difference per texel), which reproduces tangentSpaceNormal(phi, 1, 1).
+  strength = *size;
+  return sampleHeightField(desc, *size);
+}
+
 int runBake(const BakeArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything that can be checked before reading or baking is, so a bad call writes nothing.
@@ -100,28 +121,9 @@ int runBake(const BakeArgs& a) {
     if (!read) return fail(read.error().message);
     heights = std::move(*read);
   } else {
-    Result<HeightFunction> function = parseHeightFunction(a.height);
-    if (!function) return fail("--height: " + function.error().message);
-    const std::optional<int> size = parseInt(a.size);
-    if (!size || *size < 1 || *size > kMaxBakeSize) {
-      return fail("--size: '" + a.size + "' is not a whole number in 1 .. " +
-                  std::to_string(kMaxBakeSize));
-    }
-    const std::optional<double> amplitude = parseNumber(a.amplitude);
-    if (!amplitude) return fail("--amplitude: '" + a.amplitude + "' is not a finite number");
-    const std::optional<double> frequency = parseNumber(a.frequency);
-    if (!frequency || *frequency <= 0.0) {
-      return fail("--frequency: '" + a.frequency + "' is not a positive number");
-    }
-    const HeightDesc desc{.function = *function,
-                          .amplitude = static_cast<float>(*amplitude),
-                          .frequency = static_cast<float>(*frequency)};
-    Result<HeightField> sampled = sampleHeightField(desc, *size);
+    Result<HeightField> sampled = proceduralHeights(a, defaultStrength);
     if (!sampled) return fail(sampled.error().message);
     heights = std::move(*sampled);
-    // The procedural height is in surface units over a unit patch, whose texels are 1/size wide:
-    // slope = size * (difference per texel), which reproduces tangentSpaceNormal(phi, 1, 1).
-    defaultStrength = *size;
   }
 
   if (*mipLevels > maxMipLevels(heights.width, heights.height)) {

@@ -136,12 +136,16 @@ std::string jsonDoc(const BenchMeta& m, const std::vector<BenchRow>& rows) {
   return out + "\n  ]\n}\n";
 }
 
-// Time (x, log) against mean normal error (y, log) for one scene at one size. The Pareto front (no
-// other point both faster and more accurate) is joined by a line and labelled; the dominated points
-// carry their label as a tooltip (the table has them all). Hollow markers: fp16.
-std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
-  const double W = 900, H = 480, L = 70, R = 180, T = 40, B = 50;
-  std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return benchTime(*a) < benchTime(*b); });
+// The chart's frame: size, margins, and the log axes' ranges (decades of 10^lx0 .. 10^lx1 ms
+// across, 10^ly0 .. 10^ly1 degrees up).
+struct ChartFrame {
+  double W = 900, H = 480, L = 70, R = 180, T = 40, B = 50;
+  double lx0 = 0, lx1 = 1, ly0 = 0, ly1 = 1;
+  double X(double t) const { return L + (std::log10(std::max(t, 1e-3)) - lx0) / (lx1 - lx0) * (W - L - R); }
+  double Y(double e) const { return H - B - (std::log10(std::max(e, 1e-4)) - ly0) / (ly1 - ly0) * (H - T - B); }
+};
+
+ChartFrame frameFor(const std::vector<const BenchRow*>& pts) {
   double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
   for (auto* p : pts) {
     tmin = std::min(tmin, benchTime(*p));
@@ -149,29 +153,33 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
     if (p->normalError.mean > 0) emin = std::min(emin, p->normalError.mean);
     emax = std::max(emax, p->normalError.mean);
   }
-  const double lx0 = std::floor(std::log10(std::max(tmin, 1e-3)) * 4) / 4;
-  const double lx1 = std::max(std::ceil(std::log10(std::max(tmax, 1e-3)) * 4) / 4, lx0 + 0.25);
-  const double ly0 = std::floor(std::log10(std::max(std::min(emin, emax), 1e-4)));
-  const double ly1 = std::max(std::ceil(std::log10(std::max(emax, 1e-4))), ly0 + 1);
-  auto X = [&](double t) { return L + (std::log10(std::max(t, 1e-3)) - lx0) / (lx1 - lx0) * (W - L - R); };
-  auto Y = [&](double e) { return H - B - (std::log10(std::max(e, 1e-4)) - ly0) / (ly1 - ly0) * (H - T - B); };
-  std::ostringstream s;
+  ChartFrame f;
+  f.lx0 = std::floor(std::log10(std::max(tmin, 1e-3)) * 4) / 4;
+  f.lx1 = std::max(std::ceil(std::log10(std::max(tmax, 1e-3)) * 4) / 4, f.lx0 + 0.25);
+  f.ly0 = std::floor(std::log10(std::max(std::min(emin, emax), 1e-4)));
+  f.ly1 = std::max(std::ceil(std::log10(std::max(emax, 1e-4))), f.ly0 + 1);
+  return f;
+}
+
+// Axes, grid lines every quarter decade of time and at 1, 2, 5 of each decade of error, titles.
+void chartAxes(std::ostringstream& s, const ChartFrame& f, const std::string& title) {
+  const double W = f.W, H = f.H, L = f.L, R = f.R, T = f.T, B = f.B;
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
     << "' font-family='sans-serif' font-size='12'><rect width='100%' height='100%' fill='white'/>"
     << "<text x='" << L << "' y='20' font-size='14' font-weight='bold'>" << htmlEscape(title) << "</text>"
     << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>"
     << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>";
-  for (double lt = std::ceil(lx0 * 4) / 4; lt <= lx1 + 1e-9; lt += 0.25) {
-    const double x = X(std::pow(10.0, lt));
+  for (double lt = std::ceil(f.lx0 * 4) / 4; lt <= f.lx1 + 1e-9; lt += 0.25) {
+    const double x = f.X(std::pow(10.0, lt));
     s << "<line x1='" << x << "' y1='" << T << "' x2='" << x << "' y2='" << H - B << "' stroke='#ddd'/>"
       << "<text x='" << x << "' y='" << H - B + 16 << "' text-anchor='middle'>" << fmt(std::pow(10.0, lt), 1)
       << "</text>";
   }
-  for (double d = ly0; d < ly1 + 1e-9; d += 1)
+  for (double d = f.ly0; d < f.ly1 + 1e-9; d += 1)
     for (double m : {1.0, 2.0, 5.0}) {
       const double e = m * std::pow(10.0, d);
-      if (std::log10(e) > ly1 + 1e-9) break;
-      const double y = Y(e);
+      if (std::log10(e) > f.ly1 + 1e-9) break;
+      const double y = f.Y(e);
       s << "<line x1='" << L << "' y1='" << y << "' x2='" << W - R << "' y2='" << y << "' stroke='#ddd'/>"
         << "<text x='" << L - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << fmt(e, e < 0.1 ? 3 : e < 1 ? 2 : 1)
         << "</text>";
@@ -179,15 +187,42 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
   s << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>time per frame, ms (log; GPU "
     << "timestamps)</text><text transform='translate(16," << (T + H - B) / 2
     << ") rotate(-90)' text-anchor='middle'>mean normal error, degrees (log)</text>";
-  std::vector<const BenchRow*> front;  // sorted by time: keep each point more accurate than all faster
+}
+
+void chartLegend(std::ostringstream& s, const ChartFrame& f) {
+  const double lx = f.W - 150, T = f.T;
+  s << "<rect x='" << lx - 12 << "' y='" << T - 4 << "' width='158' height='64' fill='white' stroke='#ccc'/>"
+    << "<circle cx='" << lx << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << lx + 10 << "' y='"
+    << T + 14 << "'>Pareto front</text><circle cx='" << lx << "' cy='" << T + 30
+    << "' r='4' fill='#1f77b4'/><text x='" << lx + 10 << "' y='" << T + 34
+    << "'>dominated</text><circle cx='" << lx << "' cy='" << T + 50
+    << "' r='4' fill='white' stroke='#1f77b4' stroke-width='1.5'/><text x='" << lx + 10 << "' y='" << T + 54
+    << "'>hollow: fp16 (hover)</text>";
+}
+
+// Of points sorted by time, those more accurate than every faster one.
+std::vector<const BenchRow*> paretoFront(const std::vector<const BenchRow*>& sorted) {
+  std::vector<const BenchRow*> front;
   double best = std::numeric_limits<double>::infinity();
-  for (auto* p : pts)
+  for (auto* p : sorted)
     if (p->normalError.mean < best) {
       best = p->normalError.mean;
       front.push_back(p);
     }
+  return front;
+}
+
+// Time (x, log) against mean normal error (y, log) for one scene at one size. The Pareto front (no
+// other point both faster and more accurate) is joined by a line and labelled; the dominated points
+// carry their label as a tooltip (the table has them all). Hollow markers: fp16.
+std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
+  std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return benchTime(*a) < benchTime(*b); });
+  const ChartFrame f = frameFor(pts);
+  std::ostringstream s;
+  chartAxes(s, f, title);
+  const std::vector<const BenchRow*> front = paretoFront(pts);
   s << "<polyline fill='none' stroke='#d62728' stroke-width='2' points='";
-  for (auto* p : front) s << X(benchTime(*p)) << "," << Y(p->normalError.mean) << " ";
+  for (auto* p : front) s << f.X(benchTime(*p)) << "," << f.Y(p->normalError.mean) << " ";
   s << "'/>";
   // Labels to the right of their points, placed greedily (the front's first), one line lower or
   // higher where they would overlap one already placed; a label with no room is left to the tooltip.
@@ -202,37 +237,31 @@ std::string chart(const std::string& title, std::vector<const BenchRow*> pts) {
       const bool free = std::none_of(placed.begin(), placed.end(), [&](const Box& o) {
         return b.x0 < o.x1 && o.x0 < b.x1 && b.y0 < o.y1 && o.y0 < b.y1;
       });
-      if (!free || b.y1 > H - B) continue;
+      if (!free || b.y1 > f.H - f.B) continue;
       placed.push_back(b);
       s << "<text x='" << b.x0 << "' y='" << ly << "' fill='" << colour << "'>" << htmlEscape(text) << "</text>";
       return;
     }
   };
+  const auto onFront = [&](const BenchRow* p) { return std::find(front.begin(), front.end(), p) != front.end(); };
   for (auto* p : pts) {
-    if (std::find(front.begin(), front.end(), p) != front.end()) continue;
+    if (onFront(p)) continue;
     const bool fp16 = p->precision == "fp16";
-    s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='4' fill='"
+    s << "<circle cx='" << f.X(benchTime(*p)) << "' cy='" << f.Y(p->normalError.mean) << "' r='4' fill='"
       << (fp16 ? "white" : "#1f77b4") << "' stroke='#1f77b4' stroke-width='1.5'><title>" << htmlEscape(label(*p)) << ": "
       << fmt(benchTime(*p), 2) << " ms, " << fmt(p->normalError.mean) << " deg</title></circle>";
   }
   for (auto* p : front) {
     const bool fp16 = p->precision == "fp16";
-    s << "<circle cx='" << X(benchTime(*p)) << "' cy='" << Y(p->normalError.mean) << "' r='5' fill='"
+    s << "<circle cx='" << f.X(benchTime(*p)) << "' cy='" << f.Y(p->normalError.mean) << "' r='5' fill='"
       << (fp16 ? "white" : "#d62728") << "' stroke='#d62728' stroke-width='2'><title>" << htmlEscape(label(*p))
       << "</title></circle>";
-    place(X(benchTime(*p)), Y(p->normalError.mean), label(*p), "black");
+    place(f.X(benchTime(*p)), f.Y(p->normalError.mean), label(*p), "black");
   }
   for (auto* p : pts)  // then the dominated fp32 points, in grey, where there is room
-    if (std::find(front.begin(), front.end(), p) == front.end() && p->precision != "fp16")
-      place(X(benchTime(*p)), Y(p->normalError.mean), label(*p), "#555");
-  const double lx = W - 150;
-  s << "<rect x='" << lx - 12 << "' y='" << T - 4 << "' width='158' height='64' fill='white' stroke='#ccc'/>"
-    << "<circle cx='" << lx << "' cy='" << T + 10 << "' r='5' fill='#d62728'/><text x='" << lx + 10 << "' y='"
-    << T + 14 << "'>Pareto front</text><circle cx='" << lx << "' cy='" << T + 30
-    << "' r='4' fill='#1f77b4'/><text x='" << lx + 10 << "' y='" << T + 34
-    << "'>dominated</text><circle cx='" << lx << "' cy='" << T + 50
-    << "' r='4' fill='white' stroke='#1f77b4' stroke-width='1.5'/><text x='" << lx + 10 << "' y='" << T + 54
-    << "'>hollow: fp16 (hover)</text></svg>";
+    if (!onFront(p) && p->precision != "fp16") place(f.X(benchTime(*p)), f.Y(p->normalError.mean), label(*p), "#555");
+  chartLegend(s, f);
+  s << "</svg>";
   return s.str();
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,11 @@ Error fail(const Source& source, const std::string& jsonPath, const std::string&
 
 /// Reads, pre-checks (JSON types, GLB chunks, buffer sizes, required extensions) and parses.
 Result<Source> loadSource(const std::filesystem::path& path);
+
+/// Calls `visit` once for every node reachable from `roots`, depth first in file order (a node
+/// that two parents name, or a cycle in a malformed file, is visited once).
+void forEachNodeOnce(const tinygltf::Model& model, const std::vector<int>& roots,
+                     const std::function<void(const tinygltf::Node&)>& visit);
 
 struct PrimitiveRead {
   MeshData mesh;           // indexed triangle list (strips and fans triangulated)
