@@ -120,7 +120,7 @@ Status Viewer::rebuildScene() {
   std::vector<std::string> warnings;
   auto scene = buildScene(o, &warnings);
   for (const std::string& w : warnings)
-    std::fprintf(stderr, "wrinkle-viewer: warning: %s\n", w.c_str());
+    warn(w);
   if (!scene) return scene.error();
   if (!target_)
     target_ = std::make_unique<OffscreenTarget>(window_.context(),

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_report.h"
+#include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "commands.h"
@@ -331,16 +332,12 @@ Result<std::vector<PreparedCase>> prepare(const GoldenArgs& a, const GoldenManif
 
 Status checkOutputs(const GoldenArgs& a) {
   if (!a.outDir.empty()) {
-    const fs::path parent = fs::absolute(a.outDir).parent_path();
-    if (!fs::is_directory(parent)) return Error{"--out-dir '" + a.outDir + "': folder '" + parent.string() + "' does not exist"};
+    if (Status s = checkOutputFolder("--out-dir", a.outDir); !s) return s;
     std::error_code ec;
     fs::create_directories(a.outDir, ec);
     if (ec) return Error{"--out-dir '" + a.outDir + "': " + ec.message()};
   }
-  if (!a.junit.empty()) {
-    const fs::path parent = fs::absolute(a.junit).parent_path();
-    if (!fs::is_directory(parent)) return Error{"--junit '" + a.junit + "': folder '" + parent.string() + "' does not exist"};
-  }
+  if (!a.junit.empty()) return checkOutputPath("--junit", a.junit, {});  // any name
   return {};
 }
 
