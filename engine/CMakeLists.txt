@@ -30,6 +30,7 @@ add_library(wrinkle_engine STATIC
   gltf/primitive.cpp
   gltf/source.cpp
   gltf/summary.cpp
+  render/render_cache.cpp
   render/renderer.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)

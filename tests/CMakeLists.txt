@@ -55,6 +55,7 @@ add_executable(wrinkle-gpu-tests
   gltf/test_texture_transform.cpp
   gltf/test_gltfpack_renders.cpp
   render/test_bump_methods.cpp
+  render/test_render_cache.cpp
 )
 target_include_directories(wrinkle-gpu-tests PRIVATE support)
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)

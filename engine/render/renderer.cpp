@@ -9,6 +9,7 @@
 #include "gpu/device_handle.h"
 #include "gpu/offscreen.h"
 #include "gpu/vk_check.h"
+#include "scene/height.h"
 #include "wrinkle_shared.h"
 
 namespace wrinkle {
@@ -44,7 +45,8 @@ struct Variant {
 };
 
 // Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
-Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter filter, bool flipScreenY) {
+Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& m) {
+  const HeightFilter filter = m.heightFilter;
   Variant v;
   // Tessellated draws build position and normal on the GPU from (u, v): the only stream.
   if (!req.tessellated) {
@@ -74,7 +76,9 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
   if (req.normalMapTwoChannel) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP_RG", ""});
   if (req.bumpSampling != TextureSampling::Trilinear) v.fragmentDefines.push_back({"WRINKLE_SAMPLE_LEVEL0", ""});
   if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
-  if (flipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
+  if (m.debugFlipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
+  if (m.debugHeightTaps && req.method == BumpMethod::BlinnHeight)
+    v.fragmentDefines.push_back({"WRINKLE_DEBUG_HEIGHT_TAPS", ""});
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
   if (req.uvTransform) v.fragmentDefines.push_back({"WRINKLE_UV_TRANSFORM", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
@@ -154,6 +158,17 @@ SamplerDesc bumpSamplerFor(const Material& m, TextureSampling sampling) {
   return sampler;
 }
 
+// Everything of a texture's description but its name: what the cache keys textures by, with the
+// pixels.
+std::string recipeOf(const TextureDesc& d) {
+  const SamplerDesc& s = d.sampler;
+  return "format " + std::to_string(int(d.format)) + " mips " + std::to_string(int(d.mipmaps)) + " mipFilter " +
+         std::to_string(int(d.mipFilter)) + " sampler " + std::to_string(int(s.magFilter)) + " " +
+         std::to_string(int(s.minFilter)) + " " + std::to_string(int(s.mipmapMode)) + " " +
+         std::to_string(int(s.addressU)) + " " + std::to_string(int(s.addressV)) + " " +
+         std::to_string(s.maxAnisotropy);
+}
+
 }  // namespace
 
 // GpuScene::create's steps, with what they share in reach.
@@ -163,10 +178,18 @@ struct GpuScene::Builder {
   ShaderCompiler& compiler;
   const TargetFormats& formats;
   UploadBatch& upload;
+  RenderCache& cache;
 
-  // The variant's shaders and pipeline, once per distinct variant.
-  Status addPipeline(const DrawRequirements& req, const Variant& variant) {
-    if (gs.pipelines_.count(variant.key)) return {};
+  // The variant's shaders and pipeline, from the cache where a scene before made them. The key
+  // names what else the pipeline depends on: the attachment formats.
+  Result<std::shared_ptr<const CachedPipeline>> pipelineFor(const DrawRequirements& req, const Variant& variant) {
+    std::string key = variant.key + "|formats";
+    for (VkFormat f : formats.color) key += " " + std::to_string(int(f));
+    key += " depth " + std::to_string(int(formats.depth));
+    return cache.pipeline(key, [&]() -> Result<CachedPipeline> { return makePipeline(req, variant); });
+  }
+
+  Result<CachedPipeline> makePipeline(const DrawRequirements& req, const Variant& variant) {
     const std::filesystem::path dir = defaultShaderDir();
     auto t0 = Clock::now();
     auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
@@ -188,25 +211,23 @@ struct GpuScene::Builder {
     for (const auto* s : compiled) (s->fromCache ? gs.times_.shadersCached : gs.times_.shadersCompiled)++;
 
     t0 = Clock::now();
-    auto& layout = gs.setLayouts_[variant.key] =
-        DescriptorSetLayout(ctx, bindingsFor(req), "setLayout." + variant.key);
-    gs.pipelines_.emplace(variant.key,
-                          Pipeline(ctx, {.vertexSpirv = &vs->spirv,
-                                         .fragmentSpirv = &fs->spirv,
-                                         .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
-                                         .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
-                                         .vertexStreams = variant.streams,
-                                         .colorFormats = formats.color,
-                                         .depthFormat = formats.depth,
-                                         .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
-                                                                     : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
-                                         .cullMode = req.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT,
-                                         .dynamicFrontFace = true,
-                                         .setLayouts = {layout.handle()},
-                                         .pushConstantSize = sizeof(gpu::DrawConstants),
-                                         .name = "pipeline." + variant.key}));
+    CachedPipeline made{.setLayout = DescriptorSetLayout(ctx, bindingsFor(req), "setLayout." + variant.key)};
+    made.pipeline = Pipeline(ctx, {.vertexSpirv = &vs->spirv,
+                                   .fragmentSpirv = &fs->spirv,
+                                   .tessControlSpirv = req.tessellated ? &tcs->spirv : nullptr,
+                                   .tessEvaluationSpirv = req.tessellated ? &tes->spirv : nullptr,
+                                   .vertexStreams = variant.streams,
+                                   .colorFormats = formats.color,
+                                   .depthFormat = formats.depth,
+                                   .topology = req.tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST
+                                                               : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                                   .cullMode = req.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT,
+                                   .dynamicFrontFace = true,
+                                   .setLayouts = {made.setLayout.handle()},
+                                   .pushConstantSize = sizeof(gpu::DrawConstants),
+                                   .name = "pipeline." + variant.key});
     gs.times_.pipelineMs += msSince(t0);
-    return {};
+    return made;
   }
 
   // The vertex streams the variant reads, in DrawInfo::vertexStreams order, and the indices.
@@ -223,19 +244,21 @@ struct GpuScene::Builder {
     d.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
   }
 
-  // Only the textures the variant samples.
+  // Only the textures the variant samples, each from the cache where equal pixels were uploaded
+  // with the same description before.
   Status uploadTextures(const SceneObject& obj, const DrawRequirements& req, GpuDraw& d) {
     const Material& m = obj.material;
     const SamplerDesc bumpSampler = bumpSamplerFor(m, req.bumpSampling);
     const bool bumpMips = req.bumpSampling == TextureSampling::Trilinear;
-    const auto create = [&](Texture& into, const ImageData& img, const TextureDesc& desc) -> Status {
-      auto tex = Texture::create(upload, ctx, img, desc);
+    const auto create = [&](std::shared_ptr<const Texture>& into, const std::shared_ptr<const ImageData>& img,
+                            const TextureDesc& desc) -> Status {
+      auto tex = cache.texture(img, recipeOf(desc), [&] { return Texture::create(upload, ctx, *img, desc); });
       if (!tex) return tex.error();
       into = std::move(*tex);
       return {};
     };
     if (req.normalMap)
-      if (Status s = create(d.normalMap, *m.normalMap,
+      if (Status s = create(d.normalMap, m.normalMap,
                             {.format = m.normalMapFormat,
                              .mipmaps = m.normalMipmaps && bumpMips,
                              .mipFilter = MipFilter::NormalMap,
@@ -243,16 +266,32 @@ struct GpuScene::Builder {
                              .name = obj.name + ".normalMap"});
           !s)
         return s;
-    if (req.heightMap)
-      if (Status s = create(d.heightMap, *m.heightMap,
+    if (req.heightMap && m.method == BumpMethod::BlinnHeight && m.heightFilter == HeightFilter::Central &&
+        !m.debugHeightTaps) {
+      // Central differences are sampled, taken once here (heightGradientImage): one tap a pixel.
+      const TextureDesc desc{.format = VK_FORMAT_R16G16B16A16_SFLOAT,
+                             .mipmaps = bumpMips,
+                             .sampler = bumpSampler,
+                             .name = obj.name + ".heightGradient"};
+      auto tex = cache.texture(m.heightMap, recipeOf(desc) + " central differences", [&] {
+        const ImageData gradient =
+            heightGradientImage(*m.heightMap, bumpSampler.addressU == VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                                bumpSampler.addressV == VK_SAMPLER_ADDRESS_MODE_REPEAT);
+        return Texture::create(upload, ctx, gradient, desc);
+      });
+      if (!tex) return tex.error();
+      d.heightMap = std::move(*tex);
+    } else if (req.heightMap) {
+      if (Status s = create(d.heightMap, m.heightMap,
                             {.format = m.heightMap->type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
                              .mipmaps = bumpMips,
                              .sampler = bumpSampler,
                              .name = obj.name + ".heightMap"});
           !s)
         return s;
+    }
     if (req.baseColorTexture)
-      return create(d.baseColor, *m.baseColorTexture,
+      return create(d.baseColor, m.baseColorTexture,
                     {.format = VK_FORMAT_R8G8B8A8_SRGB,  // 8-bit RGB(A) colour only
                      .sampler = m.baseColorSampler,
                      .name = obj.name + ".baseColor"});
@@ -260,33 +299,33 @@ struct GpuScene::Builder {
   }
 
   // The draw's uniform buffer and descriptor set, written with its textures.
-  void bindResources(const SceneObject& obj, const DrawRequirements& req, const std::string& variantKey,
-                     GpuDraw& d) {
+  void bindResources(const SceneObject& obj, const DrawRequirements& req, GpuDraw& d) {
     d.uniforms = Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUsage::Upload,
                         obj.name + ".uniforms");
-    d.set = gs.pool_.allocate(gs.setLayouts_.at(variantKey));
+    d.set = gs.pool_.allocate(d.pipeline->setLayout);
     writeUniformBuffer(ctx.device(), d.set, WRINKLE_BINDING_FRAME, d.uniforms.handle(), sizeof(gpu::FrameUniforms));
     const auto sampler = [&](std::uint32_t binding, const Texture& tex) {
       writeCombinedImageSampler(ctx.device(), d.set, binding, tex.image().view(), tex.sampler());
     };
-    if (req.normalMap) sampler(WRINKLE_BINDING_NORMAL_MAP, d.normalMap);
-    if (req.heightMap) sampler(WRINKLE_BINDING_HEIGHT_MAP, d.heightMap);
-    if (req.baseColorTexture) sampler(WRINKLE_BINDING_BASE_COLOR, d.baseColor);
+    if (req.normalMap) sampler(WRINKLE_BINDING_NORMAL_MAP, *d.normalMap);
+    if (req.heightMap) sampler(WRINKLE_BINDING_HEIGHT_MAP, *d.heightMap);
+    if (req.baseColorTexture) sampler(WRINKLE_BINDING_BASE_COLOR, *d.baseColor);
   }
 
   Status addObject(const SceneObject& obj) {
     const Material& m = obj.material;
     const DrawRequirements req = requirementsOf(m);
-    const Variant variant = variantFor(req, formats.color.size() > 1, m.heightFilter, m.debugFlipScreenY);
+    const Variant variant = variantFor(req, formats.color.size() > 1, m);
     if (Status s = checkDrawable(ctx, obj, req); !s) return s;
-    if (Status s = addPipeline(req, variant); !s) return s;
+    GpuDraw d;
+    auto pipeline = pipelineFor(req, variant);
+    if (!pipeline) return pipeline.error();
+    d.pipeline = std::move(*pipeline);
 
     const auto t0 = Clock::now();
-    GpuDraw d;
     uploadMesh(obj, req, d);
     if (Status s = uploadTextures(obj, req, d); !s) return s;
-    bindResources(obj, req, variant.key, d);
-    d.pipeline = &gs.pipelines_.at(variant.key);
+    bindResources(obj, req, d);
     d.model = obj.model;
     d.material = m;
     gs.times_.uploadMs += msSince(t0);
@@ -297,16 +336,26 @@ struct GpuScene::Builder {
 };
 
 Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
-                                                   const Scene& scene, const TargetFormats& formats) {
+                                                   const Scene& scene, const TargetFormats& formats,
+                                                   RenderCache* cache) {
   std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
   const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
   gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
+  RenderCache own;  // this scene's alone: equal textures of its objects uploaded once
+  RenderCache& shared = cache ? *cache : own;
   UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
-  Builder builder{*gs, ctx, compiler, formats, upload};
+  Builder builder{*gs, ctx, compiler, formats, upload, shared};
   for (const SceneObject& obj : scene.objects)
-    if (Status s = builder.addObject(obj); !s) return s.error();
+    if (Status s = builder.addObject(obj); !s) {
+      shared.discardPending();  // textures whose copies were never submitted
+      return s.error();
+    }
   const auto t0 = Clock::now();
-  if (Status s = upload.submit(); !s) return Error{"scene upload: " + s.error().message};
+  if (Status s = upload.submit(); !s) {
+    shared.discardPending();
+    return Error{"scene upload: " + s.error().message};
+  }
+  shared.commitPending();
   gs->times_.uploadMs += msSince(t0);
   gs->updateUniforms(scene.camera, scene.light);
   return gs;
@@ -355,9 +404,10 @@ void GpuScene::record(VkCommandBuffer cmd) const {
                           .normalFromModel1 = glm::vec4(normalFromModel[1], 0.0f),
                           .normalFromModel2 = glm::vec4(normalFromModel[2], 0.0f),
                           .params = {mirrored ? -1.0f : 1.0f, float(d.material.tessellationLevel), 0.0f, 0.0f}};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->handle());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline->layout(), 0, 1, &d.set, 0, nullptr);
-    vkCmdPushConstants(cmd, d.pipeline->layout(), d.pipeline->pushStages(), 0, sizeof(pc), &pc);
+    const Pipeline& pipeline = d.pipeline->pipeline;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout(), 0, 1, &d.set, 0, nullptr);
+    vkCmdPushConstants(cmd, pipeline.layout(), pipeline.pushStages(), 0, sizeof(pc), &pc);
     // A mirroring transform turns counter-clockwise triangles clockwise on screen.
     vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     std::vector<VkBuffer> buffers;
@@ -375,9 +425,10 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
   if (Status s = checkOffscreenTarget(ctx, {options.width, options.height, options.normalAov}); !s)
     return s.error();
   // Shared, so that a frame that times out can hand them to the context (see below).
-  auto target = std::make_shared<OffscreenTarget>(
-      ctx, OffscreenDesc{options.width, options.height, options.normalAov});
-  auto created = GpuScene::create(ctx, compiler, scene, {target->colorFormats(), kDepthFormat});
+  const OffscreenDesc desc{options.width, options.height, options.normalAov};
+  std::shared_ptr<OffscreenTarget> target =
+      options.cache ? options.cache->target(ctx, desc) : std::make_shared<OffscreenTarget>(ctx, desc);
+  auto created = GpuScene::create(ctx, compiler, scene, {target->colorFormats(), kDepthFormat}, options.cache);
   if (!created) return created.error();
   std::shared_ptr<GpuScene> gpuScene = std::move(*created);
   GpuScene& gs = *gpuScene;

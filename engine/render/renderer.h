@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "image/image_data.h"
 #include "gpu/pipeline.h"
+#include "render/render_cache.h"
 #include "scene/scene.h"
 #include "gpu/shader_compiler.h"
 #include "gpu/texture.h"
@@ -50,9 +51,11 @@ struct TargetFormats {
 class GpuScene {
  public:
   /// Expected failures: a shader that does not compile, a texture the device cannot hold, a
-  /// normal-map material without a normal map.
+  /// normal-map material without a normal map. Pipelines and textures come from `cache` where an
+  /// earlier scene made them (render_cache.h); without one, from a cache of this scene's own.
   static Result<std::unique_ptr<GpuScene>> create(Context& ctx, ShaderCompiler& compiler,
-                                                  const Scene& scene, const TargetFormats& formats);
+                                                  const Scene& scene, const TargetFormats& formats,
+                                                  RenderCache* cache = nullptr);
 
   /// Writes camera, light and material uniforms for the next recorded frame.
   void updateUniforms(const Camera& camera, const Light& light);
@@ -67,12 +70,11 @@ class GpuScene {
     std::vector<Buffer> streams;  // one per vertex stream, in DrawInfo::vertexStreams order
     Buffer indices;
     std::uint32_t indexCount = 0;
-    Texture normalMap;
-    Texture baseColor;
-    Texture heightMap;
+    // Shared with the cache (and other draws of equal pixels).
+    std::shared_ptr<const Texture> normalMap, baseColor, heightMap;
     Buffer uniforms;  // FrameUniforms, host-visible
     VkDescriptorSet set = VK_NULL_HANDLE;
-    const Pipeline* pipeline = nullptr;
+    std::shared_ptr<const CachedPipeline> pipeline;
     glm::mat4 model{1.0f};
     Material material;
   };
@@ -81,8 +83,6 @@ class GpuScene {
 
   explicit GpuScene(Context& ctx) : ctx_(ctx) {}
   Context& ctx_;
-  std::map<std::string, DescriptorSetLayout> setLayouts_;  // by variant key
-  std::map<std::string, Pipeline> pipelines_;              // by variant key
   DescriptorPool pool_;
   std::vector<GpuDraw> draws_;
   std::vector<DrawInfo> info_;
@@ -100,6 +100,9 @@ struct RenderOptions {
   // wall time. The image read back is the last frame's.
   int warmupFrames = 0;
   int timedFrames = 0;
+  // Shared with the other renders of a batch: pipelines, textures and the target (render_cache.h).
+  // The image is the same with or without it.
+  RenderCache* cache = nullptr;
 };
 
 struct RenderResult {

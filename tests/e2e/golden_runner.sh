@@ -70,6 +70,40 @@ wrinkle golden coarse.json --bless > out.txt 2>&1; rc=$?
 check "a bless beyond the bound is refused" 1 $rc
 grep -q "refused: .* beyond normal-map's bound" out.txt && [ ! -e coarse.png ] || { echo "FAIL refusal: $(cat out.txt); $(ls)"; failures=$((failures + 1)); }
 
+# Reuse across cases: comparing 6 cases of 2 variants (normal-map, flat), 2 normal maps (the
+# sphere's, twice, and the torus's) and 2 sizes creates 2 pipelines, 2 textures and 2 targets; the
+# images are the same bit for bit with --no-reuse and as single `wrinkle render` runs.
+mkdir -p reuse noreuse
+rcase() {  # NAME RENDER-JSON
+  printf '{"name": "%s", "render": %s, "golden": "%s.png"}' "$1" "$2" "$1"
+}
+{
+  echo '{"cases": ['
+  rcase s-nm '{"shape": "sphere", "method": "normal-map", "frequency": 3, "size": "32x32"}'; echo ','
+  rcase t-nm '{"shape": "torus", "method": "normal-map", "frequency": 3, "size": "32x32"}'; echo ','
+  rcase s-flat '{"shape": "sphere", "method": "flat", "size": "32x32"}'; echo ','
+  rcase p-flat '{"shape": "plane", "method": "flat", "size": "32x32"}'; echo ','
+  rcase s-nm-lit '{"shape": "sphere", "method": "normal-map", "frequency": 3, "size": "32x32", "light-dir": [1, 0, 1]}'; echo ','
+  rcase s-flat-48 '{"shape": "sphere", "method": "flat", "size": "48x48"}'
+  echo ']}'
+} > reuse/m.json
+cp reuse/m.json noreuse/m.json
+wrinkle golden reuse/m.json --bless --validation > out.txt 2>&1; rc=$?
+check "bless with reuse" 0 $rc
+wrinkle golden reuse/m.json --validation > out.txt 2>&1; rc=$?
+check "the blessed cases pass" 0 $rc
+grep -q "golden: 6 cases, 6 renders: created 2 pipelines, 2 textures, 2 targets; reused 4, 1, 4" out.txt ||
+  { echo "FAIL reuse counts: $(cat out.txt)"; failures=$((failures + 1)); }
+wrinkle golden noreuse/m.json --bless --no-reuse --validation > out.txt 2>&1; rc=$?
+check "bless with --no-reuse" 0 $rc
+! grep -q "created" out.txt || { echo "FAIL --no-reuse reports reuse: $(cat out.txt)"; failures=$((failures + 1)); }
+for n in s-nm t-nm s-flat p-flat s-nm-lit s-flat-48; do
+  cmp -s reuse/$n.png noreuse/$n.png || { echo "FAIL $n.png differs with --no-reuse"; failures=$((failures + 1)); }
+done
+wrinkle render --shape sphere --method normal-map --frequency 3 --size 32x32 --light-dir 1,0,1 --quiet --out single.png
+cmp -s single.png reuse/s-nm-lit.png && echo "ok   reused and --no-reuse renders equal each other and wrinkle render" ||
+  { echo "FAIL s-nm-lit.png differs from wrinkle render's"; failures=$((failures + 1)); }
+
 # Bad manifests: exit 2, one error line naming the case and the key, nothing rendered.
 bad() {
   local what=$1 json=$2 expect=$3

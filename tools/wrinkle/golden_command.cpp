@@ -36,6 +36,7 @@ struct GoldenArgs {
   std::string shard;
   bool bless = false;
   bool quiet = false;
+  bool noReuse = false;
   SceneOptionValues device;  // --device and --validation only
 };
 
@@ -140,12 +141,16 @@ class GoldenRun {
   }
 
   bool blessRefused() const { return blessRefused_; }
+  const RenderCacheStats& reuse() const { return cache_.stats(); }
 
  private:
+  // Every case's pipelines, textures and target from one cache (unless --no-reuse).
   Result<RenderResult> render(const SceneOptions& o, bool aov) {
     auto scene = buildScene(o);
     if (!scene) return scene.error();
-    return renderOffscreen(ctx_, compiler_, *scene, {.width = o.width, .height = o.height, .normalAov = aov});
+    return renderOffscreen(ctx_, compiler_, *scene,
+                           {.width = o.width, .height = o.height, .normalAov = aov,
+                            .cache = a_.noReuse ? nullptr : &cache_});
   }
 
   Status check(const PreparedCase& p, CaseResult& r) {
@@ -253,6 +258,7 @@ class GoldenRun {
   const GoldenArgs& a_;
   Context& ctx_;
   ShaderCompiler& compiler_;
+  RenderCache cache_;
   bool blessRefused_ = false;
 };
 
@@ -382,6 +388,12 @@ int runGolden(const GoldenArgs& a) {
     if (Status s = writeAtomic(a.junit, junitXml(results, manifest->path)); !s) return fail(s.error().message, kExitFailure);
   std::printf("golden: %zu passed, %d failed%s\n", results.size() - std::size_t(failed), failed,
               a.bless ? " (bless)" : "");
+  if (!a.noReuse && !a.quiet) {
+    const RenderCacheStats& r = run.reuse();
+    std::printf("golden: %zu cases, %d renders: created %d pipelines, %d textures, %d targets; reused %d, %d, %d\n",
+                results.size(), r.targetsCreated + r.targetsReused, r.pipelinesCreated, r.texturesCreated,
+                r.targetsCreated, r.pipelinesReused, r.texturesReused, r.targetsReused);
+  }
   if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
     return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   if (run.blessRefused()) return kExitFailure;
@@ -406,6 +418,8 @@ Command addGoldenCommand(CLI::App& app) {
   cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
   cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing");
   cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
+  cmd->add_flag("--no-reuse", a->noReuse,
+                "Create every case's pipelines, textures and target anew (the images are the same; for checking that)");
   addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions);
   return {cmd, [a] { return runGolden(*a); }};
 }

@@ -1,0 +1,83 @@
+#include "render/render_cache.h"
+
+#include <cstring>
+
+namespace wrinkle {
+namespace {
+
+// A 64-bit hash of the bytes, eight at a time (a multiply-xorshift mix): only to find candidates;
+// a match is confirmed by comparing the bytes.
+std::uint64_t hashBytes(const std::byte* data, std::size_t size, std::uint64_t h) {
+  constexpr std::uint64_t k = 0x9e3779b97f4a7c15ull;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, data + i, 8);
+    h = (h ^ w) * k;
+    h ^= h >> 29;
+  }
+  for (; i < size; ++i) h = (h ^ std::uint64_t(data[i])) * k;
+  return h ^ (h >> 32);
+}
+
+bool samePixels(const ImageData& a, const ImageData& b) {
+  return a.width == b.width && a.height == b.height && a.channels == b.channels && a.type == b.type &&
+         a.pixels.size() == b.pixels.size() && std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size()) == 0;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const CachedPipeline>> RenderCache::pipeline(
+    const std::string& key, const std::function<Result<CachedPipeline>()>& make) {
+  if (auto it = pipelines_.find(key); it != pipelines_.end()) {
+    ++stats_.pipelinesReused;
+    return it->second;
+  }
+  auto made = make();
+  if (!made) return made.error();
+  ++stats_.pipelinesCreated;
+  auto entry = std::make_shared<const CachedPipeline>(std::move(*made));
+  pipelines_.emplace(key, entry);
+  return entry;
+}
+
+Result<std::shared_ptr<const Texture>> RenderCache::texture(const std::shared_ptr<const ImageData>& source,
+                                                            const std::string& recipe,
+                                                            const std::function<Result<Texture>()>& make) {
+  const std::string header = recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) +
+                             "x" + std::to_string(source->channels) + "/" + std::to_string(int(source->type));
+  std::uint64_t h = hashBytes(reinterpret_cast<const std::byte*>(header.data()), header.size(), 0);
+  h = hashBytes(source->pixels.data(), source->pixels.size(), h);
+  for (auto [it, end] = textures_.equal_range(h); it != end; ++it)
+    if (it->second.recipe == recipe && samePixels(*it->second.source, *source)) {
+      ++stats_.texturesReused;
+      return it->second.texture;
+    }
+  auto made = make();
+  if (!made) return made.error();
+  ++stats_.texturesCreated;
+  auto texture = std::make_shared<const Texture>(std::move(*made));
+  pending_.push_back(textures_.emplace(h, TextureEntry{source, recipe, texture}));
+  return texture;
+}
+
+void RenderCache::commitPending() { pending_.clear(); }
+
+void RenderCache::discardPending() {
+  for (auto it : pending_) textures_.erase(it);
+  pending_.clear();
+}
+
+std::shared_ptr<OffscreenTarget> RenderCache::target(const Context& ctx, const OffscreenDesc& desc) {
+  const std::string key = std::to_string(desc.width) + "x" + std::to_string(desc.height) + (desc.normalAov ? "+aov" : "");
+  if (auto it = targets_.find(key); it != targets_.end()) {
+    ++stats_.targetsReused;
+    return it->second;
+  }
+  ++stats_.targetsCreated;
+  auto target = std::make_shared<OffscreenTarget>(ctx, desc);
+  targets_.emplace(key, target);
+  return target;
+}
+
+}  // namespace wrinkle
