@@ -211,4 +211,21 @@ ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFo
   return image;
 }
 
+ImageData heightGradientImage(const ImageData& heights, bool wrapU, bool wrapV) {
+  const int w = heights.width, h = heights.height;
+  ImageData out = ImageData::make(w, h, 4, PixelType::F32);
+  const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
+  float* o = out.data<float>();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x, o += 4) {
+      const int xl = neighbour(x - 1, w, wrapU), xr = neighbour(x + 1, w, wrapU);
+      const int yu = neighbour(y - 1, h, wrapV), yd = neighbour(y + 1, h, wrapV);
+      o[0] = 0.5f * (heights.at(xr, y, 0) - heights.at(xl, y, 0));
+      o[1] = 0.5f * (heights.at(x, yd, 0) - heights.at(x, yu, 0));
+      o[2] = heights.at(x, y, 0);
+      o[3] = 1.0f;
+    }
+  return out;
+}
+
 }  // namespace wrinkle

@@ -70,6 +70,14 @@ NormalField sampleNormals(const HeightDesc& desc, int width, int height, float u
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
                         NormalMapFormat format);
 
+/// blinn-height's central differences on the texel grid, done once: an RGBA32F image of
+/// ((t[x+1] - t[x-1]) / 2, (t[y+1] - t[y-1]) / 2, t, 1) per texel of a one-channel height map t
+/// (row y, column x; neighbours wrap where `wrapU` / `wrapV`, else clamp to the edge). Sampled
+/// bilinearly it gives exactly the 4-tap central difference of the bilinear height with a step
+/// of one texel (the difference of two lerps one texel apart is the lerp of the differences), in
+/// one tap: the shader's default blinn-height path (shaders/include/bump_height.glsl).
+ImageData heightGradientImage(const ImageData& heights, bool wrapU, bool wrapV);
+
 /// A normal map where every texel holds the same encoded rgb (for tests and the flat control).
 ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format);
 

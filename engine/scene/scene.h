@@ -120,6 +120,9 @@ struct Material {
   // Test switch: the wrong sign for Vulkan's screen-space Y in the derivative-based methods (a
   // test shows it fails).
   bool debugFlipScreenY = false;
+  // Test switch: blinn-height's central differences as four taps of the height texture in the
+  // shader, as before they were taken at upload (a test compares the two).
+  bool debugHeightTaps = false;
 };
 
 struct Light {

@@ -10,6 +10,7 @@
 #ifndef WRINKLE_HEIGHT_FUNCTION
 float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleBump(heightMap, uv).r; }
 #define WRINKLE_HEIGHT_FUNCTION heightAt
+#define WRINKLE_HEIGHT_TEXTURE
 #endif
 
 #ifdef WRINKLE_METHOD_BLINN_HEIGHT
@@ -18,17 +19,16 @@ float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleB
 // and the compiler drops), Sobel (8 taps, smoothed across the difference direction), or gather (one
 // textureGather: the exact derivative of the bilinear interpolant of the 2x2 texels around uv; the
 // texture only). The chain rule through the uv scale is the division by the step.
+// Central differences of the height texture are one tap: the engine uploads them, taken once on
+// the texel grid, in place of the heights (heightGradientImage(), scene/height.h: rgb = half the
+// differences along x and y, and the height), and the bilinear sample of those is the 4-tap
+// central difference of the bilinear height. WRINKLE_DEBUG_HEIGHT_TAPS (a test's) keeps the four taps.
 vec3 heightWithGradient(vec2 uv, vec2 t) {
-#if WRINKLE_METHOD_BLINN_HEIGHT != WRINKLE_HEIGHT_FILTER_GATHER
-  float h = WRINKLE_HEIGHT_FUNCTION(uv);
-#endif
-#if WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_FORWARD
-  return vec3(h, (WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - h) / t.x,
-              (WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - h) / t.y);
-#elif WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_CENTRAL
-  float du = WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(t.x, 0.0));
-  float dv = WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(0.0, t.y));
-  return vec3(h, du / (2.0 * t.x), dv / (2.0 * t.y));
+#if WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_CENTRAL && defined(WRINKLE_HEIGHT_TEXTURE) && \
+    !defined(WRINKLE_DEBUG_HEIGHT_TAPS)
+  vec3 g = sampleBump(heightMap, uv).rgb;
+  return vec3(frame.heightMap.y + frame.heightMap.x * g.b, frame.heightMap.x * g.r / t.x,
+              frame.heightMap.x * g.g / t.y);
 #elif WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_GATHER
   // Texels (i0, j0) .. (i1, j1) around uv, with (a, b) the bilinear weights; the gather's order is
   // x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0) (Vulkan, "Texel Gathering").
@@ -44,6 +44,15 @@ vec3 heightWithGradient(vec2 uv, vec2 t) {
   float hb = frame.heightMap.y + mix(mix(g.w, g.z, ab.x), mix(g.x, g.y, ab.x), ab.y);
   return vec3(hb, dha * size.x, dhb * size.y);
 #else
+  float h = WRINKLE_HEIGHT_FUNCTION(uv);
+#if WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_FORWARD
+  return vec3(h, (WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - h) / t.x,
+              (WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - h) / t.y);
+#elif WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_CENTRAL
+  float du = WRINKLE_HEIGHT_FUNCTION(uv + vec2(t.x, 0.0)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(t.x, 0.0));
+  float dv = WRINKLE_HEIGHT_FUNCTION(uv + vec2(0.0, t.y)) - WRINKLE_HEIGHT_FUNCTION(uv - vec2(0.0, t.y));
+  return vec3(h, du / (2.0 * t.x), dv / (2.0 * t.y));
+#else
   float s[9];
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i)
@@ -52,6 +61,7 @@ vec3 heightWithGradient(vec2 uv, vec2 t) {
   float du = (s[2] + 2.0 * s[5] + s[8]) - (s[0] + 2.0 * s[3] + s[6]);
   float dv = (s[6] + 2.0 * s[7] + s[8]) - (s[0] + 2.0 * s[1] + s[2]);
   return vec3(h, du / (8.0 * t.x), dv / (8.0 * t.y));
+#endif
 #endif
 }
 #endif

@@ -238,7 +238,46 @@ TEST_F(BumpMethods, BlinnHeightWithCentralDifferencesIsCloseToBlinnAnalytic) {
     if (f == HeightFilter::Central || f == HeightFilter::Gather) {
       EXPECT_LE(s.mean, 0.5) << heightFilterName(f);
     }
+    // The default's differences are taken at upload and their mips filtered (the four taps of the
+    // height's mips, before, measured 0.081 deg mean here; one tap of the differences 0.028).
+    if (f == HeightFilter::Central) EXPECT_LE(s.mean, 0.05);
   }
+}
+
+// blinn-height's default path, central differences as one tap of the differences taken at upload,
+// against the four taps of the height texture it replaces (Material::debugHeightTaps): where the
+// texture is magnified the two are the same function (the lerp of the differences is the
+// difference of the lerps: equal but for the RGBA16F rounding of the differences); minified (the
+// bench's sphere with bumps, its 512^2 map about 2x minified at 192^2), the mips of the
+// differences must be at least as close to the exact normal as four taps of the height's mips.
+TEST_F(BumpMethods, BlinnHeightOneTapIsTheFourTapsWithNoLossAgainstExact) {
+  const auto renderWith = [](ProceduralSceneDesc desc, bool taps, bool ortho, BumpMethod method) {
+    desc.method = method;
+    auto scene = makeProceduralScene(desc);
+    EXPECT_TRUE(scene);
+    scene->objects[0].material.debugHeightTaps = taps;
+    if (ortho) scene->camera = orthographicCamera({0, 0, 3}, {0, 0, 0}, 1.0f, 1.0f);
+    auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+    EXPECT_TRUE(r) << r.error().message;
+    return std::move(*r);
+  };
+  ProceduralSceneDesc magnified{.shape = ShapeKind::Plane};
+  magnified.height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 2.0f};
+  magnified.normalMapSize = 64;  // 3 pixels per texel
+  const AngleStats same = compare(renderWith(magnified, false, true, BumpMethod::BlinnHeight),
+                                  renderWith(magnified, true, true, BumpMethod::BlinnHeight));
+  ProceduralSceneDesc minified{.shape = ShapeKind::Sphere};  // bumps, amplitude 0.02, frequency 12
+  const RenderResult exact = renderWith(minified, false, false, BumpMethod::Exact);
+  const AngleStats oneTap = compare(renderWith(minified, false, false, BumpMethod::BlinnHeight), exact);
+  const AngleStats fourTaps = compare(renderWith(minified, true, false, BumpMethod::BlinnHeight), exact);
+  std::printf("blinn-height central, magnified: one tap vs four taps max %.5f deg; minified vs exact: "
+              "one tap mean %.3f p95 %.3f max %.3f, four taps mean %.3f p95 %.3f max %.3f deg\n",
+              same.max, oneTap.mean, oneTap.p95, oneTap.max, fourTaps.mean, fourTaps.p95, fourTaps.max);
+  EXPECT_GT(same.pixels, kSize * kSize * 9 / 10);
+  EXPECT_LE(same.max, 0.01);
+  EXPECT_GT(oneTap.pixels, kSize * kSize / 4);
+  EXPECT_LE(oneTap.mean, fourTaps.mean);
+  EXPECT_LE(oneTap.p95, fourTaps.p95);
 }
 
 // Minified, the mips decide: RG8's levels must average the full vectors (z rebuilt per texel) and

@@ -143,6 +143,31 @@ TEST(HeightFunctionTest, BumpsVanishAtCellBorders) {
   }
 }
 
+// blinn-height's central differences, taken once: half the neighbours' difference along x (columns)
+// and y (rows), the height itself, 1; wrapping or clamping at the borders as the sampler does.
+TEST(HeightGradientImageTest, HalfTheNeighboursDifferenceWrappedOrClamped) {
+  ImageData h = ImageData::make(4, 3, 1, PixelType::U16);
+  auto set = [&](int x, int y, double v) { h.data<std::uint16_t>()[y * 4 + x] = std::uint16_t(std::lround(v * 65535)); };
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) set(x, y, 0.1 * x + 0.01 * y * y);
+  const ImageData wrapped = heightGradientImage(h, true, true);
+  const ImageData clamped = heightGradientImage(h, false, false);
+  ASSERT_EQ(wrapped.channels, 4);
+  ASSERT_EQ(wrapped.type, PixelType::F32);
+  auto at = [](const ImageData& img, int x, int y, int c) { return img.data<float>()[(y * 4 + x) * 4 + c]; };
+  const float code = 1.0f / 65535;  // the stored heights' rounding
+  EXPECT_NEAR(at(wrapped, 1, 1, 0), 0.5f * (0.2f - 0.0f), code);
+  EXPECT_NEAR(at(wrapped, 1, 1, 1), 0.5f * (0.04f - 0.0f), code);
+  EXPECT_NEAR(at(wrapped, 2, 1, 2), 0.2f + 0.01f, code);
+  EXPECT_EQ(at(wrapped, 2, 1, 3), 1.0f);
+  // Column 0: wrapped, its left neighbour is column 3; clamped, column 0 itself.
+  EXPECT_NEAR(at(wrapped, 0, 0, 0), 0.5f * (0.1f - 0.3f), code);
+  EXPECT_NEAR(at(clamped, 0, 0, 0), 0.5f * (0.1f - 0.0f), code);
+  // Row 2 (the last): wrapped, its lower neighbour is row 0; clamped, row 2 itself.
+  EXPECT_NEAR(at(wrapped, 0, 2, 1), 0.5f * (0.0f - 0.01f), code);
+  EXPECT_NEAR(at(clamped, 0, 2, 1), 0.5f * (0.04f - 0.01f), code);
+}
+
 TEST(TangentSpaceNormalTest, ZeroSlopeIsUp) {
   EXPECT_EQ(tangentSpaceNormal({.h = 0.7f}, 1.0f, 1.0f), glm::vec3(0, 0, 1));
   EXPECT_EQ(tangentSpaceNormal({.h = -2.0f}, 3.0f, 0.5f), glm::vec3(0, 0, 1));
