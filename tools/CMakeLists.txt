@@ -1,5 +1,5 @@
 add_executable(wrinkle wrinkle/main.cpp wrinkle/render_command.cpp wrinkle/tangents_command.cpp
-               wrinkle/bake_command.cpp wrinkle/bench_command.cpp wrinkle/bench_report.cpp
+               wrinkle/bake_command.cpp wrinkle/bench_command.cpp wrinkle/bench_report.cpp wrinkle/bench_shard.cpp
                wrinkle/info_command.cpp wrinkle/golden_command.cpp wrinkle/golden_manifest.cpp)
 target_link_libraries(wrinkle PRIVATE wrinkle::cli)
 # Installed to <prefix>/bin, it finds the shaders in <prefix>/share/wrinkle and the image module in

@@ -7,6 +7,8 @@ add_test(NAME e2e.cli_runs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_runs.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.sh $<TARGET_FILE:wrinkle>)
+add_test(NAME e2e.bench_shard
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_shard.sh $<TARGET_FILE:wrinkle>)
 add_test(NAME e2e.render_embedded_glb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_embedded_glb.sh $<TARGET_FILE:wrinkle>
                  ${WRINKLE_ASSETS_DIR})
@@ -20,6 +22,7 @@ add_test(NAME golden.suite
          COMMAND $<TARGET_FILE:wrinkle> golden ${PROJECT_SOURCE_DIR}/tests/golden/manifest.json --validation
                  --quiet --out-dir ${PROJECT_BINARY_DIR}/tests/golden-out
                  --junit ${PROJECT_BINARY_DIR}/tests/golden-junit.xml)
-set_tests_properties(e2e.cli_bad_input e2e.cli_runs e2e.render_default e2e.bench_quick e2e.render_embedded_glb
+set_tests_properties(e2e.cli_bad_input e2e.cli_runs e2e.render_default e2e.bench_quick e2e.bench_shard
+                     e2e.render_embedded_glb
                      e2e.info_gltf e2e.golden_runner golden.suite PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")

@@ -19,6 +19,7 @@
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
+#include "golden_manifest.h"
 #include "gpu/context.h"
 #include "scene/procedural_scene.h"
 #include "render/renderer.h"
@@ -39,6 +40,8 @@ struct BenchArgs {
   int rounds = 1;
   bool quick = false;
   std::string outDir = "bench-out";
+  std::string shard;               // K/N: only the K-th of N disjoint slices of the rows
+  std::vector<std::string> merge;  // shard folders to merge into --out-dir instead of measuring
   SceneOptionValues scene;  // only --device: a sweep names its scenes with the list options
   bool framesGiven = false, warmupGiven = false;
 };
@@ -252,7 +255,8 @@ struct Renderer {
   }
 };
 
-std::string commandLine(const BenchArgs& a, const Sweep& s) {
+// The sweep as a command line, without --shard and --out-dir: what shards of one sweep share.
+std::string sweepLine(const BenchArgs& a, const Sweep& s) {
   auto join = [](const auto& v, auto name) {
     std::string out;
     for (const auto& x : v) out += (out.empty() ? "" : ",") + std::string(name(x));
@@ -266,7 +270,7 @@ std::string commandLine(const BenchArgs& a, const Sweep& s) {
          join(s.segments, [](int n) { return std::to_string(n); }) + " --displacements " +
          join(s.displacements, displacementName) + " --precisions " +
          join(s.precisions, shadingPrecisionName) + " --warmup " + std::to_string(a.warmup) + " --frames " +
-         std::to_string(a.frames) + " --rounds " + std::to_string(a.rounds) + " --out-dir " + a.outDir;
+         std::to_string(a.frames) + " --rounds " + std::to_string(a.rounds);
 }
 
 // The device, with the axes it cannot run dropped before anything is measured (a warning each);
@@ -301,17 +305,30 @@ struct SceneReferences {
   RenderResult displaced;
 };
 
-// One sweep in progress: what every scene of it shares.
+// One sweep in progress: what every scene of it shares. Its rows are numbered across the whole
+// sweep (scene by scene, case by case); a shard measures those whose number falls in its slice.
 struct BenchRun {
   const BenchArgs& a;
   const Sweep& s;
   Renderer render;
   std::vector<Case> cases;
   ShapeKind repShape;
+  Shard shard;
   Clock::time_point start = Clock::now();
   int done = 0, total = 0;
+  std::size_t scenes = 0;  // scenes gone through, measured or not
   std::vector<BenchRow> rows;
+  std::vector<std::size_t> rowNumbers;  // per row: its number in the whole sweep
   std::vector<BenchImage> images;
+  std::vector<std::size_t> imageRows;  // per image: the index into rows of its case
+
+  // The cases of the next scene in this shard.
+  std::vector<std::size_t> selected() const {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (inShard(scenes * cases.size() + i, shard)) out.push_back(i);
+    return out;
+  }
 
   Result<SceneReferences> references(const ProceduralSceneDesc& base, Size size) {
     SceneReferences refs;
@@ -348,6 +365,9 @@ struct BenchRun {
   // of the machine spreads over all cases instead of landing on one; each time is the median of
   // the rounds' medians. The first round also measures the errors.
   Status measureScene(ShapeKind shape, HeightFunction height, Size size) {
+    const std::vector<std::size_t> mine = selected();
+    const std::size_t sceneNumber = scenes++;
+    if (mine.empty()) return {};
     ProceduralSceneDesc base;
     base.shape = shape;
     base.height.function = height;
@@ -359,15 +379,18 @@ struct BenchRun {
     if (!refs) return refs.error();
 
     const std::size_t groupStart = rows.size();
-    for (const Case& c : cases) rows.push_back(rowOf(c, shape, height, size));
+    for (std::size_t i : mine) {
+      rows.push_back(rowOf(cases[i], shape, height, size));
+      rowNumbers.push_back(sceneNumber * cases.size() + i);
+    }
     struct Times {
       std::vector<double> gpu, wall, cpu, gpuAov;
     };
-    std::vector<Times> times(cases.size());
+    std::vector<Times> times(mine.size());
     for (int round = 0; round < a.rounds; ++round)
-      for (std::size_t i = 0; i < cases.size(); ++i) {
-        const Case& c = cases[i];
-        BenchRow& r = rows[groupStart + i];
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        const Case& c = cases[mine[k]];
+        BenchRow& r = rows[groupStart + k];
         progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
                  secondsSince(start));
         const ProceduralSceneDesc d = sceneOf(base, c);
@@ -375,10 +398,10 @@ struct BenchRun {
         if (!timed) return Error{benchLabel(r) + ": " + timed.error().message};
         auto withAov = render(d, size, true, a.warmup, a.frames);
         if (!withAov) return Error{benchLabel(r) + ": " + withAov.error().message};
-        times[i].gpu.push_back(median(timed->gpuMs));
-        times[i].wall.push_back(median(timed->wallMs));
-        times[i].cpu.push_back(median(timed->cpuMs));
-        times[i].gpuAov.push_back(median(withAov->gpuMs));
+        times[k].gpu.push_back(median(timed->gpuMs));
+        times[k].wall.push_back(median(timed->wallMs));
+        times[k].cpu.push_back(median(timed->cpuMs));
+        times[k].gpuAov.push_back(median(withAov->gpuMs));
         ++done;
         if (round > 0) continue;
         const RenderResult& truth =
@@ -386,36 +409,26 @@ struct BenchRun {
         r.normalError = normalAngleError(withAov->normals, truth.normals);
         r.psnr = psnrRgb8(timed->color, refs->displaced.color);
         r.ssim = ssimLuma8(timed->color, refs->displaced.color);
-        if (pictured(c, shape, height, size))
+        if (pictured(c, shape, height, size)) {
           images.push_back({benchLabel(r) + ": " + where, timed->color, errorHeatMap(timed->color, refs->displaced.color)});
+          imageRows.push_back(groupStart + k);
+        }
       }
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      BenchRow& r = rows[groupStart + i];
-      r.gpuMs = median(times[i].gpu);
-      r.wallMs = median(times[i].wall);
-      r.cpuMs = median(times[i].cpu);
-      r.gpuMsAov = median(times[i].gpuAov);
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      BenchRow& r = rows[groupStart + k];
+      r.gpuMs = median(times[k].gpu);
+      r.wallMs = median(times[k].wall);
+      r.cpuMs = median(times[k].cpu);
+      r.gpuMsAov = median(times[k].gpuAov);
     }
-    setFlatRatios(groupStart);
+    setFlatRatios(rows, groupStart, rows.size());
     return {};
-  }
-
-  // x flat: each time over flat's in the same scene at the same size and precision.
-  void setFlatRatios(std::size_t groupStart) {
-    std::map<std::string, const BenchRow*> flat;
-    for (std::size_t i = groupStart; i < rows.size(); ++i)
-      if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
-    for (std::size_t i = groupStart; i < rows.size(); ++i) {
-      const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
-      rows[i].xFlat = f ? benchTime(rows[i]) / benchTime(*f) : NAN;
-      rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
-    }
   }
 };
 
-void printRows(const BenchMeta& meta, const BenchArgs& a, const std::vector<BenchRow>& rows) {
+void printRows(const BenchMeta& meta, const std::vector<BenchRow>& rows) {
   std::printf("wrinkle bench on %s (LP_NUM_THREADS %s), %d+%d frames\n", meta.device.c_str(), meta.lpThreads.c_str(),
-              a.warmup, a.frames);
+              meta.warmupFrames, meta.timedFrames);
   std::printf("%-41s %-6s %-7s %-9s %8s %8s %8s %8s %6s %6s %8s %8s %8s %7s %6s\n", "case", "shape", "height",
               "size", "gpu_ms", "wall_ms", "aov_ms", "cpu_ms", "xflat", "xfcpu", "err_mean", "err_p95", "err_max",
               "psnr", "ssim");
@@ -433,10 +446,51 @@ void printRows(const BenchMeta& meta, const BenchArgs& a, const std::vector<Benc
                 r.normalError.p95, r.normalError.max, r.psnr, r.ssim);
 }
 
+// The output folder, created when it is not there; `made` says whether it was.
+Status makeOutputFolder(const fs::path& dir, bool& made) {
+  made = !fs::exists(dir);
+  std::error_code ec;
+  if (made && !fs::create_directory(dir, ec)) return Error{"--out-dir '" + dir.string() + "': " + ec.message()};
+  return {};
+}
+
+// --merge DIR...: the shards' rows as one report, in --out-dir.
+int runMerge(const BenchArgs& a) {
+  if (!a.shard.empty() || a.quick || a.framesGiven || a.warmupGiven || a.rounds != 1 ||
+      !(a.methods + a.shapes + a.heights + a.sizes + a.formats + a.samplings + a.filters + a.segments +
+        a.displacements + a.precisions)
+           .empty())
+    return fail("--merge takes the shards' folders and --out-dir only: the sweep is the shards'");
+  if (Status st = checkOutputFolder("--out-dir", a.outDir); !st) return fail(st.error().message);
+  std::vector<fs::path> dirs(a.merge.begin(), a.merge.end());
+  auto merged = mergeBenchShards(dirs);
+  if (!merged) return fail(merged.error().message);
+  const fs::path dir = fs::path(a.outDir).lexically_normal();
+  bool made = false;
+  if (Status st = makeOutputFolder(dir, made); !st) return fail(st.error().message, kExitFailure);
+  merged->meta.command += " --out-dir " + a.outDir;
+  if (Status st = writeBenchOutputs(dir, merged->meta, merged->rows, merged->images); !st) {
+    std::error_code ec;
+    if (made) fs::remove_all(dir, ec);
+    return fail(st.error().message, kExitFailure);
+  }
+  printRows(merged->meta, merged->rows);
+  std::printf("merged %zu shards into %s (results.csv, results.json, report.html)\n", dirs.size(),
+              fs::absolute(dir).c_str());
+  return kExitOk;
+}
+
 int runBench(BenchArgs a) {
+  if (!a.merge.empty()) return runMerge(a);
   auto sweep = parseSweep(a);
   if (!sweep) return fail(sweep.error().message);
   Sweep& s = *sweep;
+  Shard shard;
+  if (!a.shard.empty()) {
+    auto parsed = parseShard(a.shard);
+    if (!parsed) return fail(parsed.error().message);
+    shard = *parsed;
+  }
   // The output folder before any work: a sweep takes minutes.
   if (Status st = checkOutputFolder("--out-dir", a.outDir); !st) return fail(st.error().message);
   int failCode = kExitFailure;
@@ -446,18 +500,21 @@ int runBench(BenchArgs a) {
   ShaderCompiler compiler({});
 
   const fs::path dir = fs::path(a.outDir).lexically_normal();
-  const bool madeDir = !fs::exists(dir);
-  std::error_code ec;
-  if (madeDir && !fs::create_directory(dir, ec)) return fail("--out-dir '" + a.outDir + "': " + ec.message(), kExitFailure);
+  bool madeDir = false;
+  if (Status st = makeOutputFolder(dir, madeDir); !st) return fail(st.error().message, kExitFailure);
   auto failRun = [&](const std::string& message) {
     std::fprintf(stderr, "\n");
+    std::error_code ec;
     if (madeDir) fs::remove_all(dir, ec);
     return fail(message, kExitFailure);
   };
 
-  BenchRun run{.a = a, .s = s, .render = {**ctx, compiler}, .cases = casesOf(s), .repShape = s.shapes[0]};
+  BenchRun run{.a = a, .s = s, .render = {**ctx, compiler}, .cases = casesOf(s), .repShape = s.shapes[0], .shard = shard};
   if (std::find(s.shapes.begin(), s.shapes.end(), ShapeKind::Sphere) != s.shapes.end()) run.repShape = ShapeKind::Sphere;
-  run.total = int(run.cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size()) * a.rounds;
+  const std::size_t rowsTotal = run.cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size();
+  std::size_t rowsMine = 0;
+  for (std::size_t n = 0; n < rowsTotal; ++n) rowsMine += inShard(n, shard) ? 1 : 0;
+  run.total = int(rowsMine) * a.rounds;
   for (ShapeKind shape : s.shapes)
     for (HeightFunction height : s.heights)
       for (Size size : s.sizes)
@@ -466,15 +523,20 @@ int runBench(BenchArgs a) {
   std::fprintf(stderr, "\n");
 
   const char* lp = std::getenv("LP_NUM_THREADS");
+  const std::string sweepText = sweepLine(a, s);
   const BenchMeta meta{.device = (*ctx)->deviceSummary().name,
                        .lpThreads = lp && *lp ? lp : "default",
-                       .command = commandLine(a, s),
+                       .command = sweepText + (a.shard.empty() ? "" : " --shard " + a.shard) + " --out-dir " + a.outDir,
                        .warmupFrames = a.warmup,
                        .timedFrames = a.frames};
   if (Status st = writeBenchOutputs(dir, meta, run.rows, run.images); !st) return failRun(st.error().message);
-  printRows(meta, a, run.rows);
-  std::printf("wrote %s (results.csv, results.json, report.html) in %.1f s\n", fs::absolute(dir).c_str(),
-              secondsSince(run.start));
+  if (!a.shard.empty()) {
+    const BenchShard part{sweepText, shard.index, shard.count, rowsTotal, run.rowNumbers, run.imageRows};
+    if (Status st = writeBenchShard(dir, meta, part, run.rows, run.images); !st) return failRun(st.error().message);
+  }
+  printRows(meta, run.rows);
+  std::printf("wrote %s (results.csv, results.json, report.html%s) in %.1f s\n", fs::absolute(dir).c_str(),
+              a.shard.empty() ? "" : ", shard.json, images/", secondsSince(run.start));
   return kExitOk;
 }
 
@@ -491,7 +553,9 @@ Command addBenchCommand(CLI::App& app) {
       "                --height-filters central,gather --sizes 1920x1080\n"
       "Each method is crossed with the options it has: --formats for the normal-map methods, --samplings\n"
       "for those with a bump texture, --height-filters for blinn-height, --displaced-segments and\n"
-      "--displacements for displaced.");
+      "--displacements for displaced.\n"
+      "Across machines: wrinkle bench ... --shard 1/2 --out-dir a; ... --shard 2/2 --out-dir b;\n"
+      "  wrinkle bench --merge a b --out-dir merged");
   cmd->add_option("--methods", a->methods, "Comma-separated bump methods (default: all but exact)");
   cmd->add_option("--shapes", a->shapes, "Comma-separated surfaces: plane, sphere, torus (default: all)");
   cmd->add_option("--heights", a->heights, "Comma-separated height functions: bumps, sines, bricks (default: all)");
@@ -510,6 +574,13 @@ Command addBenchCommand(CLI::App& app) {
   CLI::Option* warmup = cmd->add_option("--warmup", a->warmup, "Warm-up frames per case")->capture_default_str();
   cmd->add_flag("--quick", a->quick, "Tiny sweep for CI: each method in fp32 and fp16, sphere, bumps, 256x256, 64 segments, 3+5 frames");
   cmd->add_option("--out-dir", a->outDir, "Output folder (created; its parent must exist)")->capture_default_str();
+  cmd->add_option("--shard", a->shard,
+                  "K/N: only the K-th of N disjoint slices of the cases (row n when n mod N = K-1); also writes "
+                  "shard.json and images/ for --merge");
+  cmd->add_option("--merge", a->merge,
+                  "Merge the --out-dir folders of the --shard runs of one sweep into --out-dir (the report one run "
+                  "gives, but for its times)")
+      ->expected(1, -1);
   addSceneOptions(*cmd, a->scene, kDeviceOptions);
   return {cmd, [a, frames, warmup] {
             a->framesGiven = frames->count() > 0;

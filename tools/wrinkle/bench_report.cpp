@@ -447,6 +447,17 @@ ImageData errorHeatMap(const ImageData& a, const ImageData& b) {
   return out;
 }
 
+void setFlatRatios(std::vector<BenchRow>& rows, std::size_t begin, std::size_t end) {
+  std::map<std::string, const BenchRow*> flat;
+  for (std::size_t i = begin; i < end; ++i)
+    if (rows[i].method == "flat") flat[rows[i].precision] = &rows[i];
+  for (std::size_t i = begin; i < end; ++i) {
+    const BenchRow* f = flat.count(rows[i].precision) ? flat[rows[i].precision] : nullptr;
+    rows[i].xFlat = f ? benchTime(rows[i]) / benchTime(*f) : NAN;
+    rows[i].xFlatCpu = f ? rows[i].cpuMs / f->cpuMs : NAN;
+  }
+}
+
 Status writeBenchOutputs(const fs::path& dir, const BenchMeta& meta, const std::vector<BenchRow>& rows,
                          const std::vector<BenchImage>& images) {
   auto page = htmlDoc(dir, meta, rows, images);

@@ -68,9 +68,39 @@ struct BenchImage {
   ImageData color, heat;
 };
 
+/// x flat for rows [begin, end), one scene: each time over flat's at the same precision (NaN where
+/// the scene has no flat row).
+void setFlatRatios(std::vector<BenchRow>& rows, std::size_t begin, std::size_t end);
+
 /// Writes results.csv, results.json and report.html into `dir` (each to a temporary name first,
 /// then renamed); the images go into the page as base64 PNG data URIs.
 Status writeBenchOutputs(const std::filesystem::path& dir, const BenchMeta& meta,
                          const std::vector<BenchRow>& rows, const std::vector<BenchImage>& images);
+
+/// A shard's part of a sweep (`wrinkle bench --shard K/N`): the rows it measured, numbered in the
+/// whole sweep's order, so that `wrinkle bench --merge` can put the shards together again.
+struct BenchShard {
+  std::string sweep;  // the sweep's command line without --shard and --out-dir
+  int index = 1, count = 1;
+  std::size_t totalRows = 0;              // rows of the whole sweep
+  std::vector<std::size_t> rowNumbers;    // per row
+  std::vector<std::size_t> imageRows;     // per image: the index of its row
+};
+
+/// Writes `dir`/shard.json (every row's values at full precision) and the images as
+/// `dir`/images/N.png and N-heat.png.
+Status writeBenchShard(const std::filesystem::path& dir, const BenchMeta& meta, const BenchShard& shard,
+                       const std::vector<BenchRow>& rows, const std::vector<BenchImage>& images);
+
+/// The merge of the shards in `dirs` (each the --out-dir of a --shard run): the sweep's rows and
+/// images in the order one unsharded run gives, with x flat taken again over the merged rows.
+/// Errors, each naming the folder: no shard.json, a file that does not parse, shards of
+/// different sweeps or counts, a shard given twice, a row missing.
+struct MergedBench {
+  BenchMeta meta;  // command: the sweep's, without --out-dir
+  std::vector<BenchRow> rows;
+  std::vector<BenchImage> images;
+};
+Result<MergedBench> mergeBenchShards(const std::vector<std::filesystem::path>& dirs);
 
 }  // namespace wrinkle::cli
