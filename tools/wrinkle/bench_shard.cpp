@@ -71,13 +71,14 @@ struct LoadedShard {
 
 Result<LoadedShard> readShard(const fs::path& dir) {
   const std::string where = "--merge '" + dir.string() + "'";
+  const std::string file = "--merge '" + (dir / "shard.json").string() + "'";
   if (!fs::is_directory(dir)) return Error{where + ": not a folder"};
   std::ifstream in(dir / "shard.json");
   if (!in) return Error{where + ": no shard.json (not the --out-dir of a `wrinkle bench --shard K/N` run)"};
   LoadedShard out{.dir = dir};
   try {
     const json j = json::parse(in);
-    if (j.at("format") != kShardFormat) return Error{where + "/shard.json: not a " + kShardFormat + " file"};
+    if (j.at("format") != kShardFormat) return Error{file + ": not a " + kShardFormat + " file"};
     out.meta = {j.at("device").get<std::string>(), j.at("lp_num_threads").get<std::string>(),
                 j.at("sweep").get<std::string>(), j.at("warmup_frames").get<int>(), j.at("timed_frames").get<int>()};
     out.shard = {j.at("sweep").get<std::string>(), j.at("index").get<int>(), j.at("count").get<int>(),
@@ -88,7 +89,7 @@ Result<LoadedShard> readShard(const fs::path& dir) {
     }
     for (const json& img : j.at("images")) {
       const auto row = img.at("row").get<std::size_t>();
-      if (row >= out.rows.size()) return Error{where + "/shard.json: an image of row " + std::to_string(row) + ", which it lacks"};
+      if (row >= out.rows.size()) return Error{file + ": an image of row " + std::to_string(row) + ", which it lacks"};
       auto color = readImage(dir / img.at("color").get<std::string>());
       if (!color) return Error{where + ": " + color.error().message};
       auto heat = readImage(dir / img.at("heat").get<std::string>());
@@ -96,7 +97,7 @@ Result<LoadedShard> readShard(const fs::path& dir) {
       out.images[row] = {img.at("label").get<std::string>(), std::move(*color), std::move(*heat)};
     }
   } catch (const json::exception& e) {
-    return Error{where + "/shard.json: " + e.what()};
+    return Error{file + ": " + e.what()};
   }
   return out;
 }
