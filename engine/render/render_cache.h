@@ -2,7 +2,9 @@
 // pipelines per variant, the textures per content and the offscreen targets per size. Give one to
 // renderOffscreen() (RenderOptions::cache) or GpuScene::create(); each scene then creates only
 // what no earlier scene of the batch has created. A scene built without one gets a cache of its
-// own, so equal textures of its objects are uploaded once.
+// own, so equal textures of its objects are uploaded once. Everything made stays until the cache
+// goes (with each texture's source pixels, kept for the comparison): one cache per batch, not per
+// process.
 #pragma once
 
 #include <cstdint>
