@@ -21,8 +21,9 @@ std::uint64_t hashBytes(const std::byte* data, std::size_t size, std::uint64_t h
 }
 
 bool samePixels(const ImageData& a, const ImageData& b) {
-  return a.width == b.width && a.height == b.height && a.channels == b.channels && a.type == b.type &&
-         a.pixels.size() == b.pixels.size() && std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size()) == 0;
+  return a.width == b.width && a.height == b.height && a.channels == b.channels &&
+         a.type == b.type && a.pixels.size() == b.pixels.size() &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size()) == 0;
 }
 
 }  // namespace
@@ -41,11 +42,12 @@ Result<std::shared_ptr<const CachedPipeline>> RenderCache::pipeline(
   return entry;
 }
 
-Result<std::shared_ptr<const Texture>> RenderCache::texture(const std::shared_ptr<const ImageData>& source,
-                                                            const std::string& recipe,
-                                                            const std::function<Result<Texture>()>& make) {
-  const std::string header = recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) +
-                             "x" + std::to_string(source->channels) + "/" + std::to_string(int(source->type));
+Result<std::shared_ptr<const Texture>> RenderCache::texture(
+    const std::shared_ptr<const ImageData>& source, const std::string& recipe,
+    const std::function<Result<Texture>()>& make) {
+  const std::string header =
+      recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) + "x" +
+      std::to_string(source->channels) + "/" + std::to_string(int(source->type));
   std::uint64_t h = hashBytes(reinterpret_cast<const std::byte*>(header.data()), header.size(), 0);
   h = hashBytes(source->pixels.data(), source->pixels.size(), h);
   for (auto [it, end] = textures_.equal_range(h); it != end; ++it)
@@ -68,8 +70,10 @@ void RenderCache::discardPending() {
   pending_.clear();
 }
 
-std::shared_ptr<OffscreenTarget> RenderCache::target(const Context& ctx, const OffscreenDesc& desc) {
-  const std::string key = std::to_string(desc.width) + "x" + std::to_string(desc.height) + (desc.normalAov ? "+aov" : "");
+std::shared_ptr<OffscreenTarget> RenderCache::target(const Context& ctx,
+                                                     const OffscreenDesc& desc) {
+  const std::string key = std::to_string(desc.width) + "x" + std::to_string(desc.height) +
+                          (desc.normalAov ? "+aov" : "");
   if (auto it = targets_.find(key); it != targets_.end()) {
     ++stats_.targetsReused;
     return it->second;

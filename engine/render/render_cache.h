@@ -47,8 +47,8 @@ class RenderCache {
   /// The pipeline made for `key`, which must name everything the pipeline depends on (the
   /// renderer's key: shader defines, stages, vertex streams, attachment formats, cull mode);
   /// `make` runs only when no pipeline has that key.
-  Result<std::shared_ptr<const CachedPipeline>> pipeline(const std::string& key,
-                                                        const std::function<Result<CachedPipeline>()>& make);
+  Result<std::shared_ptr<const CachedPipeline>> pipeline(
+      const std::string& key, const std::function<Result<CachedPipeline>()>& make);
 
   /// The texture made from `source` by `recipe` (everything but the pixels that decides the
   /// texture: format, mips, sampler, a derivation): the same pixels (compared byte for byte, not

@@ -61,8 +61,8 @@ std::vector<Case> series() {
 TEST_F(RenderCacheTest, ABatchDrawsTheSamePixelsAndCreatesEachThingOnce) {
   const std::vector<Case> cases = series();
   RenderCache cache;
-  std::set<std::string> variants;     // counted from the uncached renders' own report
-  std::set<std::string> textures;     // distinct (pixels, format, sampling) of the bump textures
+  std::set<std::string> variants;  // counted from the uncached renders' own report
+  std::set<std::string> textures;  // distinct (pixels, format, sampling) of the bump textures
   std::set<std::string> targets;
   int draws = 0, textureUses = 0;
   for (const Case& c : cases) {
@@ -74,20 +74,24 @@ TEST_F(RenderCacheTest, ABatchDrawsTheSamePixelsAndCreatesEachThingOnce) {
     targets.insert(std::to_string(c.size) + (c.aov ? "+aov" : ""));
     for (const SceneObject& obj : sceneOf(c).objects) {
       const Material& m = obj.material;
-      const ImageData* img = m.method == BumpMethod::NormalMap ? m.normalMap.get()
-                             : m.method == BumpMethod::BlinnHeight || m.method == BumpMethod::SurfaceGradient
-                                 ? m.heightMap.get()
-                                 : nullptr;
+      const ImageData* img =
+          m.method == BumpMethod::NormalMap ? m.normalMap.get()
+          : m.method == BumpMethod::BlinnHeight || m.method == BumpMethod::SurfaceGradient
+              ? m.heightMap.get()
+              : nullptr;
       if (!img) continue;
       ++textureUses;
-      textures.insert(std::string(bumpMethodName(m.method)) + std::to_string(img->width) +
-                      std::string(reinterpret_cast<const char*>(img->pixels.data()), img->pixels.size()));
+      textures.insert(
+          std::string(bumpMethodName(m.method)) + std::to_string(img->width) +
+          std::string(reinterpret_cast<const char*>(img->pixels.data()), img->pixels.size()));
     }
   }
   const RenderCacheStats& s = cache.stats();
-  std::printf("%zu renders, %d draws: %d pipelines (%zu variants), %d textures (%zu contents), %d targets\n",
-              cases.size(), draws, s.pipelinesCreated, variants.size(), s.texturesCreated, textures.size(),
-              s.targetsCreated);
+  std::printf(
+      "%zu renders, %d draws: %d pipelines (%zu variants), %d textures (%zu contents), %d "
+      "targets\n",
+      cases.size(), draws, s.pipelinesCreated, variants.size(), s.texturesCreated, textures.size(),
+      s.targetsCreated);
   ASSERT_LT(variants.size(), std::size_t(draws)) << "the series must repeat variants to show reuse";
   ASSERT_LT(textures.size(), std::size_t(textureUses));
   EXPECT_EQ(s.pipelinesCreated, int(variants.size()));
@@ -108,9 +112,11 @@ TEST_F(RenderCacheTest, AFailedSceneLeavesNoUnuploadedTexture) {
   broken.objects.push_back(broken.objects[0]);
   broken.objects[1].name = "no-map";
   broken.objects[1].material.normalMap.reset();
-  auto failed = renderOffscreen(gpu(), compiler(), broken, {.width = 32, .height = 32, .cache = &cache});
+  auto failed =
+      renderOffscreen(gpu(), compiler(), broken, {.width = 32, .height = 32, .cache = &cache});
   ASSERT_FALSE(failed);
-  EXPECT_NE(failed.error().message.find("has no normal map"), std::string::npos) << failed.error().message;
+  EXPECT_NE(failed.error().message.find("has no normal map"), std::string::npos)
+      << failed.error().message;
   EXPECT_EQ(cache.stats().texturesCreated, 1);
 
   const RenderResult batched = render(c, &cache);

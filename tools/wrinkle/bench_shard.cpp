@@ -1,4 +1,5 @@
-// wrinkle bench --shard K/N writes shard.json and its images; --merge reads them back (bench_report.h).
+// wrinkle bench --shard K/N writes shard.json and its images; --merge reads them back
+// (bench_report.h).
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -27,14 +28,28 @@ std::string exact(double v) {
 double number(const json& j) { return std::strtod(j.get<std::string>().c_str(), nullptr); }
 
 json rowJson(const BenchRow& r, std::size_t number) {
-  return {{"number", number},      {"method", r.method},       {"format", r.format},
-          {"sampling", r.sampling}, {"filter", r.filter},       {"segments", r.segments},
-          {"displacement", r.displacement}, {"precision", r.precision}, {"shape", r.shape},
-          {"height", r.height},     {"width", r.width},         {"height_px", r.height_px},
-          {"gpu_ms", exact(r.gpuMs)}, {"wall_ms", exact(r.wallMs)}, {"gpu_ms_with_aov", exact(r.gpuMsAov)},
-          {"cpu_ms", exact(r.cpuMs)}, {"err_pixels", r.normalError.pixels},
-          {"err_mean", exact(r.normalError.mean)}, {"err_p95", exact(r.normalError.p95)},
-          {"err_max", exact(r.normalError.max)}, {"psnr", exact(r.psnr)}, {"ssim", exact(r.ssim)}};
+  return {{"number", number},
+          {"method", r.method},
+          {"format", r.format},
+          {"sampling", r.sampling},
+          {"filter", r.filter},
+          {"segments", r.segments},
+          {"displacement", r.displacement},
+          {"precision", r.precision},
+          {"shape", r.shape},
+          {"height", r.height},
+          {"width", r.width},
+          {"height_px", r.height_px},
+          {"gpu_ms", exact(r.gpuMs)},
+          {"wall_ms", exact(r.wallMs)},
+          {"gpu_ms_with_aov", exact(r.gpuMsAov)},
+          {"cpu_ms", exact(r.cpuMs)},
+          {"err_pixels", r.normalError.pixels},
+          {"err_mean", exact(r.normalError.mean)},
+          {"err_p95", exact(r.normalError.p95)},
+          {"err_max", exact(r.normalError.max)},
+          {"psnr", exact(r.psnr)},
+          {"ssim", exact(r.ssim)}};
 }
 
 BenchRow rowFrom(const json& j) {
@@ -54,8 +69,8 @@ BenchRow rowFrom(const json& j) {
   r.wallMs = number(j.at("wall_ms"));
   r.gpuMsAov = number(j.at("gpu_ms_with_aov"));
   r.cpuMs = number(j.at("cpu_ms"));
-  r.normalError = {j.at("err_pixels").get<long>(), number(j.at("err_mean")), number(j.at("err_p95")),
-                   number(j.at("err_max"))};
+  r.normalError = {j.at("err_pixels").get<long>(), number(j.at("err_mean")),
+                   number(j.at("err_p95")), number(j.at("err_max"))};
   r.psnr = number(j.at("psnr"));
   r.ssim = number(j.at("ssim"));
   return r;
@@ -74,22 +89,30 @@ Result<LoadedShard> readShard(const fs::path& dir) {
   const std::string file = "--merge '" + (dir / "shard.json").string() + "'";
   if (!fs::is_directory(dir)) return Error{where + ": not a folder"};
   std::ifstream in(dir / "shard.json");
-  if (!in) return Error{where + ": no shard.json (not the --out-dir of a `wrinkle bench --shard K/N` run)"};
+  if (!in)
+    return Error{where +
+                 ": no shard.json (not the --out-dir of a `wrinkle bench --shard K/N` run)"};
   LoadedShard out{.dir = dir};
   try {
     const json j = json::parse(in);
     if (j.at("format") != kShardFormat) return Error{file + ": not a " + kShardFormat + " file"};
     out.meta = {j.at("device").get<std::string>(), j.at("lp_num_threads").get<std::string>(),
-                j.at("sweep").get<std::string>(), j.at("warmup_frames").get<int>(), j.at("timed_frames").get<int>()};
-    out.shard = {j.at("sweep").get<std::string>(), j.at("index").get<int>(), j.at("count").get<int>(),
-                 j.at("total_rows").get<std::size_t>(), {}, {}};
+                j.at("sweep").get<std::string>(), j.at("warmup_frames").get<int>(),
+                j.at("timed_frames").get<int>()};
+    out.shard = {j.at("sweep").get<std::string>(),
+                 j.at("index").get<int>(),
+                 j.at("count").get<int>(),
+                 j.at("total_rows").get<std::size_t>(),
+                 {},
+                 {}};
     for (const json& r : j.at("rows")) {
       out.rows.push_back(rowFrom(r));
       out.shard.rowNumbers.push_back(r.at("number").get<std::size_t>());
     }
     for (const json& img : j.at("images")) {
       const auto row = img.at("row").get<std::size_t>();
-      if (row >= out.rows.size()) return Error{file + ": an image of row " + std::to_string(row) + ", which it lacks"};
+      if (row >= out.rows.size())
+        return Error{file + ": an image of row " + std::to_string(row) + ", which it lacks"};
       auto color = readImage(dir / img.at("color").get<std::string>());
       if (!color) return Error{where + ": " + color.error().message};
       auto heat = readImage(dir / img.at("heat").get<std::string>());
@@ -109,26 +132,31 @@ Status checkCover(const std::vector<LoadedShard>& shards) {
   for (const LoadedShard& s : shards) {
     const std::string where = "--merge '" + s.dir.string() + "'";
     if (s.shard.sweep != first.shard.sweep)
-      return Error{where + ": a shard of another sweep (`" + s.shard.sweep + "`, not `" + first.shard.sweep + "`)"};
+      return Error{where + ": a shard of another sweep (`" + s.shard.sweep + "`, not `" +
+                   first.shard.sweep + "`)"};
     if (s.shard.count != first.shard.count || s.shard.totalRows != first.shard.totalRows)
-      return Error{where + ": shard " + std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count) +
-                   " of another split than '" + first.dir.string() + "' (" + std::to_string(first.shard.index) + "/" +
+      return Error{where + ": shard " + std::to_string(s.shard.index) + "/" +
+                   std::to_string(s.shard.count) + " of another split than '" + first.dir.string() +
+                   "' (" + std::to_string(first.shard.index) + "/" +
                    std::to_string(first.shard.count) + ")"};
     if (!indices.insert(s.shard.index).second)
-      return Error{where + ": shard " + std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count) +
-                   " given twice"};
+      return Error{where + ": shard " + std::to_string(s.shard.index) + "/" +
+                   std::to_string(s.shard.count) + " given twice"};
   }
   for (int k = 1; k <= first.shard.count; ++k)
     if (!indices.count(k))
-      return Error{"--merge: shard " + std::to_string(k) + "/" + std::to_string(first.shard.count) + " is missing"};
+      return Error{"--merge: shard " + std::to_string(k) + "/" + std::to_string(first.shard.count) +
+                   " is missing"};
   std::vector<int> seen(first.shard.totalRows, 0);
   for (const LoadedShard& s : shards)
     for (std::size_t n : s.shard.rowNumbers) {
       if (n >= seen.size() || seen[n]++)
-        return Error{"--merge '" + s.dir.string() + "': row " + std::to_string(n) + " is out of the sweep or twice"};
+        return Error{"--merge '" + s.dir.string() + "': row " + std::to_string(n) +
+                     " is out of the sweep or twice"};
     }
   for (std::size_t n = 0; n < seen.size(); ++n)
-    if (!seen[n]) return Error{"--merge: row " + std::to_string(n) + " of the sweep is in no shard"};
+    if (!seen[n])
+      return Error{"--merge: row " + std::to_string(n) + " of the sweep is in no shard"};
   return {};
 }
 
@@ -136,19 +164,31 @@ Status checkCover(const std::vector<LoadedShard>& shards) {
 
 Status writeBenchShard(const fs::path& dir, const BenchMeta& meta, const BenchShard& shard,
                        const std::vector<BenchRow>& rows, const std::vector<BenchImage>& images) {
-  json j = {{"format", kShardFormat},     {"sweep", shard.sweep},       {"index", shard.index},
-            {"count", shard.count},       {"total_rows", shard.totalRows}, {"device", meta.device},
-            {"lp_num_threads", meta.lpThreads}, {"warmup_frames", meta.warmupFrames},
-            {"timed_frames", meta.timedFrames}, {"rows", json::array()}, {"images", json::array()}};
-  for (std::size_t i = 0; i < rows.size(); ++i) j["rows"].push_back(rowJson(rows[i], shard.rowNumbers[i]));
+  json j = {{"format", kShardFormat},
+            {"sweep", shard.sweep},
+            {"index", shard.index},
+            {"count", shard.count},
+            {"total_rows", shard.totalRows},
+            {"device", meta.device},
+            {"lp_num_threads", meta.lpThreads},
+            {"warmup_frames", meta.warmupFrames},
+            {"timed_frames", meta.timedFrames},
+            {"rows", json::array()},
+            {"images", json::array()}};
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    j["rows"].push_back(rowJson(rows[i], shard.rowNumbers[i]));
   std::error_code ec;
   fs::create_directories(dir / "images", ec);
   if (ec) return Error{"cannot create '" + (dir / "images").string() + "': " + ec.message()};
   for (std::size_t i = 0; i < images.size(); ++i) {
-    const std::string color = "images/" + std::to_string(i) + ".png", heat = "images/" + std::to_string(i) + "-heat.png";
+    const std::string color = "images/" + std::to_string(i) + ".png",
+                      heat = "images/" + std::to_string(i) + "-heat.png";
     if (Status s = writeImage(dir / color, images[i].color); !s) return s;
     if (Status s = writeImage(dir / heat, images[i].heat); !s) return s;
-    j["images"].push_back({{"row", shard.imageRows[i]}, {"label", images[i].label}, {"color", color}, {"heat", heat}});
+    j["images"].push_back({{"row", shard.imageRows[i]},
+                           {"label", images[i].label},
+                           {"color", color},
+                           {"heat", heat}});
   }
   return writeAtomic(dir / "shard.json", j.dump(1) + "\n");
 }
@@ -173,14 +213,16 @@ Result<MergedBench> mergeBenchShards(const std::vector<fs::path>& dirs) {
   for (const std::string& d : devices) m.meta.device += (m.meta.device.empty() ? "" : " + ") + d;
   for (const auto& [number, at] : order) {
     m.rows.push_back(at.first->rows[at.second]);
-    if (auto img = at.first->images.find(at.second); img != at.first->images.end()) m.images.push_back(img->second);
+    if (auto img = at.first->images.find(at.second); img != at.first->images.end())
+      m.images.push_back(img->second);
   }
   // x flat again, scene by scene: a shard may have held a scene's flat row and not the others.
   std::size_t begin = 0;
   for (std::size_t i = 1; i <= m.rows.size(); ++i) {
     const auto scene = [&](std::size_t k) {
       const BenchRow& r = m.rows[k];
-      return r.shape + "/" + r.height + "/" + std::to_string(r.width) + "x" + std::to_string(r.height_px);
+      return r.shape + "/" + r.height + "/" + std::to_string(r.width) + "x" +
+             std::to_string(r.height_px);
     };
     if (i == m.rows.size() || scene(i) != scene(begin)) {
       setFlatRatios(m.rows, begin, i);
