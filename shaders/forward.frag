@@ -124,16 +124,16 @@ void main() {
 #else
   vec3 h = evaluateHeight(int(frame.height.x), vUv, frame.height.y, frame.height.z);
 #endif
+  // Object to eye space by the cofactor matrix (renderer.h, normalMatrix); where the surface
+  // degenerates (a pole, where f_u = 0), keep the interpolated normal.
+  mat3 normalFromModel = mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz, draw.normalFromModel2.xyz);
 #ifdef WRINKLE_METHOD_EXACT
-  vec3 nObject = exactDisplacedNormal(surface, h);  // the ground truth: always float
+  // The ground truth: always float, and unit before any conversion (|N~| reaches 1e10 at
+  // amplitude 1e3, past fp16's 65504: converted first it would overflow to the fallback).
+  N = real3(safeNormalize(normalFromModel * exactDisplacedNormal(surface, h), vec3(N)));
 #else
-  real3 nObject = blinnNormal(surface, h);
+  N = safeNormalize(real3x3(normalFromModel) * blinnNormal(surface, h), N);
 #endif
-  // Object to eye space by the inverse transpose; where the surface degenerates (a pole, where
-  // f_u = 0), keep the interpolated normal.
-  real3x3 normalFromModel = real3x3(mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz,
-                                         draw.normalFromModel2.xyz));
-  N = safeNormalize(normalFromModel * real3(nObject), N);
 #endif
 
 #ifdef WRINKLE_DOUBLE_SIDED
@@ -149,8 +149,10 @@ void main() {
   baseColor *= texture(baseColorMap, placeUv(frame.baseColorUv0, frame.baseColorUv1, vUv)).rgb;
 #endif
 
-  vec3 L = frame.lightPositionView.w > 0.5 ? normalize(frame.lightPositionView.xyz - vPositionView)
-                                           : normalize(frame.lightPositionView.xyz);
+  // A point light on the surface itself has no direction: it then lights along N.
+  vec3 L = frame.lightPositionView.w > 0.5
+               ? safeNormalize(frame.lightPositionView.xyz - vPositionView, vec3(N))
+               : safeNormalize(frame.lightPositionView.xyz, vec3(N));
   real3 color = phongLighting(N, V, real3(L), real3(baseColor), real3(frame.ambientColor.rgb),
                               real3(frame.lightColor.rgb), real4(frame.phong), frame.options.x > 0.5);
   outColor = vec4(vec3(color), 1.0);

@@ -28,7 +28,8 @@ layout(location = 3) out vec4 vTangentView;
 void main() {
   vec4 positionView = draw.viewFromModel * vec4(inPosition, 1.0);
   vPositionView = positionView.xyz;
-  // N by the inverse transpose: correct under non-uniform scale, where the model-view is not.
+  // N by the cofactor matrix (renderer.h, normalMatrix): the inverse transpose up to scale, correct
+  // under non-uniform scale, where the model-view is not, and defined for singular matrices too.
   mat3 normalFromModel = mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz,
                               draw.normalFromModel2.xyz);
   vNormalView = normalFromModel * inNormal;

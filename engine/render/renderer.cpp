@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <ctime>
@@ -89,6 +91,18 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, HeightFilter fil
 }
 
 }  // namespace
+
+glm::mat3 normalMatrix(const glm::mat3& modelView) {
+  // In double: entries grow with the square of the scale (1e8 at 1:1e4).
+  const glm::dmat3 m(modelView);
+  glm::dmat3 c(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
+  const double det = glm::dot(m[0], c[0]);
+  double largest = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) largest = std::max(largest, std::abs(c[i][j]));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return glm::mat3(0.0f);
+  return glm::mat3(c * ((det < 0.0 ? -1.0 : 1.0) / largest));
+}
 
 Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
   if (width == 0 || height == 0) return Error{"the image size must be at least 1x1"};
@@ -347,8 +361,10 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
 
 void GpuScene::record(VkCommandBuffer cmd) const {
   for (const GpuDraw& d : draws_) {
-    const glm::mat4 viewFromModel = view_ * d.model;
-    const glm::mat3 normalFromModel = glm::transpose(glm::inverse(glm::mat3(viewFromModel)));
+    // Composed in double: far from the origin (1e6) view and model translations cancel, and a float
+    // product would add its own rounding of 1e6-sized terms (docs/extremes.md).
+    const glm::mat4 viewFromModel = glm::mat4(glm::dmat4(view_) * glm::dmat4(d.model));
+    const glm::mat3 normalFromModel = normalMatrix(glm::mat3(viewFromModel));
     const bool mirrored = glm::determinant(glm::mat3(viewFromModel)) < 0.0f;
     gpu::DrawConstants pc{.viewFromModel = viewFromModel,
                           .normalFromModel0 = glm::vec4(normalFromModel[0], 0.0f),

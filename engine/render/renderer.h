@@ -115,6 +115,18 @@ struct RenderResult {
   std::vector<double> cpuMs;
 };
 
+/// The matrix that carries a normal of an object through `modelView`: the cofactor matrix
+/// (columns m1 x m2, m2 x m0, m0 x m1), which is det(modelView) times the inverse transpose where
+/// the inverse exists and is defined for every matrix. cof(M) (a x b) = (M a) x (M b): it gives
+/// the transformed surface's normal exactly, also for a singular M that flattens the object
+/// without turning a surface edge-on (glm::scale(0.5, 2, 0) on a square in z = 0); where M
+/// flattens a surface edge-on the normal comes out zero and the shaders' fallback applies.
+/// Signed by det: a mirroring M (det < 0) keeps outward normals outward, as the inverse transpose
+/// does; det = 0 counts as unmirrored, as the front face does. Scaled so that its largest entry is
+/// 1 (the shaders normalize: only the direction matters), so a scale of 1:1e4 stays in fp16's
+/// range. The zero matrix when M has rank 1 or 0.
+glm::mat3 normalMatrix(const glm::mat3& modelView);
+
 /// The size limits of a target, checked before anything is allocated.
 Status checkTargetSize(std::uint32_t width, std::uint32_t height);
 

@@ -14,7 +14,7 @@ namespace wrinkle {
 
 namespace {
 constexpr std::pair<ShapeKind, const char*> kShapes[] = {
-    {ShapeKind::Plane, "plane"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Torus, "torus"}};
+    {ShapeKind::Plane, "plane"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Torus, "torus"}, {ShapeKind::Cone, "cone"}};
 constexpr std::pair<Displacement, const char*> kDisplacements[] = {{Displacement::Mesh, "mesh"},
                                                                    {Displacement::Tessellation, "tessellation"}};
 }  // namespace
@@ -43,6 +43,7 @@ int tessellationLevelFor(int segments) {
 Camera defaultCamera(ShapeKind shape, float aspect) {
   if (shape == ShapeKind::Plane) return perspectiveCamera({0.0f, -0.6f, 2.6f}, {0, 0, 0}, 45.0f, aspect);
   if (shape == ShapeKind::Torus) return perspectiveCamera({0.0f, 2.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
+  if (shape == ShapeKind::Cone) return perspectiveCamera({0.0f, 1.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
   return perspectiveCamera({0.0f, 0.4f, 3.2f}, {0, 0, 0}, 40.0f, aspect);
 }
 
@@ -109,6 +110,15 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
     uSize = 2.0f * 3.14159265f * desc.sphere.radius;
     vSize = 3.14159265f * desc.sphere.radius;
     obj.material.surface = {AnalyticSurface::Sphere, {desc.sphere.radius, 0.0f}};
+  } else if (desc.shape == ShapeKind::Cone) {
+    ConeDesc cone = desc.cone;
+    if (displacedGeometry) cone.segmentsU = 2 * dense, cone.segmentsV = dense;
+    obj.mesh = makeCone(cone, req.tangents);
+    surface = [cone](glm::vec2 uv) { return evaluateCone(cone, uv); };
+    // Exact at the base rim, like the sphere's bake at its equator.
+    uSize = 2.0f * 3.14159265f * desc.cone.radius;
+    vSize = std::sqrt(desc.cone.radius * desc.cone.radius + desc.cone.height * desc.cone.height);
+    obj.material.surface = {AnalyticSurface::Cone, {desc.cone.radius, desc.cone.height}};
   } else {
     TorusDesc torus = desc.torus;
     if (displacedGeometry) torus.segmentsU = 2 * dense, torus.segmentsV = dense;

@@ -13,7 +13,7 @@
 
 namespace wrinkle {
 
-enum class ShapeKind { Plane, Sphere, Torus };
+enum class ShapeKind { Plane, Sphere, Torus, Cone };
 
 /// How the displaced method (and displaceMesh) gets its geometry: a dense mesh displaced on the CPU,
 /// or a coarse one tessellated and displaced on the GPU (Material::tessellationLevel).
@@ -51,6 +51,7 @@ struct ProceduralSceneDesc {
   TextureSampling bumpSampling = TextureSampling::Trilinear;
   ShadingPrecision precision = ShadingPrecision::Fp32;
   TorusDesc torus{.majorRadius = 1.0f, .minorRadius = 0.4f, .segmentsU = 128, .segmentsV = 64};
+  ConeDesc cone{.radius = 0.8f, .height = 1.6f, .segmentsU = 128, .segmentsV = 32};
 };
 
 /// The camera each built-in shape is shown with by default (perspective, from the front-right).

@@ -52,8 +52,10 @@ struct AnalyticSurface {
     Plane = WRINKLE_SHAPE_PLANE,
     Sphere = WRINKLE_SHAPE_SPHERE,
     Torus = WRINKLE_SHAPE_TORUS,
+    Cone = WRINKLE_SHAPE_CONE,
   } kind = None;
-  glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius
+  glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius;
+                           // cone: radius, height
 };
 
 /// How the bump texture (normal map or height map) is sampled: the cost side of the study.

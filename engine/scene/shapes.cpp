@@ -117,6 +117,26 @@ SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv) {
   return p;
 }
 
+SurfacePoint evaluateCone(const ConeDesc& desc, glm::vec2 uv) {
+  const double radius = desc.radius, height = desc.height, v = uv.y;
+  const double phi = 2.0 * kPi * uv.x;
+  const double slant = std::sqrt(radius * radius + height * height);
+  // e outward from the axis, e' = de/dphi (the +u direction): e x e' = Y and Y x e' = -e, so
+  // f_v x f_u = 2 pi v radius (radius Y + height e), outward and up.
+  const glm::dvec3 e(std::sin(phi), 0.0, std::cos(phi));
+  const glm::dvec3 ePrime(std::cos(phi), 0.0, -std::sin(phi));
+  const glm::dvec3 y(0.0, 1.0, 0.0);
+  SurfacePoint p;
+  p.position = glm::vec3(v * radius * e + (0.5 - v) * height * y);
+  p.dPdu = glm::vec3(2.0 * kPi * v * radius * ePrime);
+  p.dPdv = glm::vec3(radius * e - height * y);
+  p.normal = glm::vec3((height * e + radius * y) / slant);
+  p.tangent = glm::vec4(glm::vec3(ePrime), 1.0f);
+  // The cone bends around u only (a ruled surface, straight along v): n_u = 2 pi height e' / slant.
+  p.dNdu = glm::vec3(2.0 * kPi * height * ePrime / slant);
+  return p;
+}
+
 // A (nu + 1) x (nv + 1) vertex grid over the parameter square, both seams doubled so uv never wraps
 // inside a triangle; texture coordinates are the parameter times uvScale. With u right and v down
 // seen from the front, the quad order of appendQuad is counter-clockwise.
@@ -205,6 +225,23 @@ MeshData makeTorus(const TorusDesc& desc, bool withTangents) {
   // u right and v down seen from outside, as on the plane.
   return makeGrid(std::max(desc.segmentsU, 3), std::max(desc.segmentsV, 3), 1.0f, withTangents,
                   [&](glm::vec2 uv) { return evaluateTorus(desc, uv); });
+}
+
+MeshData makeCone(const ConeDesc& desc, bool withTangents) {
+  const int nu = std::max(desc.segmentsU, 3);
+  const int nv = std::max(desc.segmentsV, 1);
+  MeshData mesh;
+  const auto add = [&](glm::vec2 uv) { appendVertex(mesh, evaluateCone(desc, uv), uv, withTangents); };
+  // The apex row as the sphere's poles: one vertex per segment at its centre u, with that u's
+  // normal and tangent, so no triangle is degenerate in position or uv.
+  for (int i = 0; i < nu; ++i) add({static_cast<float>((i + 0.5) / nu), 0.0f});
+  for (int j = 1; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i) add({toFloat(i, nu), toFloat(j, nv)});
+  const auto ring = [nu](int i, int j) { return static_cast<std::uint32_t>(nu + (j - 1) * (nu + 1) + i); };
+  for (int i = 0; i < nu; ++i) appendTriangle(mesh, static_cast<std::uint32_t>(i), ring(i, 1), ring(i + 1, 1));
+  for (int j = 1; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) appendQuad(mesh, ring(i, j), ring(i + 1, j), ring(i, j + 1), ring(i + 1, j + 1));
+  return mesh;
 }
 
 }  // namespace wrinkle

@@ -55,9 +55,22 @@ struct TorusDesc {
   int segmentsV = 48;         // around the tube
 };
 
+/// Open cone around +Y, apex (0, height/2, 0) at v = 0, base rim at y = -height/2 at v = 1; u goes
+/// around like the sphere's longitude (0 on +Z, towards +X seen from +Z):
+/// P = v radius e(u) + (1/2 - v) height Y, e(u) = (sin 2 pi u, 0, cos 2 pi u). Seen from outside u
+/// is right and v down. The normal (height e + radius Y) / slant does not depend on v, so at the
+/// apex, where f_u = 0, it is the limit along each u: the apex row has one vertex per u.
+struct ConeDesc {
+  float radius = 0.8f;
+  float height = 1.6f;
+  int segmentsU = 64;
+  int segmentsV = 16;
+};
+
 SurfacePoint evaluatePlane(const PlaneDesc& desc, glm::vec2 uv);
 SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv);
 SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv);
+SurfacePoint evaluateCone(const ConeDesc& desc, glm::vec2 uv);
 
 /// withTangents = false leaves MeshData::tangents empty.
 MeshData makePlane(const PlaneDesc& desc, bool withTangents);
@@ -65,5 +78,8 @@ MeshData makeSphere(const SphereDesc& desc, bool withTangents);
 /// A (segmentsU + 1) x (segmentsV + 1) grid: both seams are doubled so uv never wraps in a
 /// triangle.
 MeshData makeTorus(const TorusDesc& desc, bool withTangents);
+/// The apex row has one vertex per segment (its centre u, with that u's normal and tangent), as the
+/// sphere's poles; the rings below double the seam.
+MeshData makeCone(const ConeDesc& desc, bool withTangents);
 
 }  // namespace wrinkle

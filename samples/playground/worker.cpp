@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -82,6 +83,10 @@ GpuMesh uploadMesh(Context& ctx, ShapeKind shape) {
     case ShapeKind::Torus:  // surface units per unit of uv along the tube's centre line
       mesh = makeTorus(desc.torus, true);
       m.unitSize = kTwoPi * glm::vec2(desc.torus.majorRadius, desc.torus.minorRadius);
+      break;
+    case ShapeKind::Cone:  // around the base rim, along the slant
+      mesh = makeCone(desc.cone, true);
+      m.unitSize = glm::vec2(kTwoPi * desc.cone.radius, std::hypot(desc.cone.radius, desc.cone.height));
       break;
   }
   const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;

@@ -10,8 +10,15 @@
 // orientation, v downward). It drops the phi n_u, phi n_v terms of the exact tangents, so it is exact
 // on a plane and its error grows with phi times the curvature. h = (phi, phi_u, phi_v).
 // In the variant's precision: the surface and the height arrive as float.
+// N + D is homogeneous of degree 2 in (f_u, f_v, phi_u, phi_v): they are divided by their largest
+// component in float first, so that fp16 holds them (phi_u reaches 1e5 at amplitude 1e3, past
+// fp16's 65504) and the result's direction is unchanged.
 real3 blinnNormal(Surface s, vec3 h) {
-  real3 fu = real3(s.fu), fv = real3(s.fv), n = real3(s.n);
+  float m = max(max(max(abs(s.fu.x), abs(s.fu.y)), max(abs(s.fu.z), abs(s.fv.x))),
+                max(max(abs(s.fv.y), abs(s.fv.z)), max(abs(h.y), abs(h.z))));
+  float k = m > 0.0 ? 1.0 / m : 1.0;
+  real3 fu = real3(s.fu * k), fv = real3(s.fv * k), n = real3(s.n);
+  h.yz *= k;
   real3 N = cross(fv, fu);
   real3 D = real(h.y) * cross(fv, n) + real(h.z) * cross(n, fu);
   return N + D;

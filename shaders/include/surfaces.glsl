@@ -16,7 +16,7 @@ struct Surface {
   vec3 nu, nv;  // derivatives of the unit normal
 };
 
-// params: plane (width, height), sphere (radius), torus (major R, minor r).
+// params: plane (width, height), sphere (radius), torus (major R, minor r), cone (radius, height).
 Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
   Surface s;
   if (shape == WRINKLE_SHAPE_SPHERE) {
@@ -38,6 +38,16 @@ Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
     s.fu = WRINKLE_TWO_PI * (R + r * ct) * e1;
     s.fv = r * s.nv;
     s.nu = WRINKLE_TWO_PI * ct * e1;
+  } else if (shape == WRINKLE_SHAPE_CONE) {
+    float radius = params.x, height = params.y, v = uv.y, phi = WRINKLE_TWO_PI * uv.x;
+    vec3 e = vec3(sin(phi), 0.0, cos(phi)), e1 = vec3(cos(phi), 0.0, -sin(phi)), y = vec3(0.0, 1.0, 0.0);
+    float slant = sqrt(radius * radius + height * height);
+    s.p = v * radius * e + (0.5 - v) * height * y;
+    s.fu = WRINKLE_TWO_PI * v * radius * e1;  // zero at the apex
+    s.fv = radius * e - height * y;
+    s.n = (height * e + radius * y) / slant;
+    s.nu = WRINKLE_TWO_PI * height / slant * e1;
+    s.nv = vec3(0.0);
   } else {  // plane: x = (u - 0.5) width, y = (0.5 - v) height
     s.p = vec3((uv.x - 0.5) * params.x, (0.5 - uv.y) * params.y, 0.0);
     s.fu = vec3(params.x, 0.0, 0.0);

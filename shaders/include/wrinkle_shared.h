@@ -28,6 +28,7 @@ using mat4 = glm::mat4;
 #define WRINKLE_SHAPE_PLANE 0
 #define WRINKLE_SHAPE_SPHERE 1
 #define WRINKLE_SHAPE_TORUS 2
+#define WRINKLE_SHAPE_CONE 3
 #define WRINKLE_HEIGHT_FILTER_FORWARD 0
 #define WRINKLE_HEIGHT_FILTER_CENTRAL 1
 #define WRINKLE_HEIGHT_FILTER_SOBEL 2
@@ -62,7 +63,7 @@ struct FrameUniforms {
 // Per draw, 128 bytes: lavapipe's maxPushConstantsSize.
 struct DrawConstants {
   mat4 viewFromModel;    // model-view: positions, and T and B as tangent vectors
-  vec4 normalFromModel0; // columns of the inverse transpose of the model-view 3x3: N
+  vec4 normalFromModel0; // columns of the model-view 3x3's signed cofactor matrix: N (normalMatrix)
   vec4 normalFromModel1;
   vec4 normalFromModel2;
   vec4 params;           // x = sign of det(model-view): a mirroring transform flips handedness;
