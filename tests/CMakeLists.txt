@@ -48,6 +48,7 @@ add_executable(wrinkle-gpu-tests
   support/gpu_test_main.cpp
   gpu/test_readback.cpp
   gpu/test_ownership.cpp
+  gpu/test_sync_validation.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp
   render/test_requirements.cpp
@@ -69,6 +70,25 @@ if(WRINKLE_SANITIZE)
   # Under ASan + validation on a CPU rasterizer the GPU suite takes ~25 min (2 cores): past ctest's
   # default 1500 s.
   set_tests_properties(gpu.all PROPERTIES TIMEOUT 3600)
+endif()
+
+# The extremes suite (docs/extremes.md): every method through singular and extreme transforms,
+# degenerate inputs and precision limits, the float AOV checked for NaN and Inf. Its own process, so
+# that its cost shows on its own line.
+add_executable(wrinkle-extremes-tests
+  support/gpu_test_main.cpp
+  render/test_extremes_transforms.cpp
+  render/test_extremes_numerics.cpp
+  render/test_extremes_inputs.cpp
+)
+target_include_directories(wrinkle-extremes-tests PRIVATE support)
+target_link_libraries(wrinkle-extremes-tests PRIVATE wrinkle::engine GTest::gtest)
+target_compile_definitions(wrinkle-extremes-tests PRIVATE WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_test(NAME extremes.all COMMAND wrinkle-extremes-tests)
+set_tests_properties(extremes.all PROPERTIES LABELS "extremes;gpu"
+                     ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};LD_PRELOAD=${WRINKLE_GPU_PRELOAD}")
+if(WRINKLE_SANITIZE)
+  set_tests_properties(extremes.all PROPERTIES TIMEOUT 3600)
 endif()
 
 add_subdirectory(e2e)

@@ -361,5 +361,44 @@ TEST(TorusTest, GaussianCurvatureHasBothSigns) {
   EXPECT_LT(glm::dot(inner.dNdu, inner.dPdu), 0.0f);
 }
 
+// The cone: the mesh on the exact surface, counter-clockwise from outside with no degenerate
+// triangle (the apex row has one vertex per segment), the frame and n_u from finite differences
+// away from the apex, and at the apex finite values: f_u = 0 and the normal of each u's line.
+TEST(ConeTest, MeshMatchesExactSurface) {
+  const ConeDesc desc{.radius = 0.8f, .height = 1.6f, .segmentsU = 24, .segmentsV = 6};
+  const MeshData mesh = makeCone(desc, true);
+  EXPECT_EQ(mesh.vertexCount(), 24u + 6u * 25u);
+  EXPECT_EQ(mesh.triangleCount(), 24u + 2u * 24u * 5u);
+  const Evaluate evaluate = [&](glm::vec2 uv) { return evaluateCone(desc, uv); };
+  expectMeshMatches(mesh, evaluate);
+  expectCounterClockwise(mesh, evaluate);
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    // On the cone: distance from the axis (height/2 - y) radius / height.
+    const glm::vec3 q = mesh.positions[i];
+    EXPECT_NEAR(std::hypot(q.x, q.z), (0.8f - q.y) * 0.5f, 1e-6f) << "vertex " << i;
+  }
+}
+
+TEST(ConeTest, FrameAndNormalDerivativesMatchFiniteDifferences) {
+  const ConeDesc desc;
+  const Evaluate evaluate = [&](glm::vec2 uv) { return evaluateCone(desc, uv); };
+  expectFrameConsistent(evaluate, 0.05f, 1.0f, 2e-3f);
+  expectNormalDerivatives(evaluate, 0.05f, 1.0f);
+}
+
+TEST(ConeTest, ApexIsFinite) {
+  const ConeDesc desc;
+  for (float u : {0.0f, 0.3f, 0.75f}) {
+    const SurfacePoint p = evaluateCone(desc, {u, 0.0f});
+    EXPECT_TRUE(finite(p.position) && finite(p.normal) && finite(glm::vec3(p.tangent)) && finite(p.dNdu));
+    expectNear(p.position, {0.0f, 0.8f, 0.0f}, 1e-7f, "apex", 0);
+    EXPECT_EQ(p.dPdu, glm::vec3(0.0f));
+    // The normal leans out along e(u) by the half-angle: (height e + radius Y) / slant.
+    const float slant = std::hypot(0.8f, 1.6f);
+    expectNear(p.normal, {1.6f / slant * std::sin(2 * kPi * u), 0.8f / slant, 1.6f / slant * std::cos(2 * kPi * u)},
+               1e-6f, "apex normal", 0);
+  }
+}
+
 }  // namespace
 }  // namespace wrinkle
