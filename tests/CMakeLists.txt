@@ -73,13 +73,14 @@ if(WRINKLE_SANITIZE)
 endif()
 
 # The extremes suite (docs/extremes.md): every method through singular and extreme transforms,
-# degenerate inputs and precision limits, the float AOV checked for NaN and Inf. Its own process, so
-# that its cost shows on its own line.
+# degenerate inputs and precision limits, the float AOV checked for NaN and Inf; and determinism
+# over runs and lavapipe thread counts. Its own process, so that its cost shows on its own line.
 add_executable(wrinkle-extremes-tests
   support/gpu_test_main.cpp
   render/test_extremes_transforms.cpp
   render/test_extremes_numerics.cpp
   render/test_extremes_inputs.cpp
+  render/test_determinism.cpp
 )
 target_include_directories(wrinkle-extremes-tests PRIVATE support)
 target_link_libraries(wrinkle-extremes-tests PRIVATE wrinkle::engine GTest::gtest)

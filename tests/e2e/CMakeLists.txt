@@ -12,9 +12,6 @@ add_test(NAME e2e.render_embedded_glb
                  ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.info_gltf
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/info_gltf.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
-# LP_NUM_THREADS is set by the script per run (1, 2, 8), over the environment below.
-add_test(NAME determinism.threads_and_runs
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.golden_runner
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden_runner.sh $<TARGET_FILE:wrinkle>)
 # wrinkle's own goldens (tests/golden/manifest.json), through the runner users get; on failure
@@ -24,5 +21,5 @@ add_test(NAME golden.suite
                  --quiet --out-dir ${PROJECT_BINARY_DIR}/tests/golden-out
                  --junit ${PROJECT_BINARY_DIR}/tests/golden-junit.xml)
 set_tests_properties(e2e.cli_bad_input e2e.cli_runs e2e.render_default e2e.bench_quick e2e.render_embedded_glb
-                     e2e.info_gltf e2e.golden_runner golden.suite determinism.threads_and_runs PROPERTIES
+                     e2e.info_gltf e2e.golden_runner golden.suite PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")
