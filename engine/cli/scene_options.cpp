@@ -174,7 +174,8 @@ void recordGiven(CLI::App& app, SceneOptionValues& v) {
 
 void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const std::string& sizeHelp) {
   if (groups & kShapeOptions)
-    app.add_option("--shape", v.shape, "Procedural shape: plane, sphere, torus or cone")->capture_default_str();
+    app.add_option("--shape", v.shape, "Procedural shape: plane, sphere, torus or cone")
+        ->capture_default_str();
   if (groups & kSceneFile)
     app.add_option("--scene", v.scene, "glTF 2.0 scene (.gltf or .glb) instead of a procedural shape");
   if (groups & kMethodOptions) addMethodOptions(app, v);

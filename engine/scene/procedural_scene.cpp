@@ -13,8 +13,10 @@
 namespace wrinkle {
 
 namespace {
-constexpr std::pair<ShapeKind, const char*> kShapes[] = {
-    {ShapeKind::Plane, "plane"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Torus, "torus"}, {ShapeKind::Cone, "cone"}};
+constexpr std::pair<ShapeKind, const char*> kShapes[] = {{ShapeKind::Plane, "plane"},
+                                                         {ShapeKind::Sphere, "sphere"},
+                                                         {ShapeKind::Torus, "torus"},
+                                                         {ShapeKind::Cone, "cone"}};
 constexpr std::pair<Displacement, const char*> kDisplacements[] = {{Displacement::Mesh, "mesh"},
                                                                    {Displacement::Tessellation, "tessellation"}};
 }  // namespace
@@ -43,7 +45,8 @@ int tessellationLevelFor(int segments) {
 Camera defaultCamera(ShapeKind shape, float aspect) {
   if (shape == ShapeKind::Plane) return perspectiveCamera({0.0f, -0.6f, 2.6f}, {0, 0, 0}, 45.0f, aspect);
   if (shape == ShapeKind::Torus) return perspectiveCamera({0.0f, 2.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
-  if (shape == ShapeKind::Cone) return perspectiveCamera({0.0f, 1.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
+  if (shape == ShapeKind::Cone)
+    return perspectiveCamera({0.0f, 1.4f, 3.0f}, {0, 0, 0}, 40.0f, aspect);
   return perspectiveCamera({0.0f, 0.4f, 3.2f}, {0, 0, 0}, 40.0f, aspect);
 }
 

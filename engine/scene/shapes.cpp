@@ -231,16 +231,22 @@ MeshData makeCone(const ConeDesc& desc, bool withTangents) {
   const int nu = std::max(desc.segmentsU, 3);
   const int nv = std::max(desc.segmentsV, 1);
   MeshData mesh;
-  const auto add = [&](glm::vec2 uv) { appendVertex(mesh, evaluateCone(desc, uv), uv, withTangents); };
+  const auto add = [&](glm::vec2 uv) {
+    appendVertex(mesh, evaluateCone(desc, uv), uv, withTangents);
+  };
   // The apex row as the sphere's poles: one vertex per segment at its centre u, with that u's
   // normal and tangent, so no triangle is degenerate in position or uv.
   for (int i = 0; i < nu; ++i) add({static_cast<float>((i + 0.5) / nu), 0.0f});
   for (int j = 1; j <= nv; ++j)
     for (int i = 0; i <= nu; ++i) add({toFloat(i, nu), toFloat(j, nv)});
-  const auto ring = [nu](int i, int j) { return static_cast<std::uint32_t>(nu + (j - 1) * (nu + 1) + i); };
-  for (int i = 0; i < nu; ++i) appendTriangle(mesh, static_cast<std::uint32_t>(i), ring(i, 1), ring(i + 1, 1));
+  const auto ring = [nu](int i, int j) {
+    return static_cast<std::uint32_t>(nu + (j - 1) * (nu + 1) + i);
+  };
+  for (int i = 0; i < nu; ++i)
+    appendTriangle(mesh, static_cast<std::uint32_t>(i), ring(i, 1), ring(i + 1, 1));
   for (int j = 1; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) appendQuad(mesh, ring(i, j), ring(i + 1, j), ring(i, j + 1), ring(i + 1, j + 1));
+    for (int i = 0; i < nu; ++i)
+      appendQuad(mesh, ring(i, j), ring(i + 1, j), ring(i, j + 1), ring(i + 1, j + 1));
   return mesh;
 }
 

@@ -86,7 +86,8 @@ GpuMesh uploadMesh(Context& ctx, ShapeKind shape) {
       break;
     case ShapeKind::Cone:  // around the base rim, along the slant
       mesh = makeCone(desc.cone, true);
-      m.unitSize = glm::vec2(kTwoPi * desc.cone.radius, std::hypot(desc.cone.radius, desc.cone.height));
+      m.unitSize =
+          glm::vec2(kTwoPi * desc.cone.radius, std::hypot(desc.cone.radius, desc.cone.height));
       break;
   }
   const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;

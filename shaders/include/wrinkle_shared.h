@@ -63,7 +63,7 @@ struct FrameUniforms {
 // Per draw, 128 bytes: lavapipe's maxPushConstantsSize.
 struct DrawConstants {
   mat4 viewFromModel;    // model-view: positions, and T and B as tangent vectors
-  vec4 normalFromModel0; // columns of the model-view 3x3's signed cofactor matrix: N (normalMatrix)
+  vec4 normalFromModel0; // columns of the signed cofactor of the model-view 3x3: N (normalMatrix)
   vec4 normalFromModel1;
   vec4 normalFromModel2;
   vec4 params;           // x = sign of det(model-view): a mirroring transform flips handedness;

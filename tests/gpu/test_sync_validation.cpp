@@ -15,12 +15,14 @@ namespace {
 
 bool syncValidationRequested() {
   const char* enables = std::getenv("VK_LAYER_ENABLES");
-  return enables && std::strstr(enables, "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT");
+  return enables &&
+         std::strstr(enables, "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT");
 }
 
 TEST(SyncValidation, AMissingBarrierIsReportedExactlyWhenEnabled) {
   gpu().resetValidationMessages();
-  const VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  const VkBufferUsageFlags usage =
+      VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   Buffer src(gpu(), 256, usage, MemoryUsage::Upload, "hazard.src");
   Buffer dst(gpu(), 256, usage, MemoryUsage::DeviceLocal, "hazard.dst");
   Status s = gpu().submitAndWait([&](VkCommandBuffer cmd) {
@@ -35,8 +37,9 @@ TEST(SyncValidation, AMissingBarrierIsReportedExactlyWhenEnabled) {
   gpu().resetValidationMessages();
   std::printf("synchronization validation %s\n", syncValidationRequested() ? "on" : "off");
   if (syncValidationRequested())
-    EXPECT_FALSE(hazards.empty()) << "VK_LAYER_ENABLES asks for synchronization validation, but the layer "
-                                     "did not report the missing barrier";
+    EXPECT_FALSE(hazards.empty())
+        << "VK_LAYER_ENABLES asks for synchronization validation, but the layer "
+           "did not report the missing barrier";
   else
     EXPECT_TRUE(hazards.empty()) << hazards;
 }

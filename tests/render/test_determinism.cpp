@@ -15,7 +15,8 @@
 namespace wrinkle::test {
 namespace {
 
-// Threads of this process whose name starts with "llvmpipe-" (lavapipe's raster threads).
+// Threads of this process whose name starts with "llvmpipe-" (lavapipe's raster threads; each
+// names itself once it runs, so a count may lag its device's creation or destruction).
 int rasterThreads() {
   int n = 0;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
@@ -27,16 +28,30 @@ int rasterThreads() {
   return n;
 }
 
+// The count once it is `expected`, or after 10 s, whatever it is then.
+int waitForRasterThreads(int expected) {
+  for (int i = 0; i < 1000 && rasterThreads() != expected; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return rasterThreads();
+}
+
 std::vector<Scene> scenes() {
   std::vector<Scene> out;
   const ProceduralSceneDesc descs[] = {
       {.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap},
-      {.shape = ShapeKind::Plane, .method = BumpMethod::SurfaceGradient,
+      {.shape = ShapeKind::Plane,
+       .method = BumpMethod::SurfaceGradient,
        .height = {.function = HeightFunction::Bricks, .amplitude = 0.02f, .frequency = 4.0f}},
-      {.shape = ShapeKind::Torus, .method = BumpMethod::BlinnHeight, .heightFilter = HeightFilter::Gather},
-      {.shape = ShapeKind::Sphere, .method = BumpMethod::Displaced, .displacedSegments = 64,
+      {.shape = ShapeKind::Torus,
+       .method = BumpMethod::BlinnHeight,
+       .heightFilter = HeightFilter::Gather},
+      {.shape = ShapeKind::Sphere,
+       .method = BumpMethod::Displaced,
+       .displacedSegments = 64,
        .displacement = Displacement::Tessellation},
-      {.shape = ShapeKind::Cone, .method = BumpMethod::NormalMapCotangent, .precision = ShadingPrecision::Fp16}};
+      {.shape = ShapeKind::Cone,
+       .method = BumpMethod::NormalMapCotangent,
+       .precision = ShadingPrecision::Fp16}};
   for (ProceduralSceneDesc d : descs) {
     d.normalMapSize = 128;
     auto scene = makeProceduralScene(d);
@@ -58,28 +73,35 @@ TEST_F(GpuTest, DeterminismOverRunsAndRasterThreadCounts) {
   for (const Scene& s : all) reference.push_back(renderOn(gpu(), s));
   for (std::size_t i = 0; i < all.size(); ++i) {
     const RenderResult again = renderOn(gpu(), all[i]);
-    EXPECT_EQ(again.color.pixels, reference[i].color.pixels) << "scene " << i << ": colour, second run";
-    EXPECT_EQ(again.normals.pixels, reference[i].normals.pixels) << "scene " << i << ": AOV, second run";
+    EXPECT_EQ(again.color.pixels, reference[i].color.pixels)
+        << "scene " << i << ": colour, second run";
+    EXPECT_EQ(again.normals.pixels, reference[i].normals.pixels)
+        << "scene " << i << ": AOV, second run";
   }
   const char* before = std::getenv("LP_NUM_THREADS");
   const std::string saved = before ? before : "";
   const int running = rasterThreads();  // the suite's own device's
   for (int threads : {1, 2, 8}) {
-    // A destroyed device's threads end shortly after it: wait for them (up to 10 s).
-    for (int i = 0; i < 1000 && rasterThreads() != running; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // The previous device's threads end shortly after it.
+    waitForRasterThreads(running);
     setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
     auto ctx = Context::create({.validation = true});
     ASSERT_TRUE(ctx) << ctx.error().message;
-    EXPECT_EQ(rasterThreads() - running, threads) << "the new device's raster threads";
+    EXPECT_EQ(waitForRasterThreads(running + threads) - running, threads)
+        << "the new device's raster threads";
     for (std::size_t i = 0; i < all.size(); ++i) {
       const RenderResult r = renderOn(**ctx, all[i]);
-      EXPECT_EQ(r.color.pixels, reference[i].color.pixels) << "scene " << i << ": colour, " << threads << " threads";
-      EXPECT_EQ(r.normals.pixels, reference[i].normals.pixels) << "scene " << i << ": AOV, " << threads << " threads";
+      EXPECT_EQ(r.color.pixels, reference[i].color.pixels)
+          << "scene " << i << ": colour, " << threads << " threads";
+      EXPECT_EQ(r.normals.pixels, reference[i].normals.pixels)
+          << "scene " << i << ": AOV, " << threads << " threads";
     }
     EXPECT_EQ((*ctx)->validationMessages().size(), 0u);
   }
-  if (before) setenv("LP_NUM_THREADS", saved.c_str(), 1);
-  else unsetenv("LP_NUM_THREADS");
+  if (before)
+    setenv("LP_NUM_THREADS", saved.c_str(), 1);
+  else
+    unsetenv("LP_NUM_THREADS");
 }
 
 }  // namespace

@@ -27,8 +27,9 @@ Scene facingPlane(BumpMethod method, ShadingPrecision precision) {
 // (128,128,129) likewise), off the unit sphere ((255,255,255), (0,0,0): length sqrt 3, the latter
 // into the surface), in the surface's plane ((255,128,128): N.V = 0) and facing into the surface.
 constexpr std::uint8_t kTexels[16][3] = {
-    {128, 128, 128}, {127, 127, 127}, {128, 128, 129}, {128, 128, 255}, {255, 255, 255}, {0, 0, 0},
-    {255, 128, 128}, {128, 0, 128},   {128, 128, 0},   {255, 0, 255},   {0, 255, 0},     {64, 200, 90},
+    {128, 128, 128}, {127, 127, 127}, {128, 128, 129}, {128, 128, 255},
+    {255, 255, 255}, {0, 0, 0},       {255, 128, 128}, {128, 0, 128},
+    {128, 128, 0},   {255, 0, 255},   {0, 255, 0},     {64, 200, 90},
     {129, 127, 128}, {200, 200, 200}, {10, 250, 250},  {128, 128, 131}};
 
 ImageData texelMap() {
@@ -57,7 +58,8 @@ TEST_F(GpuTest, ExtremesNormalMapTexelsWithoutDirection) {
       m.normalMapFormat = VK_FORMAT_R8G8B8A8_UNORM;
       m.bumpSampling = TextureSampling::Nearest;
       const RenderResult r = renderAov(scene, kSize);
-      const std::string what = std::string(bumpMethodName(method)) + " " + shadingPrecisionName(precision);
+      const std::string what =
+          std::string(bumpMethodName(method)) + " " + shadingPrecisionName(precision);
       expectSound(r, what);
       double worst = 0;
       int compared = 0;
@@ -71,10 +73,12 @@ TEST_F(GpuTest, ExtremesNormalMapTexelsWithoutDirection) {
           const glm::vec2 f = glm::fract(t);
           if (std::min({f.x, f.y, 1.0f - f.x, 1.0f - f.y}) < 0.1f) continue;  // texel borders
           const int i = int(t.y) * 4 + int(t.x);
-          worst = std::max(worst, angleDegrees(glm::vec3(pixelNormal(r.normals, x, y)), expectedFromTexel(i)));
+          worst = std::max(
+              worst, angleDegrees(glm::vec3(pixelNormal(r.normals, x, y)), expectedFromTexel(i)));
           ++compared;
         }
-      std::printf("normal-map texels, %s: %d pixels, worst %.4f deg\n", what.c_str(), compared, worst);
+      std::printf("normal-map texels, %s: %d pixels, worst %.4f deg\n", what.c_str(), compared,
+                  worst);
       EXPECT_GT(compared, 1000);
       EXPECT_LT(worst, precision == ShadingPrecision::Fp32 ? 0.05 : 0.2) << what;
     }
@@ -86,12 +90,14 @@ TEST_F(GpuTest, ExtremesNormalMapTexelsWithoutDirection) {
 // 0.01 deg); every other frame is orthonormal around N, so the angle to N is the texel's own tilt
 // at most; the rank-1 cotangent frame: sound only.
 TEST_F(GpuTest, ExtremesDegenerateUvs) {
-  const std::vector<glm::vec2> layouts[] = {{{0.3f, 0.3f}, {0.3f, 0.3f}, {0.3f, 0.3f}, {0.3f, 0.3f}},
-                                            {{0.1f, 0.1f}, {0.9f, 0.9f}, {0.4f, 0.4f}, {0.6f, 0.6f}},
-                                            {{0.2f, 0.2f}, {0.2f, 0.2f}, {0.2f, 0.2f}, {1.0f, 1.0f}}};
+  const std::vector<glm::vec2> layouts[] = {
+      {{0.3f, 0.3f}, {0.3f, 0.3f}, {0.3f, 0.3f}, {0.3f, 0.3f}},
+      {{0.1f, 0.1f}, {0.9f, 0.9f}, {0.4f, 0.4f}, {0.6f, 0.6f}},
+      {{0.2f, 0.2f}, {0.2f, 0.2f}, {0.2f, 0.2f}, {1.0f, 1.0f}}};
   const char* names[] = {"equal", "collinear", "zero-area"};
   for (int l = 0; l < 3; ++l)
-    for (BumpMethod method : {BumpMethod::NormalMap, BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient})
+    for (BumpMethod method :
+         {BumpMethod::NormalMap, BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient})
       for (ShadingPrecision precision : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
         Scene scene = facingPlane(method, precision);
         MeshData& mesh = scene.objects[0].mesh;
@@ -114,6 +120,19 @@ TEST_F(GpuTest, ExtremesDegenerateUvs) {
         if (l == 0 && method != BumpMethod::NormalMap) {
           EXPECT_LT(worst, 0.01) << what;
         }
+        if (method ==
+            BumpMethod::NormalMap) {  // an orthonormal frame around N: the texel's tilt at most
+          const ImageData& map = *scene.objects[0].material.normalMap;
+          double tilt = 0;
+          for (int ty = 0; ty < map.height; ++ty)
+            for (int tx = 0; tx < map.width; ++tx)
+              tilt =
+                  std::max(tilt, angleDegrees(2.0f * glm::vec3(map.at(tx, ty, 0), map.at(tx, ty, 1),
+                                                               map.at(tx, ty, 2)) -
+                                                  1.0f,
+                                              {0, 0, 1}));
+          EXPECT_LT(worst, tilt + 0.05) << what;
+        }
       }
 }
 
@@ -125,7 +144,8 @@ TEST_F(GpuTest, ExtremesDegenerateUvs) {
 TEST_F(GpuTest, ExtremesPhongShininess) {
   for (float shininess : {0.0f, 1e4f})
     for (ShadingPrecision precision : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
-      ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = BumpMethod::Flat, .precision = precision};
+      ProceduralSceneDesc desc{
+          .shape = ShapeKind::Sphere, .method = BumpMethod::Flat, .precision = precision};
       desc.sphere = {.radius = 1.0f, .segmentsU = 48, .segmentsV = 24};
       auto scene = makeProceduralScene(desc);
       ASSERT_TRUE(scene);
@@ -141,11 +161,13 @@ TEST_F(GpuTest, ExtremesPhongShininess) {
           pixelRay(scene->camera, x, y, kSize, kSize, origin, dir);
           const auto hit = intersect(scene->objects[0], scene->camera.view, origin, dir);
           if (!hit || hit->minBarycentric < 0.02f) continue;
-          const glm::vec3 N = glm::normalize(hit->normalView), V = glm::normalize(-hit->positionView);
+          const glm::vec3 N = glm::normalize(hit->normalView),
+                          V = glm::normalize(-hit->positionView);
           const glm::vec3 L = lightDirection(scene->light, scene->camera.view, hit->positionView);
           const glm::vec3 lin = phong(N, V, L, m, scene->light);
           const glm::vec3 got = pixelRgb(r.color, x, y);
-          for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(double(got[k]) - srgbEncode(lin[k])));
+          for (int k = 0; k < 3; ++k)
+            worst = std::max(worst, std::abs(double(got[k]) - srgbEncode(lin[k])));
           ++compared;
         }
       std::printf("shininess %g, %s: %d pixels, worst %.2f codes off the CPU's Phong\n", shininess,
@@ -171,7 +193,8 @@ ImageData constantMap(int w, int h, int channels, PixelType type, float value) {
   for (std::size_t k = 0; k < n; ++k) {
     const float v = channels >= 3 ? glm::vec3(0.70f, 0.45f, 0.90f)[int(k % channels) % 3] : value;
     if (type == PixelType::U8) img.data<std::uint8_t>()[k] = std::uint8_t(std::lround(255.0f * v));
-    if (type == PixelType::U16) img.data<std::uint16_t>()[k] = std::uint16_t(std::lround(65535.0f * v));
+    if (type == PixelType::U16)
+      img.data<std::uint16_t>()[k] = std::uint16_t(std::lround(65535.0f * v));
     if (channels == 4 && k % 4 == 3) img.data<std::uint8_t>()[k] = 255;
   }
   return img;
@@ -182,13 +205,16 @@ TEST_F(GpuTest, ExtremesTextureSizes) {
   const std::pair<int, int> sizes[] = {{1, 1}, {3, 5}, {largest, 1}, {1, largest}};
   // The texel as stored, decoded.
   const ImageData probe = constantMap(1, 1, 4, PixelType::U8, 0);
-  const glm::vec3 texel = glm::normalize(2.0f * glm::vec3(probe.at(0, 0, 0), probe.at(0, 0, 1), probe.at(0, 0, 2)) - 1.0f);
+  const glm::vec3 texel = glm::normalize(
+      2.0f * glm::vec3(probe.at(0, 0, 0), probe.at(0, 0, 1), probe.at(0, 0, 2)) - 1.0f);
   for (const auto& [w, h] : sizes) {
     for (BumpMethod method : {BumpMethod::NormalMap, BumpMethod::NormalMapCotangent}) {
       Scene scene = facingPlane(method, ShadingPrecision::Fp32);
-      scene.objects[0].material.normalMap = std::make_shared<ImageData>(constantMap(w, h, 4, PixelType::U8, 0));
+      scene.objects[0].material.normalMap =
+          std::make_shared<ImageData>(constantMap(w, h, 4, PixelType::U8, 0));
       const RenderResult r = renderAov(scene, kSize);
-      const std::string what = std::to_string(w) + "x" + std::to_string(h) + " " + bumpMethodName(method);
+      const std::string what =
+          std::to_string(w) + "x" + std::to_string(h) + " " + bumpMethodName(method);
       expectSound(r, what);
       double worst = 0;
       for (int y = 0; y < kSize; ++y)
@@ -202,9 +228,11 @@ TEST_F(GpuTest, ExtremesTextureSizes) {
     }
     for (BumpMethod method : {BumpMethod::BlinnHeight, BumpMethod::SurfaceGradient}) {
       Scene scene = facingPlane(method, ShadingPrecision::Fp32);
-      scene.objects[0].material.heightMap = std::make_shared<ImageData>(constantMap(w, h, 1, PixelType::U16, 0.6f));
+      scene.objects[0].material.heightMap =
+          std::make_shared<ImageData>(constantMap(w, h, 1, PixelType::U16, 0.6f));
       const RenderResult r = renderAov(scene, kSize);
-      const std::string what = std::to_string(w) + "x" + std::to_string(h) + " 16-bit " + bumpMethodName(method);
+      const std::string what =
+          std::to_string(w) + "x" + std::to_string(h) + " 16-bit " + bumpMethodName(method);
       expectSound(r, what);
       double worst = 0;
       for (int y = 0; y < kSize; ++y)

@@ -11,19 +11,29 @@ namespace {
 
 constexpr int kSize = 64;
 
-const BumpMethod kMethods[] = {BumpMethod::Flat,          BumpMethod::NormalMap,          BumpMethod::BlinnAnalytic,
-                               BumpMethod::BlinnHeight,   BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient,
-                               BumpMethod::Displaced,     BumpMethod::Exact};
+const BumpMethod kMethods[] = {BumpMethod::Flat,
+                               BumpMethod::NormalMap,
+                               BumpMethod::BlinnAnalytic,
+                               BumpMethod::BlinnHeight,
+                               BumpMethod::NormalMapCotangent,
+                               BumpMethod::SurfaceGradient,
+                               BumpMethod::Displaced,
+                               BumpMethod::Exact};
 
 // The README's bless bounds (mean degrees off the exact normal), for the views where the methods
 // work as designed; flat has none.
 double meanBound(BumpMethod m) {
   switch (m) {
-    case BumpMethod::BlinnAnalytic: return 0.25;
-    case BumpMethod::NormalMapCotangent: return 2.0;
-    case BumpMethod::Displaced: return 3.0;
-    case BumpMethod::Flat: return 180.0;
-    default: return 1.0;
+    case BumpMethod::BlinnAnalytic:
+      return 0.25;
+    case BumpMethod::NormalMapCotangent:
+      return 2.0;
+    case BumpMethod::Displaced:
+      return 3.0;
+    case BumpMethod::Flat:
+      return 180.0;
+    default:
+      return 1.0;
   }
 }
 
@@ -59,11 +69,13 @@ void sweep(const Case& c) {
   EXPECT_GE(checkAov(exact.normals).covered, 50) << c.name;
   for (BumpMethod method : kMethods)
     for (ShadingPrecision precision : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
-      const std::string what = c.name + ", " + bumpMethodName(method) + ", " + shadingPrecisionName(precision);
+      const std::string what =
+          c.name + ", " + bumpMethodName(method) + ", " + shadingPrecisionName(precision);
       const RenderResult r = renderAov(build(c, method, precision), kSize);
       expectSound(r, what);
       const AngleStats s = aovAngles(r, exact);
-      std::printf("%-44s mean %8.4f p99 %8.4f max %8.4f deg off exact\n", what.c_str(), s.mean, s.p99, s.max);
+      std::printf("%-44s mean %8.4f p99 %8.4f max %8.4f deg off exact\n", what.c_str(), s.mean,
+                  s.p99, s.max);
       const bool analytic = method == BumpMethod::BlinnAnalytic || method == BumpMethod::Exact;
       if (c.bounds == Case::Bounds::All || (c.bounds == Case::Bounds::Analytic && analytic)) {
         EXPECT_LT(s.mean, meanBound(method)) << what;
@@ -84,25 +96,34 @@ ProceduralSceneDesc shape(ShapeKind kind, float amplitude = 0.02f) {
 // The poles, where f_u = 0 and a bump's u-derivative has no limit: the baked textures hold the
 // equator's scale (their error grows to 2 deg mean), so only the analytic methods keep the bounds.
 TEST_F(GpuTest, ExtremesPolesOfTheSphere) {
-  sweep({.name = "north pole", .desc = shape(ShapeKind::Sphere),
-         .camera = perspectiveCamera({0.0f, 3.0f, 0.0f}, {0, 0, 0}, 40.0f, 1.0f), .bounds = Case::Bounds::Analytic});
-  sweep({.name = "south pole", .desc = shape(ShapeKind::Sphere),
-         .camera = perspectiveCamera({0.3f, -3.0f, 0.2f}, {0, 0, 0}, 40.0f, 1.0f), .bounds = Case::Bounds::Analytic});
+  sweep({.name = "north pole",
+         .desc = shape(ShapeKind::Sphere),
+         .camera = perspectiveCamera({0.0f, 3.0f, 0.0f}, {0, 0, 0}, 40.0f, 1.0f),
+         .bounds = Case::Bounds::Analytic});
+  sweep({.name = "south pole",
+         .desc = shape(ShapeKind::Sphere),
+         .camera = perspectiveCamera({0.3f, -3.0f, 0.2f}, {0, 0, 0}, 40.0f, 1.0f),
+         .bounds = Case::Bounds::Analytic});
 }
 
 // The cone's apex, where f_u = 0 and the normal is a different limit along every u: no method has a
 // bound there (Blinn's dropped term phi n_u grows as 1/v against f_u; the normal map is baked to
 // the base rim's scale), so sound only, numbers printed; the side view holds the README's bounds.
 TEST_F(GpuTest, ExtremesConeApex) {
-  sweep({.name = "cone apex from above", .desc = shape(ShapeKind::Cone),
-         .camera = perspectiveCamera({0.3f, 2.4f, 0.9f}, {0.0f, 0.5f, 0.0f}, 30.0f, 1.0f), .bounds = Case::Bounds::None});
-  sweep({.name = "cone from the side", .desc = shape(ShapeKind::Cone), .bounds = Case::Bounds::None});
+  sweep({.name = "cone apex from above",
+         .desc = shape(ShapeKind::Cone),
+         .camera = perspectiveCamera({0.3f, 2.4f, 0.9f}, {0.0f, 0.5f, 0.0f}, 30.0f, 1.0f),
+         .bounds = Case::Bounds::None});
+  sweep(
+      {.name = "cone from the side", .desc = shape(ShapeKind::Cone), .bounds = Case::Bounds::None});
 }
 
 TEST_F(GpuTest, ExtremesMirroringNodeTransform) {
-  sweep({.name = "sphere mirrored in x", .desc = shape(ShapeKind::Sphere),
+  sweep({.name = "sphere mirrored in x",
+         .desc = shape(ShapeKind::Sphere),
          .model = glm::scale(glm::mat4(1.0f), {-1.0f, 1.0f, 1.0f})});
-  sweep({.name = "torus mirrored in y and z", .desc = shape(ShapeKind::Torus),
+  sweep({.name = "torus mirrored in y and z",
+         .desc = shape(ShapeKind::Torus),
          .model = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, -1.0f})});
 }
 
@@ -111,18 +132,25 @@ TEST_F(GpuTest, ExtremesMirroringNodeTransform) {
 TEST_F(GpuTest, ExtremesBumpAmplitude) {
   sweep({.name = "plane amplitude 1e-8", .desc = shape(ShapeKind::Plane, 1e-8f)});
   sweep({.name = "sphere amplitude 1e-8", .desc = shape(ShapeKind::Sphere, 1e-8f)});
-  sweep({.name = "plane amplitude 2e3", .desc = shape(ShapeKind::Plane, 2e3f), .bounds = Case::Bounds::None});
-  sweep({.name = "sphere amplitude 2e3", .desc = shape(ShapeKind::Sphere, 2e3f), .bounds = Case::Bounds::None});
+  sweep({.name = "plane amplitude 2e3",
+         .desc = shape(ShapeKind::Plane, 2e3f),
+         .bounds = Case::Bounds::None});
+  sweep({.name = "sphere amplitude 2e3",
+         .desc = shape(ShapeKind::Sphere, 2e3f),
+         .bounds = Case::Bounds::None});
   // Where the answer is known at 2e3 it holds in fp16 as in fp32: exact on both shapes and
   // blinn-analytic on the plane (exact there) within fp16's rounding of a unit vector (0.1 deg).
   // Their unnormalized normals reach 1e10 (phi_u 1e5): past fp16's 65504 unless scaled first.
   for (ShapeKind kind : {ShapeKind::Plane, ShapeKind::Sphere}) {
     const Case c{.name = "2e3", .desc = shape(kind, 2e3f)};
-    const RenderResult exact = renderAov(build(c, BumpMethod::Exact, ShadingPrecision::Fp32), kSize);
+    const RenderResult exact =
+        renderAov(build(c, BumpMethod::Exact, ShadingPrecision::Fp32), kSize);
     for (BumpMethod method : {BumpMethod::Exact, BumpMethod::BlinnAnalytic}) {
       if (kind != ShapeKind::Plane && method != BumpMethod::Exact) continue;
-      const AngleStats s = aovAngles(renderAov(build(c, method, ShadingPrecision::Fp16), kSize), exact);
-      EXPECT_LT(s.max, 0.1) << shapeName(kind) << " " << bumpMethodName(method) << " fp16 at amplitude 2e3";
+      const AngleStats s =
+          aovAngles(renderAov(build(c, method, ShadingPrecision::Fp16), kSize), exact);
+      EXPECT_LT(s.max, 0.1) << shapeName(kind) << " " << bumpMethodName(method)
+                            << " fp16 at amplitude 2e3";
     }
   }
 }
@@ -135,17 +163,21 @@ TEST_F(GpuTest, ExtremesBumpAmplitude) {
 // those on the exact sphere by the tessellation's interpolated normal, 0.12 deg; printed.)
 TEST_F(GpuTest, ExtremesTinyAmplitudeIsNoBump) {
   for (ShapeKind kind : {ShapeKind::Plane, ShapeKind::Sphere}) {
-    const Case tiny{.name = "tiny", .desc = shape(kind, 1e-8f)}, none{.name = "none", .desc = shape(kind, 0.0f)};
-    const RenderResult flat = renderAov(build(none, BumpMethod::Flat, ShadingPrecision::Fp32), kSize);
+    const Case tiny{.name = "tiny", .desc = shape(kind, 1e-8f)},
+        none{.name = "none", .desc = shape(kind, 0.0f)};
+    const RenderResult flat =
+        renderAov(build(none, BumpMethod::Flat, ShadingPrecision::Fp32), kSize);
     for (BumpMethod method : kMethods)
       for (ShadingPrecision precision : {ShadingPrecision::Fp32, ShadingPrecision::Fp16}) {
         const RenderResult zero = renderAov(build(none, method, precision), kSize);
         const RenderResult r = renderAov(build(tiny, method, precision), kSize);
         expectSound(r, "amplitude 1e-8");
         const AngleStats s = aovAngles(r, zero), f = aovAngles(zero, flat);
-        std::printf("%s amplitude 1e-8, %s %s: max %.5f deg off amplitude 0 (which is %.4f off flat)\n",
-                    shapeName(kind), bumpMethodName(method), shadingPrecisionName(precision), s.max, f.max);
-        const bool map = method == BumpMethod::NormalMap || method == BumpMethod::NormalMapCotangent;
+        std::printf(
+            "%s amplitude 1e-8, %s %s: max %.5f deg off amplitude 0 (which is %.4f off flat)\n",
+            shapeName(kind), bumpMethodName(method), shadingPrecisionName(precision), s.max, f.max);
+        const bool map =
+            method == BumpMethod::NormalMap || method == BumpMethod::NormalMapCotangent;
         const double bound = map ? 0.78 : precision == ShadingPrecision::Fp16 ? 0.1 : 0.01;
         EXPECT_LT(s.max, bound) << shapeName(kind) << " " << bumpMethodName(method);
       }
@@ -159,11 +191,15 @@ TEST_F(GpuTest, ExtremesTinyAmplitudeIsNoBump) {
 // evaluate the same height at the same uv and agree on a plane (checked within 0.05 deg).
 TEST_F(GpuTest, ExtremesUvMagnitudes) {
   for (float scale : {1e6f, 1e-7f}) {
-    Case c{.name = scale > 1 ? "plane uv 1e6" : "plane uv 1e-7", .desc = shape(ShapeKind::Plane), .bounds = Case::Bounds::None};
+    Case c{.name = scale > 1 ? "plane uv 1e6" : "plane uv 1e-7",
+           .desc = shape(ShapeKind::Plane),
+           .bounds = Case::Bounds::None};
     c.desc.plane.uvScale = scale;
     sweep(c);
-    const RenderResult exact = renderAov(build(c, BumpMethod::Exact, ShadingPrecision::Fp32), kSize);
-    const AngleStats s = aovAngles(renderAov(build(c, BumpMethod::BlinnAnalytic, ShadingPrecision::Fp32), kSize), exact);
+    const RenderResult exact =
+        renderAov(build(c, BumpMethod::Exact, ShadingPrecision::Fp32), kSize);
+    const AngleStats s = aovAngles(
+        renderAov(build(c, BumpMethod::BlinnAnalytic, ShadingPrecision::Fp32), kSize), exact);
     EXPECT_LT(s.max, 0.05) << c.name;
   }
 }
@@ -191,12 +227,15 @@ TEST_F(GpuTest, ExtremesGrazingLightAndView) {
         ++covered;
         const glm::vec3 got = pixelRgb(r.color, x, y);
         for (int k = 0; k < 3; ++k)
-          off += std::abs(got[k] - float(srgbEncode(m.ka * m.baseColor[k] * flat.light.ambient[k]))) > 1.0f;
+          off += std::abs(got[k] -
+                          float(srgbEncode(m.ka * m.baseColor[k] * flat.light.ambient[k]))) > 1.0f;
       }
     EXPECT_GT(covered, 300) << name;
     EXPECT_EQ(off, 0) << name << ": pixels lit beyond ambient";
   }
-  Case sphere{.name = "sphere terminator and rim", .desc = shape(ShapeKind::Sphere), .bounds = Case::Bounds::None};
+  Case sphere{.name = "sphere terminator and rim",
+              .desc = shape(ShapeKind::Sphere),
+              .bounds = Case::Bounds::None};
   sphere.camera = perspectiveCamera({0.0f, 0.0f, 3.2f}, {0, 0, 0}, 40.0f, 1.0f);
   sphere.light = Light{.position = {1.0f, 0.0f, 0.0f}, .directional = true};
   sweep(sphere);

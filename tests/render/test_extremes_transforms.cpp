@@ -13,7 +13,8 @@ constexpr int kSize = 96;
 
 // The exam's matrix: glm::scale(0.5, 2, 0) applied to glm::translate(20, 10, 0).
 glm::mat4 examMatrix() {
-  return glm::scale(glm::mat4(1.0f), {0.5f, 2.0f, 0.0f}) * glm::translate(glm::mat4(1.0f), {20.0f, 10.0f, 0.0f});
+  return glm::scale(glm::mat4(1.0f), {0.5f, 2.0f, 0.0f}) *
+         glm::translate(glm::mat4(1.0f), {20.0f, 10.0f, 0.0f});
 }
 
 TEST(NormalMatrix, TheExamMatrixMovesTheCornerAndHasNoInverse) {
@@ -44,7 +45,8 @@ TEST(NormalMatrix, IsTheInverseTransposeUpToAPositiveScale) {
   const glm::vec3 a(0.2f, 1.0f, -0.3f), b(1.0f, -0.5f, 0.7f);
   const glm::vec3 cross = glm::cross(singular * a, singular * b);
   EXPECT_LT(angleDegrees(normalMatrix(singular) * glm::cross(a, b), cross), 1e-3);
-  EXPECT_EQ(normalMatrix(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(2, 0, 0), glm::vec3(0))), glm::mat3(0.0f));
+  EXPECT_EQ(normalMatrix(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(2, 0, 0), glm::vec3(0))),
+            glm::mat3(0.0f));
 }
 
 // The procedural plane (2 x 2, centred) moved to the exam's square (0,0)-(2,2), then by `model`.
@@ -74,7 +76,8 @@ glm::vec3 exactSquareNormal(const Scene& scene, glm::vec2 uv, bool bumped) {
   return glm::normalize(glm::cross(mv * fv, mv * fu));
 }
 
-// Per covered pixel: the AOV against exactSquareNormal at the CPU ray's hit. Returns the worst angle.
+// Per covered pixel: the AOV against exactSquareNormal at the CPU ray's hit. Returns the worst
+// angle.
 double worstAgainstCpu(const Scene& scene, const RenderResult& r, bool bumped, int& compared) {
   double worst = 0;
   compared = 0;
@@ -86,7 +89,8 @@ double worstAgainstCpu(const Scene& scene, const RenderResult& r, bool bumped, i
       pixelRay(scene.camera, x, y, kSize, kSize, origin, dir);
       const auto hit = intersect(scene.objects[0], scene.camera.view, origin, dir);
       if (!hit || hit->minBarycentric < 0.01f) continue;  // silhouette pixels
-      worst = std::max(worst, angleDegrees(glm::vec3(n), exactSquareNormal(scene, hit->uv, bumped)));
+      worst =
+          std::max(worst, angleDegrees(glm::vec3(n), exactSquareNormal(scene, hit->uv, bumped)));
       ++compared;
     }
   return worst;
@@ -99,43 +103,48 @@ double worstAgainstCpu(const Scene& scene, const RenderResult& r, bool bumped, i
 // only N's z). Bounds: flat and exact against the CPU's normal (MV f~_v) x (MV f~_u) within 0.05
 // deg (fp32 rounding of a unit vector is 1e-5 deg; the CPU's hit and the rasterizer's uv agree to
 // float rounding); blinn-analytic is exact on a plane (0.05 deg). A normal map tilts within the
-// orthonormal frame (M T, N x M T, cof(M) N), which z does not enter: it draws exactly what the same
-// square under scale(0.5, 2, 1), which has an inverse, draws (0.01 deg: only the normal matrix's
-// scale differs, and the shaders normalize).
+// orthonormal frame (M T, N x M T, cof(M) N), which z does not enter: it draws exactly what the
+// same square under scale(0.5, 2, 1), which has an inverse, draws (0.01 deg: only the normal
+// matrix's scale differs, and the shaders normalize).
 TEST_F(GpuTest, ExtremesExamSquareUnderItsSingularMatrix) {
   const glm::vec3 centre(10.5f, 22.0f, 0.0f);
-  const glm::vec3 eyes[] = {centre + glm::vec3(0, 0, 7), centre + glm::vec3(4, 1, 4), centre + glm::vec3(-3, -3, 3),
-                            centre + glm::vec3(0.5f, 5, 1.5f)};
+  const glm::vec3 eyes[] = {centre + glm::vec3(0, 0, 7), centre + glm::vec3(4, 1, 4),
+                            centre + glm::vec3(-3, -3, 3), centre + glm::vec3(0.5f, 5, 1.5f)};
   for (const glm::vec3& eye : eyes) {
-    const RenderResult exact = renderAov(squareScene(BumpMethod::Exact, examMatrix(), eye, centre), kSize);
-    const glm::mat4 invertible =
-        glm::scale(glm::mat4(1.0f), {0.5f, 2.0f, 1.0f}) * glm::translate(glm::mat4(1.0f), {20.0f, 10.0f, 0.0f});
-    const RenderResult normalMapInvertible = renderAov(squareScene(BumpMethod::NormalMap, invertible, eye, centre), kSize);
-    for (BumpMethod method : {BumpMethod::Flat, BumpMethod::Exact, BumpMethod::BlinnAnalytic, BumpMethod::NormalMap}) {
+    const RenderResult exact =
+        renderAov(squareScene(BumpMethod::Exact, examMatrix(), eye, centre), kSize);
+    const glm::mat4 invertible = glm::scale(glm::mat4(1.0f), {0.5f, 2.0f, 1.0f}) *
+                                 glm::translate(glm::mat4(1.0f), {20.0f, 10.0f, 0.0f});
+    const RenderResult normalMapInvertible =
+        renderAov(squareScene(BumpMethod::NormalMap, invertible, eye, centre), kSize);
+    for (BumpMethod method :
+         {BumpMethod::Flat, BumpMethod::Exact, BumpMethod::BlinnAnalytic, BumpMethod::NormalMap}) {
       const Scene scene = squareScene(method, examMatrix(), eye, centre);
       const RenderResult r = renderAov(scene, kSize);
-      const std::string what = std::string(bumpMethodName(method)) + " from (" + std::to_string(eye.x) + ", " +
-                               std::to_string(eye.y) + ", " + std::to_string(eye.z) + ")";
+      const std::string what = std::string(bumpMethodName(method)) + " from (" +
+                               std::to_string(eye.x) + ", " + std::to_string(eye.y) + ", " +
+                               std::to_string(eye.z) + ")";
       expectSound(r, what);
       int compared = 0;
       if (method == BumpMethod::Flat || method == BumpMethod::Exact) {
         const double worst = worstAgainstCpu(scene, r, method == BumpMethod::Exact, compared);
-        std::printf("exam square, %s: %d pixels, worst %.5f deg off the CPU's exact normal\n", what.c_str(),
-                    compared, worst);
+        std::printf("exam square, %s: %d pixels, worst %.5f deg off the CPU's exact normal\n",
+                    what.c_str(), compared, worst);
         EXPECT_GT(compared, 100) << what;
         EXPECT_LT(worst, 0.05) << what;
       } else {
         const bool map = method == BumpMethod::NormalMap;
         const AngleStats s = aovAngles(r, map ? normalMapInvertible : exact);
-        std::printf("exam square, %s: %d pixels, mean %.4f max %.4f deg off %s\n", what.c_str(), s.pixels, s.mean,
-                    s.max, map ? "the invertible matrix's" : "exact");
+        std::printf("exam square, %s: %d pixels, mean %.4f max %.4f deg off %s\n", what.c_str(),
+                    s.pixels, s.mean, s.max, map ? "the invertible matrix's" : "exact");
         EXPECT_GT(s.pixels, 100) << what;
         EXPECT_LT(s.max, map ? 0.01 : 0.05) << what;
       }
     }
   }
   // det = 0 is unmirrored: the front stays +Z, so from behind a single-sided square is culled.
-  const RenderResult back = renderAov(squareScene(BumpMethod::Flat, examMatrix(), centre - glm::vec3(0, 0, 7), centre), kSize);
+  const RenderResult back = renderAov(
+      squareScene(BumpMethod::Flat, examMatrix(), centre - glm::vec3(0, 0, 7), centre), kSize);
   expectSound(back, "from behind");
   EXPECT_EQ(checkAov(back.normals).covered, 0);
 }
@@ -170,8 +179,8 @@ TEST_F(GpuTest, ExtremesFlattenedEdgeOn) {
           worst = std::max(worst, angleDegrees(glm::vec3(n), expected));
           ++covered;
         }
-    std::printf("sphere flattened to a disk, %s: %d pixels, worst %.5f deg off +Z\n", bumpMethodName(method),
-                covered, worst);
+    std::printf("sphere flattened to a disk, %s: %d pixels, worst %.5f deg off +Z\n",
+                bumpMethodName(method), covered, worst);
     EXPECT_GT(covered, 1000);
     EXPECT_LT(worst, method == BumpMethod::Flat ? 0.1 : 0.01);
   }
@@ -207,14 +216,17 @@ TEST_F(GpuTest, ExtremesNonUniformScaleTo1e4) {
     ASSERT_GT(angles.size(), 1000u);
     std::sort(angles.begin(), angles.end());
     std::printf("pancake 1:1e4, %s: %zu pixels, p99 %.5f max %.4f deg off the ellipsoid's normal\n",
-                bumpMethodName(method), angles.size(), angles[angles.size() * 99 / 100], angles.back());
-    // normal-map: the flat texel (128, 128, 255) is 0.32 deg off +Z, within its 8-bit bound 0.78 deg.
+                bumpMethodName(method), angles.size(), angles[angles.size() * 99 / 100],
+                angles.back());
+    // normal-map: the flat texel (128, 128, 255) is 0.32 deg off +Z, within its 8-bit bound 0.78
+    // deg.
     EXPECT_LT(angles[angles.size() * 99 / 100], method == BumpMethod::NormalMap ? 0.78 : 0.05);
   }
 }
 
-// The exam's polygon ABCD: its front is the side from which A -> B -> C -> D runs counter-clockwise,
-// the side its normal (B - A) x (C - A) points to (mesh_data.h: wrinkle's and glTF's convention).
+// The exam's polygon ABCD: its front is the side from which A -> B -> C -> D runs
+// counter-clockwise, the side its normal (B - A) x (C - A) points to (mesh_data.h: wrinkle's and
+// glTF's convention).
 struct Polygon {
   glm::vec3 a{0, 1, 0}, b{0, 1, 1}, c{0, 0, 1}, d{0, 0, 0};
   glm::vec3 normal() const { return glm::cross(b - a, c - a); }
@@ -260,11 +272,14 @@ TEST_F(GpuTest, ExtremesExamPolygonAbcdFrontSide) {
     expectSound(both, "ABCD double-sided");
     EXPECT_EQ(checkAov(single.normals).covered > 0, front) << "culling seen from " << eye.x;
     EXPECT_GT(checkAov(both.normals).covered, 500);
-    // The drawn normal faces the eye either way: +n from the front, -n (gl_FrontFacing false) behind.
+    // The drawn normal faces the eye either way: +n from the front, -n (gl_FrontFacing false)
+    // behind.
     const Scene scene = polygonScene(poly, eye, true);
-    const glm::vec3 facing = glm::mat3(scene.camera.view) * (front ? poly.normal() : -poly.normal());
+    const glm::vec3 facing =
+        glm::mat3(scene.camera.view) * (front ? poly.normal() : -poly.normal());
     const glm::vec4 centre = pixelNormal(both.normals, 32, 32);
-    EXPECT_LT(angleDegrees(glm::vec3(centre), facing), 1e-3) << "gl_FrontFacing seen from " << eye.x;
+    EXPECT_LT(angleDegrees(glm::vec3(centre), facing), 1e-3)
+        << "gl_FrontFacing seen from " << eye.x;
   }
 }
 
@@ -292,9 +307,12 @@ TEST_F(GpuTest, ExtremesGeometryFarFromTheOrigin) {
   }
   const AovCheck near = checkAov(r[0].normals), away = checkAov(r[1].normals);
   const AngleStats s = aovAngles(r[0], r[1]);
-  std::printf("sphere at 1e6: %d vs %d pixels covered, mean %.4f max %.4f deg off the same view at the origin\n",
-              away.covered, near.covered, s.mean, s.max);
-  EXPECT_LT(std::abs(away.covered - near.covered), 2 * 3 * 70);  // ~2.3 px of a ~70 px wide disk's rim
+  std::printf(
+      "sphere at 1e6: %d vs %d pixels covered, mean %.4f max %.4f deg off the same view at the "
+      "origin\n",
+      away.covered, near.covered, s.mean, s.max);
+  EXPECT_LT(std::abs(away.covered - near.covered),
+            2 * 3 * 70);  // ~2.3 px of a ~70 px wide disk's rim
   EXPECT_LT(s.mean, 2.0);
 }
 

@@ -390,13 +390,16 @@ TEST(ConeTest, ApexIsFinite) {
   const ConeDesc desc;
   for (float u : {0.0f, 0.3f, 0.75f}) {
     const SurfacePoint p = evaluateCone(desc, {u, 0.0f});
-    EXPECT_TRUE(finite(p.position) && finite(p.normal) && finite(glm::vec3(p.tangent)) && finite(p.dNdu));
+    EXPECT_TRUE(finite(p.position) && finite(p.normal) && finite(glm::vec3(p.tangent)) &&
+                finite(p.dNdu));
     expectNear(p.position, {0.0f, 0.8f, 0.0f}, 1e-7f, "apex", 0);
     EXPECT_EQ(p.dPdu, glm::vec3(0.0f));
     // The normal leans out along e(u) by the half-angle: (height e + radius Y) / slant.
     const float slant = std::hypot(0.8f, 1.6f);
-    expectNear(p.normal, {1.6f / slant * std::sin(2 * kPi * u), 0.8f / slant, 1.6f / slant * std::cos(2 * kPi * u)},
-               1e-6f, "apex normal", 0);
+    expectNear(
+        p.normal,
+        {1.6f / slant * std::sin(2 * kPi * u), 0.8f / slant, 1.6f / slant * std::cos(2 * kPi * u)},
+        1e-6f, "apex normal", 0);
   }
 }
 
