@@ -32,11 +32,13 @@ bool formatInfo(VkFormat format, FormatInfo& out) {
     case VK_FORMAT_R16_UNORM: out = {1, PixelType::U16, 2}; return true;
     case VK_FORMAT_R16G16B16A16_UNORM: out = {4, PixelType::U16, 8}; return true;
     case VK_FORMAT_R16G16B16A16_SFLOAT: out = {4, PixelType::F32, 8}; return true;
+    case VK_FORMAT_R32_SFLOAT: out = {1, PixelType::F32, 4}; return true;
     default: return false;
   }
 }
 
-// Texel bytes for `format` from `src`: widens RGB to RGBA (alpha = 1), converts float to half.
+// Texel bytes for `format` from `src`: widens RGB to RGBA (alpha = 1), converts float to half
+// where the format holds half floats.
 std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
   const std::size_t count = std::size_t(src.width) * src.height;
   std::vector<std::byte> out(count * fi.bytesPerTexel);
@@ -46,7 +48,7 @@ std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
       std::byte* dst = out.data() + (i * fi.channels + c) * (fi.bytesPerTexel / fi.channels);
       if (c < src.channels) {
         const std::byte* s = src.pixels.data() + (i * src.channels + c) * size;
-        if (fi.type == PixelType::F32) {
+        if (fi.type == PixelType::F32 && fi.bytesPerTexel / fi.channels == 2) {
           float f;
           std::memcpy(&f, s, 4);
           std::uint16_t h = glm::packHalf1x16(f);
@@ -253,6 +255,8 @@ void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vecto
     } else if (fi.type == PixelType::U16) {
       auto u = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
       std::memcpy(dst, &u, 2);
+    } else if (fi.bytesPerTexel / fi.channels == 4) {
+      std::memcpy(dst, &v, 4);
     } else {
       std::uint16_t h = glm::packHalf1x16(v);
       std::memcpy(dst, &h, 2);

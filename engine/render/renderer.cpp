@@ -157,6 +157,12 @@ std::vector<DescriptorBinding> bindingsFor(const DrawRequirements& req) {
   return bindings;
 }
 
+// A height map's texture keeps its pixels' precision: 8- and 16-bit UNORM, or 32-bit float.
+VkFormat heightMapFormat(PixelType type) {
+  if (type == PixelType::U8) return VK_FORMAT_R8_UNORM;
+  return type == PixelType::U16 ? VK_FORMAT_R16_UNORM : VK_FORMAT_R32_SFLOAT;
+}
+
 // The bump texture's sampler: Level0 and Nearest read the top level only (no mips); Nearest
 // filters nothing.
 SamplerDesc bumpSamplerFor(const Material& m, TextureSampling sampling) {
@@ -259,7 +265,7 @@ struct GpuScene::Builder {
         return s;
     if (req.heightMap)
       if (Status s = create(d.heightMap, *m.heightMap,
-                            {.format = m.heightMap->type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
+                            {.format = heightMapFormat(m.heightMap->type),
                              .mipmaps = bumpMips,
                              .sampler = bumpSampler,
                              .name = obj.name + ".heightMap"});

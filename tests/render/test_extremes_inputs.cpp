@@ -245,5 +245,53 @@ TEST_F(GpuTest, ExtremesTextureSizes) {
   }
 }
 
+// 16-bit and float height maps: a ramp along u, t = k (x + 1/2) / w at texel x (float: k = 500,
+// far outside UNORM's range, shown at heightScale 1/1000), clamped at the edges. Bilinear
+// filtering and one-texel differences are exact on a linear ramp, so away from the edges both
+// methods show the plane tilted by atan(k' / 2) (k' the slope in phi per u, the plane 2 wide):
+// within 0.05 deg (16-bit: codes of 1/65535 move the slope by 1e-4 of itself).
+TEST_F(GpuTest, ExtremesHeightMapPrecisions) {
+  constexpr int w = 64;
+  for (PixelType type : {PixelType::U16, PixelType::F32}) {
+    const float k = type == PixelType::F32 ? 500.0f : 0.5f;
+    const float scale = type == PixelType::F32 ? 1e-3f : 1.0f;
+    ImageData ramp = ImageData::make(w, 4, 1, type);
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < w; ++x) {
+        const float t = k * (float(x) + 0.5f) / float(w);
+        if (type == PixelType::F32) ramp.data<float>()[y * w + x] = t;
+        else ramp.data<std::uint16_t>()[y * w + x] = std::uint16_t(std::lround(65535.0f * t));
+      }
+    const float slope = k * scale;  // phi per unit u
+    const glm::vec3 expected = glm::normalize(glm::vec3(-slope / 2.0f, 0.0f, 1.0f));
+    for (BumpMethod method : {BumpMethod::BlinnHeight, BumpMethod::SurfaceGradient}) {
+      Scene scene = facingPlane(method, ShadingPrecision::Fp32);
+      Material& m = scene.objects[0].material;
+      m.heightMap = std::make_shared<ImageData>(ramp);
+      m.heightScale = scale;
+      m.heightOffset = 0.0f;
+      m.normalSampler.addressU = m.normalSampler.addressV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+      const RenderResult r = renderAov(scene, kSize);
+      const std::string what = std::string(pixelTypeName(type)) + " ramp, " + bumpMethodName(method);
+      expectSound(r, what);
+      double worst = 0;
+      int compared = 0;
+      for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+          glm::vec3 origin, dir;
+          pixelRay(scene.camera, x, y, kSize, kSize, origin, dir);
+          const auto hit = intersect(scene.objects[0], scene.camera.view, origin, dir);
+          if (!hit || hit->uv.x < 0.1f || hit->uv.x > 0.9f) continue;
+          worst = std::max(worst, angleDegrees(glm::vec3(pixelNormal(r.normals, x, y)), expected));
+          ++compared;
+        }
+      std::printf("%s: %d pixels, worst %.4f deg off the ramp's tilt (%.1f deg)\n", what.c_str(), compared, worst,
+                  angleDegrees(expected, {0, 0, 1}));
+      EXPECT_GT(compared, 1000);
+      EXPECT_LT(worst, 0.05) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wrinkle::test
