@@ -493,7 +493,8 @@ Command addBenchCommand(CLI::App& app) {
       "for those with a bump texture, --height-filters for blinn-height, --displaced-segments and\n"
       "--displacements for displaced.");
   cmd->add_option("--methods", a->methods, "Comma-separated bump methods (default: all but exact)");
-  cmd->add_option("--shapes", a->shapes, "Comma-separated surfaces: plane, sphere, torus (default: all)");
+  cmd->add_option("--shapes", a->shapes,
+                  "Comma-separated surfaces: plane, sphere, torus, cone (default: plane, sphere, torus)");
   cmd->add_option("--heights", a->heights, "Comma-separated height functions: bumps, sines, bricks (default: all)");
   cmd->add_option("--sizes", a->sizes, "Comma-separated resolutions (default 512x512,1024x1024,1920x1080)");
   cmd->add_option("--formats", a->formats, "Normal-map formats: rgb8, rg8, rgb16 (default: all)");
