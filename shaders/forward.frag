@@ -126,7 +126,8 @@ void main() {
 #endif
   // Object to eye space by the cofactor matrix (renderer.h, normalMatrix); where the surface
   // degenerates (a pole, where f_u = 0), keep the interpolated normal.
-  mat3 normalFromModel = mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz, draw.normalFromModel2.xyz);
+  mat3 normalFromModel =
+      mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz, draw.normalFromModel2.xyz);
 #ifdef WRINKLE_METHOD_EXACT
   // The ground truth: always float, and unit before any conversion (|N~| reaches 1e10 at
   // amplitude 1e3, past fp16's 65504: converted first it would overflow to the fallback).
