@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <ctime>
@@ -45,6 +47,14 @@ struct Variant {
 };
 
 // Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
+// blinn-height's central differences taken once at upload and sampled in one tap (heightGradientImage),
+// for 8- and 16-bit heights, whose differences half float holds to 2^-11 of themselves; a float height
+// map (any range) and the test switch keep the four taps of the heights.
+bool heightDifferencesAtUpload(const Material& m) {
+  return m.method == BumpMethod::BlinnHeight && m.heightFilter == HeightFilter::Central && !m.debugHeightTaps &&
+         m.heightMap && m.heightMap->type != PixelType::F32;
+}
+
 Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& m) {
   const HeightFilter filter = m.heightFilter;
   Variant v;
@@ -77,8 +87,8 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& 
   if (req.bumpSampling != TextureSampling::Trilinear) v.fragmentDefines.push_back({"WRINKLE_SAMPLE_LEVEL0", ""});
   if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
   if (m.debugFlipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
-  if (m.debugHeightTaps && req.method == BumpMethod::BlinnHeight)
-    v.fragmentDefines.push_back({"WRINKLE_DEBUG_HEIGHT_TAPS", ""});
+  if (req.method == BumpMethod::BlinnHeight && m.heightFilter == HeightFilter::Central && !heightDifferencesAtUpload(m))
+    v.fragmentDefines.push_back({"WRINKLE_HEIGHT_TAPS", ""});
   if (req.baseColorTexture) v.fragmentDefines.push_back({"WRINKLE_BASE_COLOR_TEXTURE", ""});
   if (req.uvTransform) v.fragmentDefines.push_back({"WRINKLE_UV_TRANSFORM", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
@@ -93,6 +103,18 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& 
 }
 
 }  // namespace
+
+glm::mat3 normalMatrix(const glm::mat3& modelView) {
+  // In double: entries grow with the square of the scale (1e8 at 1:1e4).
+  const glm::dmat3 m(modelView);
+  glm::dmat3 c(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
+  const double det = glm::dot(m[0], c[0]);
+  double largest = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) largest = std::max(largest, std::abs(c[i][j]));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return glm::mat3(0.0f);
+  return glm::mat3(c * ((det < 0.0 ? -1.0 : 1.0) / largest));
+}
 
 Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
   if (width == 0 || height == 0) return Error{"the image size must be at least 1x1"};
@@ -145,6 +167,12 @@ std::vector<DescriptorBinding> bindingsFor(const DrawRequirements& req) {
   if (req.baseColorTexture) sampler(WRINKLE_BINDING_BASE_COLOR);
   if (req.heightMap) sampler(WRINKLE_BINDING_HEIGHT_MAP);
   return bindings;
+}
+
+// A height map's texture keeps its pixels' precision: 8- and 16-bit UNORM, or 32-bit float.
+VkFormat heightMapFormat(PixelType type) {
+  if (type == PixelType::U8) return VK_FORMAT_R8_UNORM;
+  return type == PixelType::U16 ? VK_FORMAT_R16_UNORM : VK_FORMAT_R32_SFLOAT;
 }
 
 // The bump texture's sampler: Level0 and Nearest read the top level only (no mips); Nearest
@@ -266,8 +294,7 @@ struct GpuScene::Builder {
                              .name = obj.name + ".normalMap"});
           !s)
         return s;
-    if (req.heightMap && m.method == BumpMethod::BlinnHeight && m.heightFilter == HeightFilter::Central &&
-        !m.debugHeightTaps) {
+    if (req.heightMap && heightDifferencesAtUpload(m)) {
       // Central differences are sampled, taken once here (heightGradientImage): one tap a pixel.
       const TextureDesc desc{.format = VK_FORMAT_R16G16B16A16_SFLOAT,
                              .mipmaps = bumpMips,
@@ -283,7 +310,7 @@ struct GpuScene::Builder {
       d.heightMap = std::move(*tex);
     } else if (req.heightMap) {
       if (Status s = create(d.heightMap, m.heightMap,
-                            {.format = m.heightMap->type == PixelType::U8 ? VK_FORMAT_R8_UNORM : VK_FORMAT_R16_UNORM,
+                            {.format = heightMapFormat(m.heightMap->type),
                              .mipmaps = bumpMips,
                              .sampler = bumpSampler,
                              .name = obj.name + ".heightMap"});
@@ -396,8 +423,10 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
 
 void GpuScene::record(VkCommandBuffer cmd) const {
   for (const GpuDraw& d : draws_) {
-    const glm::mat4 viewFromModel = view_ * d.model;
-    const glm::mat3 normalFromModel = glm::transpose(glm::inverse(glm::mat3(viewFromModel)));
+    // Composed in double: far from the origin (1e6) view and model translations cancel, and a float
+    // product would add its own rounding of 1e6-sized terms (docs/extremes.md).
+    const glm::mat4 viewFromModel = glm::mat4(glm::dmat4(view_) * glm::dmat4(d.model));
+    const glm::mat3 normalFromModel = normalMatrix(glm::mat3(viewFromModel));
     const bool mirrored = glm::determinant(glm::mat3(viewFromModel)) < 0.0f;
     gpu::DrawConstants pc{.viewFromModel = viewFromModel,
                           .normalFromModel0 = glm::vec4(normalFromModel[0], 0.0f),

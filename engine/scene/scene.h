@@ -52,8 +52,10 @@ struct AnalyticSurface {
     Plane = WRINKLE_SHAPE_PLANE,
     Sphere = WRINKLE_SHAPE_SPHERE,
     Torus = WRINKLE_SHAPE_TORUS,
+    Cone = WRINKLE_SHAPE_CONE,
   } kind = None;
-  glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius
+  glm::vec2 params{0.0f};  // plane: width, height; sphere: radius; torus: major, minor radius;
+                           // cone: radius, height
 };
 
 /// How the bump texture (normal map or height map) is sampled: the cost side of the study.
@@ -121,7 +123,8 @@ struct Material {
   // test shows it fails).
   bool debugFlipScreenY = false;
   // Test switch: blinn-height's central differences as four taps of the height texture in the
-  // shader, as before they were taken at upload (a test compares the two).
+  // shader, as before they were taken at upload (a test compares the two; float height maps always
+  // take the four taps).
   bool debugHeightTaps = false;
 };
 

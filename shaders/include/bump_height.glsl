@@ -22,10 +22,11 @@ float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleB
 // Central differences of the height texture are one tap: the engine uploads them, taken once on
 // the texel grid, in place of the heights (heightGradientImage(), scene/height.h: rgb = half the
 // differences along x and y, and the height), and the bilinear sample of those is the 4-tap
-// central difference of the bilinear height. WRINKLE_DEBUG_HEIGHT_TAPS (a test's) keeps the four taps.
+// central difference of the bilinear height. WRINKLE_HEIGHT_TAPS (float height maps, and a test's
+// switch) keeps the four taps.
 vec3 heightWithGradient(vec2 uv, vec2 t) {
 #if WRINKLE_METHOD_BLINN_HEIGHT == WRINKLE_HEIGHT_FILTER_CENTRAL && defined(WRINKLE_HEIGHT_TEXTURE) && \
-    !defined(WRINKLE_DEBUG_HEIGHT_TAPS)
+    !defined(WRINKLE_HEIGHT_TAPS)
   vec3 g = sampleBump(heightMap, uv).rgb;
   return vec3(frame.heightMap.y + frame.heightMap.x * g.b, frame.heightMap.x * g.r / t.x,
               frame.heightMap.x * g.g / t.y);
