@@ -14,6 +14,7 @@ option(WRINKLE_VALIDATION_DEFAULT "Enable the Vulkan validation layer by default
 option(WRINKLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WRINKLE_BUILD_TESTS "Build the tests" ON)
 option(WRINKLE_BUILD_SAMPLES "Build the windowed samples (GLFW)" ON)
+option(WRINKLE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
                     -Wno-missing-field-initializers)
@@ -21,6 +22,16 @@ if(WRINKLE_SANITIZE)
   # vptr checks need RTTI, which Debian's glslang is built without (link fails on its typeinfo).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+if(WRINKLE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WRINKLE_FUZZ needs clang (libFuzzer): cmake --preset fuzz")
+  endif()
+  # Everything instrumented for coverage and checked; the fuzzer's main is linked into the
+  # targets alone (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
@@ -46,4 +57,8 @@ endif()
 if(WRINKLE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(WRINKLE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

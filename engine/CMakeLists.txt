@@ -5,6 +5,8 @@
 #   exit codes and messages; a library of its own, wrinkle::cli, as it needs CLI11)
 add_library(wrinkle_engine STATIC
   core/install_dirs.cpp
+  core/memory_budget.cpp
+  core/temporaries.cpp
   image/image_data.cpp
   image/image_header.cpp
   image/normal_map.cpp
@@ -56,7 +58,9 @@ target_link_libraries(wrinkle_engine
   PRIVATE meshoptimizer::meshoptimizer glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(wrinkle_cli STATIC
+  cli/command_line.cpp
   cli/front_end.cpp
+  cli/inputs.cpp
   cli/outputs.cpp
   cli/scene_options.cpp
   cli/text_values.cpp
@@ -81,7 +85,9 @@ set_target_properties(wrinkle_oiio PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(wrinkle_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/private)
 target_link_libraries(wrinkle_oiio PRIVATE PkgConfig::OIIO)
-target_link_options(wrinkle_oiio PRIVATE -Wl,--no-undefined)
+if(NOT WRINKLE_FUZZ)  # clang's sanitizers leave their runtime to the executable that loads the module
+  target_link_options(wrinkle_oiio PRIVATE -Wl,--no-undefined)
+endif()
 # Everything that links the engine can read images, so building it builds the module.
 add_dependencies(wrinkle_engine wrinkle_oiio)
 set_source_files_properties(image/image_data.cpp PROPERTIES

@@ -20,16 +20,9 @@ std::string lower(std::string s) {
   return s;
 }
 
-// A name in `dir` no other process or call uses, keeping `ext` (the image writer goes by it).
-fs::path hiddenName(const fs::path& dir, const std::string& stem, const std::string& ext) {
-  static std::atomic<unsigned> counter{0};
-  return dir / ("." + stem + ".wrinkle-" + std::to_string(::getpid()) + "-" +
-                std::to_string(counter++) + ext);
-}
-
 // Whether a new file can be made in `dir`: the system's reason when not.
 Status probeFolder(const fs::path& dir) {
-  const fs::path probe = hiddenName(dir, "probe", "");
+  const fs::path probe = temporaryPath(dir / "probe");
   const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
   if (fd < 0) return Error{std::strerror(errno)};
   ::close(fd);
@@ -61,6 +54,7 @@ Status checkOutputPath(const std::string& option, const fs::path& path,
   if (!fs::is_directory(dir, ec))
     return Error{where + "folder '" + dir.string() + "' does not exist"};
   if (fs::is_directory(path, ec)) return Error{where + "is a folder"};
+  removeStaleTemporaries(dir);
   if (Status s = probeFolder(dir); !s)
     return Error{where + "cannot create files in folder '" + dir.string() + "' (" +
                  s.error().message + ")"};
@@ -75,21 +69,24 @@ Status checkOutputFolder(const std::string& option, const fs::path& dir) {
   const fs::path target = fs::is_directory(dir, ec) ? dir : folderOf(dir);
   if (!fs::is_directory(target, ec))
     return Error{where + "folder '" + target.string() + "' does not exist"};
+  removeStaleTemporaries(target);
   if (Status s = probeFolder(target); !s)
     return Error{where + "cannot create files in folder '" + target.string() + "' (" +
                  s.error().message + ")"};
   return {};
 }
 
-OutputBatch::~OutputBatch() {
-  for (const auto& [temp, final] : staged_) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-  }
+Status checkNotInput(const std::string& option, const fs::path& output, const std::string& inputOption,
+                     const fs::path& input, bool force) {
+  std::error_code ec;
+  if (force || input.empty() || !fs::exists(output, ec) || !fs::equivalent(output, input, ec)) return {};
+  return Error{option + " '" + output.string() + "': is " + inputOption + " '" + input.string() +
+               "', which the run reads; give --force to replace it"};
 }
 
 Status OutputBatch::writeImage(const fs::path& path, const ImageData& image) {
-  const fs::path temp = hiddenName(folderOf(path), path.stem().string(), path.extension().string());
+  Temporary staged(temporaryPath(folderOf(path) / path.filename()));
+  const fs::path& temp = staged.path();
   if (Status s = wrinkle::writeImage(temp, image); !s) {
     // The message names the user's path, not the temporary.
     std::string message = s.error().message;
@@ -98,15 +95,16 @@ Status OutputBatch::writeImage(const fs::path& path, const ImageData& image) {
       message.replace(at, t.size(), path.string());
     return Error{message};
   }
-  staged_.emplace_back(temp, path);
+  staged_.emplace_back(std::move(staged), path);
   return {};
 }
 
 Status OutputBatch::commit() {
-  for (const auto& [temp, final] : staged_) {
+  for (auto& [temp, final] : staged_) {
     std::error_code ec;
-    fs::rename(temp, final, ec);
+    fs::rename(temp.path(), final, ec);
     if (ec) return Error{final.string() + ": cannot move into place: " + ec.message()};
+    temp.release();
   }
   staged_.clear();
   return {};

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/temporaries.h"
 #include "image/image_data.h"
 
 namespace wrinkle {
@@ -18,6 +19,7 @@ namespace wrinkle {
 /// none of `extensions` (".png"...; empty list: any), its folder does not exist, or a file cannot
 /// be created there (the system's reason: read-only, permission denied...), or it names a folder.
 /// Creates and removes a probe file: root passes permission bits, not a read-only file system.
+/// Removes the temporaries a killed wrinkle left in that folder (core/temporaries.h).
 Status checkOutputPath(const std::string& option, const std::filesystem::path& path,
                        std::initializer_list<const char*> extensions);
 
@@ -25,13 +27,18 @@ Status checkOutputPath(const std::string& option, const std::filesystem::path& p
 /// and take new files.
 Status checkOutputFolder(const std::string& option, const std::filesystem::path& dir);
 
+/// `option 'output': is inputOption 'input' ...` when the two name one file (also through links
+/// or another spelling) and `force` is false: a typo must not replace what the run reads. With
+/// --force the run may: inputs are read whole before any output is renamed into place.
+Status checkNotInput(const std::string& option, const std::filesystem::path& output,
+                     const std::string& inputOption, const std::filesystem::path& input, bool force);
+
 /// Outputs written all or none. write() puts each into a temporary beside its path; commit()
 /// renames them all into place. Without commit() (an error, an exception) the destructor removes
 /// every temporary, so a failed run leaves none of its outputs.
 class OutputBatch {
  public:
   OutputBatch() = default;
-  ~OutputBatch();
   OutputBatch(const OutputBatch&) = delete;
   OutputBatch& operator=(const OutputBatch&) = delete;
 
@@ -39,7 +46,7 @@ class OutputBatch {
   Status commit();
 
  private:
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
+  std::vector<std::pair<Temporary, std::filesystem::path>> staged_;  // temporary, final
 };
 
 }  // namespace wrinkle

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <tuple>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/inputs.h"
 #include "cli/text_values.h"
 #include "gltf/import.h"
 
@@ -60,20 +62,29 @@ void addCameraAndLightOptions(CLI::App& app, SceneOptionValues& v, unsigned grou
   }
 }
 
+// A number option's value as typed, for messages ("--fov 180: ...").
+std::string typed(const char* option, double value) {
+  std::ostringstream out;
+  out << option << ' ' << value;
+  return out.str();
+}
+
 Status checkRanges(const SceneOptionValues& v) {
-  if (!v.scene.empty() && !fs::is_regular_file(v.scene))
-    return Error{"--scene '" + v.scene + "': no such file"};
+  if (!v.scene.empty())
+    if (Status s = checkInputFile("--scene", v.scene); !s) return s;
   if (v.normalMapSize < 1 || v.normalMapSize > 8192)
     return Error{"--normal-map-size " + std::to_string(v.normalMapSize) + ": must be 1 to 8192"};
   if (v.displacedSegments < 1 || v.displacedSegments > 4096)
     return Error{"--displaced-segments " + std::to_string(v.displacedSegments) + ": must be 1 to 4096"};
-  if (!v.normalMapFile.empty() && !fs::is_regular_file(v.normalMapFile))
-    return Error{"--normal-map '" + v.normalMapFile + "': no such file"};
-  if (!std::isfinite(v.amplitude) || !std::isfinite(v.frequency) || v.frequency <= 0)
-    return Error{"--amplitude and --frequency must be finite, --frequency above 0"};
-  if (!(v.fov > 0.0f && v.fov < 180.0f)) return Error{"--fov must be above 0 and below 180 degrees"};
+  if (!v.normalMapFile.empty())
+    if (Status s = checkInputFile("--normal-map", v.normalMapFile); !s) return s;
+  if (!std::isfinite(v.amplitude)) return Error{typed("--amplitude", v.amplitude) + ": must be a finite number"};
+  if (!(std::isfinite(v.frequency) && v.frequency > 0))
+    return Error{typed("--frequency", v.frequency) + ": must be a finite number above 0"};
+  if (!(v.fov > 0.0f && v.fov < 180.0f))
+    return Error{typed("--fov", v.fov) + ": must be above 0 and below 180 degrees"};
   if (v.given.count("--ortho") && !(std::isfinite(v.ortho) && v.ortho > 0.0f))
-    return Error{"--ortho must be above 0 (the half-height of the view, in world units)"};
+    return Error{typed("--ortho", v.ortho) + ": must be above 0 (the half-height of the view, in world units)"};
   return {};
 }
 
@@ -192,11 +203,13 @@ void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const
                  "Enable the Vulkan validation layer (on by default in Debug builds); any message fails the run");
     app.add_flag("--no-validation", v.noValidation, "Disable the validation layer in Debug builds");
   }
+  if (groups & kMemoryBudgetOption) addMemoryBudgetOption(app, v.memoryBudget);
   recordGiven(app, v);
 }
 
 Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
   SceneOptions o;
+  if (Status s = applyMemoryBudget(v.memoryBudget); !s) return s.error();
   if (Status s = checkRanges(v); !s) return s.error();
   if (Status s = parseEnums(v, o.procedural); !s) return s.error();
   auto size = parseImageSize("--size", v.size);

@@ -49,6 +49,7 @@ struct SceneOptionValues {
   std::string device;
   bool validation = false;
   bool noValidation = false;
+  std::string memoryBudget;
   bool methodGiven = false;  // --method was on the command line (it then overrides glTF materials)
   std::set<std::string> given;  // every option on the command line, by its long name ("--ortho")
 };
@@ -65,7 +66,8 @@ enum SceneOptionGroup : unsigned {
   kDeviceOptions = 1u << 7,  // --device
   kValidationOptions = 1u << 8,  // --validation, --no-validation
   kOrthoOption = 1u << 9,    // --ortho
-  kAllSceneOptions = 0x3ffu,
+  kMemoryBudgetOption = 1u << 10,  // --memory-budget (cli/text_values.h)
+  kAllSceneOptions = 0x7ffu,
 };
 
 /// Registers the groups' options on `app`, writing into `values` (which must outlive parsing).
@@ -92,6 +94,7 @@ struct SceneOptions {
 };
 
 /// Checks every value before anything is allocated; an Error names the option and what it takes.
+/// A --memory-budget given is set for the process here (before any file is read).
 Result<SceneOptions> checkSceneOptions(const SceneOptionValues& values);
 
 /// The scene the options describe: the procedural one, or the glTF file (its warnings are added to

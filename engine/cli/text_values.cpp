@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
+#include "core/memory_budget.h"
 #include "gpu/offscreen.h"
 #include "render/renderer.h"
 
@@ -35,6 +38,22 @@ Result<glm::vec3> parseVec3(const std::string& option, const std::string& text) 
       !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
     return Error{option + " '" + text + "': expected three numbers separated by commas, e.g. 1,2,3"};
   return v;
+}
+
+void addMemoryBudgetOption(CLI::App& app, std::string& value) {
+  app.add_option("--memory-budget", value,
+                 "Refuse inputs that claim more memory than this (a glTF's buffers, an image's decoded "
+                 "pixels) before reading them: e.g. 512MiB, 8GiB, 25% (default: half the machine's memory, " +
+                     describeBytes(memoryBudget()) + ")");
+}
+
+Status applyMemoryBudget(const std::string& value) {
+  if (value.empty()) return {};
+  const std::optional<std::uint64_t> bytes = parseByteSize(value);
+  if (!bytes)
+    return Error{"--memory-budget '" + value + "': expected a size such as 512MiB, 8GiB or 25% (of the memory)"};
+  setMemoryBudget(*bytes);
+  return {};
 }
 
 std::filesystem::path defaultSpirvCacheDir() {

@@ -20,6 +20,7 @@
 #include "gltf/import.h"
 #include "gltf/internal.h"
 #include "core/huge_pages.h"
+#include "core/temporaries.h"
 #include "geometry/tangents.h"
 #include "geometry/tangents_internal.h"
 
@@ -28,6 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using gltf::Source;
+
+// tinygltf's GLB without its buffer, in the temporary folder, before the real one is assembled.
+constexpr const char* kJsonOnlyName = ".json-only.glb";
 
 // The output's one buffer (a GLB holds one BIN chunk) as pieces written one after another: the
 // old buffers and the new arrays where they already are (the generated MeshData), so that nothing
@@ -376,7 +380,7 @@ bool writePieces(std::ofstream& o, const Pieces& pieces) {
 Status writeOutput(tinygltf::Model& model, const Pieces& pieces, const fs::path& tempDir,
                    const fs::path& file, bool binary, const fs::path& binFile) {
   model.buffers[0].data.clear();
-  const fs::path jsonOnly = binary ? tempDir / ".json-only.glb" : file;
+  const fs::path jsonOnly = binary ? tempDir / kJsonOnlyName : file;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToFile(&model, jsonOnly.string(), false, false, !binary, binary)) {
     return Error{"tinygltf could not write the file"};
@@ -436,11 +440,6 @@ Status writeOutput(tinygltf::Model& model, const Pieces& pieces, const fs::path&
     fs::remove(jsonOnly, ec);
   }
   return {};
-}
-
-std::string uniqueSuffix() {
-  static std::atomic<unsigned> counter{0};
-  return std::to_string(::getpid()) + "-" + std::to_string(counter++);
 }
 
 // Image files stay where they are: their URIs, relative to `inDir`, become relative to `outDir`.
@@ -532,19 +531,16 @@ Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
 
   // Written into a fresh hidden folder beside OUT, then renamed into place: the .bin first, so
   // the new .gltf never names a missing buffer.
-  const fs::path tempDir = outDir / (".wrinkle-tangents-" + uniqueSuffix());
+  // Each piece is registered, so that SIGINT removes them too (core/temporaries.h).
+  const Temporary folder(temporaryPath(outDir / "tangents"));
+  const fs::path& tempDir = folder.path();
   fs::create_directory(tempDir, ec);
   if (ec) return Error{out.string() + ": cannot create a temporary folder: " + ec.message()};
-  struct Cleanup {
-    fs::path dir;
-    ~Cleanup() {
-      std::error_code ignored;
-      fs::remove_all(dir, ignored);
-    }
-  } cleanup{tempDir};
   const std::string binName = out.stem().string() + ".bin";
   model.buffers[0].uri = binary ? "" : pathToUri(binName);
   const fs::path tempOut = tempDir / out.filename();
+  const Temporary pieceFiles[] = {Temporary(tempOut), Temporary(tempDir / binName),
+                                  Temporary(tempDir / kJsonOnlyName)};
   if (Status st = writeOutput(model, pieces, tempDir, tempOut, binary, tempDir / binName); !st) {
     return Error{out.string() + ": " + st.error().message};
   }

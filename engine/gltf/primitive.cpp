@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/huge_pages.h"
+#include "core/memory_budget.h"
 #include "gltf/internal.h"
 
 namespace wrinkle {
@@ -248,7 +249,13 @@ Result<AccessorView> viewDense(const Source& s, int index, const std::string& us
   if (a.count == 0 || a.count > (std::size_t{1} << 31)) {
     return fail(s, p + ".count", "count " + std::to_string(a.count) + " is out of range" + by);
   }
-  if (a.bufferView < 0) return v;  // all zeros (§3.6.2.1)
+  if (a.bufferView < 0) {  // all zeros (§3.6.2.1), which the loader allocates: no file bytes back the claim
+    if (Status claim = checkMemoryClaim(s.name + ": " + p + ".count " + std::to_string(a.count) + " without a bufferView",
+                                        std::uint64_t(a.count) * v.components * sizeof(float));
+        !claim)
+      return claim.error();
+    return v;
+  }
   const auto& views = s.model.bufferViews;
   if (std::size_t(a.bufferView) >= views.size()) {
     return fail(s, p + ".bufferView",

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/huge_pages.h"
+#include "core/memory_budget.h"
 #include "gltf/extensions.h"
 #include "gltf/meshopt.h"
 
@@ -352,6 +353,14 @@ void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb
                   const std::vector<bool>& placeholders) {
   std::vector<std::uint64_t> lengths;
   if (auto it = root.find("buffers"); it != root.end()) {
+    // All buffers together, before tinygltf allocates or wrinkle reads any of them.
+    std::uint64_t claimed = 0;
+    for (const Json& buffer : *it)  // saturating: a byteLength may be anything up to 2^64 - 1
+      claimed += std::min(buffer["byteLength"].get<std::uint64_t>(), UINT64_MAX - claimed);
+    if (Status s = checkMemoryClaim("buffers[*].byteLength (" + std::to_string(it->size()) + " buffers)", claimed); !s) {
+      c.failWith(s.error().message);
+      return;
+    }
     for (std::size_t i = 0; i < it->size() && !c.failed(); ++i) {
       const Json& buffer = (*it)[i];
       const std::string p = "buffers[" + std::to_string(i) + "]";
@@ -363,6 +372,7 @@ void checkBuffers(JsonCheck& c, const Json& root, const fs::path& dir, const Glb
                                       std::to_string(kMaxBufferBytes >> 20) + " MiB");
         return;
       }
+
       // An EXT_meshopt_compression fallback: filled by decoding, its own data never read.
       if (placeholders[i]) continue;
       std::uint64_t available = 0;

@@ -41,7 +41,7 @@ bool hasLayer(const char* name) {
 std::string deviceList(const std::vector<PhysicalDeviceSummary>& devices) {
   std::string s;
   for (const auto& d : devices)
-    s += "\n  " + std::to_string(d.index) + ": " + d.name + " (" + deviceTypeName(d.type) + ")";
+    s += std::string(s.empty() ? " " : "; ") + std::to_string(d.index) + ": " + d.name + " (" + deviceTypeName(d.type) + ")";
   return s;
 }
 

@@ -285,6 +285,11 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
 
   const auto width = static_cast<std::uint32_t>(pixels.width);
   const auto height = static_cast<std::uint32_t>(pixels.height);
+  // The device's limit, before anything is allocated for it (vkCreateImage would fail, or worse).
+  if (const std::uint32_t maxSide = ctx.properties().limits.maxImageDimension2D; width > maxSide || height > maxSide)
+    return Error{desc.name + ": " + std::to_string(width) + "x" + std::to_string(height) + " is more than the " +
+                 std::to_string(maxSide) + " pixels per side of a texture on " + ctx.deviceSummary().name +
+                 " (maxImageDimension2D)"};
   const std::uint32_t mips = desc.mipmaps ? std::bit_width(std::max(width, height)) : 1;
   const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
 

@@ -14,6 +14,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <initializer_list>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -23,6 +24,8 @@
 #include <vector>
 
 #include "core/install_dirs.h"
+#include "core/temporaries.h"
+#include "image/image_header.h"
 #include "image/image_io_module.h"
 
 namespace wrinkle {
@@ -44,37 +47,6 @@ bool formatHolds(const std::string& ext, PixelType type) {
   if (ext == ".exr") return type == PixelType::F32;
   if (ext == ".jpg" || ext == ".jpeg") return type == PixelType::U8;
   return true;
-}
-
-// Removes the temporary file unless the write got as far as renaming it.
-class TempFile {
- public:
-  explicit TempFile(fs::path path) : path_(std::move(path)) {}
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  ~TempFile() {
-    if (!path_.empty()) {
-      std::error_code ignored;
-      fs::remove(path_, ignored);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void release() { path_.clear(); }
-
- private:
-  fs::path path_;
-};
-
-// "<dir>/.<stem>.tmp<pid>-<n><ext>": the same folder, so rename() is atomic; hidden; unique per
-// process and call, so parallel writers of one file do not collide; the real extension is kept
-// because OIIO picks formats by extension wherever it is handed a name.
-fs::path temporaryName(const fs::path& path) {
-  static std::atomic<unsigned> counter{0};
-  std::string name = path.stem().string();
-  name.insert(0, 1, '.');  // (not "." + string: GCC 12 -O3 gives a false -Wrestrict there)
-  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  name += path.extension().string();
-  return path.parent_path() / name;
 }
 
 }  // namespace
@@ -202,6 +174,15 @@ std::string signatureName(std::span<const std::byte> bytes) {
   return "memory";
 }
 
+// The first bytes of a file, enough for a PNG's IHDR or a JPEG's frame header after its metadata.
+std::vector<std::byte> fileHead(const fs::path& path) {
+  std::vector<std::byte> head(std::size_t{256} << 10);
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+  head.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
+  return head;
+}
+
 }  // namespace
 
 void preloadImageIo() {
@@ -226,6 +207,7 @@ Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   const std::string name = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{name + ": no such file"};
+  if (Status s = checkImageClaim(fileHead(path), name); !s) return s.error();
   const Module& m = module();
   if (!m.read) return Error{name + ": " + m.error};
   ImageData image;
@@ -240,6 +222,7 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options) {
   if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
+  if (Status s = checkImageClaim(bytes, nameForErrors); !s) return s.error();
   const Module& m = module();
   if (!m.read) return Error{nameForErrors + ": " + m.error};
   // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
@@ -277,7 +260,7 @@ Status writeImage(const fs::path& path, const ImageData& image) {
 
   const Module& m = module();
   if (!m.write) return Error{name + ": " + m.error};
-  TempFile temp(temporaryName(path));
+  Temporary temp(temporaryPath(path));  // removed on failure, and by SIGINT (core/temporaries.h)
   std::string error;
   if (!m.write(name.c_str(), temp.path().c_str(), &image, &error)) {
     return Error{name + ": " + error};

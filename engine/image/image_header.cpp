@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "core/memory_budget.h"
+
 namespace wrinkle {
 namespace {
 
@@ -110,6 +112,19 @@ std::optional<ImageHeader> readImageHeader(std::span<const std::byte> bytes) {
 
 const char* imageFormatName(ImageFormat format) {
   return format == ImageFormat::Png ? "PNG" : "JPEG";
+}
+
+Status checkImageClaim(std::span<const std::byte> head, const std::string& nameForErrors) {
+  const std::optional<ImageHeader> h = readImageHeader(head);
+  if (!h) return {};
+  const std::string what = nameForErrors + ": a " + imageFormatName(h->format) + " of " + std::to_string(h->width) +
+                           "x" + std::to_string(h->height);
+  if (h->width > kMaxImageSide || h->height > kMaxImageSide)
+    return Error{what + " is more than the " + std::to_string(kMaxImageSide) +
+                 " pixels per side wrinkle decodes (refused before decoding)"};
+  // Decoded as stored, then expanded to four channels for a texture.
+  const std::uint64_t bytes = std::uint64_t(h->width) * std::uint64_t(h->height) * 4 * std::uint64_t((h->bits + 7) / 8);
+  return checkMemoryClaim(what, bytes);
 }
 
 }  // namespace wrinkle

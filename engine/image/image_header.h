@@ -6,6 +6,9 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <string>
+
+#include "core/error.h"
 
 namespace wrinkle {
 
@@ -26,6 +29,15 @@ std::optional<ImageFormat> sniffImageFormat(std::span<const std::byte> bytes);
 /// The PNG IHDR chunk or the first JPEG frame header (SOFn); nullopt when the bytes are neither
 /// format or the header is cut off or malformed.
 std::optional<ImageHeader> readImageHeader(std::span<const std::byte> bytes);
+
+/// The largest side wrinkle decodes: a texture's limit on lavapipe and most GPUs
+/// (maxImageDimension2D), and bake's kMaxBakeSize.
+constexpr int kMaxImageSide = 16384;
+
+/// What decoding the image would claim, from its header alone: refused when a side is beyond
+/// kMaxImageSide or the decoded pixels beyond the memory budget (core/memory_budget.h), naming
+/// `nameForErrors`. Bytes that are not a PNG or JPEG header pass (the decoder reports them).
+Status checkImageClaim(std::span<const std::byte> head, const std::string& nameForErrors);
 
 /// "PNG" or "JPEG".
 const char* imageFormatName(ImageFormat format);

@@ -7,9 +7,12 @@
 // Exit codes: 0 success; 1 a render failed or timed out (or validation messages); 2 a compile
 // error, bad options or no display.
 #include <cstdio>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/command_line.h"
+#include "cli/inputs.h"
 #include "image/image_data.h"
 #include "options.h"
 #include "playground.h"
@@ -74,36 +77,21 @@ int main(int argc, char** argv) {
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitCompileError;
-  }
+  if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     if (a.worker) return runWorker(3, 4, a.scene.validation, a.scene.device);
-    if (a.file.empty()) {
-      std::fprintf(stderr, "wrinkle-playground: error: give the GLSL file to watch (see --help)\n");
-      return kExitCompileError;
-    }
+    if (a.file.empty()) return fail("give the GLSL file to watch");
+    if (Status s = checkInputFile("FILE", a.file, /*allowEmpty=*/true); !s) return fail(s.error().message);
     auto request = makeRequest(a);
-    if (!request) {
-      std::fprintf(stderr, "wrinkle-playground: error: %s\n", request.error().message.c_str());
-      return kExitCompileError;
-    }
+    if (!request) return fail(request.error().message);
     // The images it writes follow `wrinkle render --out`'s rule: PNG only, checked up front.
     for (auto [option, file] :
          {std::pair{"--out", &a.out}, std::pair{"--watch-out", &a.watchOut}}) {
       if (file->empty()) continue;
-      if (Status s = samples::checkPngOutput(option, *file); !s) {
-        std::fprintf(stderr, "wrinkle-playground: error: %s\n", s.error().message.c_str());
-        return kExitCompileError;
-      }
+      if (Status s = samples::checkPngOutput(option, *file); !s) return fail(s.error().message);
     }
     if (a.once) {
-      if (a.out.empty()) {
-        std::fprintf(stderr, "wrinkle-playground: error: --once needs --out FILE.png\n");
-        return kExitCompileError;
-      }
+      if (a.out.empty()) return fail("--once needs --out FILE.png");
       return runOnce(a, *request);
     }
     if (!samples::initGlfwOrExplain("wrinkle-playground",

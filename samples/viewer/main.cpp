@@ -2,10 +2,12 @@
 // Options mirror `wrinkle render`, so the same command line shows in the window what the CLI
 // writes to a file; `--frames N --screenshot FILE` makes that a test.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/command_line.h"
 #include "cli/front_end.h"
 #include "cli/scene_options.h"
 #include "options.h"
@@ -128,11 +130,7 @@ int main(int argc, char** argv) {
   app.add_option("--script", a.script,
                  "Test steps FRAME:WxH, FRAME:iconify, FRAME:restore, comma-separated");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitBadInput;
-  }
+  if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     return runViewer(a);
   } catch (const std::exception& e) {

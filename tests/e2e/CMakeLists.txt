@@ -1,6 +1,12 @@
 # End-to-end runs of the real binary.
+# With the samples built, their command lines are tried too (before any window opens).
+if(TARGET wrinkle-viewer AND TARGET wrinkle-playground)
+  set(_samples $<TARGET_FILE:wrinkle-viewer> $<TARGET_FILE:wrinkle-playground>)
+endif()
 add_test(NAME e2e.cli_bad_input
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:wrinkle>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:wrinkle> ${_samples})
+add_test(NAME e2e.interrupt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.render_default
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_default.sh $<TARGET_FILE:wrinkle>)
 add_test(NAME e2e.cli_runs
@@ -20,6 +26,6 @@ add_test(NAME golden.suite
          COMMAND $<TARGET_FILE:wrinkle> golden ${PROJECT_SOURCE_DIR}/tests/golden/manifest.json --validation
                  --quiet --out-dir ${PROJECT_BINARY_DIR}/tests/golden-out
                  --junit ${PROJECT_BINARY_DIR}/tests/golden-junit.xml)
-set_tests_properties(e2e.cli_bad_input e2e.cli_runs e2e.render_default e2e.bench_quick e2e.render_embedded_glb
+set_tests_properties(e2e.cli_bad_input e2e.interrupt e2e.cli_runs e2e.render_default e2e.bench_quick e2e.render_embedded_glb
                      e2e.info_gltf e2e.golden_runner golden.suite PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")

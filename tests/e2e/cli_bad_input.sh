@@ -1,26 +1,49 @@
 #!/usr/bin/env bash
-# Each bad invocation must print one line on stderr, exit with code 2, and leave no file behind.
+# Each bad invocation must print one line on stderr naming what is wrong and pointing to --help,
+# exit with code 2, and leave no file behind.
+# Usage: cli_bad_input.sh WRINKLE [VIEWER PLAYGROUND]
 set -u
-corpus=$(cd "$(dirname "$0")/../data/gltf-bad" && pwd)
-. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+corpus=$(cd "$here/../data/gltf-bad" && pwd)
+. "$here/lib.sh"
+viewer_bin=${2:-} playground_bin=${3:-}
+viewer() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$viewer_bin" "$@"; }
+playground() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$playground_bin" "$@"; }
+run=wrinkle  # the program the checks run (a function above)
 
+# expect_refused WHAT ARGS...: exit 2, one "<program>: error:" line ending in a pointer to --help,
+# no repeated prefix ("--sizes: --sizes"), nothing left in the scratch folder. Sets $err.
 expect_refused() {
   local what=$1; shift
-  local err
-  err=$(wrinkle "$@" 2>&1 >/dev/null)
+  err=$($run "$@" 2>&1 >/dev/null)
   local rc=$?
   local lines
-  lines=$(printf '%s' "$err" | grep -c '^wrinkle: error:')
+  lines=$(printf '%s' "$err" | grep -c "^wrinkle[a-z-]*: error:")
   if [ "$rc" -ne 2 ]; then
-    echo "FAIL $what: exit code $rc, expected 2 ($err)"; failures=$((failures + 1)); return
+    echo "FAIL $what: exit code $rc, expected 2 ($err)"; failures=$((failures + 1)); return 1
   fi
-  if [ "$lines" -ne 1 ]; then
-    echo "FAIL $what: expected one 'wrinkle: error:' line, got: $err"; failures=$((failures + 1)); return
+  if [ "$lines" -ne 1 ] || [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ]; then
+    echo "FAIL $what: expected one '<program>: error:' line, got: $err"; failures=$((failures + 1)); return 1
+  fi
+  if ! printf '%s' "$err" | grep -q -- "(see '.*--help')\$"; then
+    echo "FAIL $what: no pointer to --help: $err"; failures=$((failures + 1)); return 1
+  fi
+  if printf '%s' "$err" | grep -Eq -- '(--[a-z-]+): \1\b'; then
+    echo "FAIL $what: repeated prefix: $err"; failures=$((failures + 1)); return 1
   fi
   if [ -n "$(ls -A "$work")" ]; then
-    echo "FAIL $what: left files behind: $(ls -A "$work")"; failures=$((failures + 1)); rm -rf "${work:?}"/*; return
+    echo "FAIL $what: left files behind: $(ls -A "$work")"; failures=$((failures + 1)); rm -rf "${work:?}"/*; return 1
   fi
   printf 'ok   %-28s %s\n' "$what" "$err"
+}
+
+# expect_says WHAT TEXT ARGS...: refused as above, and the line contains TEXT (fixed string).
+expect_says() {
+  local what=$1 text=$2; shift 2
+  expect_refused "$what" "$@" || return
+  if ! printf '%s' "$err" | grep -qF -- "$text"; then
+    echo "FAIL $what: expected '$text' in: $err"; failures=$((failures + 1))
+  fi
 }
 
 expect_refused "unknown option"        render --frobnicate --out a.png
@@ -68,6 +91,8 @@ expect_refused "zero light direction"  render --light-dir 0,0,0 --out a.png
 expect_refused "eye at target"         render --eye 0,0,3 --target 0,0,3 --out a.png
 expect_refused "fov 180"               render --fov 180 --out a.png
 expect_refused "fov negative"          render --fov -5 --out a.png
+
+. "$here/cli_bad_input_table.sh"
 
 # --help is not an error.
 if ! wrinkle render --help | grep -q -- '--normals-out'; then

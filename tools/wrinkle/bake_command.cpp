@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "cli/front_end.h"
+#include "cli/inputs.h"
 #include "cli/outputs.h"
+#include "cli/text_values.h"
 #include "commands.h"
 #include "geometry/bake.h"
 #include "commands.h"
@@ -36,7 +38,9 @@ struct BakeArgs {
   std::string format = "rgb8";
   std::string mipLevels = "0";
   std::string out;
+  bool force = false;
   bool quiet = false;
+  std::string memoryBudget;
   std::vector<std::string> proceduralGiven;  // --size, --amplitude, --frequency as typed
 };
 
@@ -103,12 +107,12 @@ int runBake(const BakeArgs& a) {
     }
   }
 
+  if (!a.in.empty())
+    if (Status s = checkInputFile("IN", a.in); !s) return fail(s.error().message);
+  if (Status s = applyMemoryBudget(a.memoryBudget); !s) return fail(s.error().message);
   const fs::path out(a.out);
   if (Status s = checkOutputPath("--out", out, {".png"}); !s) return fail(s.error().message);
-  std::error_code ec;
-  if (!a.in.empty() && fs::exists(out, ec) && fs::equivalent(out, a.in, ec)) {
-    return fail("'" + a.out + "': would overwrite the input");
-  }
+  if (Status s = checkNotInput("--out", out, "IN", a.in, a.force); !s) return fail(s.error().message);
 
   // The procedural options change nothing when the heights come from IN: said, not ignored.
   if (!a.in.empty())
@@ -187,6 +191,8 @@ Command addBakeCommand(CLI::App& app) {
                   "Also write N levels OUT-mip1.png .. OUT-mipN.png (renormalized 2x2 means)")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output .png")->required();
+  addMemoryBudgetOption(*cmd, a->memoryBudget);
+  cmd->add_flag("--force", a->force, "Allow --out to be IN (replaced once the new map is complete)");
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   return {cmd, [a, cmd] {
             for (const char* option : {"--size", "--amplitude", "--frequency"})

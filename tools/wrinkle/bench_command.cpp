@@ -16,6 +16,7 @@
 
 #include "bench_report.h"
 #include "commands.h"
+#include "core/temporaries.h"
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
@@ -59,7 +60,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 Result<Size> parseSize(const std::string& text) {
-  auto s = parseImageSize("size", text);  // parseList names the option: not twice
+  auto s = parseImageSize("--sizes", text);  // names the option and the value: parseList adds nothing
   if (!s) return s.error();
   return Size{s->first, s->second};
 }
@@ -70,7 +71,10 @@ Result<std::vector<T>> parseList(const std::string& option, const std::string& t
   std::vector<T> out;
   for (const std::string& item : splitList(text)) {
     auto v = parse(item);
-    if (!v) return Error{option + ": " + v.error().message};
+    if (!v) {
+      const std::string& why = v.error().message;
+      return Error{why.rfind(option, 0) == 0 ? why : option + ": " + why};
+    }
     out.push_back(*v);
   }
   return out;
@@ -83,7 +87,7 @@ bool usesBumpTexture(BumpMethod m) {
 Result<int> parseSegments(const std::string& text) {
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < 1 || v > 4096) return Error{"'" + text + "': segments must be 1 to 4096"};
+  if (text.empty() || *end != '\0' || v < 1 || v > 4096) return Error{"--displaced-segments '" + text + "': must be a whole number from 1 to 4096"};
   return int(v);
 }
 
@@ -348,6 +352,7 @@ struct BenchRun {
   // of the machine spreads over all cases instead of landing on one; each time is the median of
   // the rounds' medians. The first round also measures the errors.
   Status measureScene(ShapeKind shape, HeightFunction height, Size size) {
+    if (interruptRequested()) return {};
     ProceduralSceneDesc base;
     base.shape = shape;
     base.height.function = height;
@@ -364,8 +369,14 @@ struct BenchRun {
       std::vector<double> gpu, wall, cpu, gpuAov;
     };
     std::vector<Times> times(cases.size());
+    const std::size_t imagesBefore = images.size();
     for (int round = 0; round < a.rounds; ++round)
       for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (interruptRequested()) {  // SIGINT: this scene is unfinished, the report has the others
+          rows.resize(groupStart);
+          images.resize(imagesBefore);
+          return {};
+        }
         const Case& c = cases[i];
         BenchRow& r = rows[groupStart + i];
         progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
@@ -458,10 +469,16 @@ int runBench(BenchArgs a) {
   BenchRun run{.a = a, .s = s, .render = {**ctx, compiler}, .cases = casesOf(s), .repShape = s.shapes[0]};
   if (std::find(s.shapes.begin(), s.shapes.end(), ShapeKind::Sphere) != s.shapes.end()) run.repShape = ShapeKind::Sphere;
   run.total = int(run.cases.size() * s.shapes.size() * s.heights.size() * s.sizes.size()) * a.rounds;
+  installInterruptHandler(/*defer=*/true);  // SIGINT: the report of the scenes finished, exit 130
   for (ShapeKind shape : s.shapes)
     for (HeightFunction height : s.heights)
       for (Size size : s.sizes)
         if (Status st = run.measureScene(shape, height, size); !st) return failRun(st.error().message);
+  if (interruptRequested() && run.rows.empty()) {
+    std::fprintf(stderr, "\n");
+    if (madeDir) fs::remove_all(dir, ec);
+    return fail("interrupted before any scene was finished: nothing written", kExitInterrupted);
+  }
   progress(run.done, run.total, "writing the report", secondsSince(run.start));
   std::fprintf(stderr, "\n");
 
@@ -475,6 +492,9 @@ int runBench(BenchArgs a) {
   printRows(meta, a, run.rows);
   std::printf("wrote %s (results.csv, results.json, report.html) in %.1f s\n", fs::absolute(dir).c_str(),
               secondsSince(run.start));
+  if (interruptRequested())
+    return fail("interrupted: the report holds the " + std::to_string(run.rows.size()) + " cases of the finished scenes",
+                kExitInterrupted);
   return kExitOk;
 }
 

@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+#include "core/temporaries.h"
+
 namespace fs = std::filesystem;
 
 namespace wrinkle::cli {
@@ -340,23 +342,16 @@ std::string htmlEscape(const std::string& s) {
 }
 
 Status writeAtomic(const fs::path& path, const std::string& content) {
-  fs::path tmp = path;
-  tmp += ".tmp";
+  Temporary tmp(temporaryPath(path));  // removed on failure, and by SIGINT
   {
-    std::ofstream out(tmp, std::ios::binary);
+    std::ofstream out(tmp.path(), std::ios::binary);
     out << content;
-    if (!out.flush()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return Error{"cannot write '" + tmp.string() + "'"};
-    }
+    if (!out.flush()) return Error{"cannot write '" + path.string() + "'"};
   }
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return Error{"cannot rename to '" + path.string() + "': " + ec.message()};
-  }
+  fs::rename(tmp.path(), path, ec);
+  if (ec) return Error{"cannot rename to '" + path.string() + "': " + ec.message()};
+  tmp.release();
   return {};
 }
 

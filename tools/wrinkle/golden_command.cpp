@@ -13,10 +13,12 @@
 #include <vector>
 
 #include "bench_report.h"
+#include "cli/command_line.h"
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "commands.h"
+#include "core/temporaries.h"
 #include "golden_manifest.h"
 #include "gpu/context.h"
 #include "gpu/shader_compiler.h"
@@ -36,7 +38,7 @@ struct GoldenArgs {
   std::string shard;
   bool bless = false;
   bool quiet = false;
-  SceneOptionValues device;  // --device and --validation only
+  SceneOptionValues device;  // --device, --validation and --memory-budget only
 };
 
 // The bound a blessed procedural case's mean normal error (against the `exact` method, same
@@ -74,7 +76,7 @@ Result<SceneOptions> caseOptions(const GoldenCase& c, const fs::path& manifest) 
   const std::string where = manifest.string() + ": case '" + c.name + "'";
   SceneOptionValues values;
   CLI::App app{"golden case"};
-  addSceneOptions(app, values, kAllSceneOptions & ~(kDeviceOptions | kValidationOptions));
+  addSceneOptions(app, values, kAllSceneOptions & ~(kDeviceOptions | kValidationOptions | kMemoryBudgetOption));
   std::vector<std::string> argv;
   for (const GoldenCase::Option& o : c.render) {
     if (!app.get_option_no_throw("--" + o.key))
@@ -83,12 +85,7 @@ Result<SceneOptions> caseOptions(const GoldenCase& c, const fs::path& manifest) 
     argv.push_back("--" + o.key);
     if (o.value) argv.push_back(*o.value);
   }
-  try {
-    std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 parses a reversed vector
-    app.parse(reversed);
-  } catch (const CLI::ParseError& e) {
-    return Error{where + ".render: " + e.what()};
-  }
+  if (Status s = parseArguments(app, argv); !s) return Error{where + ".render: " + s.error().message};
   auto options = checkSceneOptions(values);
   if (!options) return Error{where + ".render: " + options.error().message};
   return options;
@@ -349,6 +346,7 @@ void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, cons
   } else if (!quiet || !r.passed) {
     std::printf("%s %s%s%s\n", r.passed ? "pass" : "FAIL", r.name.c_str(), r.message.empty() ? "" : ": ",
                 r.message.c_str());
+    std::fflush(stdout);  // a line per case as it finishes, also into a pipe or a CI log
   }
 }
 
@@ -369,7 +367,8 @@ int runGolden(const GoldenArgs& a) {
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   std::vector<CaseResult> results;
   int failed = 0;
-  for (std::size_t i = 0; i < cases->size(); ++i) {
+  installInterruptHandler(/*defer=*/true);  // SIGINT: stop after this case, report the finished ones
+  for (std::size_t i = 0; i < cases->size() && !interruptRequested(); ++i) {
     results.push_back(run.run((*cases)[i]));
     failed += results.back().passed ? 0 : 1;
     printProgress(terminal, a.quiet, i, cases->size(), results.back());
@@ -382,6 +381,10 @@ int runGolden(const GoldenArgs& a) {
     if (Status s = writeAtomic(a.junit, junitXml(results, manifest->path)); !s) return fail(s.error().message, kExitFailure);
   std::printf("golden: %zu passed, %d failed%s\n", results.size() - std::size_t(failed), failed,
               a.bless ? " (bless)" : "");
+  if (interruptRequested())
+    return fail("interrupted after " + std::to_string(results.size()) + " of " + std::to_string(cases->size()) +
+                    " cases (the reports hold those)",
+                kExitInterrupted);
   if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
     return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   if (run.blessRefused()) return kExitFailure;
@@ -406,7 +409,7 @@ Command addGoldenCommand(CLI::App& app) {
   cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
   cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing");
   cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
-  addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions);
+  addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions | kMemoryBudgetOption);
   return {cmd, [a] { return runGolden(*a); }};
 }
 

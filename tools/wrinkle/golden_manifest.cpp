@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/inputs.h"
+
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
@@ -158,8 +160,7 @@ Result<GoldenManifest> parseGoldenManifest(const std::string& text, const fs::pa
 }
 
 Result<GoldenManifest> readGoldenManifest(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return Error{path.string() + ": is a folder, not a manifest file"};
+  if (Status s = checkInputFile("MANIFEST", path); !s) return s.error();
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path.string() + ": no such file, or not readable"};
   std::ostringstream text;

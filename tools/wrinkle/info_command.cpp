@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/inputs.h"
 #include "commands.h"
 #include "gltf/summary.h"
 
@@ -164,7 +165,7 @@ Json toJson(const GltfSummary& s) {
 }
 
 int runInfo(const InfoArgs& a) {
-  if (!fs::is_regular_file(a.file)) return fail("'" + a.file + "': no such file");
+  if (Status s = checkInputFile("FILE", a.file); !s) return fail(s.error().message);
   Result<GltfSummary> summary = summarizeGltf(a.file);
   if (!summary) return fail(summary.error().message);
   if (a.json) {

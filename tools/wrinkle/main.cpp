@@ -8,28 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "cli/command_line.h"
 #include "commands.h"
+#include "core/temporaries.h"
 #include "gpu/context.h"
 
 namespace wrinkle::cli {
 
 namespace {
-
-// Levenshtein distance, for suggesting the command a typo meant.
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
 
 // The first argument that is not an option names the command. CLI11 says only "A subcommand is
 // required" for an unknown one: say it is unknown, and which command is nearest.
@@ -57,27 +43,21 @@ int main(int argc, char** argv) {
   using namespace wrinkle::cli;
   CLI::App app{"wrinkle: bump mapping and normal mapping on Vulkan, measured.\n"
                "Renders offscreen (lavapipe by default) and writes images."};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);  // none with --list-devices
   bool listDevices = false;
   app.add_flag("--list-devices", listDevices, "List the Vulkan devices and exit");
   std::vector<Command> commands = {addRenderCommand(app), addTangentsCommand(app),
                                    addBakeCommand(app), addBenchCommand(app), addInfoCommand(app),
                                    addGoldenCommand(app)};
 
+  setHelpPointer("wrinkle --help");
   if (argc > 1 && argv[1][0] != '-')
     if (auto unknown = unknownCommand(argv[1], commands)) return fail(*unknown);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    if (!(listDevices && e.get_name() == "RequiredError")) {  // --list-devices needs no subcommand
-      std::fprintf(stderr, "wrinkle: error: %s\nRun 'wrinkle --help' or 'wrinkle <command> --help'.\n",
-                   e.what());
-      return kExitBadInput;
-    }
+  if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
+  if (!listDevices && app.get_subcommands().empty()) {
+    std::string names;
+    for (const Command& c : commands) names += (names.empty() ? "" : ", ") + c.app->get_name();
+    return fail("give a command: " + names);
   }
   try {
     if (listDevices) {
@@ -87,6 +67,8 @@ int main(int argc, char** argv) {
         std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), deviceTypeName(d.type));
       return kExitOk;
     }
+    // SIGINT and SIGTERM remove the temporaries being written; bench and golden defer instead.
+    installInterruptHandler();
     for (const Command& c : commands)
       if (c.app->parsed()) return exitCodeAfterGpuWork(c.run());
   } catch (const std::exception& e) {

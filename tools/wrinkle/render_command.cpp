@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "commands.h"
 
@@ -30,6 +31,7 @@ struct RenderArgs {
   int timeoutMs = 60000;
   std::string cacheDir;
   bool noCache = false;
+  bool force = false;
   bool quiet = false;
 };
 
@@ -48,7 +50,10 @@ Result<SceneOptions> checkArgs(const RenderArgs& a) {
   if (Status s = checkOutputPath("--out", a.out, {".png"}); !s) return s.error();
   if (!a.normalsOut.empty())
     if (Status s = checkOutputPath("--normals-out", a.normalsOut, {".exr"}); !s) return s.error();
-  if (a.timeoutMs <= 0) return Error{"--timeout-ms must be positive"};
+  for (auto [option, path] : {std::pair{"--out", &a.out}, std::pair{"--normals-out", &a.normalsOut}})
+    for (auto [input, file] : {std::pair{"--normal-map", &a.scene.normalMapFile}, std::pair{"--scene", &a.scene.scene}})
+      if (Status s = checkNotInput(option, *path, input, *file, a.force); !s) return s.error();
+  if (a.timeoutMs <= 0) return Error{"--timeout-ms " + std::to_string(a.timeoutMs) + ": must be above 0"};
   return options;
 }
 
@@ -172,6 +177,7 @@ Command addRenderCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--cache-dir", a->cacheDir, "SPIR-V cache folder (default ~/.cache/wrinkle)");
   render->add_flag("--no-cache", a->noCache, "Do not read or write the on-disk SPIR-V cache");
+  render->add_flag("--force", a->force, "Allow an output to replace an input (--normal-map)");
   render->add_flag("--quiet", a->quiet, "Print nothing on success");
 
   return {render, [a] { return runRender(*a); }};

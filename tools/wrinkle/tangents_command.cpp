@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "cli/inputs.h"
 #include "cli/outputs.h"
+#include "cli/text_values.h"
 #include "commands.h"
 #include "gltf/import.h"
 
@@ -20,15 +22,17 @@ struct TangentsArgs {
   std::string in;
   std::string out;
   bool keepTangents = false;
+  bool force = false;
   bool quiet = false;
+  std::string memoryBudget;
 };
 
 int runTangents(const TangentsArgs& a) {
-  if (!fs::is_regular_file(a.in)) return fail("'" + a.in + "': no such file");
+  if (Status s = checkInputFile("IN", a.in); !s) return fail(s.error().message);
+  if (Status s = applyMemoryBudget(a.memoryBudget); !s) return fail(s.error().message);
   const fs::path out(a.out);
   if (Status s = checkOutputPath("OUT", out, {".gltf", ".glb"}); !s) return fail(s.error().message);
-  if (fs::exists(out) && fs::equivalent(out, a.in))
-    return fail("'" + a.out + "': would overwrite the input");
+  if (Status s = checkNotInput("OUT", out, "IN", a.in, a.force); !s) return fail(s.error().message);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> warnings;
@@ -52,6 +56,8 @@ Command addTangentsCommand(CLI::App& app) {
   cmd->add_flag("--keep-tangents", a->keepTangents,
                 "Leave primitives that already have TANGENT as they are (default: regenerate them, "
                 "with a warning)");
+  addMemoryBudgetOption(*cmd, a->memoryBudget);
+  cmd->add_flag("--force", a->force, "Allow OUT to be IN (replaced once the new file is complete)");
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   return {cmd, [a] { return runTangents(*a); }};
 }
