@@ -33,6 +33,7 @@ add_executable(wrinkle-cpu-tests
   geometry/test_tangents.cpp
   geometry/test_bake.cpp
   scene/test_scene.cpp
+  core/test_temporaries.cpp
 )
 target_include_directories(wrinkle-cpu-tests PRIVATE support)
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)

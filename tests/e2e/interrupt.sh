@@ -16,6 +16,8 @@ check() {  # check WHAT CONDITION...
   local what=$1; shift
   if "$@"; then printf 'ok   %s\n' "$what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
 }
+# spawn ARGS...: the binary itself in the background ($! is its pid, not a subshell's).
+spawn() { LD_PRELOAD="${WRINKLE_TEST_PRELOAD:-}" "$wrinkle_bin" "$@" & }
 strays() { find "$work" -name '*wrinkle-tmp-*' | wc -l; }
 old_or_new() {  # old_or_new FILE REFERENCE: FILE is the old sentinel or the reference
   cmp -s "$1" "$work/old" || cmp -s "$1" "$2"
@@ -27,7 +29,7 @@ printf 'the old output, not an image\n' >"$work/old"
 interrupt() {
   local name=$1 sig=$2 delay=$3 out=$4 ref=$5; shift 5
   cp "$work/old" "$out"
-  wrinkle "$@" >/dev/null 2>"$work/err" &
+  spawn "$@" >/dev/null 2>"$work/err"
   local pid=$!
   sleep "$delay"
   kill -s "$sig" "$pid" 2>/dev/null
@@ -87,7 +89,7 @@ cat >"$work/m.json" <<'EOF'
 ]}
 EOF
 mkdir -p "$work/g"
-wrinkle golden "$work/m.json" --bless --junit "$work/junit.xml" >"$work/gout" 2>"$work/gerr" &
+spawn golden "$work/m.json" --bless --junit "$work/junit.xml" >"$work/gout" 2>"$work/gerr"
 pid=$!
 for _ in $(seq 600); do grep -q '^pass c1' "$work/gout" && break; sleep 0.1; done
 kill -INT "$pid"; wait "$pid"; rc=$?
@@ -98,8 +100,8 @@ check "golden SIGINT: says so" grep -q 'interrupted after [123] of 4 cases' "$wo
 check "golden SIGINT: no temporary left" test "$(strays)" -eq 0
 
 # bench: SIGINT once the second scene has started; the report holds the first scene's cases.
-wrinkle bench --methods flat,normal-map --shapes sphere,plane --heights bumps --sizes 128x128 --precisions fp32 \
-  --frames 2 --warmup 1 --out-dir "$work/bench" >"$work/bout" 2>"$work/berr" &
+spawn bench --methods flat,normal-map --shapes sphere,plane --heights bumps --sizes 128x128 --precisions fp32 \
+  --frames 2 --warmup 1 --out-dir "$work/bench" >"$work/bout" 2>"$work/berr"
 pid=$!
 for _ in $(seq 600); do grep -q 'references, plane' "$work/berr" && break; sleep 0.1; done
 kill -INT "$pid"; wait "$pid"; rc=$?

@@ -18,6 +18,7 @@ done
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_gltf fuzz_image fuzz_golden_manifest fuzz_playground)
 # The Vulkan-free targets need no device; UBSan reports are errors; LSan runs at the end of each.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$here/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=0
 summary=()
@@ -28,8 +29,13 @@ for t in "${targets[@]}"; do
   rm -rf "$seeds"; mkdir -p "$corpus" "$artifacts"
   bash "$here/seeds.sh" "$t" "$seeds" >/dev/null
   max_len=65536; [ "$t" = fuzz_playground ] && max_len=4096
+  # OpenImageIO keeps per-thread messages (lsan.supp), so every image input differs in allocations
+  # and libFuzzer's per-input leak check (a stop-the-world heap scan, ~0.5 s here) would run on
+  # each: these targets are checked for leaks once, by LeakSanitizer at the end of the run.
+  per_input_leaks=1; case $t in fuzz_image|fuzz_gltf) per_input_leaks=0 ;; esac
   log=$build/fuzz-$t.log
   "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=$max_len \
+         -detect_leaks=$per_input_leaks \
          -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "$seeds" >"$log" 2>&1
   rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)

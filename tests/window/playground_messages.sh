@@ -38,7 +38,8 @@ grep -q "playground.frag" "$WORK/nocolor.err" && fail "nocolor: blames playgroun
 set +e
 "$WRINKLE" render --quiet --size 32x32 --out "$WORK/render.jpg" 2>"$WORK/render-jpg.err"
 set -e
-render_message=$(sed -n 's/^.*error: //p' "$WORK/render-jpg.err" | sed "s|render.jpg|x.jpg|")
+# The message without its pointer to the program's own --help.
+render_message=$(sed -n 's/^.*error: //p' "$WORK/render-jpg.err" | sed "s|render.jpg|x.jpg|; s| (see '.*')\$||")
 [ -n "$render_message" ] || fail "wrinkle render took a .jpg: $(cat "$WORK/render-jpg.err")"
 expect_exit 2 jpeg "$EX/ripples.glsl" --once --size 32x32 --out "$WORK/x.jpg"
 grep -qF -- "error: $render_message" "$WORK/jpeg.err" ||
