@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Soak (issue 13, section 4), not part of ctest (minutes): `wrinkle golden` over a 200-case manifest
+# (the golden suite's 27 cases repeated: every method on each shape, the Khronos models) while its resident memory and
+# open file descriptors are sampled after each case. Prints the first and last figures of each and
+# fails when the last is more than the first plus a margin (RSS: 16 MiB over the figure after the
+# first pass over the suite's 27 cases; fds: none), or on any validation message (--validation).
+# Usage: tests/soak/golden_soak.sh build/bin/wrinkle [CASES]
+set -u
+bin=$(realpath "$1") cases=${2:-200}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# The golden suite's own cases (tests/golden/manifest.json, with its goldens), repeated.
+python3 - "$(dirname "$0")/../golden/manifest.json" "$work/m.json" "$cases" <<'PY'
+import json, os, sys
+src, dst, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+base = os.path.dirname(os.path.abspath(src))
+suite = json.load(open(src))["cases"]
+cases = []
+for i in range(n):
+    c = json.loads(json.dumps(suite[i % len(suite)]))
+    c["name"] = "%s-%03d" % (c["name"], i)
+    for key in ("golden", "normals_golden"):
+        if key in c:
+            c[key] = os.path.join(base, c[key])
+    if "scene" in c["render"]:
+        c["render"]["scene"] = os.path.normpath(os.path.join(base, c["render"]["scene"]))
+    cases.append(c)
+json.dump({"cases": cases}, open(dst, "w"))
+PY
+"$bin" golden "$work/m.json" --validation >"$work/out" 2>"$work/err" &
+pid=$!
+samples=()
+seen=0
+while kill -0 "$pid" 2>/dev/null; do
+  n=$(grep -c '^pass\|^FAIL' "$work/out" 2>/dev/null || true)
+  if [ "${n:-0}" -gt "$seen" ]; then
+    rss=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+    fds=$(ls "/proc/$pid/fd" 2>/dev/null | wc -l)
+    [ -n "$rss" ] && samples+=("$n $rss $fds")
+    seen=$n
+  fi
+  sleep 0.05
+done
+wait "$pid"; rc=$?
+# The first figure after one pass over the suite (every shader variant and scene seen once).
+warm=27; first=${samples[0]}
+for s in "${samples[@]}"; do read -r n _ <<<"$s"; [ "$n" -le "$warm" ] && first=$s; done
+last=${samples[-1]}
+echo "  RSS (MiB) by case: $(for s in "${samples[@]}"; do read -r n r _ <<<"$s"; [ $((n % 27)) -eq 0 ] && printf '%s:%s ' "$n" $((r / 1024)); done)"
+read -r n1 rss1 fd1 <<<"$first"; read -r n2 rss2 fd2 <<<"$last"
+echo "golden soak: $cases cases, exit $rc, $(grep -c '^pass' "$work/out") passed"
+echo "  after case $n1: RSS $((rss1 / 1024)) MiB, $fd1 fds; after case $n2: RSS $((rss2 / 1024)) MiB, $fd2 fds"
+fail=0
+[ "$rc" -eq 0 ] || { echo "FAIL exit $rc: $(tail -3 "$work/err")"; fail=1; }
+[ "$rss2" -le $((rss1 + 16384)) ] || { echo "FAIL RSS grew by $(((rss2 - rss1) / 1024)) MiB"; fail=1; }
+[ "$fd2" -le "$fd1" ] || { echo "FAIL fds grew from $fd1 to $fd2"; fail=1; }
+exit $fail
