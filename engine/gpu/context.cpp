@@ -10,7 +10,15 @@
 
 #include "gpu/vk_check.h"
 
+// GCC defines __SANITIZE_ADDRESS__ under ASan, clang only answers __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define WRINKLE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WRINKLE_ASAN 1
+#endif
+#endif
+#if defined(WRINKLE_ASAN)
 #include <sanitizer/lsan_interface.h>
 #endif
 
@@ -305,7 +313,7 @@ void Context::keepWhileHung(std::shared_ptr<void> resources) {
 int exitCodeAfterGpuWork(int code) {
   if (!anyContextHung) return code;
   std::fflush(nullptr);
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(WRINKLE_ASAN)
   __lsan_do_leak_check();
 #endif
   _exit(code);
