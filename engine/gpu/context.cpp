@@ -10,7 +10,15 @@
 
 #include "gpu/vk_check.h"
 
+// GCC defines __SANITIZE_ADDRESS__ under ASan, clang only answers __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define WRINKLE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WRINKLE_ASAN 1
+#endif
+#endif
+#if defined(WRINKLE_ASAN)
 #include <sanitizer/lsan_interface.h>
 #endif
 
@@ -41,7 +49,7 @@ bool hasLayer(const char* name) {
 std::string deviceList(const std::vector<PhysicalDeviceSummary>& devices) {
   std::string s;
   for (const auto& d : devices)
-    s += "\n  " + std::to_string(d.index) + ": " + d.name + " (" + deviceTypeName(d.type) + ")";
+    s += std::string(s.empty() ? " " : "; ") + std::to_string(d.index) + ": " + d.name + " (" + deviceTypeName(d.type) + ")";
   return s;
 }
 
@@ -305,7 +313,7 @@ void Context::keepWhileHung(std::shared_ptr<void> resources) {
 int exitCodeAfterGpuWork(int code) {
   if (!anyContextHung) return code;
   std::fflush(nullptr);
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(WRINKLE_ASAN)
   __lsan_do_leak_check();
 #endif
   _exit(code);

@@ -16,6 +16,7 @@
 
 #include "bench_report.h"
 #include "commands.h"
+#include "core/temporaries.h"
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
@@ -62,7 +63,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 Result<Size> parseSize(const std::string& text) {
-  auto s = parseImageSize("size", text);  // parseList names the option: not twice
+  auto s = parseImageSize("--sizes", text);  // names the option and the value: parseList adds nothing
   if (!s) return s.error();
   return Size{s->first, s->second};
 }
@@ -73,7 +74,10 @@ Result<std::vector<T>> parseList(const std::string& option, const std::string& t
   std::vector<T> out;
   for (const std::string& item : splitList(text)) {
     auto v = parse(item);
-    if (!v) return Error{option + ": " + v.error().message};
+    if (!v) {
+      const std::string& why = v.error().message;
+      return Error{why.rfind(option, 0) == 0 ? why : option + ": " + why};
+    }
     out.push_back(*v);
   }
   return out;
@@ -86,7 +90,7 @@ bool usesBumpTexture(BumpMethod m) {
 Result<int> parseSegments(const std::string& text) {
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < 1 || v > 4096) return Error{"'" + text + "': segments must be 1 to 4096"};
+  if (text.empty() || *end != '\0' || v < 1 || v > 4096) return Error{"--displaced-segments '" + text + "': must be a whole number from 1 to 4096"};
   return int(v);
 }
 
@@ -365,6 +369,7 @@ struct BenchRun {
   // of the machine spreads over all cases instead of landing on one; each time is the median of
   // the rounds' medians. The first round also measures the errors.
   Status measureScene(ShapeKind shape, HeightFunction height, Size size) {
+    if (interruptRequested()) return {};
     const std::vector<std::size_t> mine = selected();
     const std::size_t sceneNumber = scenes++;
     if (mine.empty()) return {};
@@ -387,8 +392,16 @@ struct BenchRun {
       std::vector<double> gpu, wall, cpu, gpuAov;
     };
     std::vector<Times> times(mine.size());
+    const std::size_t imagesBefore = images.size();
     for (int round = 0; round < a.rounds; ++round)
       for (std::size_t k = 0; k < mine.size(); ++k) {
+        if (interruptRequested()) {  // SIGINT: this scene is unfinished, the report has the others
+          rows.resize(groupStart);
+          rowNumbers.resize(groupStart);
+          images.resize(imagesBefore);
+          imageRows.resize(imagesBefore);
+          return {};
+        }
         const Case& c = cases[mine[k]];
         BenchRow& r = rows[groupStart + k];
         progress(done, total, benchLabel(r) + ", " + where + (round ? ", round " + std::to_string(round + 1) : ""),
@@ -515,10 +528,17 @@ int runBench(BenchArgs a) {
   std::size_t rowsMine = 0;
   for (std::size_t n = 0; n < rowsTotal; ++n) rowsMine += inShard(n, shard) ? 1 : 0;
   run.total = int(rowsMine) * a.rounds;
+  installInterruptHandler(/*defer=*/true);  // SIGINT: the report of the scenes finished, exit 130
   for (ShapeKind shape : s.shapes)
     for (HeightFunction height : s.heights)
       for (Size size : s.sizes)
         if (Status st = run.measureScene(shape, height, size); !st) return failRun(st.error().message);
+  if (interruptRequested() && run.rows.empty()) {
+    std::fprintf(stderr, "\n");
+    std::error_code ec;
+    if (madeDir) fs::remove_all(dir, ec);
+    return fail("interrupted before any scene was finished: nothing written", kExitInterrupted);
+  }
   progress(run.done, run.total, "writing the report", secondsSince(run.start));
   std::fprintf(stderr, "\n");
 
@@ -537,6 +557,9 @@ int runBench(BenchArgs a) {
   printRows(meta, run.rows);
   std::printf("wrote %s (results.csv, results.json, report.html%s) in %.1f s\n", fs::absolute(dir).c_str(),
               a.shard.empty() ? "" : ", shard.json, images/", secondsSince(run.start));
+  if (interruptRequested())
+    return fail("interrupted: the report holds the " + std::to_string(run.rows.size()) + " cases of the finished scenes",
+                kExitInterrupted);
   return kExitOk;
 }
 
