@@ -30,6 +30,10 @@ find_package(Threads REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(glslang CONFIG REQUIRED)
 find_package(glm REQUIRED)
+# PNG (every render, golden image and normal map) and JPEG (glTF textures) without OpenImageIO's
+# start-up (engine/image/image_data.h).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CLI11 CONFIG REQUIRED)

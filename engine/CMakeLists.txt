@@ -7,6 +7,8 @@ add_library(wrinkle_engine STATIC
   core/install_dirs.cpp
   image/image_data.cpp
   image/image_header.cpp
+  image/jpeg_io.cpp
+  image/png_io.cpp
   image/normal_map.cpp
   gpu/buffer.cpp
   gpu/context.cpp
@@ -53,7 +55,7 @@ set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
   COMPILE_DEFINITIONS "WRINKLE_SOURCE_SHADER_DIR=\"${PROJECT_SOURCE_DIR}/shaders\"")
 target_link_libraries(wrinkle_engine
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE meshoptimizer::meshoptimizer glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE PNG::PNG JPEG::JPEG meshoptimizer::meshoptimizer glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(wrinkle_cli STATIC
   cli/front_end.cpp

@@ -35,7 +35,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_scene.cpp
 )
 target_include_directories(wrinkle-cpu-tests PRIVATE support)
-target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
+target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_ORACLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/oracle"

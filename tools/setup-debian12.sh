@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config ninja-build
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-validationlayers-dev vulkan-tools
   glslang-dev glslang-tools spirv-tools
-  libglm-dev libtinygltf-dev nlohmann-json3-dev libmeshoptimizer-dev libopenimageio-dev openimageio-tools
+  libglm-dev libtinygltf-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev libjpeg62-turbo-dev libopenimageio-dev openimageio-tools
   libcli11-dev libfmt-dev libgtest-dev
   libglfw3-dev libimgui-dev xvfb x11-apps xdotool netpbm python3-openimageio python3-numpy
   chromium

@@ -135,6 +135,7 @@ class SceneBuilder {
   Result<Texture> texture(int index, const std::string& usedBy, bool normalMap);
   Result<ImageData> decodeImage(int index, const std::string& usedBy);
   Result<ImageData> readImageData(int index) const;
+  bool needsImageIo(int index) const;
   void prefetchImages(const std::vector<int>& roots);
   Result<MaterialInfo> material(int index);
   Status addPrimitives(int nodeIndex, const glm::mat4& world, Scene& scene);
@@ -166,13 +167,24 @@ std::optional<std::string> notPngOrJpeg(std::span<const std::byte> head) {
          "; glTF 2.0 images are PNG or JPEG)";
 }
 
-// The first bytes of a file, for notPngOrJpeg.
-std::vector<std::byte> fileHead(const fs::path& file) {
-  std::vector<std::byte> head(8);
+// The first bytes of a file, for notPngOrJpeg (8) and decodingNeedsImageIo (a JPEG's frame
+// header may follow 64 KiB of EXIF).
+std::vector<std::byte> fileHead(const fs::path& file, std::size_t bytes = 8) {
+  std::vector<std::byte> head(bytes);
   std::ifstream in(file, std::ios::binary);
   in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
   head.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
   return head;
+}
+
+// Whether decoding the image needs OpenImageIO (image_data.h), from its embedded bytes or the
+// first of its file.
+bool SceneBuilder::needsImageIo(int index) const {
+  const auto& bytes = s_.embeddedImages[std::size_t(index)];
+  if (!bytes.empty()) return decodingNeedsImageIo(bytes);
+  const tinygltf::Image& image = s_.model.images[std::size_t(index)];
+  if (image.bufferView >= 0 || image.uri.empty() || image.uri.rfind("data:", 0) == 0) return false;
+  return decodingNeedsImageIo(fileHead(s_.dir / gltf::uriToPath(image.uri), 70000));
 }
 
 // The image's pixels; errors name the image, decodeImage adds who uses it. Reads the Source only,
@@ -252,12 +264,14 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
   });
   if (images.empty()) return;
 
-  // The module's load (~0.4 s of dynamic linking) is timed apart from the decoding; a failure to
-  // load is reported by each image's decode.
-  auto start = Clock::now();
-  (void)loadImageIo();
-  report_.imageIoLoadMs = msSince(start);
-  start = Clock::now();
+  // OpenImageIO's load (~0.4 s of dynamic linking), when an image needs it (PNG and JPEG do
+  // not), is timed apart from the decoding; a failure to load is reported by each image's decode.
+  if (std::any_of(images.begin(), images.end(), [&](int i) { return needsImageIo(i); })) {
+    const auto t0 = Clock::now();
+    (void)loadImageIo();
+    report_.imageIoLoadMs = msSince(t0);
+  }
+  const auto start = Clock::now();
   std::vector<Result<ImageData>> results(images.size(), Error{});
   std::vector<double> ms(images.size(), 0.0);
   std::atomic<std::size_t> next{0};

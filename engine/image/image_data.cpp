@@ -1,7 +1,8 @@
-// Image files through OpenImageIO 2.4, loaded on first use: the calls into OIIO live in a module
-// (image_io_oiio.cpp, build/lib/libwrinkle-oiio.so) that this file dlopens, so that executables do
-// not pay OIIO's ~0.4 s of dynamic linking at start-up. The checks of arguments, temporary names
-// and renames stay here.
+// Image files: PNG through libpng (png_io.cpp), everything else through OpenImageIO 2.4, loaded
+// on first use: the calls into OIIO live in a module (image_io_oiio.cpp,
+// build/lib/libwrinkle-oiio.so) that this file dlopens only when a file needs it, so that a render,
+// which reads and writes PNG only, never pays OIIO's ~0.4 s of dynamic linking. The checks of
+// arguments, temporary names and renames stay here.
 #include "image/image_data.h"
 
 #include "core/enum_names.h"
@@ -10,9 +11,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
 #include <atomic>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <initializer_list>
 #include <memory>
 #include <mutex>
@@ -24,6 +29,8 @@
 
 #include "core/install_dirs.h"
 #include "image/image_io_module.h"
+#include "image/jpeg_io.h"
+#include "image/png_io.h"
 
 namespace wrinkle {
 namespace {
@@ -185,6 +192,56 @@ const Module& module() {
   return m;
 }
 
+bool isPng(std::span<const std::byte> bytes) {
+  static constexpr unsigned char kSignature[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+  return bytes.size() >= sizeof kSignature && std::memcmp(bytes.data(), kSignature, sizeof kSignature) == 0;
+}
+
+bool isJpeg(std::span<const std::byte> bytes) {
+  return bytes.size() >= 3 && std::to_integer<unsigned>(bytes[0]) == 0xFF &&
+         std::to_integer<unsigned>(bytes[1]) == 0xD8 && std::to_integer<unsigned>(bytes[2]) == 0xFF;
+}
+
+// The decoder of its own for these bytes: libpng for PNG, libjpeg for 8-bit grey or colour JPEG;
+// nullptr leaves them to OpenImageIO. Asked for premultiplied colour, only OIIO's reader gives it
+// (with its own rounding and gamma rules, kept rather than imitated).
+using Decoder = Result<ImageData> (*)(std::span<const std::byte>);
+Decoder nativeDecoder(std::span<const std::byte> bytes, const ImageReadOptions& options) {
+  if (!options.unassociatedAlpha) return nullptr;
+  if (isPng(bytes)) return png::decode;
+  if (jpeg::decodable(bytes)) return jpeg::decode;
+  return nullptr;
+}
+
+// A whole file, read without zero-filling the buffer first.
+struct FileBytes {
+  std::unique_ptr<std::byte[]> data;
+  std::size_t size = 0;
+  std::span<const std::byte> span() const { return {data.get(), size}; }
+};
+
+Result<FileBytes> readFileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? std::streamoff(in.tellg()) : -1;
+  FileBytes bytes;
+  if (size >= 0) {
+    bytes.size = std::size_t(size);
+    bytes.data = std::make_unique_for_overwrite<std::byte[]>(bytes.size);
+    in.seekg(0);
+  }
+  if (size < 0 || !in.read(reinterpret_cast<char*>(bytes.data.get()), size))
+    return Error{std::string("cannot read the file: ") + std::strerror(errno)};
+  return bytes;
+}
+
+// The first bytes of a file, enough for a signature.
+std::array<std::byte, 8> fileSignature(const fs::path& path) {
+  std::array<std::byte, 8> head{};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head.data()), head.size());
+  return head;
+}
+
 // A file name whose extension matches the bytes' signature; "memory" (no extension) otherwise.
 std::string signatureName(std::span<const std::byte> bytes) {
   auto starts = [&](std::initializer_list<unsigned char> magic) {
@@ -210,6 +267,10 @@ void preloadImageIo() {
   std::call_once(started, [] { std::thread([] { (void)module(); }).detach(); });
 }
 
+bool decodingNeedsImageIo(std::span<const std::byte> head) {
+  return nativeDecoder(head, {}) == nullptr;
+}
+
 Status loadImageIo() {
   const Module& m = module();
   if (!m.read) return Error{m.error};
@@ -226,6 +287,16 @@ Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   const std::string name = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{name + ": no such file"};
+  const std::array<std::byte, 8> head = fileSignature(path);
+  if (options.unassociatedAlpha && (isPng(head) || isJpeg(head))) {
+    Result<FileBytes> bytes = readFileBytes(path);
+    if (!bytes) return Error{name + ": " + bytes.error().message};
+    if (Decoder decode = nativeDecoder(bytes->span(), options)) {
+      Result<ImageData> image = decode(bytes->span());
+      if (!image) return Error{name + ": " + image.error().message};
+      return image;
+    }
+  }
   const Module& m = module();
   if (!m.read) return Error{name + ": " + m.error};
   ImageData image;
@@ -240,6 +311,11 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options) {
   if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
+  if (Decoder decode = nativeDecoder(bytes, options)) {
+    Result<ImageData> image = decode(bytes);
+    if (!image) return Error{nameForErrors + ": " + image.error().message};
+    return image;
+  }
   const Module& m = module();
   if (!m.read) return Error{nameForErrors + ": " + m.error};
   // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
@@ -275,12 +351,14 @@ Status writeImage(const fs::path& path, const ImageData& image) {
     return Error{name + ": PNG holds at most 4 channels, not " + std::to_string(image.channels)};
   }
 
-  const Module& m = module();
-  if (!m.write) return Error{name + ": " + m.error};
   TempFile temp(temporaryName(path));
-  std::string error;
-  if (!m.write(name.c_str(), temp.path().c_str(), &image, &error)) {
-    return Error{name + ": " + error};
+  if (ext == ".png") {
+    if (Status s = png::writeFile(temp.path(), image); !s) return Error{name + ": " + s.error().message};
+  } else {
+    const Module& m = module();
+    if (!m.write) return Error{name + ": " + m.error};
+    std::string error;
+    if (!m.write(name.c_str(), temp.path().c_str(), &image, &error)) return Error{name + ": " + error};
   }
 
   fs::rename(temp.path(), path, ec);

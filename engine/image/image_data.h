@@ -1,4 +1,5 @@
-// CPU-side pixel data and image files (OpenImageIO, loaded on first use: image_io_module.h).
+// CPU-side pixel data and image files: PNG through libpng, JPEG through libjpeg, other formats
+// through OpenImageIO, loaded on first use (image_io_module.h).
 #pragma once
 
 #include <cstddef>
@@ -67,7 +68,8 @@ struct ImageReadOptions {
 };
 
 /// OpenImageIO is not linked into the engine: its ~250 libraries cost ~0.4 s of process start-up.
-/// The first image call loads it (libwrinkle-oiio.so: named by WRINKLE_OIIO_MODULE, else an
+/// PNG and (8-bit grey or colour) JPEG never need it: libpng and libjpeg read them, libpng writes
+/// PNG. So a render loads it only for an EXR output or a golden comparison. The first image call that needs it loads it (libwrinkle-oiio.so: named by WRINKLE_OIIO_MODULE, else an
 /// installed wrinkle's (core/install_dirs.h), else <exe dir>/../lib as in the build tree, else the
 /// path it was built at) and returns an Error naming the file if it cannot.
 /// preloadImageIo() starts that load on a background thread now, so that it overlaps other work;
@@ -83,7 +85,15 @@ Status loadImageIo();
 /// tried). For diagnostics: which OpenImageIO module a program uses.
 Result<std::filesystem::path> imageIoModulePath();
 
+/// Whether decoding an image that starts with `head` needs OpenImageIO: false for PNG (8 bytes
+/// are enough) and for 8-bit grey or colour JPEG (up to its frame header; a JPEG cut short of it
+/// counts as needing OIIO). For callers that time the module's load apart from the decoding.
+bool decodingNeedsImageIo(std::span<const std::byte> head);
+
 /// Reads any format OpenImageIO knows. 8-bit files give U8, 16-bit U16, anything else F32.
+/// PNG (as OpenImageIO would read it: palette and tRNS expanded, no gamma change) through libpng
+/// and 8-bit grey or colour JPEG through libjpeg (the same texels as OIIO's reader), except with
+/// unassociatedAlpha = false, which OpenImageIO's premultiplication serves.
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});
 
 /// The same from encoded bytes in memory (a glTF data URI or bufferView image). The format is
@@ -92,7 +102,7 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options = {});
 
-/// Writes by extension (.png for U8/U16, .exr for F32, others as OpenImageIO allows). The data goes
+/// Writes by extension (.png for U8/U16 through libpng, .exr for F32, others as OpenImageIO allows). The data goes
 /// to a temporary name in the same folder first, then is renamed, so a failure never leaves a
 /// half-written file. Fails with a clear message if the folder does not exist.
 Status writeImage(const std::filesystem::path& path, const ImageData& image);

@@ -69,6 +69,24 @@ expect_refused "eye at target"         render --eye 0,0,3 --target 0,0,3 --out a
 expect_refused "fov 180"               render --fov 180 --out a.png
 expect_refused "fov negative"          render --fov -5 --out a.png
 
+# Issue 16 item 15: a cut-off PNG gets one line that names the file and says what is wrong (the
+# PNG reader's own noise used to add four more lines), with every other line of stderr counted.
+inputs=$(mktemp -d)
+trap 'rm -rf "$work" "$inputs"' EXIT
+assets=$(cd "$(dirname "$0")/../assets/textures" && pwd)
+head -c 30000 "$assets/crate01_color.png" > "$inputs/cut.png"
+expect_one_line() {
+  local what=$1 pattern=$2; shift 2
+  expect_refused "$what" "$@"
+  local err
+  err=$(wrinkle "$@" 2>&1 >/dev/null)
+  if [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ] || ! printf '%s' "$err" | grep -q -- "$pattern"; then
+    echo "FAIL $what: expected one line matching '$pattern', got: $err"; failures=$((failures + 1))
+  fi
+}
+expect_one_line "truncated normal map" "cut.png: truncated PNG" render --normal-map "$inputs/cut.png" --out a.png
+expect_one_line "truncated bake input" "cut.png: truncated PNG" bake "$inputs/cut.png" --out b.png
+
 # --help is not an error.
 if ! wrinkle render --help | grep -q -- '--normals-out'; then
   echo "FAIL render --help does not describe --normals-out"; failures=$((failures + 1))

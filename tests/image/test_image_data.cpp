@@ -3,7 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csetjmp>
 #include <cstdint>
+#include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include "image/image_data.h"
 
@@ -78,6 +82,52 @@ void expectSameImage(const ImageData& actual, const ImageData& expected) {
       std::mismatch(actual.pixels.begin(), actual.pixels.end(), expected.pixels.begin());
   EXPECT_TRUE(mismatch.first == actual.pixels.end())
       << "first difference at byte " << (mismatch.first - actual.pixels.begin());
+}
+
+
+// A PNG written by libpng directly, in layouts wrinkle's writer never makes (palette, 1-4 bits,
+// Adam7 interlace, tRNS): `rows` hold the packed samples as the PNG specification lays them out.
+struct PngSpec {
+  int width, height, bitDepth, colorType;
+  bool interlaced = false;
+  std::vector<png_color> palette;
+  std::vector<png_byte> paletteAlpha;  // tRNS of a palette image
+  std::vector<std::vector<png_byte>> rows;
+};
+
+bool writePng(const fs::path& path, PngSpec& spec) {
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) return false;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  std::vector<png_bytep> rows;
+  for (auto& row : spec.rows) rows.push_back(row.data());
+  const bool ok = [&] {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_init_io(png, file);
+    png_set_IHDR(png, info, png_uint_32(spec.width), png_uint_32(spec.height), spec.bitDepth,
+                 spec.colorType, spec.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (!spec.palette.empty()) png_set_PLTE(png, info, spec.palette.data(), int(spec.palette.size()));
+    if (!spec.paletteAlpha.empty())
+      png_set_tRNS(png, info, spec.paletteAlpha.data(), int(spec.paletteAlpha.size()), nullptr);
+    png_write_info(png, info);
+    png_write_image(png, rows.data());
+    png_write_end(png, info);
+    return true;
+  }();
+  png_destroy_write_struct(&png, &info);
+  std::fclose(file);
+  return ok;
+}
+
+// Rows of `height` x `bytesPerRow` bytes that differ everywhere.
+std::vector<std::vector<png_byte>> patternRows(int height, int bytesPerRow) {
+  std::vector<std::vector<png_byte>> rows(std::size_t(height),
+                                          std::vector<png_byte>(std::size_t(bytesPerRow), 0));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < bytesPerRow; ++x) rows[y][x] = png_byte((x * 131 + y * 71 + 17) & 0xff);
+  return rows;
 }
 
 TEST(ImageDataTest, PixelTypeSizes) {
@@ -314,6 +364,135 @@ TEST_F(ImageFileTest, MemoryReadsMatchFileReads) {
     expectSameImage(*fromMemory, *fromFile);
     // Lossless formats also give back what was written (JPEG only the file's decoding).
     if (path.extension() == ".png") expectSameImage(*fromMemory, c.image);
+  }
+}
+
+
+// libpng reads what OpenImageIO read before it, value for value, in every layout a PNG can have:
+// OIIO's reader (reached with unassociatedAlpha = false, which premultiplies nothing in an image
+// without alpha) is the reference. Palette and low bit depths expand to 8 bits, 16 bits stay 16.
+TEST_F(ImageFileTest, PngReadsMatchOpenImageIoInEveryLayout) {
+  std::vector<png_color> palette;
+  for (int i = 0; i < 256; ++i) palette.push_back({png_byte(i), png_byte(255 - i), png_byte(i * 7)});
+  struct Case {
+    const char* name;
+    PngSpec spec;
+  };
+  std::vector<Case> cases = {
+      {"grey1", {13, 5, 1, PNG_COLOR_TYPE_GRAY, false, {}, {}, patternRows(5, 2)}},
+      {"grey4", {13, 5, 4, PNG_COLOR_TYPE_GRAY, false, {}, {}, patternRows(5, 7)}},
+      {"grey16", {13, 5, 16, PNG_COLOR_TYPE_GRAY, false, {}, {}, patternRows(5, 26)}},
+      {"palette8", {13, 5, 8, PNG_COLOR_TYPE_PALETTE, false, palette, {}, patternRows(5, 13)}},
+      {"palette2", {13, 5, 2, PNG_COLOR_TYPE_PALETTE, false, {palette.begin(), palette.begin() + 4}, {}, patternRows(5, 4)}},
+      {"rgb8-adam7", {13, 9, 8, PNG_COLOR_TYPE_RGB, true, {}, {}, patternRows(9, 39)}},
+      {"rgb16", {13, 5, 16, PNG_COLOR_TYPE_RGB, false, {}, {}, patternRows(5, 78)}},
+  };
+  for (Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path path = dir_ / (std::string(c.name) + ".png");
+    ASSERT_TRUE(writePng(path, c.spec));
+    const Result<ImageData> ours = readImage(path);
+    ASSERT_TRUE(ours.ok()) << ours.error().message;
+    const Result<ImageData> oiio = readImage(path, {.unassociatedAlpha = false});
+    ASSERT_TRUE(oiio.ok()) << oiio.error().message;
+    expectSameImage(*ours, *oiio);
+    EXPECT_EQ(ours->type, c.spec.bitDepth == 16 ? PixelType::U16 : PixelType::U8);
+  }
+}
+
+// A palette's tRNS becomes a fourth channel, its values as stored (not premultiplied).
+TEST_F(ImageFileTest, PaletteTransparencyBecomesAlpha) {
+  PngSpec spec{4, 1, 8, PNG_COLOR_TYPE_PALETTE, false,
+               {{200, 10, 20}, {30, 40, 50}}, {0, 128}, {{0, 1, 1, 0}}};
+  const fs::path path = dir_ / "trns.png";
+  ASSERT_TRUE(writePng(path, spec));
+  const Result<ImageData> read = readImage(path);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  ASSERT_EQ(read->channels, 4);
+  const std::uint8_t* p = read->data<std::uint8_t>();
+  EXPECT_EQ(std::vector<int>(p, p + 8), (std::vector<int>{200, 10, 20, 0, 30, 40, 50, 128}));
+}
+
+// What the writer puts in the file, chunk by chunk: IHDR with the bit depth and colour type of
+// the channels (grey, grey + alpha, RGB, RGBA), image data, end; no colour chunk (sRGB, gAMA,
+// iCCP, cHRM), as OpenImageIO wrote none either, so viewers treat the bytes as they did.
+TEST_F(ImageFileTest, PngWriterChunksSayWhatThePixelsAre) {
+  const int colorTypes[] = {0, 4, 2, 6};
+  for (PixelType type : {PixelType::U8, PixelType::U16})
+    for (int channels = 1; channels <= 4; ++channels) {
+      const fs::path path = dir_ / ("c" + std::to_string(channels) + ".png");
+      ASSERT_TRUE(writeImage(path, ImageData::make(3, 2, channels, type)).ok());
+      const std::vector<std::byte> bytes = fileBytes(path);
+      ASSERT_GE(bytes.size(), 33u);
+      auto u8 = [&](std::size_t i) { return std::to_integer<int>(bytes[i]); };
+      EXPECT_EQ(u8(24), type == PixelType::U16 ? 16 : 8) << "bit depth";
+      EXPECT_EQ(u8(25), colorTypes[channels - 1]) << "colour type";
+      EXPECT_EQ(u8(28), 0) << "not interlaced";
+      std::vector<std::string> chunks;
+      for (std::size_t at = 8; at + 8 <= bytes.size();) {
+        const std::size_t length = std::size_t(u8(at)) << 24 | std::size_t(u8(at + 1)) << 16 |
+                                   std::size_t(u8(at + 2)) << 8 | std::size_t(u8(at + 3));
+        chunks.emplace_back(reinterpret_cast<const char*>(bytes.data() + at + 4), 4);
+        at += 12 + length;
+      }
+      chunks.erase(std::unique(chunks.begin(), chunks.end()), chunks.end());
+      EXPECT_EQ(chunks, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
+    }
+}
+
+
+// Whether this process has mapped the OpenImageIO module (the dynamic loader lists every mapped
+// object in /proc/self/maps).
+bool imageIoMapped() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line))
+    if (line.find("libwrinkle-oiio") != std::string::npos) return true;
+  return false;
+}
+
+// Issue 12: PNG, the format of every render, golden image and normal map, never loads
+// OpenImageIO (~0.4 s of dynamic linking). Checked in a fresh process (a "threadsafe" death test
+// re-runs this binary for this test alone), as another test of this binary may have loaded it.
+TEST_F(ImageFileTest, PngNeedsNoOpenImageIo) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const fs::path path = dir_ / "no-oiio.png";
+  EXPECT_EXIT(
+      {
+        const ImageData image = pattern<std::uint16_t>(5, 3, 4, PixelType::U16,
+                                                       [](int i) { return std::uint16_t(i * 999); });
+        const bool ok = writeImage(path, image).ok() && readImage(path).ok() &&
+                        readImageFromMemory(fileBytes(path), "memory").ok() &&
+                        !readImage(dir_ / "absent.png").ok();
+        std::_Exit(!ok ? 2 : imageIoMapped() ? 1 : 0);
+      },
+      ::testing::ExitedWithCode(0), "");
+  // The probe sees the module once something needs it.
+  ASSERT_TRUE(loadImageIo().ok());
+  EXPECT_TRUE(imageIoMapped());
+}
+
+
+// libjpeg decodes the JPEGs glTF files hold (8-bit colour and grey) to the texels OpenImageIO's
+// reader gives (reached with unassociatedAlpha = false), and a cut-off file is an error, not a
+// picture completed in grey.
+TEST_F(ImageFileTest, JpegReadsMatchOpenImageIo) {
+  for (int channels : {1, 3}) {
+    SCOPED_TRACE(channels);
+    const fs::path path = dir_ / ("c" + std::to_string(channels) + ".jpg");
+    ASSERT_TRUE(writeImage(path, pattern<std::uint8_t>(37, 21, channels, PixelType::U8, [](int i) {
+                  return std::uint8_t((i * 2654435761u) >> 24);
+                })).ok());
+    const Result<ImageData> ours = readImage(path);
+    ASSERT_TRUE(ours.ok()) << ours.error().message;
+    const Result<ImageData> oiio = readImage(path, {.unassociatedAlpha = false});
+    ASSERT_TRUE(oiio.ok()) << oiio.error().message;
+    expectSameImage(*ours, *oiio);
+    std::vector<std::byte> bytes = fileBytes(path);
+    bytes.resize(bytes.size() * 2 / 3);
+    const Result<ImageData> cut = readImageFromMemory(bytes, "scene.glb: images[1]");
+    ASSERT_FALSE(cut.ok());
+    EXPECT_TRUE(contains(cut.error().message, "scene.glb: images[1]: truncated JPEG")) << cut.error().message;
   }
 }
 

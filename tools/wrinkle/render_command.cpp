@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <string>
 
@@ -36,7 +37,7 @@ struct RenderArgs {
 // What the stage table prints besides the renderer's own StageTimes.
 struct CommandTimes {
   Clock::time_point start;
-  double parseMs = 0, sceneMs = 0, contextMs = 0, writeMs = 0;
+  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0;
   GltfLoadReport gltf;  // its image decode times are part of sceneMs
 };
 
@@ -89,13 +90,18 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
               o.width, o.height, ctx.deviceSummary().name.c_str(), ctx.validationEnabled() ? " (validation on)" : "");
   if (!o.gltfPath.empty()) std::printf("  sampling: %s\n", samplingUsed(scene).c_str());
   std::printf("  %-22s %8.2f ms\n", "options", t.parseMs);
-  std::printf("  %-22s %8.2f ms\n", "scene (mesh, bake)", t.sceneMs);
-  if (t.gltf.imagesDecoded > 0)
-    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another; "
-                "OpenImageIO load before it %.2f ms)\n",
-                "  image decode", t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded,
-                t.gltf.imageDecodeSumMs, t.gltf.imageIoLoadMs);
-  std::printf("  %-22s %8.2f ms\n", "instance + device", t.contextMs);
+  // Top-level rows follow one another and add up to the total; indented rows are parts of the one
+  // above them (the scene and the device are made at the same time).
+  std::printf("  %-22s %8.2f ms\n", "scene | instance+device", t.parallelMs);
+  std::printf("  %-22s %8.2f ms  (on its own thread)\n", "  scene (mesh, bake)", t.sceneMs);
+  if (t.gltf.imagesDecoded > 0) {
+    char oiio[64] = "";  // only when an image needed it (image_data.h)
+    if (t.gltf.imageIoLoadMs > 0)
+      std::snprintf(oiio, sizeof oiio, "; OpenImageIO load before it %.2f ms", t.gltf.imageIoLoadMs);
+    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another%s)\n", "    image decode",
+                t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs, oiio);
+  }
+  std::printf("  %-22s %8.2f ms\n", "  instance + device", t.contextMs);
   std::printf("  %-22s %8.2f ms  (%d compiled, %d cached)\n", "shader compile", st.shaderCompileMs,
               st.shadersCompiled, st.shadersCached);
   std::printf("  %-22s %8.2f ms\n", "pipeline creation", st.pipelineMs);
@@ -115,18 +121,25 @@ int runRender(const RenderArgs& a) {
   const SceneOptions& o = *options;
   times.parseMs = msSince(times.start);
 
+  // The scene (meshes, bakes, texture decoding) is built on a second thread while this one starts
+  // Vulkan (loader, driver, LLVM: mostly dynamic linking, one core): neither needs the other.
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
-  auto scene = buildScene(o, &warnings, &times.gltf);
-  for (const std::string& w : warnings) warn(w);
-  if (!scene) return fail(scene.error().message);
-  times.sceneMs = msSince(t0);
-
-  t0 = Clock::now();
+  auto sceneJob = std::async(std::launch::async, [&] {
+    auto built = buildScene(o, &warnings, &times.gltf);
+    times.sceneMs = msSince(t0);
+    return built;
+  });
   auto ctx = Context::create(o.context);
-  if (!ctx) return fail(ctx.error().message, o.context.device.empty() ? kExitFailure : kExitBadInput);
-  preloadImageIo();  // OIIO's dlopen (~0.4 s) overlaps the render; after the driver's dlopen
   times.contextMs = msSince(t0);
+  auto scene = sceneJob.get();
+  times.parallelMs = msSince(t0);
+  for (const std::string& w : warnings) warn(w);
+  if (!scene) return fail(scene.error().message);  // bad input first, as without the thread
+  if (!ctx) return fail(ctx.error().message, o.context.device.empty() ? kExitFailure : kExitBadInput);
+  // PNG needs no OpenImageIO (image_data.h); the EXR of --normals-out does: its dlopen (~0.4 s)
+  // then overlaps the render, started after the driver's dlopen.
+  if (!a.normalsOut.empty()) preloadImageIo();
   // Every attachment the render allocates, against this device's limits: a size it cannot hold
   // is bad input, refused before anything is allocated.
   if (Status s = checkOffscreenTarget(**ctx, {o.width, o.height, !a.normalsOut.empty()}); !s)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Issue 12: a render that reads and writes only PNG and JPEG never loads OpenImageIO (~0.4 s of dynamic
+# linking, libwrinkle-oiio.so and its ~250 libraries): PNG goes through libpng, JPEG libjpeg. The dynamic
+# loader's own log (LD_DEBUG=files) lists every object the process maps, dlopen'ed ones included.
+# The control run (an EXR output) shows that the log does see the module.
+set -u
+. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
+assets=$2
+here=$(cd "$(dirname "$0")" && pwd)
+
+# Runs wrinkle with the loader's log in $work/ld.*; prints the OpenImageIO objects it mapped.
+oiio_loaded() {
+  rm -f "$work"/ld.*
+  LD_DEBUG=files LD_DEBUG_OUTPUT="$work/ld" wrinkle "$@" >/dev/null 2>"$work/err" ||
+    { echo "FAIL wrinkle $*: $(cat "$work/err")"; failures=$((failures + 1)); }
+  cat "$work"/ld.* | grep -o 'file=[^ ]*\(wrinkle-oiio\|OpenImageIO\)[^ ]*' | sort -u
+}
+
+check() {  # check WHAT EXPECTED(yes|no) wrinkle-args...
+  local what=$1 expected=$2; shift 2
+  local loaded
+  loaded=$(oiio_loaded "$@")
+  if { [ "$expected" = no ] && [ -n "$loaded" ]; } || { [ "$expected" = yes ] && [ -z "$loaded" ]; }; then
+    echo "FAIL $what: OpenImageIO loaded: ${loaded:-nothing} (expected $expected)"; failures=$((failures + 1))
+  else
+    printf 'ok   %-40s OpenImageIO loaded: %s\n' "$what" "$expected"
+  fi
+}
+
+check "plain render to PNG" no render --size 64x64 --shape sphere --method normal-map --out a.png
+check "glTF with PNG textures" no render --size 64x64 --out b.png \
+  --scene "$assets/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf"
+check "bake a PNG height to PNG" no bake "$assets/textures/crate01_height.png" --out d.png
+check "render with a PNG normal map" no render --size 64x64 --out c.png --normal-map d.png
+python3 "$here/../support/pack_glb.py" "$assets/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf" \
+  "$work/jpeg.glb" --jpeg 90
+check "glb with embedded JPEG textures" no render --size 64x64 --out f.png --scene "$work/jpeg.glb"
+# Control: the probe sees the module when a format needs it.
+check "control: EXR normals" yes render --size 64x64 --out e.png --normals-out e.exr
+
+echo "$failures failed"
+[ "$failures" -eq 0 ]
