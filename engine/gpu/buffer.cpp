@@ -4,6 +4,7 @@
 #include <cstring>
 #include <utility>
 
+#include "core/huge_pages.h"
 #include "gpu/context.h"
 #include "gpu/texture.h"
 #include "gpu/vk_check.h"
@@ -43,8 +44,13 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
                              .memoryTypeIndex = type};
   VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
   VK_CHECK(vkBindBufferMemory(device_, buffer_.get(), memory_.get(), 0));
-  if (memory != MemoryUsage::DeviceLocal)
+  if (memory != MemoryUsage::DeviceLocal) {
     VK_CHECK(vkMapMemory(device_, memory_.get(), 0, VK_WHOLE_SIZE, 0, &mapped_));
+    // On lavapipe the mapping is fresh anonymous memory that the caller fills page by page (a
+    // staging buffer of a 2048^2 texture is 21 MB): huge pages make that a fault per 2 MiB.
+    // Elsewhere (device memory behind a BAR) madvise refuses, and nothing changes.
+    adviseHugePages(mapped_, std::size_t(size));
+  }
 }
 
 Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }
@@ -70,26 +76,26 @@ void Buffer::invalidate() const {
   VK_CHECK(vkInvalidateMappedMemoryRanges(device_, 1, &range));
 }
 
-Buffer& UploadBatch::stage(std::span<const std::byte> bytes, const std::string& name) {
-  staging_.emplace_back(ctx_, std::max<VkDeviceSize>(bytes.size(), 4), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+Buffer& UploadBatch::stage(VkDeviceSize size, const std::string& name) {
+  staging_.emplace_back(ctx_, std::max<VkDeviceSize>(size, 4), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                         MemoryUsage::Upload, name + ".staging");
-  std::memcpy(staging_.back().mapped(), bytes.data(), bytes.size());
   return staging_.back();
 }
 
 Buffer UploadBatch::buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage,
                            const std::string& name) {
-  stage(bytes, name);
+  std::memcpy(stage(bytes.size(), name).mapped(), bytes.data(), bytes.size());
   Buffer buffer(ctx_, std::max<VkDeviceSize>(bytes.size(), 4), usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                 MemoryUsage::DeviceLocal, name);
   buffers_.push_back({buffer.handle(), staging_.size() - 1, bytes.size()});
   return buffer;
 }
 
-void UploadBatch::image(VkImage image, std::uint32_t mipLevels, std::span<const std::byte> bytes,
-                        std::vector<ImageRegion> regions, const std::string& name) {
-  stage(bytes, name);
+std::span<std::byte> UploadBatch::image(VkImage image, std::uint32_t mipLevels, VkDeviceSize size,
+                                        std::vector<ImageRegion> regions, const std::string& name) {
+  Buffer& staging = stage(size, name);
   images_.push_back({image, mipLevels, staging_.size() - 1, std::move(regions)});
+  return {static_cast<std::byte*>(staging.mapped()), std::size_t(size)};
 }
 
 Status UploadBatch::submit() {

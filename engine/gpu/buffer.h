@@ -63,9 +63,11 @@ class UploadBatch {
     VkDeviceSize offset;  // into `bytes`
     std::uint32_t mipLevel, width, height;
   };
-  /// Copies `bytes` into the given mip levels of `image` (UNDEFINED before, SHADER_READ_ONLY after).
-  void image(VkImage image, std::uint32_t mipLevels, std::span<const std::byte> bytes,
-             std::vector<ImageRegion> regions, const std::string& name);
+  /// Staging memory of `size` bytes (mapped, not initialized) that the caller fills; submit()
+  /// copies it into the given mip levels of `image` (UNDEFINED before, SHADER_READ_ONLY after).
+  /// Handed out rather than copied from a span: a texture's texels are written once, in place.
+  std::span<std::byte> image(VkImage image, std::uint32_t mipLevels, VkDeviceSize size,
+                             std::vector<ImageRegion> regions, const std::string& name);
 
   /// Records every copy into one command buffer, submits it and waits. Staging is freed after.
   Status submit();
@@ -82,7 +84,7 @@ class UploadBatch {
     std::size_t staging;
     VkDeviceSize size;
   };
-  Buffer& stage(std::span<const std::byte> bytes, const std::string& name);
+  Buffer& stage(VkDeviceSize size, const std::string& name);
   Context& ctx_;
   std::vector<Buffer> staging_;
   std::vector<PendingBuffer> buffers_;

@@ -1,6 +1,7 @@
 #include "gpu/texture.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include "gpu/context.h"
 #include "gpu/device_handle.h"
 #include "gpu/vk_check.h"
+#include "core/huge_pages.h"
 #include "image/normal_map.h"
 
 namespace wrinkle {
@@ -36,14 +38,26 @@ bool formatInfo(VkFormat format, FormatInfo& out) {
   }
 }
 
-// Texel bytes for `format` from `src`: widens RGB to RGBA (alpha = 1), converts float to half.
-std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
+// Level 0's texel bytes for `format` from `src`, written to `out`: widens RGB to RGBA
+// (alpha = 1), converts float to half. Same channel count and type: one copy.
+void writeLevel0(const ImageData& src, const FormatInfo& fi, std::byte* out) {
   const std::size_t count = std::size_t(src.width) * src.height;
-  std::vector<std::byte> out(count * fi.bytesPerTexel);
+  if (src.channels == fi.channels && fi.type != PixelType::F32) {
+    std::memcpy(out, src.pixels.data(), count * fi.bytesPerTexel);
+    return;
+  }
+  if (src.channels == 3 && fi.channels == 4 && fi.type == PixelType::U8) {  // most colour maps
+    const std::uint8_t* from = src.data<std::uint8_t>();
+    auto* to = reinterpret_cast<std::uint8_t*>(out);
+    for (std::size_t i = 0; i < count; ++i, from += 3, to += 4) {
+      to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 0xff;
+    }
+    return;
+  }
   const std::size_t size = pixelTypeSize(src.type);
   for (std::size_t i = 0; i < count; ++i) {
     for (int c = 0; c < fi.channels; ++c) {
-      std::byte* dst = out.data() + (i * fi.channels + c) * (fi.bytesPerTexel / fi.channels);
+      std::byte* dst = out + (i * fi.channels + c) * (fi.bytesPerTexel / fi.channels);
       if (c < src.channels) {
         const std::byte* s = src.pixels.data() + (i * src.channels + c) * size;
         if (fi.type == PixelType::F32) {
@@ -64,7 +78,21 @@ std::vector<std::byte> texelBytes(const ImageData& src, const FormatInfo& fi) {
       }
     }
   }
-  return out;
+}
+
+// lavapipe's device memory is host memory, mappable, and fresh: the first copy into a 2048^2
+// texture's 21 MB takes a page fault per 4 KiB (~5 ms per MB here, core/huge_pages.h). Asked for
+// huge pages before anything touches it, that is one fault per 2 MiB. A GPU's device-local
+// memory is not host-visible, or madvise refuses it; nothing changes there.
+void adviseHugePagesIfMappable(const Context& ctx, VkDeviceMemory memory, const VkMemoryAllocateInfo& alloc) {
+  if (alloc.allocationSize < kHugePageBytes) return;
+  VkPhysicalDeviceMemoryProperties props;
+  vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props);
+  if (!(props.memoryTypes[alloc.memoryTypeIndex].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)) return;
+  void* p = nullptr;
+  if (vkMapMemory(ctx.device(), memory, 0, VK_WHOLE_SIZE, 0, &p) != VK_SUCCESS) return;
+  adviseHugePages(p, std::size_t(alloc.allocationSize));
+  vkUnmapMemory(ctx.device(), memory);
 }
 
 }  // namespace
@@ -102,6 +130,7 @@ Image::Image(const Context& ctx, const ImageDesc& desc)
       .allocationSize = req.size,
       .memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
   VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
+  adviseHugePagesIfMappable(ctx, memory_.get(), alloc);
   VK_CHECK(vkBindImageMemory(device_, image_.get(), memory_.get(), 0));
   VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
                                  .image = image_.get(),
@@ -173,7 +202,9 @@ namespace {
 // column into the clamped neighbour, which is what a 2x2 box does at the border.
 struct Level {
   std::uint32_t width, height;
-  std::vector<float> texels;  // channels x width x height, linear values
+  // channels x width x height, linear values; on huge pages and not zero-filled first (every
+  // value is written): fresh 4 KiB pages cost ~5 ms per MB here (core/huge_pages.h).
+  HugeVector<float> texels;
 };
 
 float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
@@ -183,9 +214,11 @@ float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 
 // round(255 * srgb(l)) found by binary search.
 struct SrgbTables {
   float decode[256];
+  float unorm[256];  // b / 255, the UNORM value, without a division per texel
   float threshold[255];
   SrgbTables() {
     for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
+    for (int i = 0; i < 256; ++i) unorm[i] = float(i) / 255.0f;
     for (int i = 0; i < 255; ++i) threshold[i] = srgbToLinear((float(i) + 0.5f) / 255.0f);
   }
   std::uint8_t encode(float linear) const {
@@ -215,17 +248,67 @@ Level downsample(const Level& src, int channels) {
   return dst;
 }
 
-// A normal map's level as vectors: n = 2 rgb - 1 (two channels: x, y, and z >= 0 rebuilt, as the
-// shader does), so that its mips come from the same reduction as the bake's (image/normal_map.h).
-NormalField decodeNormalLevel(const Level& level, int channels) {
-  NormalField field{int(level.width), int(level.height), {}};
-  field.normals.resize(std::size_t(level.width) * level.height);
-  for (std::size_t i = 0; i < field.normals.size(); ++i) {
-    const float* t = &level.texels[i * channels];
-    glm::vec3 n(2 * t[0] - 1, 2 * t[1] - 1, 0.0f);
-    n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : 2 * t[2] - 1;
-    field.normals[i] = n;
+// Channel c of source texel i as the float level 0 holds it: 8/16-bit normalized (8-bit sRGB
+// colour decoded to linear), float as is, a missing alpha 1.
+float sourceValue(const ImageData& src, std::size_t i, int c, bool srgb) {
+  if (c >= src.channels) return 1.0f;
+  const std::size_t k = i * std::size_t(src.channels) + std::size_t(c);
+  if (src.type == PixelType::U8) {
+    const std::uint8_t b = src.data<std::uint8_t>()[k];
+    return srgb && c != 3 ? srgbTables().decode[b] : srgbTables().unorm[b];
   }
+  if (src.type == PixelType::U16) return float(src.data<std::uint16_t>()[k]) / 65535.0f;
+  return src.data<float>()[k];
+}
+
+// The 2 x 2 block of level 1's texel (x, y) in a w x h level 0: source texel indices in the
+// order downsample() adds them (rows, then columns; clamped at an odd or single border).
+std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::uint32_t w, std::uint32_t h) {
+  const std::size_t x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+  const std::size_t y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
+  return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
+}
+
+// Level 1 straight from the source, decoding each texel once: the same values as downsample() of
+// a float level 0, without that level (64 MB for a 2048^2 RGBA map).
+Level firstMip(const ImageData& src, int channels, bool srgb) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  Level dst{std::max(1u, w / 2), std::max(1u, h / 2), {}};
+  dst.texels.resize(std::size_t(dst.width) * dst.height * channels);
+  for (std::uint32_t y = 0; y < dst.height; ++y)
+    for (std::uint32_t x = 0; x < dst.width; ++x) {
+      const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+      float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
+      for (int c = 0; c < channels; ++c) {
+        float sum = 0;
+        for (std::size_t i : block) sum += sourceValue(src, i, c, srgb);
+        out[c] = sum * 0.25f;
+      }
+    }
+  return dst;
+}
+
+// A source texel as a vector: n = 2 rgb - 1 (two channels: x, y, and z >= 0 rebuilt, as the
+// shader does), so that the mips come from the same reduction as the bake's (image/normal_map.h).
+glm::vec3 sourceNormal(const ImageData& src, std::size_t i, int channels, bool srgb) {
+  glm::vec3 n(2 * sourceValue(src, i, 0, srgb) - 1, 2 * sourceValue(src, i, 1, srgb) - 1, 0.0f);
+  n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y))
+                      : 2 * sourceValue(src, i, 2, srgb) - 1;
+  return n;
+}
+
+// Level 1 of a normal map's vectors: downsampleNormals() of the decoded level 0, without it.
+NormalField firstNormalMip(const ImageData& src, int channels, bool srgb) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  NormalField field{int(std::max(1u, w / 2)), int(std::max(1u, h / 2)), {}};
+  reserveHuge(field.normals, std::size_t(field.width) * field.height);
+  field.normals.resize(std::size_t(field.width) * field.height);
+  for (std::uint32_t y = 0; y < std::uint32_t(field.height); ++y)
+    for (std::uint32_t x = 0; x < std::uint32_t(field.width); ++x) {
+      glm::vec3 sum(0.0f);
+      for (std::size_t i : sourceBlock(x, y, w, h)) sum += sourceNormal(src, i, channels, srgb);
+      field.normals[std::size_t(y) * field.width + x] = blockMeanNormal(sum);
+    }
   return field;
 }
 
@@ -238,14 +321,13 @@ void storeNormalLevel(const NormalField& field, int channels, Level& level) {
       level.texels[i * channels + c] = 0.5f * field.normals[i][c] + 0.5f;
 }
 
-// Quantizes linear level values into the format's texel bytes.
-void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vector<std::byte>& out) {
+// Quantizes linear level values into the format's texel bytes at `out`.
+void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::byte* out) {
   const std::size_t count = std::size_t(level.width) * level.height * fi.channels;
-  const std::size_t start = out.size();
-  out.resize(start + count * (fi.bytesPerTexel / fi.channels));
+  const int bytes = fi.bytesPerTexel / fi.channels;
   for (std::size_t i = 0; i < count; ++i) {
     const float v = level.texels[i];
-    std::byte* dst = out.data() + start + i * (fi.bytesPerTexel / fi.channels);
+    std::byte* dst = out + i * bytes;
     if (srgb && (i % 4) != 3) {
       *dst = std::byte(srgbTables().encode(v));
     } else if (fi.type == PixelType::U8) {
@@ -261,6 +343,42 @@ void encodeLevel(const Level& level, const FormatInfo& fi, bool srgb, std::vecto
 }
 
 }  // namespace
+
+MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps) {
+  FormatInfo fi{};
+  formatInfo(format, fi);
+  const std::uint32_t mips = mipmaps ? std::bit_width(std::max(width, height)) : 1;
+  MipChainLayout layout;
+  for (std::uint32_t m = 0; m < mips; ++m) {
+    layout.size = (layout.size + 7) / 8 * 8;
+    layout.regions.push_back({layout.size, m, width, height});
+    layout.size += VkDeviceSize(width) * height * fi.bytesPerTexel;
+    width = std::max(1u, width / 2);
+    height = std::max(1u, height / 2);
+  }
+  return layout;
+}
+
+void writeMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
+                   std::span<std::byte> out) {
+  FormatInfo fi{};
+  formatInfo(desc.format, fi);
+  const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
+  writeLevel0(pixels, fi, out.data());  // as stored (bit-exact)
+  if (layout.regions.size() < 2) return;
+  // Lower levels in float, each from the one above, rounded once when stored.
+  const bool normalMap = desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2;
+  Level level = firstMip(pixels, fi.channels, srgb);
+  NormalField normals = normalMap ? firstNormalMip(pixels, fi.channels, srgb) : NormalField{};
+  for (std::size_t m = 1; m < layout.regions.size(); ++m) {
+    if (m > 1) {
+      level = downsample(level, fi.channels);
+      if (normalMap) normals = downsampleNormals(normals);
+    }
+    if (normalMap) storeNormalLevel(normals, fi.channels, level);
+    encodeLevel(level, fi, srgb, out.data() + layout.regions[m].offset);
+  }
+}
 
 Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const TextureDesc& desc) {
   UploadBatch batch(ctx);
@@ -286,45 +404,6 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
   const auto width = static_cast<std::uint32_t>(pixels.width);
   const auto height = static_cast<std::uint32_t>(pixels.height);
   const std::uint32_t mips = desc.mipmaps ? std::bit_width(std::max(width, height)) : 1;
-  const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
-
-  // Level 0 is the source as stored (bit-exact); lower levels are computed in float.
-  std::vector<std::byte> bytes = texelBytes(pixels, fi);
-  std::vector<UploadBatch::ImageRegion> regions = {{0, 0, width, height}};
-  if (mips > 1) {
-    Level level{width, height, {}};
-    level.texels.resize(std::size_t(width) * height * fi.channels);
-    const std::size_t count = std::size_t(width) * height;
-    for (std::size_t i = 0; i < count; ++i)
-      for (int c = 0; c < fi.channels; ++c) {
-        float v = 1.0f;  // a missing alpha
-        if (c < pixels.channels) {
-          const std::size_t k = i * pixels.channels + c;
-          if (pixels.type == PixelType::U8) {
-            const std::uint8_t b = pixels.data<std::uint8_t>()[k];
-            v = srgb && c != 3 ? srgbTables().decode[b] : float(b) / 255.0f;
-          } else if (pixels.type == PixelType::U16) {
-            v = float(pixels.data<std::uint16_t>()[k]) / 65535.0f;
-          } else {
-            v = pixels.data<float>()[k];
-          }
-        }
-        level.texels[i * fi.channels + c] = v;
-      }
-    const bool normalMap = desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2;
-    NormalField normals = normalMap ? decodeNormalLevel(level, fi.channels) : NormalField{};
-    for (std::uint32_t m = 1; m < mips; ++m) {
-      level = downsample(level, fi.channels);
-      if (normalMap) {
-        normals = downsampleNormals(normals);
-        storeNormalLevel(normals, fi.channels, level);
-      }
-      // Vulkan wants buffer offsets aligned to the texel size (and 4 bytes).
-      while (bytes.size() % 8) bytes.push_back(std::byte{0});
-      regions.push_back({bytes.size(), m, level.width, level.height});
-      encodeLevel(level, fi, srgb, bytes);
-    }
-  }
 
   Texture tex;
   tex.device_ = ctx.device();
@@ -334,7 +413,10 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
                            .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                            .mipLevels = mips,
                            .name = desc.name});
-  batch.image(tex.image_.handle(), mips, bytes, std::move(regions), desc.name);
+  // Written straight into the staging memory: no copy of the texels on the way.
+  const MipChainLayout layout = mipChainLayout(width, height, desc.format, desc.mipmaps);
+  const std::span<std::byte> staging = batch.image(tex.image_.handle(), mips, layout.size, layout.regions, desc.name);
+  writeMipChain(pixels, desc, layout, staging);
 
   const SamplerDesc& sd = desc.sampler;
   VkSamplerCreateInfo info{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,

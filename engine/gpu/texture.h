@@ -3,18 +3,20 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <vulkan/vulkan.h>
 
 #include "core/error.h"
+#include "gpu/buffer.h"
 #include "gpu/device_handle.h"
 #include "image/image_data.h"
 
 namespace wrinkle {
 
 class Context;
-class UploadBatch;
 
 struct ImageDesc {
   std::uint32_t width = 0;
@@ -84,6 +86,25 @@ struct TextureDesc {
 /// Whether `format` is one wrinkle can upload from ImageData: RGBA8 (UNORM or SRGB), R8, RG8,
 /// R16, RGBA16 (UNORM) and RGBA16F.
 bool textureFormatSupported(VkFormat format);
+
+/// Where Texture::create puts each mip level in its staging memory: level m at regions[m].offset
+/// (aligned to 8 bytes, as Vulkan wants a multiple of the texel size and of 4), `size` in all.
+struct MipChainLayout {
+  std::vector<UploadBatch::ImageRegion> regions;
+  VkDeviceSize size = 0;
+};
+
+/// The layout of a `width` x `height` texture of `format` with a full chain, or level 0 alone.
+/// The format must be textureFormatSupported().
+MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps);
+
+/// The texel bytes Texture::create uploads, written into `out` (layout.size bytes): level 0 as
+/// stored (bit-exact; 3 channels widened with alpha = 1, float as half), each level below the
+/// 2 x 2 box mean of the one above in float (in linear light for sRGB; for MipFilter::NormalMap
+/// the renormalized mean of the decoded vectors, downsampleNormals()), rounded once. `pixels` must
+/// fit desc.format (Texture::create checks it).
+void writeMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
+                   std::span<std::byte> out);
 
 class Texture {
  public:

@@ -2,6 +2,8 @@
 // renormalized 2 x 2 mip reduction.
 #include "image/normal_map.h"
 
+#include "core/huge_pages.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -38,8 +40,17 @@ Result<NormalConvention> parseNormalConvention(std::string_view name) {
   return parseEnum<NormalConvention>(kConventions, "normal-map convention", name);
 }
 
+glm::vec3 blockMeanNormal(const glm::vec3& sum) {
+  // The mean of unit vectors is shorter than 1 where they disagree; the shader normalizes after
+  // decoding anyway, but a stored unit vector keeps the quantisation error bounded.
+  const glm::vec3 mean = 0.25f * sum;
+  const float length = glm::length(mean);
+  return length > kMinNormalLength ? mean / length : mean;
+}
+
 NormalField downsampleNormals(const NormalField& level) {
   NormalField out{std::max(level.width / 2, 1), std::max(level.height / 2, 1), {}};
+  reserveHuge(out.normals, std::size_t(out.width) * std::size_t(out.height));
   out.normals.resize(std::size_t(out.width) * std::size_t(out.height));
   for (int y = 0; y < out.height; ++y) {
     for (int x = 0; x < out.width; ++x) {
@@ -51,12 +62,7 @@ NormalField downsampleNormals(const NormalField& level) {
                           std::min(2 * y + dy, level.height - 1));
         }
       }
-      // The mean of unit vectors is shorter than 1 where they disagree; the shader normalizes
-      // after decoding anyway, but a stored unit vector keeps the quantisation error bounded.
-      const glm::vec3 mean = 0.25f * sum;
-      const float length = glm::length(mean);
-      out.normals[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] =
-          length > kMinNormalLength ? mean / length : mean;
+      out.normals[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] = blockMeanNormal(sum);
     }
   }
   return out;

@@ -54,6 +54,11 @@ constexpr float kMinNormalLength = 0.03f;
 /// that the decode falls back as it does for level 0.
 NormalField downsampleNormals(const NormalField& level);
 
+/// One texel of downsampleNormals(): `sum` (the block's four normals added in row order) / 4,
+/// renormalized unless shorter than kMinNormalLength. For code that reduces a block it decodes
+/// on the fly (the texture upload's first mip), so that both give the same bits.
+glm::vec3 blockMeanNormal(const glm::vec3& sum);
+
 /// Number of levels below the base that downsampleNormals can make before reaching 1 x 1.
 int maxMipLevels(int width, int height);
 
