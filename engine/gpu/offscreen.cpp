@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gpu/context.h"
+#include "image/huge_image.h"
 
 namespace wrinkle {
 namespace {
@@ -183,7 +184,7 @@ void OffscreenTarget::endRenderingAndCopy(VkCommandBuffer cmd) const {
 }
 
 ImageData OffscreenTarget::readColor() const {
-  ImageData img = ImageData::make(int(desc_.width), int(desc_.height), 4, PixelType::U8);
+  ImageData img = makeImageOnHugePages(int(desc_.width), int(desc_.height), 4, PixelType::U8);
   colorReadback_.invalidate();
   std::memcpy(img.pixels.data(), colorReadback_.mapped(), img.byteSize());
   return img;
@@ -191,7 +192,7 @@ ImageData OffscreenTarget::readColor() const {
 
 ImageData OffscreenTarget::readNormals() const {
   if (!desc_.normalAov) return {};
-  ImageData img = ImageData::make(int(desc_.width), int(desc_.height), 4, PixelType::F32);
+  ImageData img = makeImageOnHugePages(int(desc_.width), int(desc_.height), 4, PixelType::F32);
   normalReadback_.invalidate();
   std::memcpy(img.pixels.data(), normalReadback_.mapped(), img.byteSize());
   return img;

@@ -15,7 +15,7 @@
 #include <jerror.h>
 
 #include "image/image_header.h"
-#include "image/png_io.h"
+#include "image/huge_image.h"
 
 namespace wrinkle::jpeg {
 namespace {

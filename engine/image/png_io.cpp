@@ -5,7 +5,7 @@
 // Nothing is printed: warnings are dropped, the first error is kept as the one-line message.
 #include "image/png_io.h"
 
-#include "core/huge_pages.h"
+#include "image/huge_image.h"
 
 #include <png.h>
 #include <zlib.h>
@@ -17,21 +17,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-namespace wrinkle {
-
-ImageData makeImageOnHugePages(int width, int height, int channels, PixelType type) {
-  ImageData image;
-  image.width = width;
-  image.height = height;
-  image.channels = channels;
-  image.type = type;
-  reserveHuge(image.pixels, image.byteSize());
-  image.pixels.resize(image.byteSize());
-  return image;
-}
-
-}  // namespace wrinkle
 
 namespace wrinkle::png {
 namespace {

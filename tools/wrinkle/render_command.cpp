@@ -1,5 +1,6 @@
 // wrinkle render: a scene to an image offscreen. All rendering lives in the engine; this file
 // parses options, checks them before anything is allocated, and reports where the time went.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -106,6 +107,9 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
               st.shadersCompiled, st.shadersCached);
   std::printf("  %-22s %8.2f ms\n", "pipeline creation", st.pipelineMs);
   std::printf("  %-22s %8.2f ms\n", "upload", st.uploadMs);
+  if (t.gltf.imagesDecoded > 0)  // issue 10's load figure: the textures' decode is its floor
+    std::printf("  (scene + upload %.2f ms: %.2fx the images' decode one after another)\n",
+                t.sceneMs + st.uploadMs, (t.sceneMs + st.uploadMs) / std::max(t.gltf.imageDecodeSumMs, 1e-3));
   std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
   std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
   std::printf("  %-22s %8.2f ms\n", "file write", t.writeMs);

@@ -15,14 +15,6 @@
 
 #include "image/image_data.h"
 
-namespace wrinkle {
-
-/// ImageData::make on huge pages (core/huge_pages.h), for the decoders' outputs: a 2048^2 RGB
-/// texture is 12 MB of fresh pages, ~5 ms per MB in 4 KiB faults here.
-ImageData makeImageOnHugePages(int width, int height, int channels, PixelType type);
-
-}  // namespace wrinkle
-
 namespace wrinkle::png {
 
 /// Decodes a whole PNG held in memory. Errors say what is wrong (truncated, corrupt chunk, ...)
