@@ -5,7 +5,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include <glm/gtc/packing.hpp>
 
@@ -269,22 +271,37 @@ std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::ui
   return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
 }
 
+// fn(y0, y1) over [0, rows) split into one band per core: the first mips of a 2048^2 map are
+// ~10^7 independent texel reductions. Small levels stay on this thread.
+template <class Fn>
+void forRowBands(std::uint32_t rows, std::size_t texels, const Fn& fn) {
+  const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::uint32_t bands = texels < (std::size_t(1) << 18) ? 1u : std::min(cores, rows);
+  std::vector<std::thread> threads;
+  for (std::uint32_t b = 1; b < bands; ++b)
+    threads.emplace_back([&fn, rows, bands, b] { fn(rows * b / bands, rows * (b + 1) / bands); });
+  fn(0, rows / bands);
+  for (std::thread& t : threads) t.join();
+}
+
 // Level 1 straight from the source, decoding each texel once: the same values as downsample() of
 // a float level 0, without that level (64 MB for a 2048^2 RGBA map).
 Level firstMip(const ImageData& src, int channels, bool srgb) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   Level dst{std::max(1u, w / 2), std::max(1u, h / 2), {}};
   dst.texels.resize(std::size_t(dst.width) * dst.height * channels);
-  for (std::uint32_t y = 0; y < dst.height; ++y)
-    for (std::uint32_t x = 0; x < dst.width; ++x) {
-      const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-      float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
-      for (int c = 0; c < channels; ++c) {
-        float sum = 0;
-        for (std::size_t i : block) sum += sourceValue(src, i, c, srgb);
-        out[c] = sum * 0.25f;
+  forRowBands(dst.height, std::size_t(dst.width) * dst.height, [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y)
+      for (std::uint32_t x = 0; x < dst.width; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        float* out = &dst.texels[(std::size_t(y) * dst.width + x) * channels];
+        for (int c = 0; c < channels; ++c) {
+          float sum = 0;
+          for (std::size_t i : block) sum += sourceValue(src, i, c, srgb);
+          out[c] = sum * 0.25f;
+        }
       }
-    }
+  });
   return dst;
 }
 
@@ -303,12 +320,14 @@ NormalField firstNormalMip(const ImageData& src, int channels, bool srgb) {
   NormalField field{int(std::max(1u, w / 2)), int(std::max(1u, h / 2)), {}};
   reserveHuge(field.normals, std::size_t(field.width) * field.height);
   field.normals.resize(std::size_t(field.width) * field.height);
-  for (std::uint32_t y = 0; y < std::uint32_t(field.height); ++y)
-    for (std::uint32_t x = 0; x < std::uint32_t(field.width); ++x) {
-      glm::vec3 sum(0.0f);
-      for (std::size_t i : sourceBlock(x, y, w, h)) sum += sourceNormal(src, i, channels, srgb);
-      field.normals[std::size_t(y) * field.width + x] = blockMeanNormal(sum);
-    }
+  forRowBands(std::uint32_t(field.height), field.normals.size(), [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y)
+      for (std::uint32_t x = 0; x < std::uint32_t(field.width); ++x) {
+        glm::vec3 sum(0.0f);
+        for (std::size_t i : sourceBlock(x, y, w, h)) sum += sourceNormal(src, i, channels, srgb);
+        field.normals[std::size_t(y) * field.width + x] = blockMeanNormal(sum);
+      }
+  });
   return field;
 }
 
