@@ -4,22 +4,19 @@
 # loader's own log (LD_DEBUG=files) lists every object the process maps, dlopen'ed ones included.
 # The control run (an EXR output) shows that the log does see the module.
 set -u
-. "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
-assets=$2
 here=$(cd "$(dirname "$0")" && pwd)
-
-# Runs wrinkle with the loader's log in $work/ld.*; prints the OpenImageIO objects it mapped.
-oiio_loaded() {
-  rm -f "$work"/ld.*
-  LD_DEBUG=files LD_DEBUG_OUTPUT="$work/ld" wrinkle "$@" >/dev/null 2>"$work/err" ||
-    { echo "FAIL wrinkle $*: $(cat "$work/err")"; failures=$((failures + 1)); }
-  cat "$work"/ld.* | grep -o 'file=[^ ]*\(wrinkle-oiio\|OpenImageIO\)[^ ]*' | sort -u
-}
+assets=$(cd "$2" && pwd)
+. "$here/lib.sh"  # (changes into a scratch folder)
 
 check() {  # check WHAT EXPECTED(yes|no) wrinkle-args...
   local what=$1 expected=$2; shift 2
+  rm -f "$work"/ld.*
+  if ! LD_DEBUG=files LD_DEBUG_OUTPUT="$work/ld" wrinkle "$@" >/dev/null 2>"$work/err"; then
+    echo "FAIL $what: wrinkle $* failed: $(cat "$work/err")"; failures=$((failures + 1)); return
+  fi
+  # The objects the loader mapped (one log file per process), OpenImageIO's among them.
   local loaded
-  loaded=$(oiio_loaded "$@")
+  loaded=$(cat "$work"/ld.* | grep -o 'file=[^ ]*\(wrinkle-oiio\|OpenImageIO\)[^ ]*' | sort -u | tr '\n' ' ')
   if { [ "$expected" = no ] && [ -n "$loaded" ]; } || { [ "$expected" = yes ] && [ -z "$loaded" ]; }; then
     echo "FAIL $what: OpenImageIO loaded: ${loaded:-nothing} (expected $expected)"; failures=$((failures + 1))
   else
