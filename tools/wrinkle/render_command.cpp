@@ -5,9 +5,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <future>
+#include <iterator>
+#include <sstream>
 #include <memory>
 #include <string>
+
+#include <time.h>
+#include <unistd.h>
 
 #include "commands.h"
 
@@ -38,9 +44,31 @@ struct RenderArgs {
 // What the stage table prints besides the renderer's own StageTimes.
 struct CommandTimes {
   Clock::time_point start;
-  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0;
+  double startupMs = 0;  // exec to runRender, 10 ms steps (msSinceProcessStart)
+  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0, teardownMs = 0;
+  std::string device;  // the device's name, for the table's header
   GltfLoadReport gltf;  // its image decode times are part of sceneMs
 };
+
+// Time from the process's start (exec) to now, from the kernel's start time in /proc/self/stat
+// (clock ticks since boot, 10 ms steps): the dynamic linking and static initialization before
+// main, and option parsing, that no clock of ours sees. 0 where it cannot be read.
+double msSinceProcessStart() {
+  std::ifstream stat("/proc/self/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const std::size_t close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  for (int i = 3; i <= 22 && fields >> field; ++i) {  // field 22: starttime
+    if (i < 22) continue;
+    timespec now{};
+    if (clock_gettime(CLOCK_BOOTTIME, &now) != 0) return 0;
+    const double ticks = std::stod(field), hz = double(sysconf(_SC_CLK_TCK));
+    return std::max(0.0, (double(now.tv_sec) + now.tv_nsec * 1e-9 - ticks / hz) * 1e3);
+  }
+  return 0;
+}
 
 // Everything the user typed is checked before Vulkan starts.
 Result<SceneOptions> checkArgs(const RenderArgs& a) {
@@ -84,12 +112,13 @@ std::string methodsUsed(const Scene& scene) {
   return out;
 }
 
-void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& scene, const Context& ctx,
-                     const StageTimes& st, const CommandTimes& t) {
-  std::printf("wrinkle render: %s, %s, %ux%u on %s%s\n",
+void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& scene, const StageTimes& st,
+                     const CommandTimes& t) {
+  std::printf("wrinkle render: %s, %s, %ux%u on %s\n",
               o.gltfPath.empty() ? shapeName(o.procedural.shape) : o.gltfPath.c_str(), methodsUsed(scene).c_str(),
-              o.width, o.height, ctx.deviceSummary().name.c_str(), ctx.validationEnabled() ? " (validation on)" : "");
+              o.width, o.height, t.device.c_str());
   if (!o.gltfPath.empty()) std::printf("  sampling: %s\n", samplingUsed(scene).c_str());
+  std::printf("  %-22s %8.0f ms  (exec to the command, in 10 ms steps)\n", "process start-up", t.startupMs);
   std::printf("  %-22s %8.2f ms\n", "options", t.parseMs);
   // Top-level rows follow one another and add up to the total; indented rows are parts of the one
   // above them (the scene and the device are made at the same time).
@@ -113,13 +142,14 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
   std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
   std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
   std::printf("  %-22s %8.2f ms\n", "file write", t.writeMs);
-  std::printf("  %-22s %8.2f ms  (process start-up and exit not included)\n", "total", msSince(t.start));
+  std::printf("  %-22s %8.2f ms\n", "Vulkan teardown", t.teardownMs);
+  std::printf("  %-22s %8.2f ms  (the process, but its exit)\n", "total", t.startupMs + msSince(t.start));
   std::printf("wrote %s\n", fs::absolute(a.out).c_str());
   if (!a.normalsOut.empty()) std::printf("wrote %s\n", fs::absolute(a.normalsOut).c_str());
 }
 
 int runRender(const RenderArgs& a) {
-  CommandTimes times{.start = Clock::now()};
+  CommandTimes times{.start = Clock::now(), .startupMs = msSinceProcessStart()};
   auto options = checkArgs(a);
   if (!options) return fail(options.error().message);
   const SceneOptions& o = *options;
@@ -163,9 +193,15 @@ int runRender(const RenderArgs& a) {
   if (Status s = writeOutputs(a, *result); !s) return fail(s.error().message, kExitFailure);
   times.writeMs = msSince(t0);
 
-  if (!a.quiet) printStageTable(a, o, *scene, **ctx, result->times, times);
-  if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
-    return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
+  // Vulkan's teardown (device, instance, the driver's threads) is timed too, so that the table
+  // accounts for the process but its start-up (~20 ms of dynamic linking).
+  const std::size_t messages = (*ctx)->validationMessageCount();
+  times.device = (*ctx)->deviceSummary().name + ((*ctx)->validationEnabled() ? " (validation on)" : "");
+  t0 = Clock::now();
+  ctx->reset();
+  times.teardownMs = msSince(t0);
+  if (!a.quiet) printStageTable(a, o, *scene, result->times, times);
+  if (messages > 0) return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   return kExitOk;
 }
 
