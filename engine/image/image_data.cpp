@@ -1,8 +1,8 @@
-// Image files: PNG through libpng (png_io.cpp), everything else through OpenImageIO 2.4, loaded
-// on first use: the calls into OIIO live in a module (image_io_oiio.cpp,
-// build/lib/libwrinkle-oiio.so) that this file dlopens only when a file needs it, so that a render,
-// which reads and writes PNG only, never pays OIIO's ~0.4 s of dynamic linking. The checks of
-// arguments, temporary names and renames stay here.
+// Image files: PNG through libpng (png_io.cpp), 8-bit grey or colour JPEG through libjpeg
+// (jpeg_io.cpp), everything else through OpenImageIO 2.4, loaded on first use: the calls into OIIO
+// live in a module (image_io_oiio.cpp, build/lib/libwrinkle-oiio.so) that this file dlopens only
+// when a file needs it, so that a render, which reads and writes PNG and JPEG only, never pays
+// OIIO's ~0.4 s of dynamic linking. The checks of arguments, temporary names and renames stay here.
 #include "image/image_data.h"
 
 #include "core/enum_names.h"
@@ -20,6 +20,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <string>
 #include <system_error>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "core/install_dirs.h"
+#include "image/image_header.h"
 #include "image/image_io_module.h"
 #include "image/jpeg_io.h"
 #include "image/png_io.h"
@@ -192,25 +194,15 @@ const Module& module() {
   return m;
 }
 
-bool isPng(std::span<const std::byte> bytes) {
-  static constexpr unsigned char kSignature[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
-  return bytes.size() >= sizeof kSignature && std::memcmp(bytes.data(), kSignature, sizeof kSignature) == 0;
-}
-
-bool isJpeg(std::span<const std::byte> bytes) {
-  return bytes.size() >= 3 && std::to_integer<unsigned>(bytes[0]) == 0xFF &&
-         std::to_integer<unsigned>(bytes[1]) == 0xD8 && std::to_integer<unsigned>(bytes[2]) == 0xFF;
-}
-
 // The decoder of its own for these bytes: libpng for PNG, libjpeg for 8-bit grey or colour JPEG;
 // nullptr leaves them to OpenImageIO. Asked for premultiplied colour, only OIIO's reader gives it
 // (with its own rounding and gamma rules, kept rather than imitated).
 using Decoder = Result<ImageData> (*)(std::span<const std::byte>);
 Decoder nativeDecoder(std::span<const std::byte> bytes, const ImageReadOptions& options) {
-  if (!options.unassociatedAlpha) return nullptr;
-  if (isPng(bytes)) return png::decode;
-  if (jpeg::decodable(bytes)) return jpeg::decode;
-  return nullptr;
+  const std::optional<ImageFormat> format = sniffImageFormat(bytes);
+  if (!options.unassociatedAlpha || !format) return nullptr;
+  if (*format == ImageFormat::Png) return png::decode;
+  return jpeg::decodable(bytes) ? jpeg::decode : nullptr;
 }
 
 // A whole file, read without zero-filling the buffer first.
@@ -288,7 +280,7 @@ Result<ImageData> readImage(const fs::path& path, ImageReadOptions options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{name + ": no such file"};
   const std::array<std::byte, 8> head = fileSignature(path);
-  if (options.unassociatedAlpha && (isPng(head) || isJpeg(head))) {
+  if (options.unassociatedAlpha && sniffImageFormat(head)) {
     Result<FileBytes> bytes = readFileBytes(path);
     if (!bytes) return Error{name + ": " + bytes.error().message};
     if (Decoder decode = nativeDecoder(bytes->span(), options)) {

@@ -14,8 +14,8 @@
 
 #include <jerror.h>
 
-#include "image/image_header.h"
 #include "image/huge_image.h"
+#include "image/image_header.h"
 
 namespace wrinkle::jpeg {
 namespace {
@@ -54,8 +54,8 @@ bool start(jpeg_decompress_struct* info, Errors* errors, std::span<const std::by
 bool readRows(jpeg_decompress_struct* info, Errors* errors, ImageData* image) {
   if (setjmp(errors->jump)) return false;
   while (info->output_scanline < info->output_height) {
-    JSAMPROW row = reinterpret_cast<JSAMPROW>(image->pixels.data() +
-                                              std::size_t(info->output_scanline) * image->rowBytes());
+    JSAMPROW row = reinterpret_cast<JSAMPROW>(
+        image->pixels.data() + std::size_t(info->output_scanline) * image->rowBytes());
     jpeg_read_scanlines(info, &row, 1);
   }
   jpeg_finish_decompress(info);
@@ -66,7 +66,8 @@ bool readRows(jpeg_decompress_struct* info, Errors* errors, ImageData* image) {
 
 bool decodable(std::span<const std::byte> bytes) {
   const std::optional<ImageHeader> h = readImageHeader(bytes);
-  return h && h->format == ImageFormat::Jpeg && h->bits == 8 && (h->channels == 1 || h->channels == 3);
+  return h && h->format == ImageFormat::Jpeg && h->bits == 8 &&
+         (h->channels == 1 || h->channels == 3);
 }
 
 Result<ImageData> decode(std::span<const std::byte> bytes) {
@@ -86,7 +87,8 @@ Result<ImageData> decode(std::span<const std::byte> bytes) {
     if (!readRows(&info, &errors, &image)) {
       out = Error{std::string("cannot decode JPEG: ") + errors.message};
     } else if (errors.endedEarly) {
-      out = Error{"truncated JPEG (the data ends after " + std::to_string(bytes.size()) + " bytes)"};
+      out =
+          Error{"truncated JPEG (the data ends after " + std::to_string(bytes.size()) + " bytes)"};
     } else {
       out = std::move(image);
     }

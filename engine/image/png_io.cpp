@@ -176,7 +176,8 @@ Result<ImageData> decode(std::span<const std::byte> bytes) {
   if (bytesNeeded > double(kMaxPixelBytes))
     return Error{"PNG too large (" + std::to_string(layout.width) + "x" +
                  std::to_string(layout.height) + ", more than 4 GiB of pixels)"};
-  ImageData image = makeImageOnHugePages(int(layout.width), int(layout.height), layout.channels, type);
+  ImageData image =
+      makeImageOnHugePages(int(layout.width), int(layout.height), layout.channels, type);
   std::vector<png_bytep> rows = rowPointers(image);
   if (!readRows(h.png(), h.info(), rows.data())) return Error{io.message};
   return image;

@@ -37,7 +37,8 @@ RefLevel refDownsample(const RefLevel& src) {
         double sum = 0;
         for (std::uint32_t dy = 0; dy < 2; ++dy)
           for (std::uint32_t dx = 0; dx < 2; ++dx)
-            sum += src.at(std::min(2 * x + dx, src.width - 1), std::min(2 * y + dy, src.height - 1), c);
+            sum += src.at(std::min(2 * x + dx, src.width - 1), std::min(2 * y + dy, src.height - 1),
+                          c);
         dst.v[(std::size_t(y) * dst.width + x) * dst.channels + c] = sum / 4;
       }
   return dst;
@@ -55,8 +56,12 @@ void renormalize(RefLevel& level) {
   }
 }
 
-double srgbDecode(double s) { return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4); }
-double srgbEncode(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055; }
+double srgbDecode(double s) {
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+double srgbEncode(double l) {
+  return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
+}
 
 ImageData noise(int width, int height, int channels, std::uint32_t seed) {
   ImageData image = ImageData::make(width, height, channels, PixelType::U8);
@@ -124,7 +129,7 @@ Comparison compareChain(const ImageData& image, const TextureDesc& desc) {
 
 TEST(MipChainTest, LayoutAlignsEveryLevelAndEndsAtOneTexel) {
   const MipChainLayout layout = mipChainLayout(37, 20, VK_FORMAT_R8_UNORM, true);
-  ASSERT_EQ(layout.regions.size(), 6u);  // 37x20, 18x10, 9x5, 4x2, 2x1, 1x1
+  ASSERT_EQ(layout.regions.size(), 6u);                 // 37x20, 18x10, 9x5, 4x2, 2x1, 1x1
   EXPECT_EQ(layout.regions[1].offset, 37u * 20u + 4u);  // 740 rounded up to 744
   EXPECT_EQ(layout.regions[5].width, 1u);
   EXPECT_EQ(layout.regions[5].height, 1u);
@@ -133,20 +138,24 @@ TEST(MipChainTest, LayoutAlignsEveryLevelAndEndsAtOneTexel) {
 }
 
 TEST(MipChainTest, BoxLevelsMatchADoubleReferenceWithinOneCode) {
-  for (const auto& [w, h, channels] : {std::array{37, 20, 4}, std::array{64, 64, 3}, std::array{1, 9, 4}}) {
+  for (const auto& [w, h, channels] :
+       {std::array{37, 20, 4}, std::array{64, 64, 3}, std::array{1, 9, 4}}) {
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(channels));
-    const Comparison cmp = compareChain(noise(w, h, channels, 7u * w + h), {.format = VK_FORMAT_R8G8B8A8_UNORM});
+    const Comparison cmp =
+        compareChain(noise(w, h, channels, 7u * w + h), {.format = VK_FORMAT_R8G8B8A8_UNORM});
     EXPECT_LE(cmp.maxCodes, 1);
     // UNORM means hit exact ties often (four codes summing to 2 mod 4 give x.5): float's rounding
     // error sends those either way. A wrong filter would differ in most texels.
-    EXPECT_LT(double(cmp.differing), 0.10 * double(cmp.total)) << cmp.differing << " of " << cmp.total;
+    EXPECT_LT(double(cmp.differing), 0.10 * double(cmp.total))
+        << cmp.differing << " of " << cmp.total;
   }
 }
 
 TEST(MipChainTest, SrgbLevelsAverageInLinearLight) {
   const Comparison cmp = compareChain(noise(33, 17, 4, 3u), {.format = VK_FORMAT_R8G8B8A8_SRGB});
   EXPECT_LE(cmp.maxCodes, 1);
-  EXPECT_LT(double(cmp.differing), 0.01 * double(cmp.total)) << cmp.differing << " of " << cmp.total;
+  EXPECT_LT(double(cmp.differing), 0.01 * double(cmp.total))
+      << cmp.differing << " of " << cmp.total;
   // A gamma-space average would be off by many codes: black and white average to 188, not 128.
   ImageData halves = ImageData::make(2, 1, 4, PixelType::U8);
   std::uint8_t* p = halves.data<std::uint8_t>();
@@ -161,10 +170,12 @@ TEST(MipChainTest, SrgbLevelsAverageInLinearLight) {
 }
 
 TEST(MipChainTest, NormalMapLevelsAreRenormalizedMeans) {
-  const Comparison cmp = compareChain(normalNoise(40, 24, 11u),
-                                      {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipFilter = MipFilter::NormalMap});
+  const Comparison cmp =
+      compareChain(normalNoise(40, 24, 11u),
+                   {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipFilter = MipFilter::NormalMap});
   EXPECT_LE(cmp.maxCodes, 1);
-  EXPECT_LT(double(cmp.differing), 0.01 * double(cmp.total)) << cmp.differing << " of " << cmp.total;
+  EXPECT_LT(double(cmp.differing), 0.01 * double(cmp.total))
+      << cmp.differing << " of " << cmp.total;
 }
 
 }  // namespace
