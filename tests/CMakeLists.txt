@@ -24,6 +24,7 @@ add_test(NAME assets.sha256 COMMAND sha256sum --quiet -c SHA256SUMS WORKING_DIRE
 # test) and the GPU tests (one process, one lavapipe device for all of them).
 add_executable(wrinkle-cpu-tests
   gpu/test_shader_compiler.cpp
+  gpu/test_mip_chain.cpp
   scene/test_shapes.cpp
   scene/test_height.cpp
   image/test_image_data.cpp
@@ -36,7 +37,7 @@ add_executable(wrinkle-cpu-tests
   core/test_temporaries.cpp
 )
 target_include_directories(wrinkle-cpu-tests PRIVATE support)
-target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine GTest::gtest_main)
+target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_ORACLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/oracle"

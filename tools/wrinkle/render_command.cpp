@@ -1,12 +1,20 @@
 // wrinkle render: a scene to an image offscreen. All rendering lives in the engine; this file
 // parses options, checks them before anything is allocated, and reports where the time went.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <future>
+#include <iterator>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <utility>
+
+#include <time.h>
+#include <unistd.h>
 
 #include "commands.h"
 
@@ -38,9 +46,31 @@ struct RenderArgs {
 // What the stage table prints besides the renderer's own StageTimes.
 struct CommandTimes {
   Clock::time_point start;
-  double parseMs = 0, sceneMs = 0, contextMs = 0, writeMs = 0;
+  double startupMs = 0;  // exec to runRender, 10 ms steps (msSinceProcessStart)
+  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0, teardownMs = 0;
+  std::string device;  // the device's name, for the table's header
   GltfLoadReport gltf;  // its image decode times are part of sceneMs
 };
+
+// Time from the process's start (exec) to now, from the kernel's start time in /proc/self/stat
+// (clock ticks since boot, 10 ms steps): the dynamic linking and static initialization before
+// main, and option parsing, that no clock of ours sees. 0 where it cannot be read.
+double msSinceProcessStart() {
+  std::ifstream stat("/proc/self/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const std::size_t close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  for (int i = 3; i <= 22 && fields >> field; ++i) {  // field 22: starttime
+    if (i < 22) continue;
+    timespec now{};
+    if (clock_gettime(CLOCK_BOOTTIME, &now) != 0) return 0;
+    const double ticks = std::stod(field), hz = double(sysconf(_SC_CLK_TCK));
+    return std::max(0.0, (double(now.tv_sec) + now.tv_nsec * 1e-9 - ticks / hz) * 1e3);
+  }
+  return 0;
+}
 
 // Everything the user typed is checked before Vulkan starts.
 Result<SceneOptions> checkArgs(const RenderArgs& a) {
@@ -87,51 +117,68 @@ std::string methodsUsed(const Scene& scene) {
   return out;
 }
 
-void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& scene, const Context& ctx,
-                     const StageTimes& st, const CommandTimes& t) {
-  std::printf("wrinkle render: %s, %s, %ux%u on %s%s\n",
+void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& scene, const StageTimes& st,
+                     const CommandTimes& t) {
+  std::printf("wrinkle render: %s, %s, %ux%u on %s\n",
               o.gltfPath.empty() ? shapeName(o.procedural.shape) : o.gltfPath.c_str(), methodsUsed(scene).c_str(),
-              o.width, o.height, ctx.deviceSummary().name.c_str(), ctx.validationEnabled() ? " (validation on)" : "");
+              o.width, o.height, t.device.c_str());
   if (!o.gltfPath.empty()) std::printf("  sampling: %s\n", samplingUsed(scene).c_str());
+  std::printf("  %-22s %8.0f ms  (exec to the command, in 10 ms steps)\n", "process start-up", t.startupMs);
   std::printf("  %-22s %8.2f ms\n", "options", t.parseMs);
-  std::printf("  %-22s %8.2f ms\n", "scene (mesh, bake)", t.sceneMs);
-  if (t.gltf.imagesDecoded > 0)
-    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another; "
-                "OpenImageIO load before it %.2f ms)\n",
-                "  image decode", t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded,
-                t.gltf.imageDecodeSumMs, t.gltf.imageIoLoadMs);
-  std::printf("  %-22s %8.2f ms\n", "instance + device", t.contextMs);
+  // Top-level rows follow one another and add up to the total; indented rows are parts of the one
+  // above them (the scene and the device are made at the same time).
+  std::printf("  %-22s %8.2f ms\n", "scene | instance+device", t.parallelMs);
+  std::printf("  %-22s %8.2f ms  (on its own thread)\n", "  scene (mesh, bake)", t.sceneMs);
+  if (t.gltf.imagesDecoded > 0) {
+    char oiio[64] = "";  // only when an image needed it (image_data.h)
+    if (t.gltf.imageIoLoadMs > 0)
+      std::snprintf(oiio, sizeof oiio, "; OpenImageIO load before it %.2f ms", t.gltf.imageIoLoadMs);
+    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another%s)\n", "    image decode",
+                t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs, oiio);
+  }
+  std::printf("  %-22s %8.2f ms\n", "  instance + device", t.contextMs);
   std::printf("  %-22s %8.2f ms  (%d compiled, %d cached)\n", "shader compile", st.shaderCompileMs,
               st.shadersCompiled, st.shadersCached);
   std::printf("  %-22s %8.2f ms\n", "pipeline creation", st.pipelineMs);
   std::printf("  %-22s %8.2f ms\n", "upload", st.uploadMs);
+  if (t.gltf.imagesDecoded > 0)  // issue 10's load figure: the textures' decode is its floor
+    std::printf("  (scene + upload %.2f ms: %.2fx the images' decode one after another)\n",
+                t.sceneMs + st.uploadMs, (t.sceneMs + st.uploadMs) / std::max(t.gltf.imageDecodeSumMs, 1e-3));
   std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
   std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
   std::printf("  %-22s %8.2f ms\n", "file write", t.writeMs);
-  std::printf("  %-22s %8.2f ms  (process start-up and exit not included)\n", "total", msSince(t.start));
+  std::printf("  %-22s %8.2f ms\n", "Vulkan teardown", t.teardownMs);
+  std::printf("  %-22s %8.2f ms  (the process, but its exit)\n", "total", t.startupMs + msSince(t.start));
   std::printf("wrote %s\n", fs::absolute(a.out).c_str());
   if (!a.normalsOut.empty()) std::printf("wrote %s\n", fs::absolute(a.normalsOut).c_str());
 }
 
 int runRender(const RenderArgs& a) {
-  CommandTimes times{.start = Clock::now()};
+  CommandTimes times{.start = Clock::now(), .startupMs = msSinceProcessStart()};
   auto options = checkArgs(a);
   if (!options) return fail(options.error().message);
   const SceneOptions& o = *options;
   times.parseMs = msSince(times.start);
 
+  // The scene (meshes, bakes, texture decoding) is built on a second thread while this one starts
+  // Vulkan (loader, driver, LLVM: mostly dynamic linking, one core): neither needs the other.
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
-  auto scene = buildScene(o, &warnings, &times.gltf);
-  for (const std::string& w : warnings) warn(w);
-  if (!scene) return fail(scene.error().message);
-  times.sceneMs = msSince(t0);
-
-  t0 = Clock::now();
+  auto sceneJob = std::async(std::launch::async, [&] {
+    auto built = buildScene(o, &warnings, &times.gltf);
+    times.sceneMs = msSince(t0);
+    return built;
+  });
   auto ctx = Context::create(o.context);
-  if (!ctx) return fail(ctx.error().message, o.context.device.empty() ? kExitFailure : kExitBadInput);
-  preloadImageIo();  // OIIO's dlopen (~0.4 s) overlaps the render; after the driver's dlopen
   times.contextMs = msSince(t0);
+  auto scene = sceneJob.get();
+  times.parallelMs = msSince(t0);
+  for (const std::string& w : warnings) warn(w);
+  if (!scene) return fail(scene.error().message);  // bad input first, as without the thread
+  if (!ctx) return fail(ctx.error().message, o.context.device.empty() ? kExitFailure : kExitBadInput);
+  // PNG needs no OpenImageIO (image_data.h); the EXR of --normals-out does: its dlopen (~0.4 s)
+  // then overlaps the render, started after the driver's dlopen.
+  if (!a.normalsOut.empty()) preloadImageIo();
   // Every attachment the render allocates, against this device's limits: a size it cannot hold
   // is bad input, refused before anything is allocated.
   if (Status s = checkOffscreenTarget(**ctx, {o.width, o.height, !a.normalsOut.empty()}); !s)
@@ -151,9 +198,15 @@ int runRender(const RenderArgs& a) {
   if (Status s = writeOutputs(a, *result); !s) return fail(s.error().message, kExitFailure);
   times.writeMs = msSince(t0);
 
-  if (!a.quiet) printStageTable(a, o, *scene, **ctx, result->times, times);
-  if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
-    return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
+  // Vulkan's teardown (device, instance, the driver's threads) is timed too, so that the table
+  // accounts for the process but its start-up (~20 ms of dynamic linking).
+  const std::size_t messages = (*ctx)->validationMessageCount();
+  times.device = (*ctx)->deviceSummary().name + ((*ctx)->validationEnabled() ? " (validation on)" : "");
+  t0 = Clock::now();
+  ctx->reset();
+  times.teardownMs = msSince(t0);
+  if (!a.quiet) printStageTable(a, o, *scene, result->times, times);
+  if (messages > 0) return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   return kExitOk;
 }
 
