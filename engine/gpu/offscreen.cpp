@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,8 @@
 
 namespace wrinkle {
 namespace {
+
+constexpr VkPipelineStageFlags2 kCopyOrBlit = VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;
 
 constexpr VkImageUsageFlags kAttachUsage =
     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -54,7 +58,7 @@ Status checkOffscreenTarget(const Context& ctx, const OffscreenDesc& desc) {
   };
   const VkDeviceSize pixels = VkDeviceSize(desc.width) * desc.height;
   std::vector<Allocation> all = {
-      {"the colour attachment (RGBA8)", imageBytes(ctx, desc, kColorFormat, kAttachUsage), false},
+      {"the colour attachment (RGBA8)", imageBytes(ctx, desc, desc.colorFormat, kAttachUsage), false},
       {"the depth attachment (D32)",
        imageBytes(ctx, desc, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT), false},
       {"the colour readback buffer", pixels * 4, true}};
@@ -83,8 +87,10 @@ Status checkOffscreenTarget(const Context& ctx, const OffscreenDesc& desc) {
 }
 
 OffscreenTarget::OffscreenTarget(const Context& ctx, const OffscreenDesc& desc) : desc_(desc) {
+  if (desc.colorFormat != kColorFormat && desc.colorFormat != VK_FORMAT_B8G8R8A8_SRGB)
+    throw std::invalid_argument("OffscreenTarget: colour format must be R8G8B8A8_SRGB or B8G8R8A8_SRGB");
   const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  color_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = kColorFormat,
+  color_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = desc.colorFormat,
                        .usage = attach, .name = "offscreen.color"});
   depth_ = Image(ctx, {.width = desc.width, .height = desc.height, .format = kDepthFormat,
                        .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, .name = "offscreen.depth"});
@@ -100,18 +106,18 @@ OffscreenTarget::OffscreenTarget(const Context& ctx, const OffscreenDesc& desc) 
 }
 
 std::vector<VkFormat> OffscreenTarget::colorFormats() const {
-  if (desc_.normalAov) return {kColorFormat, kNormalFormat};
-  return {kColorFormat};
+  if (desc_.normalAov) return {desc_.colorFormat, kNormalFormat};
+  return {desc_.colorFormat};
 }
 
 void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const {
   const auto colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
   const auto colorWrite = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
   // The previous contents are discarded (UNDEFINED): every frame clears. The source scope covers a
-  // previous frame's copy out of the same image.
+  // previous frame's copy or blit (the window's) out of the same image.
   auto toAttachment = [&](const Image& img) {
     transitionImage(cmd, img.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kCopyOrBlit,
                     VK_ACCESS_2_TRANSFER_READ_BIT, colorStage, colorWrite);
   };
   toAttachment(color_);
@@ -158,12 +164,23 @@ void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const
 }
 
 void OffscreenTarget::endRenderingAndCopy(VkCommandBuffer cmd) const {
+  endRendering(cmd);
+  copyToReadback(cmd);
+}
+
+void OffscreenTarget::endRendering(VkCommandBuffer cmd) const {
   vkCmdEndRendering(cmd);
-  auto copyOut = [&](const Image& img, const Buffer& dst) {
+  auto toTransferSource = [&](const Image& img) {
     transitionImage(cmd, img.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                     VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                    VK_ACCESS_2_TRANSFER_READ_BIT);
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kCopyOrBlit, VK_ACCESS_2_TRANSFER_READ_BIT);
+  };
+  toTransferSource(color_);
+  if (desc_.normalAov) toTransferSource(normal_);
+}
+
+void OffscreenTarget::copyToReadback(VkCommandBuffer cmd) const {
+  auto copyOut = [&](const Image& img, const Buffer& dst) {
     VkBufferImageCopy region{.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
                              .imageExtent = {desc_.width, desc_.height, 1}};
     vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.handle(), 1, &region);
@@ -186,6 +203,8 @@ ImageData OffscreenTarget::readColor() const {
   ImageData img = ImageData::make(int(desc_.width), int(desc_.height), 4, PixelType::U8);
   colorReadback_.invalidate();
   std::memcpy(img.pixels.data(), colorReadback_.mapped(), img.byteSize());
+  if (desc_.colorFormat == VK_FORMAT_B8G8R8A8_SRGB)
+    for (std::size_t i = 0; i + 3 < img.pixels.size(); i += 4) std::swap(img.pixels[i], img.pixels[i + 2]);
   return img;
 }
 

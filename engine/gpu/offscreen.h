@@ -29,6 +29,10 @@ struct OffscreenDesc {
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   bool normalAov = false;
+  /// kColorFormat or VK_FORMAT_B8G8R8A8_SRGB (the window's swapchain format, so that the viewer
+  /// copies its frames to the swapchain image instead of blitting them). The bytes of a pixel
+  /// are the same sRGB codes in either order; readColor() returns them as RGBA.
+  VkFormat colorFormat = kColorFormat;
 };
 
 /// Whether this device can hold every attachment and readback buffer of `desc`: each within
@@ -51,9 +55,17 @@ class OffscreenTarget {
   void beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const;
   /// Ends rendering and copies the attachments into the readback buffers.
   void endRenderingAndCopy(VkCommandBuffer cmd) const;
+  /// Ends rendering and leaves the attachments in TRANSFER_SRC_OPTIMAL, their writes available to
+  /// copies and blits recorded after it (in this or a later submission): the window blits the
+  /// colour image to its swapchain image without a trip through host memory.
+  void endRendering(VkCommandBuffer cmd) const;
+  /// After endRendering: copies the attachments into the readback buffers.
+  void copyToReadback(VkCommandBuffer cmd) const;
+  /// The colour attachment (desc().colorFormat, desc().width x desc().height).
+  VkImage colorImage() const { return color_.handle(); }
 
   /// The pixels copied by the last endRenderingAndCopy (after its submit has completed).
-  ImageData readColor() const;  // 4 x U8, sRGB-encoded
+  ImageData readColor() const;  // 4 x U8 RGBA, sRGB-encoded
   ImageData readNormals() const;  // 4 x F32; empty image when the AOV is off
 
  private:

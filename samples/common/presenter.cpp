@@ -9,6 +9,7 @@
 
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
+#include "window.h"
 
 namespace wrinkle::samples {
 namespace {
@@ -54,6 +55,18 @@ VkRenderPass makeUiPass(VkDevice device, VkFormat format) {
   return pass;
 }
 
+// Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a swapchain image.
+Status checkBlitFormats(const Context& ctx, VkFormat swapchainFormat) {
+  VkFormatProperties src{}, dst{};
+  vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), VK_FORMAT_R8G8B8A8_SRGB, &src);
+  vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), swapchainFormat, &dst);
+  if (!(src.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT) ||
+      !(dst.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT))
+    return Error{"device '" + ctx.deviceSummary().name +
+                 "' cannot blit R8G8B8A8_SRGB images onto its swapchain's format"};
+  return {};
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* window,
@@ -83,6 +96,7 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
     ctx.setName(f.imageAvailable, VK_OBJECT_TYPE_SEMAPHORE, name + ".imageAvailable");
   }
   if (Status s = p->recreateSwapchain(); !s) return s.error();
+  if (Status s = checkBlitFormats(ctx, p->swapchain_.format()); !s) return s.error();
   p->uiPass_ = makeUiPass(device, p->swapchain_.format());
   ctx.setName(p->uiPass_, VK_OBJECT_TYPE_RENDER_PASS, "window.uiPass");
   if (Status s = p->recreateSwapchain(); !s) return s.error();  // now with framebuffers
@@ -138,11 +152,7 @@ Presenter::~Presenter() {
   vkDestroyRenderPass(device, uiPass_, nullptr);
 }
 
-VkExtent2D Presenter::framebufferSize() const {
-  int w = 0, h = 0;
-  glfwGetFramebufferSize(window_, &w, &h);
-  return {static_cast<std::uint32_t>(std::max(w, 0)), static_cast<std::uint32_t>(std::max(h, 0))};
-}
+VkExtent2D Presenter::framebufferSize() const { return samples::framebufferSize(window_); }
 
 void Presenter::destroySwapchainResources() {
   for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(ctx_.device(), fb, nullptr);
@@ -186,6 +196,17 @@ Result<Presenter::Frame> Presenter::present(const ImageData& pixels, ImDrawData*
   if (pixels.channels != 4 || pixels.type != PixelType::U8 || pixels.width <= 0 ||
       pixels.height <= 0)
     return Error{"the presenter shows 4-channel 8-bit images only"};
+  return presentFrame(
+      [&](FrameResources& f, VkCommandBuffer cmd) { return recordUpload(f, cmd, pixels); }, ui);
+}
+
+Result<Presenter::Frame> Presenter::present(const GpuImage& source, ImDrawData* ui) {
+  if (source.image == VK_NULL_HANDLE || source.width == 0 || source.height == 0)
+    return Error{"the presenter was given no image to show"};
+  return presentFrame([&](FrameResources&, VkCommandBuffer) { return source; }, ui);
+}
+
+Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawData* ui) {
   const VkExtent2D size = framebufferSize();
   if (size.width == 0 || size.height == 0) return Frame::Skipped;  // minimized: nothing to show
   if (size.width != swapchain_.extent().width || size.height != swapchain_.extent().height) {
@@ -204,24 +225,13 @@ Result<Presenter::Frame> Presenter::present(const ImageData& pixels, ImDrawData*
   if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
   VK_CHECK(vkResetFences(ctx_.device(), 1, &f.fence));
 
-  // The fence above means this frame's staging buffer and source image are free to reuse.
-  const auto w = static_cast<std::uint32_t>(pixels.width),
-             h = static_cast<std::uint32_t>(pixels.height);
-  if (f.staging.size() < pixels.byteSize())
-    f.staging =
-        Buffer(ctx_, pixels.byteSize(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload,
-               "window.frame" + std::to_string(frameIndex_) + ".staging");
-  if (f.source.width() != w || f.source.height() != h)
-    f.source = Image(ctx_, {.width = w,
-                            .height = h,
-                            .format = VK_FORMAT_R8G8B8A8_SRGB,
-                            // SAMPLED only because the engine's Image always makes a view,
-                            // which needs one usage a view can have.
-                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                                     VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-                            .name = "window.frame" + std::to_string(frameIndex_) + ".source"});
-  std::memcpy(f.staging.mapped(), pixels.pixels.data(), pixels.byteSize());
-  record(f, pixels, imageIndex, ui);
+  // The fence above means this frame's command buffer, staging buffer and source image are free.
+  VK_CHECK(vkResetCommandBuffer(f.cmd, 0));
+  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(f.cmd, &begin));
+  recordBlitAndUi(f.cmd, upload(f, f.cmd), imageIndex, ui);
+  VK_CHECK(vkEndCommandBuffer(f.cmd));
 
   VkSemaphoreSubmitInfo wait{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                              .semaphore = f.imageAvailable,
@@ -258,19 +268,25 @@ Result<Presenter::Frame> Presenter::present(const ImageData& pixels, ImDrawData*
   return Frame::Presented;
 }
 
-void Presenter::record(FrameResources& f, const ImageData& pixels, std::uint32_t imageIndex,
-                       ImDrawData* ui) {
-  VkCommandBuffer cmd = f.cmd;
-  VK_CHECK(vkResetCommandBuffer(cmd, 0));
-  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
-                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
-  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+Presenter::GpuImage Presenter::recordUpload(FrameResources& f, VkCommandBuffer cmd,
+                                            const ImageData& pixels) {
   const auto w = static_cast<std::uint32_t>(pixels.width),
              h = static_cast<std::uint32_t>(pixels.height);
-  const VkExtent2D ext = swapchain_.extent();
-  VkImage target = swapchain_.images()[imageIndex];
+  const std::string name = "window.frame" + std::to_string(frameIndex_);
+  if (f.staging.size() < pixels.byteSize())
+    f.staging = Buffer(ctx_, pixels.byteSize(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                       MemoryUsage::Upload, name + ".staging");
+  if (f.source.width() != w || f.source.height() != h)
+    f.source = Image(ctx_, {.width = w,
+                            .height = h,
+                            .format = VK_FORMAT_R8G8B8A8_SRGB,
+                            // SAMPLED only because the engine's Image always makes a view,
+                            // which needs one usage a view can have.
+                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                                     VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                            .name = name + ".source"});
+  std::memcpy(f.staging.mapped(), pixels.pixels.data(), pixels.byteSize());
   constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
-
   transitionImage(cmd, f.source.handle(), kColor, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
                   kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -280,11 +296,13 @@ void Presenter::record(FrameResources& f, const ImageData& pixels, std::uint32_t
   transitionImage(cmd, f.source.handle(), kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                   kTransfer, VK_ACCESS_2_TRANSFER_READ_BIT);
-  // The source scope is the acquire semaphore's wait stage, so the layout change happens after
-  // the presentation engine has let go of the image.
-  transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE, kTransfer,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  return {f.source.handle(), VK_FORMAT_R8G8B8A8_SRGB, w, h};
+}
+
+void Presenter::recordBlit(VkCommandBuffer cmd, const GpuImage& source, VkImage target) {
+  const std::uint32_t w = source.width, h = source.height;
+  const VkExtent2D ext = swapchain_.extent();
+  constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
   if (w != ext.width || h != ext.height) {
     // A frame rendered for the previous size (one frame during a resize): scaled to fill.
     VkClearColorValue black{};
@@ -298,10 +316,40 @@ void Presenter::record(FrameResources& f, const ImageData& pixels, std::uint32_t
                    .srcOffsets = {{0, 0, 0}, {int(w), int(h), 1}},
                    .dstSubresource = {kColor, 0, 0, 1},
                    .dstOffsets = {{0, 0, 0}, {int(ext.width), int(ext.height), 1}}};
-  // Nearest and the same size: every byte arrives unchanged (sRGB decode and re-encode of 8-bit
-  // values is exact), so the window shows exactly what `wrinkle render` writes.
-  vkCmdBlitImage(cmd, f.source.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+  // Nearest and the same size: every byte arrives unchanged (both formats are sRGB, and the
+  // decode and re-encode of 8-bit values is exact; the channel order is the blit's to swap), so
+  // the window shows exactly what `wrinkle render` writes.
+  vkCmdBlitImage(cmd, source.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
+}
+
+void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
+                                std::uint32_t imageIndex, ImDrawData* ui) {
+  const std::uint32_t w = source.width, h = source.height;
+  const VkExtent2D ext = swapchain_.extent();
+  VkImage target = swapchain_.images()[imageIndex];
+  constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
+  // The source scope is the acquire semaphore's wait stage, so the layout change happens after
+  // the presentation engine has let go of the image.
+  transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE, kTransfer,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  if (source.format == swapchain_.format() && w == ext.width && h == ext.height) {
+    // The same format and size: the bytes as they are (the viewer's frames).
+    VkImageCopy region{.srcSubresource = {kColor, 0, 0, 1},
+                       .dstSubresource = {kColor, 0, 0, 1},
+                       .extent = {w, h, 1}};
+    vkCmdCopyImage(cmd, source.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  } else {
+    recordBlit(cmd, source, target);
+  }
+  if (!ui) {  // no panel: straight to the presentation engine
+    transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                    VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+    return;
+  }
   transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kTransfer,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -312,9 +360,8 @@ void Presenter::record(FrameResources& f, const ImageData& pixels, std::uint32_t
                            .framebuffer = framebuffers_[imageIndex],
                            .renderArea = {{0, 0}, ext}};
   vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
-  if (ui) ImGui_ImplVulkan_RenderDrawData(ui, cmd);
+  ImGui_ImplVulkan_RenderDrawData(ui, cmd);
   vkCmdEndRenderPass(cmd);
-  VK_CHECK(vkEndCommandBuffer(cmd));
 }
 
 }  // namespace wrinkle::samples

@@ -1,7 +1,8 @@
-// Shows CPU pixels in the window: each frame copies an RGBA8 sRGB image (the engine's offscreen
-// readback, or the playground worker's pixels) into a staging buffer, blits it onto the swapchain
-// image (nearest, 1:1 when the sizes match), draws the Dear ImGui panel over it in a small render
-// pass (the ImGui 1.86 Vulkan backend has no dynamic rendering) and presents.
+// Shows frames in the window: each frame blits a source image onto the swapchain image (nearest,
+// 1:1 when the sizes match), draws the Dear ImGui panel over it in a small render pass (the ImGui
+// 1.86 Vulkan backend has no dynamic rendering) and presents. The source is either an image the
+// caller rendered on the GPU (the viewer's offscreen target: no trip through host memory), or CPU
+// pixels (the playground worker's), first copied into a staging buffer and a source image.
 //
 // Two frames in flight, each with its own command buffer, fence, acquire semaphore, staging
 // buffer and source image; one "render finished" semaphore per swapchain image, because a
@@ -10,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -52,6 +54,20 @@ class Presenter {
   /// simply tries again next frame.
   Result<Frame> present(const ImageData& pixels, ImDrawData* ui);
 
+  /// An image on the GPU to show: R8G8B8A8_SRGB or B8G8R8A8_SRGB, in TRANSFER_SRC_OPTIMAL,
+  /// written by commands submitted before present() to the same queue, whose barrier into that
+  /// layout has copies and blits (transfer read) in its second scope. The image must stay alive
+  /// and unwritten until the commands that follow present() on the queue have run; the next write
+  /// to it must wait for the copy and blit stages (OffscreenTarget does both). In the swapchain's
+  /// format and size it is copied as it is; otherwise blitted (converted, scaled to fit).
+  struct GpuImage {
+    VkImage image = VK_NULL_HANDLE;
+    VkFormat format = VK_FORMAT_R8G8B8A8_SRGB;
+    std::uint32_t width = 0, height = 0;
+  };
+  /// Presents `source` with `ui` over it, as present(pixels, ui) does.
+  Result<Frame> present(const GpuImage& source, ImDrawData* ui);
+
   /// The size a frame should be rendered at to be shown 1:1 (the window's framebuffer size).
   VkExtent2D framebufferSize() const;
   const Swapchain& swapchain() const { return swapchain_; }
@@ -71,7 +87,14 @@ class Presenter {
       : ctx_(ctx), window_(window), swapchain_(ctx, surface, vsync) {}
   Status recreateSwapchain();
   void destroySwapchainResources();
-  void record(FrameResources& f, const ImageData& pixels, std::uint32_t imageIndex, ImDrawData* ui);
+  /// Acquires an image, records `upload` (which returns the image to blit from, in
+  /// TRANSFER_SRC_OPTIMAL) then the blit and the UI, submits and presents.
+  using Upload = std::function<GpuImage(FrameResources&, VkCommandBuffer)>;
+  Result<Frame> presentFrame(const Upload& upload, ImDrawData* ui);
+  GpuImage recordUpload(FrameResources& f, VkCommandBuffer cmd, const ImageData& pixels);
+  void recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source, std::uint32_t imageIndex,
+                       ImDrawData* ui);
+  void recordBlit(VkCommandBuffer cmd, const GpuImage& source, VkImage target);
 
   Context& ctx_;
   GLFWwindow* window_;

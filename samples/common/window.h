@@ -23,6 +23,11 @@ constexpr int kExitNoDisplay = kExitBadInput;
 /// one line on stderr and returns false.
 bool initGlfwOrExplain(const char* program, const char* offscreenHint);
 
+/// The window's framebuffer size as of the last glfwPollEvents (0x0 while iconified), without a
+/// round trip to the display server. Windows made by Window::create are tracked; for others it
+/// asks GLFW.
+VkExtent2D framebufferSize(GLFWwindow* window);
+
 /// Owns the GLFW window and its Vulkan surface; the Context is created here because the surface
 /// extensions must be known when the instance is made.
 class Window {

@@ -85,6 +85,10 @@ int runViewer(const Args& a) {
       if (auto* v = static_cast<std::unique_ptr<Viewer>*>(glfwGetWindowUserPointer(win)); v && *v)
         (*v)->onScroll(dy);
     });
+    glfwSetCursorPosCallback(w, [](GLFWwindow* win, double x, double y) {
+      if (auto* v = static_cast<std::unique_ptr<Viewer>*>(glfwGetWindowUserPointer(win)); v && *v)
+        (*v)->onCursor(x, y);
+    });
     glfwSetKeyCallback(w, [](GLFWwindow* win, int key, int, int action, int) {
       if (auto* v = static_cast<std::unique_ptr<Viewer>*>(glfwGetWindowUserPointer(win)); v && *v)
         (*v)->onKey(key, action);

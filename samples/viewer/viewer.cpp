@@ -10,6 +10,7 @@
 #include <imgui_impl_vulkan.h>
 
 #include "gltf/import.h"
+#include "gpu/vk_check.h"
 #include "options.h"
 #include "swapchain.h"
 
@@ -123,8 +124,7 @@ Status Viewer::rebuildScene() {
     warn(w);
   if (!scene) return scene.error();
   if (!target_)
-    target_ = std::make_unique<OffscreenTarget>(window_.context(),
-                                                OffscreenDesc{size.width, size.height});
+    target_ = std::make_unique<OffscreenTarget>(window_.context(), targetDesc(size));
   auto gs = GpuScene::create(window_.context(), compiler_, *scene,
                              {target_->colorFormats(), kDepthFormat});
   if (!gs) return gs.error();
@@ -144,24 +144,38 @@ Status Viewer::rebuildScene() {
   return {};
 }
 
-Status Viewer::renderFrame(VkExtent2D size) {
+OffscreenDesc Viewer::targetDesc(VkExtent2D size) const {
+  // In the swapchain's own format (B8G8R8A8_SRGB or R8G8B8A8_SRGB), each frame reaches the
+  // window by a copy, not a blit; the pixels (sRGB codes) are the same either way.
+  return {.width = size.width, .height = size.height, .colorFormat = presenter_.swapchain().format()};
+}
+
+Status Viewer::renderFrame(VkExtent2D size, bool readback) {
   Context& ctx = window_.context();
-  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height)
-    target_ = std::make_unique<OffscreenTarget>(ctx, OffscreenDesc{size.width, size.height});
+  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height) {
+    // The frames in flight may still blit from the old target.
+    VK_CHECK(vkDeviceWaitIdle(ctx.device()));
+    target_ = std::make_unique<OffscreenTarget>(ctx, targetDesc(size));
+  }
   const float aspect = float(size.width) / float(size.height);
   Scene& scene = *scene_;
   Light light = scene.light;
   light.position = light_;
   gpuScene_->updateUniforms(currentCamera(aspect), light);
-  // The offscreen pass is waited on here, so the uniforms and the target are never in use when
-  // the next frame writes them; the present that follows overlaps with the next render.
+  // The offscreen pass is waited on here, so the uniforms are never in use when the next frame
+  // writes them. The presenter's blit to the window follows in its own submission; the next
+  // frame's pass waits for that blit before it clears the target (OffscreenTarget's barriers).
   Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
     target_->beginRendering(cmd, scene.background);
     gpuScene_->record(cmd);
-    target_->endRenderingAndCopy(cmd);
+    target_->endRendering(cmd);
+    if (readback) target_->copyToReadback(cmd);
   });
   if (!s) return s;
-  pixels_ = target_->readColor();
+  if (readback) {
+    pixels_ = target_->readColor();
+    pixelsFrame_ = frame_;
+  }
   return {};
 }
 
@@ -178,8 +192,8 @@ void Viewer::makeCameraExplicit() {
 }
 
 void Viewer::handleMouse() {
-  double x = 0, y = 0;
-  glfwGetCursorPos(window_.handle(), &x, &y);
+  // From the cursor callback: glfwGetCursorPos would be a round trip to the X server.
+  const double x = cursorX_, y = cursorY_;
   const float dx = float(x - lastX_), dy = float(y - lastY_);
   lastX_ = x;
   lastY_ = y;
@@ -195,6 +209,11 @@ void Viewer::handleMouse() {
     l.orbit(-dx * 0.01f, dy * 0.01f);
     light_ = l.eye;
   }
+}
+
+void Viewer::onCursor(double x, double y) {
+  cursorX_ = x;
+  cursorY_ = y;
 }
 
 void Viewer::onScroll(double dy) {
@@ -301,8 +320,11 @@ int Viewer::run() {
         info_.message.clear();
       }
     }
+    // Pixels on the CPU only for a screenshot: the window is fed on the GPU.
+    const bool lastScripted = options_.frames > 0 && frame_ + 1 == options_.frames;
+    const bool readback = screenshotRequested_ || (lastScripted && !options_.screenshot.empty());
     const auto renderStart = Clock::now();
-    if (Status s = renderFrame(size); !s) {
+    if (Status s = renderFrame(size, readback); !s) {
       std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
       return 1;
     }
@@ -320,7 +342,9 @@ int Viewer::run() {
       light_ = light;
     }
     ImGui::Render();
-    auto shown = presenter_.present(pixels_, uiVisible_ ? ImGui::GetDrawData() : nullptr);
+    const Presenter::GpuImage frame{target_->colorImage(), target_->desc().colorFormat,
+                                    size.width, size.height};
+    auto shown = presenter_.present(frame, uiVisible_ ? ImGui::GetDrawData() : nullptr);
     if (!shown) {
       std::fprintf(stderr, "wrinkle-viewer: error: %s\n", shown.error().message.c_str());
       return 1;
@@ -344,6 +368,14 @@ int Viewer::run() {
     if (options_.frames > 0 && frame_ >= options_.frames) break;
   }
   vkDeviceWaitIdle(window_.context().device());
+  // A run that ended before its last scripted frame (a window that never came back from being
+  // minimized) saves the last frame it rendered, read back now.
+  if (!options_.screenshot.empty() && pixelsFrame_ != frame_ - 1 && target_) {
+    if (Status s = renderFrame({target_->desc().width, target_->desc().height}, true); !s) {
+      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+      return 1;
+    }
+  }
   // main() checked the folder before the window opened; a write that fails now is the run's.
   const bool saved = options_.screenshot.empty() || saveScreenshot(options_.screenshot);
   const VkExtent2D size = presenter_.framebufferSize();

@@ -1,6 +1,6 @@
 // wrinkle-viewer: the engine's scene in a window. Every frame is rendered by the engine into its
-// OffscreenTarget (the same RGBA8 sRGB target `wrinkle render` writes) and shown 1:1 by the
-// Presenter, so a screenshot of the window is byte for byte the offscreen render.
+// OffscreenTarget (the same RGBA8 sRGB target `wrinkle render` writes) and blitted 1:1 onto the
+// swapchain image by the Presenter on the GPU, so the window is byte for byte the offscreen render.
 #pragma once
 
 #include <chrono>
@@ -84,12 +84,16 @@ class Viewer {
   int run();
   /// Called from GLFW callbacks.
   void onScroll(double dy);
+  void onCursor(double x, double y);
   void onKey(int key, int action);
   void onDrop(const std::string& path);
 
  private:
   Status rebuildScene();
-  Status renderFrame(VkExtent2D size);
+  OffscreenDesc targetDesc(VkExtent2D size) const;
+  /// Renders into target_ (left in TRANSFER_SRC_OPTIMAL for the presenter's blit); with
+  /// `readback` also copies it into pixels_ (for a screenshot).
+  Status renderFrame(VkExtent2D size, bool readback);
   void handleMouse();
   void makeCameraExplicit();
   void runScript();
@@ -104,7 +108,8 @@ class Viewer {
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<GpuScene> gpuScene_;
   std::unique_ptr<OffscreenTarget> target_;
-  ImageData pixels_;  // the last frame, as read back
+  ImageData pixels_;     // the last frame read back (screenshots only)
+  int pixelsFrame_ = -1;  // the frame pixels_ holds
   OrbitCamera camera_;
   glm::vec3 light_{0.0f};
   PanelInfo info_;
@@ -112,7 +117,8 @@ class Viewer {
   bool screenshotRequested_ = false;
   int screenshotCount_ = 0;
   int frame_ = 0;
-  double lastX_ = 0, lastY_ = 0;
+  double lastX_ = 0, lastY_ = 0;      // the cursor when the last frame handled it
+  double cursorX_ = 0, cursorY_ = 0;  // the cursor as its callback last reported it
   std::deque<double> frameTimes_, renderTimes_;
   std::vector<double> allFrameTimes_, allRenderTimes_;
 };

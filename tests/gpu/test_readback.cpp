@@ -90,6 +90,26 @@ TEST_F(Readback, ClearedTargetReadsBackTheClearColourExactly) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The window's format (the viewer renders in it to copy frames to its swapchain): the same sRGB
+// codes come back, in RGBA order.
+TEST_F(Readback, BgraTargetReadsBackAsRgba) {
+  const std::array<std::uint8_t, 3> codes = {10, 128, 201};
+  const glm::vec4 clear(srgbDecode(codes[0]), srgbDecode(codes[1]), srgbDecode(codes[2]), 1.0f);
+  OffscreenTarget target(gpu(), {.width = 5, .height = 3, .colorFormat = VK_FORMAT_B8G8R8A8_SRGB});
+  EXPECT_EQ(target.colorFormats(), std::vector<VkFormat>{VK_FORMAT_B8G8R8A8_SRGB});
+  ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    target.beginRendering(cmd, clear);
+    target.endRenderingAndCopy(cmd);
+  }));
+  ImageData color = target.readColor();
+  ASSERT_EQ(color.byteSize(), 5u * 3u * 4u);
+  for (int i = 0; i < 15; ++i) {
+    const auto* p = color.data<std::uint8_t>() + i * 4;
+    ASSERT_EQ(std::vector<int>(p, p + 4), (std::vector<int>{codes[0], codes[1], codes[2], 255}))
+        << "pixel " << i;
+  }
+}
+
 // Whether the centre of pixel (x, y) lies inside the triangle, with its signed distance to the
 // nearest edge in pixels (negative outside).
 double centreInside(const std::array<glm::dvec2, 3>& v, int x, int y) {
