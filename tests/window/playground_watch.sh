@@ -17,19 +17,21 @@ edit() {
   cp "$1" "$WORK/edit.tmp"
   mv "$WORK/edit.tmp" "$USER_FILE"
 }
-# Waits (up to $2 seconds) for a line matching $1 in the log.
+# Waits (up to $2 seconds, default 60: above the deadline) for a line matching $1 in the log.
 wait_line() {
-  local deadline=$((SECONDS + ${2:-30}))
+  local deadline=$((SECONDS + ${2:-60}))
   while [ $SECONDS -lt $deadline ]; do
     grep -q -- "$1" "$LOG" && return 0
     kill -0 "$PG_PID" 2>/dev/null || fail "the playground exited: $(cat "$LOG")"
     sleep 0.1
   done
-  fail "no line '$1' within ${2:-30} s: $(cat "$LOG")"
+  fail "no line '$1' within ${2:-60} s: $(cat "$LOG")"
 }
 
 edit "$EX/ripples.glsl"
-"$PG" "$USER_FILE" --watch-out "$OUT" --size 256x256 --validation --deadline-ms 2000 >"$LOG" 2>"$WORK/stderr.log" &
+# A deadline far above any good render's time on a loaded machine (issue 17: 2 s was not), and
+# far below the endless example's (hours at this size).
+"$PG" "$USER_FILE" --watch-out "$OUT" --size 256x256 --validation --deadline-ms 30000 >"$LOG" 2>"$WORK/stderr.log" &
 PG_PID=$!
 PIDS+=("$PG_PID")
 wait_line "^rendered 1$" 60
@@ -52,14 +54,14 @@ wait_line "^rendered 3$"
 
 t0=$SECONDS
 edit "$EX/endless.glsl"
-wait_line "^timeout: shader did not finish within 2000 ms (endless loop?)" 20
+wait_line "^timeout: shader did not finish within 30000 ms (endless loop?)" 90
 pid=$(sed -n 's/.*killed worker pid \([0-9]*\).*/\1/p' "$LOG" | tail -n1)
 [ -n "$pid" ] && [ ! -e "/proc/$pid" ] || fail "the endless worker $pid still exists"
 echo "endless loop reported after $((SECONDS - t0)) s, worker $pid gone"
 
 sed 's/0.006/0.012/' "$EX/ripples.glsl" >"$WORK/ripples2.glsl"
 edit "$WORK/ripples2.glsl"
-wait_line "^rendered 4$" 30
+wait_line "^rendered 4$"
 [ "$(imgtool maxdiff "$OUT" "$WORK/ripples.png")" -gt 0 ] || fail "the edit after the timeout did not render anew"
 
 wid=$(wait_for_window wrinkle-playground) || fail "no playground window"
