@@ -55,7 +55,9 @@ SurfacePoint evaluatePlane(const PlaneDesc& desc, glm::vec2 uv) {
 
 SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
   const double r = desc.radius;
-  const double phi = 2.0 * kPi * uv.x;  // longitude, 0 on +Z, growing towards +X
+  // Longitude, 0 on +Z (towards the default camera) at u = 0.5, growing towards +X: the seam
+  // (u = 0 and 1) is on -Z, out of the default view.
+  const double phi = 2.0 * kPi * (double(uv.x) - 0.5);
   const double theta = kPi * uv.y;      // polar angle from +Y
   const double sinPhi = std::sin(phi);
   const double cosPhi = std::cos(phi);

@@ -20,7 +20,8 @@ struct Surface {
 Surface evaluateSurface(int shape, vec2 uv, vec4 params) {
   Surface s;
   if (shape == WRINKLE_SHAPE_SPHERE) {
-    float r = params.x, phi = WRINKLE_TWO_PI * uv.x, theta = 0.5 * WRINKLE_TWO_PI * uv.y;
+    // phi = 0 (+Z, the default camera) at u = 0.5: the seam is on -Z.
+    float r = params.x, phi = WRINKLE_TWO_PI * (uv.x - 0.5), theta = 0.5 * WRINKLE_TWO_PI * uv.y;
     float sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
     s.n = vec3(st * sp, ct, st * cp);
     s.p = r * s.n;

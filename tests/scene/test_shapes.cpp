@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
 
+#include "scene/procedural_scene.h"
 #include "scene/shapes.h"
 
 namespace wrinkle {
@@ -182,10 +183,10 @@ TEST(SphereTest, PolesAreFiniteAndExact) {
     // One vertex per segment, at the segment centre.
     const float segment = uv.x * 8.0f - 0.5f;
     EXPECT_NEAR(segment, std::round(segment), 1e-5f) << "pole vertex " << i << " u " << uv.x;
-    // The analytic +u direction at longitude 2 pi u.
-    expectNear(glm::vec3(mesh.tangents[i]),
-               {std::cos(2 * kPi * uv.x), 0.0f, -std::sin(2 * kPi * uv.x)}, 1e-6f, "pole tangent",
-               int(i));
+    // The analytic +u direction at longitude 2 pi (u - 1/2) (0 on +Z at u = 1/2).
+    const float longitude = 2 * kPi * (uv.x - 0.5f);
+    expectNear(glm::vec3(mesh.tangents[i]), {std::cos(longitude), 0.0f, -std::sin(longitude)},
+               1e-6f, "pole tangent", int(i));
   }
   EXPECT_EQ(north, 8);
   EXPECT_EQ(south, 8);
@@ -212,6 +213,21 @@ TEST(SphereTest, SeamVerticesCoincide) {
     }
   }
   EXPECT_EQ(seams, 5);  // every interior ring
+}
+
+// The seam (u = 0 and u = 1), where a texture's left and right edges meet, is on the side the
+// default camera does not see (issue 14: a brick pattern drew a hard line through the middle of
+// the view), and the middle of the texture (u = 0.5) faces the camera.
+TEST(SphereTest, SeamIsOnTheFarSideFromTheDefaultCamera) {
+  const SphereDesc desc{};
+  const glm::vec3 eye = glm::inverse(defaultCamera(ShapeKind::Sphere, 1.0f).view)[3];
+  for (float v = 0.02f; v < 0.99f; v += 0.02f)
+    for (float u : {0.0f, 1.0f}) {
+      const SurfacePoint p = evaluateSphere(desc, {u, v});
+      EXPECT_LT(glm::dot(p.normal, eye - p.position), 0.0f) << "seam point at v = " << v << " is seen";
+    }
+  const SurfacePoint centre = evaluateSphere(desc, {0.5f, 0.5f});
+  EXPECT_GT(glm::dot(centre.normal, glm::normalize(eye - centre.position)), 0.98f);
 }
 
 TEST(SphereTest, FrameMatchesDerivativesAwayFromPoles) {
