@@ -26,7 +26,8 @@ add_library(wrinkle_window_common STATIC
 target_include_directories(wrinkle_window_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(wrinkle_window_common PUBLIC wrinkle::cli wrinkle_imgui_backends glfw)
 
-add_executable(wrinkle-viewer viewer/main.cpp viewer/viewer.cpp viewer/ui.cpp)
+add_executable(wrinkle-viewer viewer/main.cpp viewer/viewer.cpp viewer/ui.cpp viewer/script.cpp
+               viewer/command_line.cpp)
 target_link_libraries(wrinkle-viewer PRIVATE wrinkle_window_common CLI11::CLI11)
 
 add_executable(wrinkle-playground

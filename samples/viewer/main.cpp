@@ -42,6 +42,7 @@ int runViewer(const Args& a) {
   // Before the window opens: a run that cannot save its screenshot fails now, not after it.
   if (!a.screenshot.empty())
     if (Status s = checkPngOutput("--screenshot", a.screenshot); !s) return fail(s.error().message);
+  o.given = a.scene;
   o.base = *scene;
   o.scene.shape = scene->procedural.shape;
   if (!scene->gltfPath.empty()) {
@@ -130,7 +131,9 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", a.screenshot,
                  "With --frames: save the last frame (no panel) as PNG");
   app.add_option("--script", a.script,
-                 "Test steps FRAME:WxH, FRAME:iconify, FRAME:restore, comma-separated");
+                 "Test steps, comma-separated: FRAME:WxH, FRAME:iconify, FRAME:restore, or "
+                 "FRAME:KEY=VALUE with KEY shape, method, height, amplitude, frequency, "
+                 "normal-map-format, light (x,y,z), orbit (yaw,pitch radians) or zoom (factor)");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
   try {
     app.parse(argc, argv);

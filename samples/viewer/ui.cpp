@@ -54,6 +54,10 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%zu validation messages",
                        info.validationMessages);
   if (!info.message.empty()) ImGui::TextWrapped("%s", info.message.c_str());
+  ImGui::Separator();
+  ImGui::TextDisabled("the same frame offscreen:");
+  ImGui::TextWrapped("%s", info.command.c_str());
+  if (ImGui::SmallButton("copy command")) ImGui::SetClipboardText(info.command.c_str());
   ImGui::TextDisabled("drag: orbit, wheel: zoom, right-drag/arrows: light");
   ImGui::TextDisabled("H: hide panel, P/F12: screenshot, Esc: quit");
   ImGui::End();

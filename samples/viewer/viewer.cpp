@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
 #include "gltf/import.h"
+#include "image/normal_map.h"
+#include "scene/height.h"
 #include "gpu/vk_check.h"
 #include "options.h"
 #include "swapchain.h"
@@ -32,35 +33,6 @@ double mean(const std::deque<double>& v) {
 }
 
 }  // namespace
-
-Result<std::vector<ScriptStep>> parseScript(const std::string& text) {
-  std::vector<ScriptStep> steps;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    const auto colon = item.find(':');
-    const Error bad{"--script '" + item + "': expected FRAME:WxH, FRAME:iconify or FRAME:restore"};
-    if (colon == std::string::npos || colon == 0) return bad;
-    ScriptStep step;
-    try {
-      step.frame = std::stoi(item.substr(0, colon));
-    } catch (const std::exception&) {
-      return bad;
-    }
-    const std::string what = item.substr(colon + 1);
-    if (what == "iconify") {
-      step.action = ScriptStep::Action::Iconify;
-    } else if (what == "restore") {
-      step.action = ScriptStep::Action::Restore;
-    } else {
-      auto size = parseSize("--script", what);
-      if (!size) return size.error();
-      step.width = int(size->first);
-      step.height = int(size->second);
-    }
-    steps.push_back(step);
-  }
-  return steps;
-}
 
 void OrbitCamera::orbit(float dYaw, float dPitch) {
   const glm::vec3 d = eye - target;
@@ -94,6 +66,7 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
     camera_.eye = options_.base.eye.value_or(glm::vec3(0.0f, 0.0f, 3.2f));
     camera_.target = options_.base.target.value_or(glm::vec3(0.0f));
     camera_.fov = options_.base.fov;
+    cameraChosen_ = true;
   }
 }
 
@@ -180,6 +153,7 @@ Status Viewer::renderFrame(VkExtent2D size, bool readback) {
 }
 
 void Viewer::makeCameraExplicit() {
+  cameraChosen_ = true;  // called when the user moves the camera
   if (camera_.explicitEye) return;
   // Start from the default camera: its eye is the view matrix's inverse translation, its field
   // of view is in the projection's [1][1] = 1 / tan(fov / 2). Both shapes look at the origin.
@@ -272,6 +246,54 @@ bool Viewer::saveScreenshot(const std::string& path) {
   return true;
 }
 
+void Viewer::applySetting(const std::string& key, const std::string& value) {
+  // parseScript checked every value.
+  SceneSettings& s = options_.scene;
+  if (key == "shape") {
+    s.shape = *parseShape(value);
+    s.showGltf = false;
+  } else if (key == "method") {
+    s.method = value;
+  } else if (key == "height") {
+    s.height = *parseHeightFunction(value);
+  } else if (key == "normal-map-format") {
+    s.normalMapFormat = *parseNormalMapFormat(value);
+  } else if (key == "amplitude") {
+    s.amplitude = std::stof(value);
+  } else if (key == "frequency") {
+    s.frequency = std::stof(value);
+  } else if (key == "light") {
+    light_ = *parseVec3("light", value);
+  } else if (key == "orbit") {
+    const glm::vec3 yawPitch = *parseVec3("orbit", value + ",0");
+    makeCameraExplicit();
+    camera_.orbit(yawPitch.x, yawPitch.y);
+  } else if (key == "zoom") {
+    makeCameraExplicit();
+    camera_.zoom(std::stof(value));
+  }
+}
+
+std::string Viewer::commandLine(const std::string& out) const {
+  ViewState view;
+  const VkExtent2D size = target_ ? VkExtent2D{target_->desc().width, target_->desc().height}
+                                  : presenter_.framebufferSize();
+  view.width = size.width;
+  view.height = size.height;
+  if (cameraChosen_ && camera_.explicitEye) {
+    view.eye = camera_.eye;
+    view.target = camera_.target;
+    view.fov = camera_.fov;
+  }
+  // A procedural scene's light is always stated; a file's only when it was moved or given.
+  const bool given = options_.given.given.count("--light") || options_.given.given.count("--light-dir");
+  if (scene_ && (!built_.showGltf || given || light_ != scene_->light.position)) {
+    view.light = light_;
+    view.directionalLight = scene_->light.directional;
+  }
+  return renderCommandLine(options_.given, built_, view, out);
+}
+
 void Viewer::runScript() {
   for (const ScriptStep& step : options_.script) {
     if (step.frame != frame_) continue;
@@ -284,6 +306,9 @@ void Viewer::runScript() {
         break;
       case ScriptStep::Action::Restore:
         glfwRestoreWindow(window_.handle());
+        break;
+      case ScriptStep::Action::Set:
+        applySetting(step.key, step.value);
         break;
     }
   }
@@ -337,6 +362,7 @@ int Viewer::run() {
       info_.renderMs = mean(renderTimes_);
       info_.frameMs = mean(frameTimes_);
       info_.validationMessages = window_.context().validationMessageCount();
+      info_.command = commandLine("frame.png");
       glm::vec3 light = light_;
       drawPanel(options_.scene, light, info_);
       light_ = light;
@@ -384,6 +410,7 @@ int Viewer::run() {
       "%.2f ms; %d swapchain (re)creations\n",
       frame_, size.width, size.height, info_.deviceName.c_str(), info_.presentMode.c_str(),
       median(allFrameTimes_), median(allRenderTimes_), presenter_.recreations());
+  std::printf("wrinkle-viewer: the last frame offscreen: %s\n", commandLine("frame.png").c_str());
   const std::size_t messages = window_.context().validationMessageCount();
   if (messages > 0) {
     std::fprintf(stderr, "wrinkle-viewer: %zu validation messages (see above)\n", messages);

@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "cli/scene_options.h"
+#include "command_line.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
 #include "presenter.h"
@@ -36,15 +37,20 @@ struct SceneSettings {
   bool operator==(const SceneSettings&) const = default;
 };
 
-/// One scripted step for tests: at frame `frame`, resize the window or (de)iconify it.
+/// One scripted step for tests: at frame `frame`, resize the window, (de)iconify it, or set what
+/// the panel or the mouse sets (Set: `key` is shape, method, height, amplitude, frequency,
+/// normal-map-format, light (x,y,z), orbit (yaw,pitch in radians) or zoom (a factor)).
 struct ScriptStep {
   int frame = 0;
-  enum class Action { Resize, Iconify, Restore } action = Action::Resize;
+  enum class Action { Resize, Iconify, Restore, Set } action = Action::Resize;
   int width = 0, height = 0;
+  std::string key, value;
 };
+/// "FRAME:WxH", "FRAME:iconify", "FRAME:restore" or "FRAME:KEY=VALUE", comma-separated (script.cpp).
 Result<std::vector<ScriptStep>> parseScript(const std::string& text);
 
 struct ViewerOptions {
+  SceneOptionValues given;  // the scene options as typed, for the equivalent command line
   SceneOptions base;    // every scene option as given (cli/scene_options.h)
   SceneSettings scene;  // the part of it the panel edits
   int frames = 0;       // 0: until the window closes
@@ -72,6 +78,7 @@ struct PanelInfo {
   double frameMs = 0, renderMs = 0;
   std::size_t validationMessages = 0;
   std::string message;  // the last error or notice
+  std::string command;  // the `wrinkle render` command line of what is shown
 };
 
 /// Draws the panel; returns true when `settings` changed. `light` may be dragged too.
@@ -97,6 +104,9 @@ class Viewer {
   void handleMouse();
   void makeCameraExplicit();
   void runScript();
+  void applySetting(const std::string& key, const std::string& value);
+  /// The `wrinkle render` command line that writes the frame shown now to `out`.
+  std::string commandLine(const std::string& out) const;
   Camera currentCamera(float aspect) const;
   bool saveScreenshot(const std::string& path);  // false (and reported) when it cannot be written
 
@@ -113,6 +123,7 @@ class Viewer {
   OrbitCamera camera_;
   glm::vec3 light_{0.0f};
   PanelInfo info_;
+  bool cameraChosen_ = false;  // the camera is the user's (options, mouse, script), not the scene's
   bool uiVisible_ = true;
   bool screenshotRequested_ = false;
   int screenshotCount_ = 0;

@@ -10,6 +10,9 @@ add_test(NAME window.no_display
 add_test(NAME window.viewer_matches_offscreen
          COMMAND bash ${_here}/viewer_matches_offscreen.sh $<TARGET_FILE:wrinkle-viewer>
                  $<TARGET_FILE:wrinkle>)
+add_test(NAME window.viewer_command_line
+         COMMAND bash ${_here}/viewer_command_line.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle>)
 add_test(NAME window.viewer_resize
          COMMAND bash ${_here}/viewer_resize.sh $<TARGET_FILE:wrinkle-viewer>
                  $<TARGET_FILE:wrinkle>)
@@ -24,7 +27,8 @@ add_test(NAME window.viewer_scripted_failures
 add_test(NAME window.playground_messages
          COMMAND bash ${_here}/playground_messages.sh $<TARGET_FILE:wrinkle-playground>
                  $<TARGET_FILE:wrinkle>)
-set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_resize
+set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_command_line
+                     window.viewer_resize
                      window.viewer_outside_screenshot window.playground_once window.playground_watch
                      window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -34,6 +34,9 @@ printf '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0' >"$WORK/truncated
 expect_refused truncated-gltf "truncated.gltf" "$WORK/truncated.gltf" --screenshot "$WORK/truncated.png"
 [ ! -e "$WORK/truncated.png" ] || fail "truncated-gltf: a screenshot (of another scene) was saved"
 
+expect_refused bad-setting "--script '2:method=bogus':" --script "1:shape=plane,2:method=bogus"
+expect_refused unknown-setting "--script '1:colour=red': unknown setting 'colour'" --script "1:colour=red"
+
 "$VIEWER" --frames 2 --size 64x64 --no-vsync --screenshot "$WORK/ok.png" >"$WORK/ok.log" 2>&1 ||
   fail "good run: exit $?: $(cat "$WORK/ok.log")"
 [ "$(imgtool size "$WORK/ok.png")" = "64 64" ] || fail "good run: no 64x64 screenshot"
