@@ -19,11 +19,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "gpu/buffer.h"
 #include "core/error.h"
+#include "gpu/buffer.h"
+#include "gpu/texture.h"
 #include "image/image_data.h"
 #include "swapchain.h"
-#include "gpu/texture.h"
 
 struct ImDrawData;
 

@@ -2,11 +2,11 @@
 // vector) does not start a new item, since an item starts with FRAME followed by ':'.
 #include <cctype>
 
+#include "image/normal_map.h"
 #include "options.h"
 #include "scene/height.h"
 #include "scene/procedural_scene.h"
 #include "scene/scene.h"
-#include "image/normal_map.h"
 #include "viewer.h"
 
 namespace wrinkle::samples {

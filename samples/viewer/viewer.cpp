@@ -9,10 +9,10 @@
 #include <imgui_impl_vulkan.h>
 
 #include "gltf/import.h"
-#include "image/normal_map.h"
-#include "scene/height.h"
 #include "gpu/vk_check.h"
+#include "image/normal_map.h"
 #include "options.h"
+#include "scene/height.h"
 #include "swapchain.h"
 
 namespace wrinkle::samples {
@@ -93,11 +93,9 @@ Status Viewer::rebuildScene() {
   o.procedural.aspect = aspect;
   std::vector<std::string> warnings;
   auto scene = buildScene(o, &warnings);
-  for (const std::string& w : warnings)
-    warn(w);
+  for (const std::string& w : warnings) warn(w);
   if (!scene) return scene.error();
-  if (!target_)
-    target_ = std::make_unique<OffscreenTarget>(window_.context(), targetDesc(size));
+  if (!target_) target_ = std::make_unique<OffscreenTarget>(window_.context(), targetDesc(size));
   auto gs = GpuScene::create(window_.context(), compiler_, *scene,
                              {target_->colorFormats(), kDepthFormat});
   if (!gs) return gs.error();
@@ -120,7 +118,8 @@ Status Viewer::rebuildScene() {
 OffscreenDesc Viewer::targetDesc(VkExtent2D size) const {
   // In the swapchain's own format (B8G8R8A8_SRGB or R8G8B8A8_SRGB), each frame reaches the
   // window by a copy, not a blit; the pixels (sRGB codes) are the same either way.
-  return {.width = size.width, .height = size.height, .colorFormat = presenter_.swapchain().format()};
+  return {
+      .width = size.width, .height = size.height, .colorFormat = presenter_.swapchain().format()};
 }
 
 Status Viewer::renderFrame(VkExtent2D size, bool readback) {
@@ -286,7 +285,8 @@ std::string Viewer::commandLine(const std::string& out) const {
     view.fov = camera_.fov;
   }
   // A procedural scene's light is always stated; a file's only when it was moved or given.
-  const bool given = options_.given.given.count("--light") || options_.given.given.count("--light-dir");
+  const bool given =
+      options_.given.given.count("--light") || options_.given.given.count("--light-dir");
   if (scene_ && (!built_.showGltf || given || light_ != scene_->light.position)) {
     view.light = light_;
     view.directionalLight = scene_->light.directional;
@@ -368,8 +368,8 @@ int Viewer::run() {
       light_ = light;
     }
     ImGui::Render();
-    const Presenter::GpuImage frame{target_->colorImage(), target_->desc().colorFormat,
-                                    size.width, size.height};
+    const Presenter::GpuImage frame{target_->colorImage(), target_->desc().colorFormat, size.width,
+                                    size.height};
     auto shown = presenter_.present(frame, uiVisible_ ? ImGui::GetDrawData() : nullptr);
     if (!shown) {
       std::fprintf(stderr, "wrinkle-viewer: error: %s\n", shown.error().message.c_str());

@@ -46,14 +46,15 @@ struct ScriptStep {
   int width = 0, height = 0;
   std::string key, value;
 };
-/// "FRAME:WxH", "FRAME:iconify", "FRAME:restore" or "FRAME:KEY=VALUE", comma-separated (script.cpp).
+/// "FRAME:WxH", "FRAME:iconify", "FRAME:restore" or "FRAME:KEY=VALUE", comma-separated
+/// (script.cpp).
 Result<std::vector<ScriptStep>> parseScript(const std::string& text);
 
 struct ViewerOptions {
   SceneOptionValues given;  // the scene options as typed, for the equivalent command line
-  SceneOptions base;    // every scene option as given (cli/scene_options.h)
-  SceneSettings scene;  // the part of it the panel edits
-  int frames = 0;       // 0: until the window closes
+  SceneOptions base;        // every scene option as given (cli/scene_options.h)
+  SceneSettings scene;      // the part of it the panel edits
+  int frames = 0;           // 0: until the window closes
   std::string screenshot;
   std::vector<ScriptStep> script;
   bool showUi = true;
@@ -118,7 +119,7 @@ class Viewer {
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<GpuScene> gpuScene_;
   std::unique_ptr<OffscreenTarget> target_;
-  ImageData pixels_;     // the last frame read back (screenshots only)
+  ImageData pixels_;      // the last frame read back (screenshots only)
   int pixelsFrame_ = -1;  // the frame pixels_ holds
   OrbitCamera camera_;
   glm::vec3 light_{0.0f};
