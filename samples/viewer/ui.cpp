@@ -14,9 +14,10 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
   const SceneSettings before = s;
   beginPanel("wrinkle", 390.0f);
 
-  // Entries 0-2 are the procedural shapes in ShapeKind's order, the last one the glTF file.
-  const char* sources[] = {"plane", "sphere", "torus", "glTF file"};
-  const int gltfEntry = 3;
+  // Entries 0-3 are the procedural shapes in ShapeKind's order, the last one the glTF file.
+  static_assert(static_cast<int>(ShapeKind::Cone) == 3, "one entry per ShapeKind, in its order");
+  const char* sources[] = {"plane", "sphere", "torus", "cone", "glTF file"};
+  const int gltfEntry = 4;
   int source = s.showGltf ? gltfEntry : static_cast<int>(s.shape);
   if (ImGui::Combo("scene", &source, sources, s.gltfPath.empty() ? gltfEntry : gltfEntry + 1)) {
     s.showGltf = source == gltfEntry;
