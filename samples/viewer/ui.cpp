@@ -14,9 +14,10 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
   const SceneSettings before = s;
   beginPanel("wrinkle", 390.0f);
 
-  // Entries 0-2 are the procedural shapes in ShapeKind's order, the last one the glTF file.
-  const char* sources[] = {"plane", "sphere", "torus", "glTF file"};
-  const int gltfEntry = 3;
+  // Entries 0-3 are the procedural shapes in ShapeKind's order, the last one the glTF file.
+  static_assert(static_cast<int>(ShapeKind::Cone) == 3, "one entry per ShapeKind, in its order");
+  const char* sources[] = {"plane", "sphere", "torus", "cone", "glTF file"};
+  const int gltfEntry = 4;
   int source = s.showGltf ? gltfEntry : static_cast<int>(s.shape);
   if (ImGui::Combo("scene", &source, sources, s.gltfPath.empty() ? gltfEntry : gltfEntry + 1)) {
     s.showGltf = source == gltfEntry;
@@ -54,6 +55,10 @@ bool drawPanel(SceneSettings& s, glm::vec3& light, const PanelInfo& info) {
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%zu validation messages",
                        info.validationMessages);
   if (!info.message.empty()) ImGui::TextWrapped("%s", info.message.c_str());
+  ImGui::Separator();
+  ImGui::TextDisabled("the same frame offscreen:");
+  ImGui::TextWrapped("%s", info.command.c_str());
+  if (ImGui::SmallButton("copy command")) ImGui::SetClipboardText(info.command.c_str());
   ImGui::TextDisabled("drag: orbit, wheel: zoom, right-drag/arrows: light");
   ImGui::TextDisabled("H: hide panel, P/F12: screenshot, Esc: quit");
   ImGui::End();

@@ -3,14 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
 #include "gltf/import.h"
+#include "gpu/vk_check.h"
+#include "image/normal_map.h"
 #include "options.h"
+#include "scene/height.h"
 #include "swapchain.h"
 
 namespace wrinkle::samples {
@@ -31,35 +33,6 @@ double mean(const std::deque<double>& v) {
 }
 
 }  // namespace
-
-Result<std::vector<ScriptStep>> parseScript(const std::string& text) {
-  std::vector<ScriptStep> steps;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    const auto colon = item.find(':');
-    const Error bad{"--script '" + item + "': expected FRAME:WxH, FRAME:iconify or FRAME:restore"};
-    if (colon == std::string::npos || colon == 0) return bad;
-    ScriptStep step;
-    try {
-      step.frame = std::stoi(item.substr(0, colon));
-    } catch (const std::exception&) {
-      return bad;
-    }
-    const std::string what = item.substr(colon + 1);
-    if (what == "iconify") {
-      step.action = ScriptStep::Action::Iconify;
-    } else if (what == "restore") {
-      step.action = ScriptStep::Action::Restore;
-    } else {
-      auto size = parseSize("--script", what);
-      if (!size) return size.error();
-      step.width = int(size->first);
-      step.height = int(size->second);
-    }
-    steps.push_back(step);
-  }
-  return steps;
-}
 
 void OrbitCamera::orbit(float dYaw, float dPitch) {
   const glm::vec3 d = eye - target;
@@ -93,6 +66,7 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
     camera_.eye = options_.base.eye.value_or(glm::vec3(0.0f, 0.0f, 3.2f));
     camera_.target = options_.base.target.value_or(glm::vec3(0.0f));
     camera_.fov = options_.base.fov;
+    cameraChosen_ = true;
   }
 }
 
@@ -119,12 +93,9 @@ Status Viewer::rebuildScene() {
   o.procedural.aspect = aspect;
   std::vector<std::string> warnings;
   auto scene = buildScene(o, &warnings);
-  for (const std::string& w : warnings)
-    warn(w);
+  for (const std::string& w : warnings) warn(w);
   if (!scene) return scene.error();
-  if (!target_)
-    target_ = std::make_unique<OffscreenTarget>(window_.context(),
-                                                OffscreenDesc{size.width, size.height});
+  if (!target_) target_ = std::make_unique<OffscreenTarget>(window_.context(), targetDesc(size));
   auto gs = GpuScene::create(window_.context(), compiler_, *scene,
                              {target_->colorFormats(), kDepthFormat});
   if (!gs) return gs.error();
@@ -144,28 +115,44 @@ Status Viewer::rebuildScene() {
   return {};
 }
 
-Status Viewer::renderFrame(VkExtent2D size) {
+OffscreenDesc Viewer::targetDesc(VkExtent2D size) const {
+  // In the swapchain's own format (B8G8R8A8_SRGB or R8G8B8A8_SRGB), each frame reaches the
+  // window by a copy, not a blit; the pixels (sRGB codes) are the same either way.
+  return {
+      .width = size.width, .height = size.height, .colorFormat = presenter_.swapchain().format()};
+}
+
+Status Viewer::renderFrame(VkExtent2D size, bool readback) {
   Context& ctx = window_.context();
-  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height)
-    target_ = std::make_unique<OffscreenTarget>(ctx, OffscreenDesc{size.width, size.height});
+  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height) {
+    // The frames in flight may still blit from the old target.
+    VK_CHECK(vkDeviceWaitIdle(ctx.device()));
+    target_ = std::make_unique<OffscreenTarget>(ctx, targetDesc(size));
+  }
   const float aspect = float(size.width) / float(size.height);
   Scene& scene = *scene_;
   Light light = scene.light;
   light.position = light_;
   gpuScene_->updateUniforms(currentCamera(aspect), light);
-  // The offscreen pass is waited on here, so the uniforms and the target are never in use when
-  // the next frame writes them; the present that follows overlaps with the next render.
+  // The offscreen pass is waited on here, so the uniforms are never in use when the next frame
+  // writes them. The presenter's blit to the window follows in its own submission; the next
+  // frame's pass waits for that blit before it clears the target (OffscreenTarget's barriers).
   Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
     target_->beginRendering(cmd, scene.background);
     gpuScene_->record(cmd);
-    target_->endRenderingAndCopy(cmd);
+    target_->endRendering(cmd);
+    if (readback) target_->copyToReadback(cmd);
   });
   if (!s) return s;
-  pixels_ = target_->readColor();
+  if (readback) {
+    pixels_ = target_->readColor();
+    pixelsFrame_ = frame_;
+  }
   return {};
 }
 
 void Viewer::makeCameraExplicit() {
+  cameraChosen_ = true;  // called when the user moves the camera
   if (camera_.explicitEye) return;
   // Start from the default camera: its eye is the view matrix's inverse translation, its field
   // of view is in the projection's [1][1] = 1 / tan(fov / 2). Both shapes look at the origin.
@@ -178,8 +165,8 @@ void Viewer::makeCameraExplicit() {
 }
 
 void Viewer::handleMouse() {
-  double x = 0, y = 0;
-  glfwGetCursorPos(window_.handle(), &x, &y);
+  // From the cursor callback: glfwGetCursorPos would be a round trip to the X server.
+  const double x = cursorX_, y = cursorY_;
   const float dx = float(x - lastX_), dy = float(y - lastY_);
   lastX_ = x;
   lastY_ = y;
@@ -195,6 +182,11 @@ void Viewer::handleMouse() {
     l.orbit(-dx * 0.01f, dy * 0.01f);
     light_ = l.eye;
   }
+}
+
+void Viewer::onCursor(double x, double y) {
+  cursorX_ = x;
+  cursorY_ = y;
 }
 
 void Viewer::onScroll(double dy) {
@@ -253,6 +245,55 @@ bool Viewer::saveScreenshot(const std::string& path) {
   return true;
 }
 
+void Viewer::applySetting(const std::string& key, const std::string& value) {
+  // parseScript checked every value.
+  SceneSettings& s = options_.scene;
+  if (key == "shape") {
+    s.shape = *parseShape(value);
+    s.showGltf = false;
+  } else if (key == "method") {
+    s.method = value;
+  } else if (key == "height") {
+    s.height = *parseHeightFunction(value);
+  } else if (key == "normal-map-format") {
+    s.normalMapFormat = *parseNormalMapFormat(value);
+  } else if (key == "amplitude") {
+    s.amplitude = std::stof(value);
+  } else if (key == "frequency") {
+    s.frequency = std::stof(value);
+  } else if (key == "light") {
+    light_ = *parseVec3("light", value);
+  } else if (key == "orbit") {
+    const glm::vec3 yawPitch = *parseVec3("orbit", value + ",0");
+    makeCameraExplicit();
+    camera_.orbit(yawPitch.x, yawPitch.y);
+  } else if (key == "zoom") {
+    makeCameraExplicit();
+    camera_.zoom(std::stof(value));
+  }
+}
+
+std::string Viewer::commandLine(const std::string& out) const {
+  ViewState view;
+  const VkExtent2D size = target_ ? VkExtent2D{target_->desc().width, target_->desc().height}
+                                  : presenter_.framebufferSize();
+  view.width = size.width;
+  view.height = size.height;
+  if (cameraChosen_ && camera_.explicitEye) {
+    view.eye = camera_.eye;
+    view.target = camera_.target;
+    view.fov = camera_.fov;
+  }
+  // A procedural scene's light is always stated; a file's only when it was moved or given.
+  const bool given =
+      options_.given.given.count("--light") || options_.given.given.count("--light-dir");
+  if (scene_ && (!built_.showGltf || given || light_ != scene_->light.position)) {
+    view.light = light_;
+    view.directionalLight = scene_->light.directional;
+  }
+  return renderCommandLine(options_.given, built_, view, out);
+}
+
 void Viewer::runScript() {
   for (const ScriptStep& step : options_.script) {
     if (step.frame != frame_) continue;
@@ -265,6 +306,9 @@ void Viewer::runScript() {
         break;
       case ScriptStep::Action::Restore:
         glfwRestoreWindow(window_.handle());
+        break;
+      case ScriptStep::Action::Set:
+        applySetting(step.key, step.value);
         break;
     }
   }
@@ -301,8 +345,11 @@ int Viewer::run() {
         info_.message.clear();
       }
     }
+    // Pixels on the CPU only for a screenshot: the window is fed on the GPU.
+    const bool lastScripted = options_.frames > 0 && frame_ + 1 == options_.frames;
+    const bool readback = screenshotRequested_ || (lastScripted && !options_.screenshot.empty());
     const auto renderStart = Clock::now();
-    if (Status s = renderFrame(size); !s) {
+    if (Status s = renderFrame(size, readback); !s) {
       std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
       return 1;
     }
@@ -315,12 +362,15 @@ int Viewer::run() {
       info_.renderMs = mean(renderTimes_);
       info_.frameMs = mean(frameTimes_);
       info_.validationMessages = window_.context().validationMessageCount();
+      info_.command = commandLine("frame.png");
       glm::vec3 light = light_;
       drawPanel(options_.scene, light, info_);
       light_ = light;
     }
     ImGui::Render();
-    auto shown = presenter_.present(pixels_, uiVisible_ ? ImGui::GetDrawData() : nullptr);
+    const Presenter::GpuImage frame{target_->colorImage(), target_->desc().colorFormat, size.width,
+                                    size.height};
+    auto shown = presenter_.present(frame, uiVisible_ ? ImGui::GetDrawData() : nullptr);
     if (!shown) {
       std::fprintf(stderr, "wrinkle-viewer: error: %s\n", shown.error().message.c_str());
       return 1;
@@ -344,6 +394,14 @@ int Viewer::run() {
     if (options_.frames > 0 && frame_ >= options_.frames) break;
   }
   vkDeviceWaitIdle(window_.context().device());
+  // A run that ended before its last scripted frame (a window that never came back from being
+  // minimized) saves the last frame it rendered, read back now.
+  if (!options_.screenshot.empty() && pixelsFrame_ != frame_ - 1 && target_) {
+    if (Status s = renderFrame({target_->desc().width, target_->desc().height}, true); !s) {
+      std::fprintf(stderr, "wrinkle-viewer: error: %s\n", s.error().message.c_str());
+      return 1;
+    }
+  }
   // main() checked the folder before the window opened; a write that fails now is the run's.
   const bool saved = options_.screenshot.empty() || saveScreenshot(options_.screenshot);
   const VkExtent2D size = presenter_.framebufferSize();
@@ -352,6 +410,7 @@ int Viewer::run() {
       "%.2f ms; %d swapchain (re)creations\n",
       frame_, size.width, size.height, info_.deviceName.c_str(), info_.presentMode.c_str(),
       median(allFrameTimes_), median(allRenderTimes_), presenter_.recreations());
+  std::printf("wrinkle-viewer: the last frame offscreen: %s\n", commandLine("frame.png").c_str());
   const std::size_t messages = window_.context().validationMessageCount();
   if (messages > 0) {
     std::fprintf(stderr, "wrinkle-viewer: %zu validation messages (see above)\n", messages);

@@ -1,6 +1,6 @@
 // wrinkle-viewer: the engine's scene in a window. Every frame is rendered by the engine into its
-// OffscreenTarget (the same RGBA8 sRGB target `wrinkle render` writes) and shown 1:1 by the
-// Presenter, so a screenshot of the window is byte for byte the offscreen render.
+// OffscreenTarget (the same RGBA8 sRGB target `wrinkle render` writes) and blitted 1:1 onto the
+// swapchain image by the Presenter on the GPU, so the window is byte for byte the offscreen render.
 #pragma once
 
 #include <chrono>
@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "cli/scene_options.h"
+#include "command_line.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
 #include "presenter.h"
@@ -36,18 +37,24 @@ struct SceneSettings {
   bool operator==(const SceneSettings&) const = default;
 };
 
-/// One scripted step for tests: at frame `frame`, resize the window or (de)iconify it.
+/// One scripted step for tests: at frame `frame`, resize the window, (de)iconify it, or set what
+/// the panel or the mouse sets (Set: `key` is shape, method, height, amplitude, frequency,
+/// normal-map-format, light (x,y,z), orbit (yaw,pitch in radians) or zoom (a factor)).
 struct ScriptStep {
   int frame = 0;
-  enum class Action { Resize, Iconify, Restore } action = Action::Resize;
+  enum class Action { Resize, Iconify, Restore, Set } action = Action::Resize;
   int width = 0, height = 0;
+  std::string key, value;
 };
+/// "FRAME:WxH", "FRAME:iconify", "FRAME:restore" or "FRAME:KEY=VALUE", comma-separated
+/// (script.cpp).
 Result<std::vector<ScriptStep>> parseScript(const std::string& text);
 
 struct ViewerOptions {
-  SceneOptions base;    // every scene option as given (cli/scene_options.h)
-  SceneSettings scene;  // the part of it the panel edits
-  int frames = 0;       // 0: until the window closes
+  SceneOptionValues given;  // the scene options as typed, for the equivalent command line
+  SceneOptions base;        // every scene option as given (cli/scene_options.h)
+  SceneSettings scene;      // the part of it the panel edits
+  int frames = 0;           // 0: until the window closes
   std::string screenshot;
   std::vector<ScriptStep> script;
   bool showUi = true;
@@ -72,6 +79,7 @@ struct PanelInfo {
   double frameMs = 0, renderMs = 0;
   std::size_t validationMessages = 0;
   std::string message;  // the last error or notice
+  std::string command;  // the `wrinkle render` command line of what is shown
 };
 
 /// Draws the panel; returns true when `settings` changed. `light` may be dragged too.
@@ -84,15 +92,22 @@ class Viewer {
   int run();
   /// Called from GLFW callbacks.
   void onScroll(double dy);
+  void onCursor(double x, double y);
   void onKey(int key, int action);
   void onDrop(const std::string& path);
 
  private:
   Status rebuildScene();
-  Status renderFrame(VkExtent2D size);
+  OffscreenDesc targetDesc(VkExtent2D size) const;
+  /// Renders into target_ (left in TRANSFER_SRC_OPTIMAL for the presenter's blit); with
+  /// `readback` also copies it into pixels_ (for a screenshot).
+  Status renderFrame(VkExtent2D size, bool readback);
   void handleMouse();
   void makeCameraExplicit();
   void runScript();
+  void applySetting(const std::string& key, const std::string& value);
+  /// The `wrinkle render` command line that writes the frame shown now to `out`.
+  std::string commandLine(const std::string& out) const;
   Camera currentCamera(float aspect) const;
   bool saveScreenshot(const std::string& path);  // false (and reported) when it cannot be written
 
@@ -104,15 +119,18 @@ class Viewer {
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<GpuScene> gpuScene_;
   std::unique_ptr<OffscreenTarget> target_;
-  ImageData pixels_;  // the last frame, as read back
+  ImageData pixels_;      // the last frame read back (screenshots only)
+  int pixelsFrame_ = -1;  // the frame pixels_ holds
   OrbitCamera camera_;
   glm::vec3 light_{0.0f};
   PanelInfo info_;
+  bool cameraChosen_ = false;  // the camera is the user's (options, mouse, script), not the scene's
   bool uiVisible_ = true;
   bool screenshotRequested_ = false;
   int screenshotCount_ = 0;
   int frame_ = 0;
-  double lastX_ = 0, lastY_ = 0;
+  double lastX_ = 0, lastY_ = 0;      // the cursor when the last frame handled it
+  double cursorX_ = 0, cursorY_ = 0;  // the cursor as its callback last reported it
   std::deque<double> frameTimes_, renderTimes_;
   std::vector<double> allFrameTimes_, allRenderTimes_;
 };
