@@ -54,7 +54,8 @@ Status checkParsed(CLI::App& app) {
   for (CLI::App* at = &parsedCommand(app); at; at = at->get_parent()) {
     for (const CLI::Option* o : at->get_options()) {
       const std::string name = o->get_name();
-      if (o->count() > 1)
+      // An option that takes several values (`--merge DIR...`) counts values, not occurrences.
+      if (o->count() > 1 && o->get_items_expected_max() <= 1)
         return Error{name + " given " + std::to_string(o->count()) + " times; give it once"};
       if (o->count() == 0 || isFlag(*o)) continue;
       for (const std::string& value : o->results()) {

@@ -25,7 +25,9 @@ check() {
   local args=${cmd#wrinkle render }
   args=${args% --out frame.png}
   # The printed words are shell-quoted, so the shell reads them back as the viewer meant them.
-  eval "\"\$WRINKLE\" render --quiet --validation --out \"\$WORK/\$name.cli.png\" $args" ||
+  # The viewer ran with --validation, so the command holds it (given twice it would be refused).
+  [[ "$cmd" == *" --validation"* ]] || fail "$name: --validation not in: $cmd"
+  eval "\"\$WRINKLE\" render --quiet --out \"\$WORK/\$name.cli.png\" $args" ||
     fail "$name: the printed command failed: $cmd"
   local diff
   diff=$(imgtool maxdiff "$WORK/$name.viewer.png" "$WORK/$name.cli.png")
