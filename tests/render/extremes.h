@@ -87,6 +87,16 @@ inline AngleStats aovAngles(const RenderResult& a, const RenderResult& b) {
   return s;
 }
 
+/// The largest angle, in degrees, between the AOV's normal and `expected` over the covered pixels.
+inline double worstAngleTo(const RenderResult& r, const glm::vec3& expected) {
+  double worst = 0;
+  for (int y = 0; y < r.normals.height; ++y)
+    for (int x = 0; x < r.normals.width; ++x)
+      if (const glm::vec4 n = pixelNormal(r.normals, x, y); n.w > 0.5f)
+        worst = std::max(worst, angleDegrees(glm::vec3(n), expected));
+  return worst;
+}
+
 inline RenderResult renderAov(const Scene& scene, int size) {
   auto r = renderOffscreen(
       gpu(), compiler(), scene,

@@ -111,11 +111,7 @@ TEST_F(GpuTest, ExtremesDegenerateUvs) {
         const std::string what = std::string(names[l]) + " uvs, " + bumpMethodName(method) + " " +
                                  shadingPrecisionName(precision);
         expectSound(r, what);
-        double worst = 0;
-        for (int y = 0; y < kSize; ++y)
-          for (int x = 0; x < kSize; ++x)
-            if (const glm::vec4 n = pixelNormal(r.normals, x, y); n.w > 0.5f)
-              worst = std::max(worst, angleDegrees(glm::vec3(n), {0, 0, 1}));
+        const double worst = worstAngleTo(r, glm::vec3(0, 0, 1));
         std::printf("%s: worst %.4f deg off the surface normal\n", what.c_str(), worst);
         if (l == 0 && method != BumpMethod::NormalMap) {
           EXPECT_LT(worst, 0.01) << what;
@@ -216,11 +212,7 @@ TEST_F(GpuTest, ExtremesTextureSizes) {
       const std::string what =
           std::to_string(w) + "x" + std::to_string(h) + " " + bumpMethodName(method);
       expectSound(r, what);
-      double worst = 0;
-      for (int y = 0; y < kSize; ++y)
-        for (int x = 0; x < kSize; ++x)
-          if (const glm::vec4 n = pixelNormal(r.normals, x, y); n.w > 0.5f)
-            worst = std::max(worst, angleDegrees(glm::vec3(n), texel));
+      const double worst = worstAngleTo(r, texel);
       std::printf("%s: worst %.4f deg off the texel's normal\n", what.c_str(), worst);
       // Minified (the largest side over 64 pixels) the map is read from mip levels, each re-encoded
       // to 8 bits after renormalizing: its own 8-bit bound, 0.78 deg.
@@ -234,11 +226,7 @@ TEST_F(GpuTest, ExtremesTextureSizes) {
       const std::string what =
           std::to_string(w) + "x" + std::to_string(h) + " 16-bit " + bumpMethodName(method);
       expectSound(r, what);
-      double worst = 0;
-      for (int y = 0; y < kSize; ++y)
-        for (int x = 0; x < kSize; ++x)
-          if (const glm::vec4 n = pixelNormal(r.normals, x, y); n.w > 0.5f)
-            worst = std::max(worst, angleDegrees(glm::vec3(n), {0, 0, 1}));
+      const double worst = worstAngleTo(r, glm::vec3(0, 0, 1));
       std::printf("%s: worst %.4f deg off flat\n", what.c_str(), worst);
       EXPECT_LT(worst, 0.01) << what;
     }
