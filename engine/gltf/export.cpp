@@ -473,11 +473,39 @@ Result<int> generateAll(Source& s, const TangentsExportOptions& options, std::ve
   return kept;
 }
 
+// Written into a fresh hidden folder beside OUT, then renamed into place: the .bin first, so
+// the new .gltf never names a missing buffer.
+// Each piece is registered, so that SIGINT removes them too (core/temporaries.h).
+Status placeOutput(tinygltf::Model& model, const Pieces& pieces, const fs::path& out,
+                   const fs::path& outDir, bool binary) {
+  std::error_code ec;
+  const Temporary folder(temporaryPath(outDir / "tangents"));
+  const fs::path& tempDir = folder.path();
+  fs::create_directory(tempDir, ec);
+  if (ec) return Error{out.string() + ": cannot create a temporary folder: " + ec.message()};
+  const std::string binName = out.stem().string() + ".bin";
+  model.buffers[0].uri = binary ? "" : pathToUri(binName);
+  const fs::path tempOut = tempDir / out.filename();
+  const Temporary pieceFiles[] = {Temporary(tempOut), Temporary(tempDir / binName),
+                                  Temporary(tempDir / kJsonOnlyName)};
+  if (Status st = writeOutput(model, pieces, tempDir, tempOut, binary, tempDir / binName); !st) {
+    return Error{out.string() + ": " + st.error().message};
+  }
+  if (!binary) {
+    fs::rename(tempDir / binName, outDir / binName, ec);
+    if (ec) return Error{(outDir / binName).string() + ": cannot move into place: " + ec.message()};
+  }
+  fs::rename(tempOut, out, ec);
+  if (ec) return Error{out.string() + ": cannot move into place: " + ec.message()};
+  return {};
+}
+
 }  // namespace
 
 Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
                              const TangentsExportOptions& options,
-                             std::vector<std::string>* warnings) {
+                             std::vector<std::string>* warnings, TangentsFailure* failure) {
+  if (failure) *failure = TangentsFailure::BadInput;
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -529,27 +557,10 @@ Status writeGltfWithTangents(const fs::path& in, const fs::path& out,
   Pieces pieces = layOutBuffer(model, firstNewView, std::move(added), keepAll, oldBuffers);
   if (warnings) warnings->insert(warnings->end(), s.warnings.begin(), s.warnings.end());
 
-  // Written into a fresh hidden folder beside OUT, then renamed into place: the .bin first, so
-  // the new .gltf never names a missing buffer.
-  // Each piece is registered, so that SIGINT removes them too (core/temporaries.h).
-  const Temporary folder(temporaryPath(outDir / "tangents"));
-  const fs::path& tempDir = folder.path();
-  fs::create_directory(tempDir, ec);
-  if (ec) return Error{out.string() + ": cannot create a temporary folder: " + ec.message()};
-  const std::string binName = out.stem().string() + ".bin";
-  model.buffers[0].uri = binary ? "" : pathToUri(binName);
-  const fs::path tempOut = tempDir / out.filename();
-  const Temporary pieceFiles[] = {Temporary(tempOut), Temporary(tempDir / binName),
-                                  Temporary(tempDir / kJsonOnlyName)};
-  if (Status st = writeOutput(model, pieces, tempDir, tempOut, binary, tempDir / binName); !st) {
-    return Error{out.string() + ": " + st.error().message};
+  if (Status st = placeOutput(model, pieces, out, outDir, binary); !st) {
+    if (failure) *failure = TangentsFailure::Write;
+    return st;
   }
-  if (!binary) {
-    fs::rename(tempDir / binName, outDir / binName, ec);
-    if (ec) return Error{(outDir / binName).string() + ": cannot move into place: " + ec.message()};
-  }
-  fs::rename(tempOut, out, ec);
-  if (ec) return Error{out.string() + ": cannot move into place: " + ec.message()};
   return {};
 }
 

@@ -47,6 +47,11 @@ struct TangentsExportOptions {
   bool keepTangents = false;
 };
 
+/// Which part of writeGltfWithTangents failed, for the exit code: the input or OUT's name (bad
+/// input: a malformed asset, one past the memory budget, no primitive to give tangents), or
+/// writing OUT once the asset was read and its tangents made.
+enum class TangentsFailure { BadInput, Write };
+
 /// `wrinkle tangents`: writes a copy of the asset with generated TANGENT accessors for every
 /// primitive that has NORMAL and TEXCOORD_0 (what glTF-Transform's `tangents` command does).
 /// Only what the output refers to is written: the replaced accessors and their bytes go, so a
@@ -54,6 +59,7 @@ struct TangentsExportOptions {
 /// renames. `warnings` (when given) receives what was dropped or replaced.
 Status writeGltfWithTangents(const std::filesystem::path& in, const std::filesystem::path& out,
                              const TangentsExportOptions& options = {},
-                             std::vector<std::string>* warnings = nullptr);
+                             std::vector<std::string>* warnings = nullptr,
+                             TangentsFailure* failure = nullptr);
 
 }  // namespace wrinkle

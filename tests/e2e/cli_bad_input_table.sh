@@ -160,6 +160,12 @@ expect_says "limit: accessor without data" "accessors[0].count 10000000 without 
                                            render --memory-budget 64MiB --scene "$L/accessor_no_view.gltf" --out a.png
 expect_says "limit: glTF image 100000^2"   "images[0].uri: a PNG of 100000x100000 is more than the 16384" \
                                            render --scene "$L/image_100000.gltf" --out a.png
+expect_says "limit: tangents past budget"  "buffers[*].byteLength (2 buffers): 2.0 GiB is more than the memory budget of 1.5 GiB" \
+                                           tangents --memory-budget 1.5GiB "$L/buffers_2gib.gltf" out.glb
+expect_says "limit: tangents accessor"     "accessors[0].count 10000000 without a bufferView: 114 MiB is more than the memory budget of 64 MiB" \
+                                           tangents --memory-budget 64MiB "$L/accessors_no_view_tangents.gltf" out.glb
+expect_says "tangents: IN not JSON"        "not_json.gltf: " tangents "$corpus/not_json.gltf" out.glb
+expect_says "tangents: IN index range"     "index_out_of_range.gltf: " tangents "$corpus/index_out_of_range.gltf" out.glb
 expect_says "limit: manifest cases"        "100001 cases, more than the limit of 100000" golden "$L/manifest_100001.json"
 expect_says "limit: budget not a size"     "--memory-budget 'lots': expected a size" render --memory-budget lots --out a.png
 expect_says "limit: budget zero"           "--memory-budget '0'" render --memory-budget 0 --out a.png

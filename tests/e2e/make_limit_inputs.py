@@ -47,6 +47,12 @@ def main():
     # 10^7 VEC3 positions without a bufferView: zeros, 120 MB the loader would allocate.
     (out / "accessor_no_view.gltf").write_text(gltf(accessors=[{
         "componentType": 5126, "count": 10_000_000, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]))
+    # The same with NORMAL and TEXCOORD_0 (zeros too): a primitive `wrinkle tangents` would read.
+    doc = json.loads(gltf(accessors=[
+        {"componentType": 5126, "count": 10_000_000, "type": t, "min": [0] * n, "max": [0] * n}
+        for t, n in (("VEC3", 3), ("VEC3", 3), ("VEC2", 2))]))
+    doc["meshes"][0]["primitives"][0]["attributes"].update({"NORMAL": 1, "TEXCOORD_0": 2})
+    (out / "accessors_no_view_tangents.gltf").write_text(json.dumps(doc))
     # A data-URI PNG of 100000x100000 as a material's normal texture.
     uri = "data:image/png;base64," + base64.b64encode(png_header(100000, 100000)).decode()
     tri = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)

@@ -36,9 +36,10 @@ int runTangents(const TangentsArgs& a) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> warnings;
-  Status s = writeGltfWithTangents(a.in, a.out, {.keepTangents = a.keepTangents}, &warnings);
+  TangentsFailure failure = TangentsFailure::BadInput;
+  Status s = writeGltfWithTangents(a.in, a.out, {.keepTangents = a.keepTangents}, &warnings, &failure);
   for (const std::string& w : warnings) warn(w);
-  if (!s) return fail(s.error().message, kExitFailure);
+  if (!s) return fail(s.error().message, failure == TangentsFailure::Write ? kExitFailure : kExitBadInput);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) std::printf("wrote %s in %.1f ms (load, generate, write)\n", fs::absolute(out).c_str(), ms);
   return kExitOk;
