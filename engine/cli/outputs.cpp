@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 
 namespace fs = std::filesystem;
 
@@ -94,6 +95,17 @@ Status OutputBatch::writeImage(const fs::path& path, const ImageData& image) {
     for (std::size_t at; (at = message.find(t)) != std::string::npos;)
       message.replace(at, t.size(), path.string());
     return Error{message};
+  }
+  staged_.emplace_back(std::move(staged), path);
+  return {};
+}
+
+Status OutputBatch::writeText(const fs::path& path, const std::string& content) {
+  Temporary staged(temporaryPath(folderOf(path) / path.filename()));
+  {
+    std::ofstream out(staged.path(), std::ios::binary);
+    out << content;
+    if (!out.flush()) return Error{"cannot write '" + path.string() + "'"};
   }
   staged_.emplace_back(std::move(staged), path);
   return {};

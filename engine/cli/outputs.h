@@ -43,6 +43,9 @@ class OutputBatch {
   OutputBatch& operator=(const OutputBatch&) = delete;
 
   Status writeImage(const std::filesystem::path& path, const ImageData& image);
+  Status writeText(const std::filesystem::path& path, const std::string& content);
+  /// How many outputs are staged (written, not yet renamed into place).
+  std::size_t staged() const { return staged_.size(); }
   Status commit();
 
  private:

@@ -10,6 +10,7 @@
 set -u
 assets=$2
 . "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 set -m  # background jobs take SIGINT as a terminal's Ctrl-C would (not ignored)
 ntt=$assets/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf
 check() {  # check WHAT CONDITION...
@@ -79,7 +80,9 @@ for sig in INT KILL; do
 done
 after_kill tangents
 
-# golden: SIGINT once the first case has passed; the JUnit report holds the finished cases.
+# golden --bless: SIGINT once the first case has passed; the JUnit report holds the finished
+# cases, and no golden is written (all or none). Then SIGKILL at the same point: the old goldens
+# stay too, and the next bless into that folder removes the temporaries SIGKILL left.
 cat >"$work/m.json" <<'EOF'
 {"cases": [
   {"name": "c1", "render": {"size": "256x256", "method": "flat"}, "golden": "g/c1.png"},
@@ -89,15 +92,48 @@ cat >"$work/m.json" <<'EOF'
 ]}
 EOF
 mkdir -p "$work/g"
-spawn golden "$work/m.json" --bless --junit "$work/junit.xml" >"$work/gout" 2>"$work/gerr"
-pid=$!
-for _ in $(seq 600); do grep -q '^pass c1' "$work/gout" && break; sleep 0.1; done
-kill -INT "$pid"; wait "$pid"; rc=$?
+for c in c1 c2 c3 c4; do cp "$work/old" "$work/g/$c.png"; done
+old_goldens() {  # old_goldens CASES...: each golden is still the old file
+  local c
+  for c in "$@"; do cmp -s "$work/g/$c.png" "$work/old" || return 1; done
+}
+is_png() { [ "$(head -c 4 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e47 ]; }
+bless_until_c1() {  # bless_until_c1 SIGNAL: the bless signalled once case c1 has passed; sets rc
+  spawn golden "$work/m.json" --bless --junit "$work/junit.xml" >"$work/gout" 2>"$work/gerr"
+  local pid=$!
+  for _ in $(seq 600); do grep -q '^pass c1' "$work/gout" && break; sleep 0.1; done
+  kill -s "$1" "$pid"; wait "$pid"; rc=$?
+}
+bless_until_c1 INT
 check "golden SIGINT: exit 130 (rc $rc: $(cat "$work/gerr"))" test "$rc" -eq 130
 cases=$(grep -c '<testcase' "$work/junit.xml" 2>/dev/null || echo 0)
 check "golden SIGINT: the JUnit report holds the finished cases, 1 to 3 of 4 ($cases)" test "$cases" -ge 1 -a "$cases" -le 3
-check "golden SIGINT: says so" grep -q 'interrupted after [123] of 4 cases' "$work/gerr"
+check "golden SIGINT: says so" grep -q 'interrupted after [123] of 4 cases.*no golden was written' "$work/gerr"
+check "golden --bless SIGINT: every old golden intact, c1's too" old_goldens c1 c2 c3 c4
 check "golden SIGINT: no temporary left" test "$(strays)" -eq 0
+bless_until_c1 KILL
+check "golden --bless SIGKILL: exit 137 (rc $rc)" test "$rc" -eq 137
+check "golden --bless SIGKILL: every old golden intact" old_goldens c1 c2 c3 c4
+wrinkle golden "$work/m.json" --bless --cases c1 >/dev/null 2>"$work/gerr"
+check "golden --bless --cases c1 after SIGKILL: passes (rc $?: $(cat "$work/gerr"))" test -z "$(cat "$work/gerr")"
+check "golden --bless --cases c1: writes c1's golden" is_png "$work/g/c1.png"
+check "golden --bless --cases c1: leaves the others" old_goldens c2 c3 c4
+check "golden --bless after SIGKILL: the temporaries it left are gone ($(find "$work" -name '*wrinkle-tmp-*'))" test "$(strays)" -eq 0
+# A bless with a case that fails (a scene that does not load) writes none, not even c1's.
+cp "$work/old" "$work/g/c1.png"
+cp "$here/../data/gltf-bad/not_json.gltf" "$work/g/bad.gltf"
+cat >"$work/m2.json" <<'EOF'
+{"cases": [
+  {"name": "c1", "render": {"size": "64x64", "method": "flat"}, "golden": "g/c1.png"},
+  {"name": "c5", "render": {"size": "64x64", "scene": "g/bad.gltf"}, "golden": "g/c5.png"}
+]}
+EOF
+wrinkle golden "$work/m2.json" --bless >/dev/null 2>"$work/gerr"
+rc=$?
+check "golden --bless, a case fails: exit 1 (rc $rc)" test "$rc" -eq 1
+check "golden --bless, a case fails: says no golden was written ($(cat "$work/gerr"))" grep -q '1 case failed; no golden was written' "$work/gerr"
+check "golden --bless, a case fails: c1's old golden intact, no c5" bash -c "cmp -s '$work/g/c1.png' '$work/old' && test ! -e '$work/g/c5.png'"
+check "golden --bless, a case fails: no temporary left" test "$(strays)" -eq 0
 
 # bench: SIGINT once the second scene has started; the report holds the first scene's cases.
 spawn bench --methods flat,normal-map --shapes sphere,plane --heights bumps --sizes 128x128 --precisions fp32 \

@@ -137,7 +137,9 @@ class GoldenRun {
     return r;
   }
 
-  bool blessRefused() const { return blessRefused_; }
+  /// --bless writes all or none: each case's files are staged beside their goldens, and renamed
+  /// into place only here, once every case passed; otherwise the destructor removes them.
+  OutputBatch& blessed() { return blessed_; }
   const RenderCacheStats& reuse() const { return cache_.stats(); }
 
  private:
@@ -231,20 +233,19 @@ class GoldenRun {
         << ", \"bound_mean_deg\": " << *blessBoundDeg(method) << "}\n";
       figure = f.str();
       if (e.mean > *blessBoundDeg(method)) {
-        blessRefused_ = true;
         std::ostringstream why;
         why << "refused: " << e.mean << " deg mean off the exact normal, beyond " << bumpMethodName(method)
             << "'s bound of " << *blessBoundDeg(method) << " deg";
         return Error{why.str()};
       }
     }
-    if (Status s = writeImage(c.golden, result->color); !s) return s;
+    if (Status s = blessed_.writeImage(c.golden, result->color); !s) return s;
     if (!c.normalsGolden.empty())
-      if (Status s = writeImage(c.normalsGolden, result->normals); !s) return s;
+      if (Status s = blessed_.writeImage(c.normalsGolden, result->normals); !s) return s;
     fs::path figurePath = c.golden;
     figurePath.replace_extension(".error.json");
     if (!figure.empty())
-      if (Status s = writeAtomic(figurePath, figure); !s) return s;
+      if (Status s = blessed_.writeText(figurePath, figure); !s) return s;
     r.passed = true;
     r.message = !p.c->procedural ? "blessed as rendered (a glTF scene has no exact reference)"
                 : checkable      ? "blessed; " + figure.substr(0, figure.size() - 1)
@@ -256,7 +257,7 @@ class GoldenRun {
   Context& ctx_;
   ShaderCompiler& compiler_;
   RenderCache cache_;
-  bool blessRefused_ = false;
+  OutputBatch blessed_;
 };
 
 std::string xml(const std::string& s) { return htmlEscape(s); }
@@ -333,7 +334,14 @@ Result<std::vector<PreparedCase>> prepare(const GoldenArgs& a, const GoldenManif
   return out;
 }
 
-Status checkOutputs(const GoldenArgs& a) {
+// With --bless, also every golden of the selected cases: a folder they cannot be written to stops
+// the run before anything renders.
+Status checkOutputs(const GoldenArgs& a, const std::vector<PreparedCase>& cases) {
+  if (a.bless)
+    for (const PreparedCase& p : cases)
+      for (const fs::path* golden : {&p.c->golden, &p.c->normalsGolden})
+        if (!golden->empty())
+          if (Status s = checkOutputPath("case '" + p.c->name + "': golden", *golden, {}); !s) return s;
   if (!a.outDir.empty()) {
     if (Status s = checkOutputFolder("--out-dir", a.outDir); !s) return s;
     std::error_code ec;
@@ -361,7 +369,7 @@ int runGolden(const GoldenArgs& a) {
   if (!manifest) return fail(manifest.error().message);
   auto cases = prepare(a, *manifest);
   if (!cases) return fail(cases.error().message);
-  if (Status s = checkOutputs(a); !s) return fail(s.error().message);
+  if (Status s = checkOutputs(a, *cases); !s) return fail(s.error().message);
   auto device = checkSceneOptions(a.device);
   if (!device) return fail(device.error().message);
   auto ctx = Context::create(device->context);
@@ -393,13 +401,16 @@ int runGolden(const GoldenArgs& a) {
                 results.size(), r.targetsCreated + r.targetsReused, r.pipelinesCreated, r.texturesCreated,
                 r.targetsCreated, r.pipelinesReused, r.texturesReused, r.targetsReused);
   }
+  const std::string unblessed = a.bless ? "; no golden was written" : "";
   if (interruptRequested())
     return fail("interrupted after " + std::to_string(results.size()) + " of " + std::to_string(cases->size()) +
-                    " cases (the reports hold those)",
+                    " cases (the reports hold those" + unblessed + ")",
                 kExitInterrupted);
   if (const std::size_t messages = (*ctx)->validationMessageCount(); messages > 0)
-    return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
-  if (run.blessRefused()) return kExitFailure;
+    return fail(std::to_string(messages) + " validation messages (see above)" + unblessed, kExitFailure);
+  if (a.bless && failed) return fail(std::to_string(failed) + (failed == 1 ? " case" : " cases") + " failed" + unblessed, kExitFailure);
+  if (a.bless)
+    if (Status s = run.blessed().commit(); !s) return fail(s.error().message, kExitFailure);
   return failed ? kExitFailure : kExitOk;
 }
 
@@ -419,7 +430,7 @@ Command addGoldenCommand(CLI::App& app) {
   cmd->add_option("--junit", a->junit, "Write JUnit XML, one testcase per case");
   cmd->add_option("--cases", a->cases, "Only these cases (comma-separated names)");
   cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
-  cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing");
+  cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing: all or none (none when a case fails or the run is interrupted)");
   cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
   cmd->add_flag("--no-reuse", a->noReuse,
                 "Create every case's pipelines, textures and target anew (the images are the same; for checking that)");
