@@ -26,6 +26,7 @@ struct Slot {
 std::array<Slot, 64> slots;
 std::atomic<int> requested{0};
 std::atomic<bool> deferring{false};
+std::atomic<pid_t> installedBy{0};  // a forked child before its exec removes nothing of ours
 
 int registerPath(const fs::path& p) {
   const std::string& text = p.native();
@@ -53,6 +54,11 @@ void removeRegistered() {
 }
 
 void onSignal(int signal) {
+  if (::getpid() != installedBy.load()) {
+    ::signal(signal, SIG_DFL);
+    ::raise(signal);
+    return;
+  }
   if (deferring.load() && requested.load() == 0) {
     requested.store(signal);
     return;
@@ -96,6 +102,7 @@ void Temporary::release() {
 
 void installInterruptHandler(bool defer) {
   deferring.store(defer);
+  installedBy.store(::getpid());
   struct sigaction action {};
   action.sa_handler = onSignal;
   sigemptyset(&action.sa_mask);

@@ -13,6 +13,7 @@
 
 #include "cli/command_line.h"
 #include "cli/inputs.h"
+#include "core/temporaries.h"
 #include "image/image_data.h"
 #include "options.h"
 #include "playground.h"
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     if (a.worker) return runWorker(3, 4, a.scene.validation, a.scene.device);
+    installInterruptHandler();  // SIGINT, SIGTERM: an image being written goes, the old file stays
     if (a.file.empty()) return fail("give the GLSL file to watch");
     if (Status s = checkInputFile("FILE", a.file, /*allowEmpty=*/true); !s) return fail(s.error().message);
     auto request = makeRequest(a);

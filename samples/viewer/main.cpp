@@ -10,6 +10,7 @@
 #include "cli/command_line.h"
 #include "cli/front_end.h"
 #include "cli/scene_options.h"
+#include "core/temporaries.h"
 #include "options.h"
 #include "presenter.h"
 #include "viewer.h"
@@ -138,6 +139,7 @@ int main(int argc, char** argv) {
                  "normal-map-format, light (x,y,z), orbit (yaw,pitch radians) or zoom (factor)");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
+  installInterruptHandler();  // SIGINT, SIGTERM: a screenshot being written goes, the old file stays
   try {
     return runViewer(a);
   } catch (const std::exception& e) {

@@ -33,6 +33,13 @@ set_tests_properties(window.no_display window.viewer_matches_offscreen window.vi
                      window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)
 
+# SIGINT and SIGTERM while the samples write an image: the temporary goes, the old file stays.
+add_test(NAME window.samples_interrupted
+         COMMAND bash ${_here}/samples_interrupted.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle-playground>)
+set_tests_properties(window.samples_interrupted
+                     PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # The panels' layout, through Dear ImGui alone (no window, no display, no GPU): one ctest entry per
 # test, named window.Panels.*.
 add_executable(wrinkle-panel-tests test_panels.cpp
