@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "gpu/live_objects.h"
 #include "gpu/vk_check.h"
 
 // GCC defines __SANITIZE_ADDRESS__ under ASan, clang only answers __has_feature.
@@ -175,10 +176,12 @@ Status Context::createInstance(const ContextOptions& options) {
   if (VkResult r = vkCreateInstance(&instanceInfo, nullptr, &instance_); r != VK_SUCCESS)
     return Error{std::string("cannot create a Vulkan 1.3 instance (") + vkResultName(r) +
                  "): install libvulkan1 and mesa-vulkan-drivers (tools/setup-debian12.sh)"};
+  countVulkanObject(VK_OBJECT_TYPE_INSTANCE, +1);
   if (options.validation) {
     auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
     VK_CHECK(createMessenger(instance_, &messengerInfo, nullptr, &messenger_));
+    countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, +1);
   }
 
   return {};
@@ -269,6 +272,7 @@ void Context::createDevice(const ContextOptions& options) {
       .enabledExtensionCount = static_cast<std::uint32_t>(options.deviceExtensions.size()),
       .ppEnabledExtensionNames = options.deviceExtensions.data()};
   VK_CHECK(vkCreateDevice(physicalDevice_, &deviceInfo, nullptr, &device_));
+  countVulkanObject(VK_OBJECT_TYPE_DEVICE, +1);
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
   if (options.validation)
     setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
@@ -281,6 +285,7 @@ void Context::createCommandObjects() {
                                    .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
                                    .queueFamilyIndex = queueFamily_};
   VK_CHECK(vkCreateCommandPool(device_, &poolInfo, nullptr, &commandPool_));
+  countVulkanObject(VK_OBJECT_TYPE_COMMAND_POOL, +1);
   VkCommandBufferAllocateInfo cbInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
                                      .commandPool = commandPool_,
                                      .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
@@ -288,6 +293,7 @@ void Context::createCommandObjects() {
   VK_CHECK(vkAllocateCommandBuffers(device_, &cbInfo, &commandBuffer_));
   VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VK_CHECK(vkCreateFence(device_, &fenceInfo, nullptr, &fence_));
+  countVulkanObject(VK_OBJECT_TYPE_FENCE, +1);
   setName(commandPool_, VK_OBJECT_TYPE_COMMAND_POOL, "context.commandPool");
   setName(commandBuffer_, VK_OBJECT_TYPE_COMMAND_BUFFER, "context.commandBuffer");
   setName(fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
@@ -328,21 +334,25 @@ Context::~Context() {
       auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
           vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
       destroy(instance_, messenger_, nullptr);
+      countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, -1);
     }
     return;
   }
   if (device_) {
     vkDeviceWaitIdle(device_);
-    vkDestroyFence(device_, fence_, nullptr);
-    vkDestroyCommandPool(device_, commandPool_, nullptr);
+    if (fence_) vkDestroyFence(device_, fence_, nullptr), countVulkanObject(VK_OBJECT_TYPE_FENCE, -1);
+    if (commandPool_)
+      vkDestroyCommandPool(device_, commandPool_, nullptr), countVulkanObject(VK_OBJECT_TYPE_COMMAND_POOL, -1);
     vkDestroyDevice(device_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DEVICE, -1);
   }
   if (messenger_) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
     destroy(instance_, messenger_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, -1);
   }
-  if (instance_) vkDestroyInstance(instance_, nullptr);
+  if (instance_) vkDestroyInstance(instance_, nullptr), countVulkanObject(VK_OBJECT_TYPE_INSTANCE, -1);
 }
 
 std::vector<std::string> Context::validationMessages() const {

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "gpu/context.h"
+#include "gpu/live_objects.h"
 #include "gpu/vk_check.h"
 
 namespace wrinkle {
@@ -18,16 +19,21 @@ DescriptorSetLayout::DescriptorSetLayout(const Context& ctx,
                                        .bindingCount = static_cast<std::uint32_t>(vk.size()),
                                        .pBindings = vk.data()};
   VK_CHECK(vkCreateDescriptorSetLayout(device_, &info, nullptr, &layout_));
+  countVulkanObject(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, +1);
   ctx.setName(layout_, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, name);
 }
 
-DescriptorSetLayout::~DescriptorSetLayout() {
-  if (device_) vkDestroyDescriptorSetLayout(device_, layout_, nullptr);
+void DescriptorSetLayout::destroy() {
+  if (layout_) {
+    vkDestroyDescriptorSetLayout(device_, layout_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, -1);
+  }
 }
+DescriptorSetLayout::~DescriptorSetLayout() { destroy(); }
 DescriptorSetLayout::DescriptorSetLayout(DescriptorSetLayout&& other) noexcept { *this = std::move(other); }
 DescriptorSetLayout& DescriptorSetLayout::operator=(DescriptorSetLayout&& other) noexcept {
   if (this != &other) {
-    if (device_) vkDestroyDescriptorSetLayout(device_, layout_, nullptr);
+    destroy();
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
     bindings_ = std::move(other.bindings_);
@@ -47,16 +53,21 @@ DescriptorPool::DescriptorPool(const Context& ctx, std::uint32_t maxSets, std::u
                                   .poolSizeCount = 2,
                                   .pPoolSizes = sizes};
   VK_CHECK(vkCreateDescriptorPool(device_, &info, nullptr, &pool_));
+  countVulkanObject(VK_OBJECT_TYPE_DESCRIPTOR_POOL, +1);
   ctx.setName(pool_, VK_OBJECT_TYPE_DESCRIPTOR_POOL, name);
 }
 
-DescriptorPool::~DescriptorPool() {
-  if (device_) vkDestroyDescriptorPool(device_, pool_, nullptr);
+void DescriptorPool::destroy() {
+  if (pool_) {
+    vkDestroyDescriptorPool(device_, pool_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DESCRIPTOR_POOL, -1);
+  }
 }
+DescriptorPool::~DescriptorPool() { destroy(); }
 DescriptorPool::DescriptorPool(DescriptorPool&& other) noexcept { *this = std::move(other); }
 DescriptorPool& DescriptorPool::operator=(DescriptorPool&& other) noexcept {
   if (this != &other) {
-    if (device_) vkDestroyDescriptorPool(device_, pool_, nullptr);
+    destroy();
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     pool_ = std::exchange(other.pool_, VK_NULL_HANDLE);
   }

@@ -32,6 +32,7 @@ class DescriptorSetLayout {
   const std::vector<DescriptorBinding>& bindings() const { return bindings_; }
 
  private:
+  void destroy();
   VkDevice device_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout layout_ = VK_NULL_HANDLE;
   std::vector<DescriptorBinding> bindings_;
@@ -51,6 +52,7 @@ class DescriptorPool {
   VkDescriptorSet allocate(const DescriptorSetLayout& layout);
 
  private:
+  void destroy();
   VkDevice device_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
 };

@@ -189,16 +189,20 @@ bool textureFormatSupported(VkFormat format) {
 Texture::Texture(Texture&& other) noexcept { *this = std::move(other); }
 Texture& Texture::operator=(Texture&& other) noexcept {
   if (this != &other) {
-    if (device_) vkDestroySampler(device_, sampler_, nullptr);
+    destroySampler();
     image_ = std::move(other.image_);
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     sampler_ = std::exchange(other.sampler_, VK_NULL_HANDLE);
   }
   return *this;
 }
-Texture::~Texture() {
-  if (device_) vkDestroySampler(device_, sampler_, nullptr);
+void Texture::destroySampler() {
+  if (sampler_) {
+    vkDestroySampler(device_, sampler_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_SAMPLER, -1);
+  }
 }
+Texture::~Texture() { destroySampler(); }
 
 namespace {
 
@@ -459,6 +463,7 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
                            .minLod = 0.0f,
                            .maxLod = static_cast<float>(mips)};
   VK_CHECK(vkCreateSampler(ctx.device(), &info, nullptr, &tex.sampler_));
+  countVulkanObject(VK_OBJECT_TYPE_SAMPLER, +1);
   ctx.setName(tex.sampler_, VK_OBJECT_TYPE_SAMPLER, desc.name + ".sampler");
   return tex;
 }

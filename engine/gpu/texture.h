@@ -127,6 +127,7 @@ class Texture {
   VkSampler sampler() const { return sampler_; }
 
  private:
+  void destroySampler();
   Image image_;
   VkDevice device_ = VK_NULL_HANDLE;
   VkSampler sampler_ = VK_NULL_HANDLE;

@@ -39,6 +39,7 @@ struct Args {
   int frames = 0;
   bool noVsync = false;
   bool worker = false;
+  bool stats = false;  // window: a "stats:" line after each render (a soak's figure)
 };
 
 /// The user's file wrapped into playground.frag and compiled, plus mesh.vert for the shapes.

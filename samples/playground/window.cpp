@@ -13,6 +13,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
+#include "gpu/live_objects.h"
 #include "image/image_data.h"
 #include "options.h"
 #include "playground.h"
@@ -135,6 +136,11 @@ int runWindow(const Args& a, const RenderRequest& request) {
           report("failed: " + outcome->message);
           break;
       }
+      if (a.stats)
+        report("stats: live Vulkan objects: worker " +
+               (outcome->workerLiveObjects < 0 ? std::string("restarted")
+                                               : std::to_string(outcome->workerLiveObjects)) +
+               ", window " + liveVulkanObjectsSummary());
     }
 
     ImGui_ImplVulkan_NewFrame();

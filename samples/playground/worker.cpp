@@ -12,6 +12,7 @@
 #include "gpu/buffer.h"
 #include "gpu/context.h"
 #include "gpu/descriptors.h"
+#include "gpu/live_objects.h"
 #include "gpu/offscreen.h"
 #include "gpu/pipeline.h"
 #include "scene/procedural_scene.h"
@@ -102,8 +103,10 @@ GpuMesh uploadMesh(Context& ctx, ShapeKind shape) {
 }
 
 bool sendError(int out, const std::string& message, std::uint32_t validation) {
-  RenderReply reply{
-      .ok = 0, .messageBytes = std::uint32_t(message.size()), .validationMessages = validation};
+  RenderReply reply{.ok = 0,
+                    .messageBytes = std::uint32_t(message.size()),
+                    .validationMessages = validation,
+                    .liveObjects = std::uint32_t(liveVulkanObjects())};
   return writeAll(out, &reply, sizeof(reply)) && writeAll(out, message.data(), message.size());
 }
 
@@ -229,7 +232,8 @@ int runWorker(int in, int out, bool validation, const std::string& device) {
                             .validationMessages = std::uint32_t(ctx.validationMessageCount()),
                             .renderMs = float(std::chrono::duration<double, std::milli>(
                                                   std::chrono::steady_clock::now() - start)
-                                                  .count())};
+                                                  .count()),
+                            .liveObjects = std::uint32_t(liveVulkanObjects())};
     if (!writeAll(out, &reply, sizeof(reply)) ||
         !writeAll(out, pixels.pixels.data(), pixels.byteSize()))
       return 1;

@@ -36,6 +36,7 @@ struct RenderReply {
   std::uint32_t messageBytes = 0;
   std::uint32_t validationMessages = 0;  // seen by the worker so far
   float renderMs = 0;
+  std::uint32_t liveObjects = 0;  // the worker's live Vulkan objects after the render (live_objects.h)
 };
 
 /// The worker's main loop on file descriptors `in` (requests) and `out` (replies); returns the

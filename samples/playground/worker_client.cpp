@@ -172,7 +172,8 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
       return fail("the render worker died");
     return RenderOutcome{.kind = RenderOutcome::Kind::Failed,
                          .message = message,
-                         .validationMessages = reply.validationMessages};
+                         .validationMessages = reply.validationMessages,
+                         .workerLiveObjects = reply.liveObjects};
   }
   ImageData pixels = ImageData::make(int(reply.width), int(reply.height), 4, PixelType::U8);
   if (!readAll(fromWorker_, pixels.pixels.data(), pixels.byteSize()))
@@ -180,7 +181,8 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
   return RenderOutcome{.kind = RenderOutcome::Kind::Rendered,
                        .pixels = std::move(pixels),
                        .renderMs = reply.renderMs,
-                       .validationMessages = reply.validationMessages};
+                       .validationMessages = reply.validationMessages,
+                       .workerLiveObjects = reply.liveObjects};
 }
 
 RenderOutcome WorkerClient::render(const RenderRequest& request,

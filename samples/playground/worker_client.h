@@ -33,6 +33,7 @@ struct RenderOutcome {
   pid_t killedPid = 0;  // TimedOut: the worker that was killed
   double renderMs = 0;  // as the worker measured it
   std::uint32_t validationMessages = 0;
+  std::int64_t workerLiveObjects = -1;  // Rendered, Failed: as the worker counted them
 };
 
 class WorkerClient {

@@ -28,6 +28,7 @@ struct Args {
   std::string screenshot;
   std::string script;
   bool hideUi = false;
+  int stats = 0;
 };
 
 // The scene options the viewer honours: all of `wrinkle render`'s but --ortho (the orbit camera
@@ -59,6 +60,8 @@ int runViewer(const Args& a) {
   o.scene.normalMapFormat = scene->procedural.normalMapFormat;
   o.frames = a.frames;
   o.screenshot = a.screenshot;
+  if (a.stats < 0) return fail("--stats must be 0 (none) or more");
+  o.statsEvery = a.stats;
   if (!a.script.empty()) {
     auto steps = parseScript(a.script);
     if (!steps) return fail(steps.error().message);
@@ -138,6 +141,8 @@ int main(int argc, char** argv) {
                  "FRAME:KEY=VALUE with KEY shape, method, height, amplitude, frequency, "
                  "normal-map-format, light (x,y,z), orbit (yaw,pitch radians) or zoom (factor)");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
+  app.add_option("--stats", a.stats,
+                 "Print the live Vulkan objects every N frames and at exit (a soak's figure)");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   installInterruptHandler();  // SIGINT, SIGTERM: a screenshot being written goes, the old file stays
   try {

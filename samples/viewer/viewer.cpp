@@ -9,6 +9,7 @@
 #include <imgui_impl_vulkan.h>
 
 #include "gltf/import.h"
+#include "gpu/live_objects.h"
 #include "gpu/vk_check.h"
 #include "image/normal_map.h"
 #include "options.h"
@@ -314,6 +315,13 @@ void Viewer::runScript() {
   }
 }
 
+// The soak's figure (tests/soak/viewer_soak.sh): flushed at once, a pipe reads it while this runs.
+static void printStats(int frame) {
+  std::printf("wrinkle-viewer: stats: frame %d, live Vulkan objects %s\n", frame,
+              liveVulkanObjectsSummary().c_str());
+  std::fflush(stdout);
+}
+
 int Viewer::run() {
   // The scene of the command line must load: a run that shows (or saves) another one would
   // pass for a success. Files dropped later are reported in the panel instead.
@@ -391,9 +399,11 @@ int Viewer::run() {
     }
     ++frame_;
     idle = 0;
+    if (options_.statsEvery > 0 && frame_ % options_.statsEvery == 0) printStats(frame_);
     if (options_.frames > 0 && frame_ >= options_.frames) break;
   }
   vkDeviceWaitIdle(window_.context().device());
+  if (options_.statsEvery > 0) printStats(frame_);
   // A run that ended before its last scripted frame (a window that never came back from being
   // minimized) saves the last frame it rendered, read back now.
   if (!options_.screenshot.empty() && pixelsFrame_ != frame_ - 1 && target_) {

@@ -58,6 +58,7 @@ struct ViewerOptions {
   std::string screenshot;
   std::vector<ScriptStep> script;
   bool showUi = true;
+  int statsEvery = 0;  // > 0: a "stats:" line (live Vulkan objects) every N frames and at exit
 };
 
 /// The orbit camera: the eye moves on a sphere around the target. Until the user moves it, the

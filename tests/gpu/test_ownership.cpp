@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gpu/buffer.h"
+#include "gpu/live_objects.h"
 #include "gpu/pipeline.h"
 #include "gpu/texture.h"
 #include "gpu/vk_check.h"
@@ -99,6 +100,40 @@ TEST(Ownership, PipelineDestroysWhatItCreatedWhenItsConstructorThrows) {
       messages);
   EXPECT_EQ(thrown, 4) << "layout, two shader modules, pipeline";
   EXPECT_TRUE(messages.empty()) << joined(messages);
+}
+
+// The live-object count (gpu/live_objects.h) follows every creation and destruction: a context's
+// own objects, a buffer's two, a render's, and a constructor that throws halfway leaves it as it
+// was. Baselines are taken in the test: the suite's shared objects stay alive around it.
+TEST(Ownership, LiveObjectCountFollowsCreationAndDestruction) {
+  auto scene = makeProceduralScene({.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap});
+  ASSERT_TRUE(scene);
+  const std::int64_t base = liveVulkanObjects();
+  {
+    auto ctx = Context::create({.validation = true});
+    ASSERT_TRUE(ctx) << ctx.error().message;
+    EXPECT_EQ(liveVulkanObjects(), base + 5) << "instance, messenger, device, command pool, fence: "
+                                             << liveVulkanObjectsSummary();
+    const std::int64_t withContext = liveVulkanObjects();
+    {
+      Buffer b(**ctx, 4096, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload, "live.buffer");
+      EXPECT_EQ(liveVulkanObjects(), withContext + 2) << "buffer and memory: " << liveVulkanObjectsSummary();
+      Buffer moved = std::move(b);
+      EXPECT_EQ(liveVulkanObjects(), withContext + 2) << "a move is no new object";
+    }
+    EXPECT_EQ(liveVulkanObjects(), withContext) << liveVulkanObjectsSummary();
+    for (int n = 1; n <= 4; ++n) {  // create, allocate, bind, map
+      failNthVkCheck(n);
+      EXPECT_THROW(Buffer(**ctx, 4096, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload, "live.fail"),
+                   VulkanError);
+      failNthVkCheck(0);
+      EXPECT_EQ(liveVulkanObjects(), withContext) << "check " << n << " failed: " << liveVulkanObjectsSummary();
+    }
+    ASSERT_TRUE(renderOffscreen(**ctx, compiler(), *scene, {.width = 32, .height = 32, .normalAov = true}));
+    EXPECT_EQ(liveVulkanObjects(), withContext) << "a render without a cache keeps nothing: "
+                                                << liveVulkanObjectsSummary();
+  }
+  EXPECT_EQ(liveVulkanObjects(), base) << liveVulkanObjectsSummary();
 }
 
 // The timestamp query pool of a timed render: made to fail at the render's last check, the

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Soak (issue 13, section 4), not part of ctest (minutes): `wrinkle golden` over a 200-case manifest
 # (the golden suite's 27 cases repeated: every method on each shape, the Khronos models) while its resident memory and
-# open file descriptors are sampled after each case. Prints the first and last figures of each and
-# fails when the last is more than the first plus a margin (RSS: 16 MiB over the figure after the
-# first pass over the suite's 27 cases; fds: none), or on any validation message (--validation).
+# open file descriptors are sampled after each case, and `--stats` prints the live Vulkan objects.
+# Prints the first and last figures of each and fails when the last is more than the first plus a
+# margin (RSS: 16 MiB over the figure after the first pass over the suite's 27 cases; fds and live
+# objects: none), or on any validation message (--validation).
 # Usage: tests/soak/golden_soak.sh build/bin/wrinkle [CASES]
 set -u
 bin=$(realpath "$1") cases=${2:-200}
@@ -27,7 +28,7 @@ for i in range(n):
     cases.append(c)
 json.dump({"cases": cases}, open(dst, "w"))
 PY
-"$bin" golden "$work/m.json" --validation >"$work/out" 2>"$work/err" &
+"$bin" golden "$work/m.json" --validation --stats >"$work/out" 2>"$work/err" &
 pid=$!
 samples=()
 seen=0
@@ -36,22 +37,29 @@ while kill -0 "$pid" 2>/dev/null; do
   if [ "${n:-0}" -gt "$seen" ]; then
     rss=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)
     fds=$(ls "/proc/$pid/fd" 2>/dev/null | wc -l)
-    [ -n "$rss" ] && samples+=("$n $rss $fds")
+    live=$(grep '^stats: case' "$work/out" | tail -n1 | sed 's/.*live Vulkan objects \([0-9]*\).*/\1/')
+    [ -n "$rss" ] && samples+=("$n $rss $fds ${live:-0}")
     seen=$n
   fi
   sleep 0.05
 done
 wait "$pid"; rc=$?
-# The first figure after one pass over the suite (every shader variant and scene seen once).
-warm=27; first=${samples[0]}
-for s in "${samples[@]}"; do read -r n _ <<<"$s"; [ "$n" -le "$warm" ] && first=$s; done
+# The first figure after one pass over the suite (every shader variant, texture and scene seen
+# once: the render cache holds them from then on).
+warm=27; first=""
+for s in "${samples[@]}"; do read -r n _ <<<"$s"; [ "$n" -ge "$warm" ] && { first=$s; break; }; done
 last=${samples[-1]}
-echo "  RSS (MiB) by case: $(for s in "${samples[@]}"; do read -r n r _ <<<"$s"; [ $((n % 27)) -eq 0 ] && printf '%s:%s ' "$n" $((r / 1024)); done)"
-read -r n1 rss1 fd1 <<<"$first"; read -r n2 rss2 fd2 <<<"$last"
+echo "  by case (RSS MiB, fds, live Vulkan objects), every 25th sample:"
+for i in "${!samples[@]}"; do
+  [ $((i % 25)) -eq 0 ] || [ "$i" -eq $((${#samples[@]} - 1)) ] || continue
+  read -r n r f l <<<"${samples[$i]}"; printf '    case %3d: %4d MiB, %d fds, %d objects\n' "$n" $((r / 1024)) "$f" "$l"
+done
+read -r n1 rss1 fd1 live1 <<<"$first"; read -r n2 rss2 fd2 live2 <<<"$last"
 echo "golden soak: $cases cases, exit $rc, $(grep -c '^pass' "$work/out") passed"
-echo "  after case $n1: RSS $((rss1 / 1024)) MiB, $fd1 fds; after case $n2: RSS $((rss2 / 1024)) MiB, $fd2 fds"
+echo "  after case $n1: RSS $((rss1 / 1024)) MiB, $fd1 fds, $live1 live Vulkan objects; after case $n2: RSS $((rss2 / 1024)) MiB, $fd2 fds, $live2"
 fail=0
 [ "$rc" -eq 0 ] || { echo "FAIL exit $rc: $(tail -3 "$work/err")"; fail=1; }
 [ "$rss2" -le $((rss1 + 16384)) ] || { echo "FAIL RSS grew by $(((rss2 - rss1) / 1024)) MiB"; fail=1; }
 [ "$fd2" -le "$fd1" ] || { echo "FAIL fds grew from $fd1 to $fd2"; fail=1; }
+[ "$live2" -le "$live1" ] || { echo "FAIL live Vulkan objects grew from $live1 to $live2"; fail=1; }
 exit $fail

@@ -21,6 +21,7 @@
 #include "core/temporaries.h"
 #include "golden_manifest.h"
 #include "gpu/context.h"
+#include "gpu/live_objects.h"
 #include "gpu/shader_compiler.h"
 #include "image/image_data.h"
 #include "render/renderer.h"
@@ -39,6 +40,7 @@ struct GoldenArgs {
   bool bless = false;
   bool quiet = false;
   bool noReuse = false;
+  bool stats = false;
   SceneOptionValues device;  // --device, --validation and --memory-budget only
 };
 
@@ -386,6 +388,7 @@ int runGolden(const GoldenArgs& a) {
     results.push_back(run.run((*cases)[i]));
     failed += results.back().passed ? 0 : 1;
     printProgress(terminal, a.quiet, i, cases->size(), results.back());
+    if (a.stats) std::printf("stats: case %zu, live Vulkan objects %s\n", i + 1, liveVulkanObjectsSummary().c_str());
   }
   if (terminal && !a.quiet) std::fprintf(stderr, "\n");
   if (!a.outDir.empty())
@@ -432,6 +435,7 @@ Command addGoldenCommand(CLI::App& app) {
   cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
   cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing: all or none (none when a case fails or the run is interrupted)");
   cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
+  cmd->add_flag("--stats", a->stats, "After each case, print the live Vulkan objects (a soak's figure)");
   cmd->add_flag("--no-reuse", a->noReuse,
                 "Create every case's pipelines, textures and target anew (the images are the same; for checking that)");
   addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions | kMemoryBudgetOption);
