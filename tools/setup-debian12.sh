@@ -12,6 +12,7 @@ packages=(
   libglfw3-dev libimgui-dev xvfb x11-apps xdotool netpbm python3-openimageio python3-numpy
   chromium
   python3  # test inputs (tests/data/*/make_*.py, tests/support/pack_glb.py) and e2e checks
+  clang-14 libclang-rt-14-dev  # the fuzz preset: libFuzzer, ASan and UBSan runtimes (tests/fuzz)
 )
 
 missing=()
