@@ -2,7 +2,8 @@
 # Soak (issue 13, section 4), not part of ctest (minutes): the playground in a window on a private
 # Xvfb, validation on, watches a file that is replaced 500 times: good and broken alternately,
 # and twice an endless loop (samples/playground/examples/endless.glsl), killed at the deadline.
-# Each edit is waited for by its line (rendered N, error:, timeout:), not by time. After each
+# Each edit is waited for by its line (rendered N, error:, timeout:), not by time. The deadline
+# (20 s) is far above a good render on a loaded machine (the first, with LLVM, took over 3 s). After each
 # render `--stats` prints the live Vulkan objects of the worker and of the window; resident memory
 # and open fds of both processes are read from /proc then. Prints the first and last figures;
 # fails when live objects or fds differ between the first good render after the first endless
@@ -41,7 +42,7 @@ sample() {  # sample N: RSS and fds of the window process and the worker, the la
 }
 
 edit "$EX/ripples.glsl" 0
-"$PG" "$FILE" --validation --stats --size 64x64 --deadline-ms 3000 >"$LOG" 2>"$WORK/err" &
+"$PG" "$FILE" --validation --stats --size 64x64 --deadline-ms 20000 >"$LOG" 2>"$WORK/err" &
 pid=$!
 PIDS+=("$pid")
 wait_more '^rendered ' 0
@@ -58,6 +59,7 @@ for ((i = 1; i <= RELOADS; i++)); do
     [ "$(count '^rendered ')" -gt "$before" ] || { echo "FAIL reload $i did not render"; exit 1; }
     samples+=("$(sample "$i")")
   fi
+  [ $((i % 50)) -eq 0 ] && echo "  reload $i: $(sample "$i")"  # progress: N RSS fds wRSS wfds live
 done
 xdotool key --window "$(wait_for_window 'wrinkle-playground')" Escape
 wait "$pid"; rc=$?
