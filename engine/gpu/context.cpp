@@ -316,6 +316,27 @@ void Context::keepWhileHung(std::shared_ptr<void> resources) {
   hungResources().push_back(std::move(resources));
 }
 
+}  // namespace wrinkle
+
+// LeakSanitizer's suppressions from the program, the one definition for every wrinkle executable
+// (no effect without -fsanitize). LSan asks for them when it first checks (at exit, or in
+// exitCodeAfterGpuWork: checked with gcc 12 and clang 14), so the second line holds only in a
+// process whose GPU work timed out.
+//  - OpenImageIO 2.4.7 leaks one error string per truncated PNG: PNGInput's libpng read callback
+//    copies geterror() into a std::string and libpng then longjmps past its destructor. OIIO has
+//    no frame pointers, so the fast unwinder's stack ends at geterror, the only frame to name.
+//  - After a timeout the driver's threads still run the lost work, and what lavapipe allocated for
+//    it stays. One such block is reported although it is reachable: a Mesa ralloc context with no
+//    children (ralloc_context(NULL): malloc of its 48-byte header, and the pointer ralloc hands
+//    out is the header's end, which LSan does not count as pointing into the block). lavapipe is
+//    stripped, so its module is the only name the report's stack has (docs/platform.md).
+extern "C" const char* __lsan_default_suppressions() {
+  return wrinkle::anyContextHung ? "leak:OpenImageIO_v2_4::ImageInput::geterror\nleak:libvulkan_lvp.so\n"
+                                 : "leak:OpenImageIO_v2_4::ImageInput::geterror\n";
+}
+
+namespace wrinkle {
+
 int exitCodeAfterGpuWork(int code) {
   if (!anyContextHung) return code;
   std::fflush(nullptr);

@@ -19,13 +19,8 @@
 
 #include "image/image_data.h"
 
-// OpenImageIO 2.4.7 leaks one error string per truncated PNG: PNGInput's libpng read callback
-// copies geterror() into a std::string and libpng then longjmps past its destructor. Not ours to
-// fix; LeakSanitizer reads this hook (no effect without -fsanitize). OIIO has no frame pointers, so
-// the fast unwinder's stack ends at geterror, the only frame this can name.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:OpenImageIO_v2_4::ImageInput::geterror\n";
-}
+// OpenImageIO's leaked error string (a truncated PNG read through it) is suppressed for
+// LeakSanitizer by the engine's one __lsan_default_suppressions (gpu/context.cpp).
 
 namespace wrinkle {
 namespace {
