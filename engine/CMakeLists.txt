@@ -12,6 +12,7 @@ add_library(wrinkle_engine STATIC
   image/jpeg_io.cpp
   image/png_io.cpp
   image/normal_map.cpp
+  image/normal_error.cpp
   gpu/buffer.cpp
   gpu/context.cpp
   gpu/descriptors.cpp
@@ -36,6 +37,7 @@ add_library(wrinkle_engine STATIC
   gltf/summary.cpp
   render/render_cache.cpp
   render/renderer.cpp
+  render/height_bake.cpp
 )
 add_library(wrinkle::engine ALIAS wrinkle_engine)
 set_target_properties(wrinkle_engine PROPERTIES EXPORT_NAME engine)

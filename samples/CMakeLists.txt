@@ -32,7 +32,5 @@ target_link_libraries(wrinkle-viewer PRIVATE wrinkle_window_common CLI11::CLI11)
 
 add_executable(wrinkle-playground
   playground/main.cpp playground/shader_builder.cpp playground/worker.cpp
-  playground/worker_client.cpp playground/window.cpp playground/panel.cpp)
+  playground/worker_client.cpp playground/window.cpp playground/panel.cpp playground/ladder.cpp)
 target_link_libraries(wrinkle-playground PRIVATE wrinkle_window_common CLI11::CLI11)
-target_compile_definitions(wrinkle-playground PRIVATE
-  WRINKLE_PLAYGROUND_DIR="${CMAKE_CURRENT_SOURCE_DIR}/playground")

@@ -12,13 +12,19 @@
 // WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV; WRINKLE_NORMAL_MAP_RG (two-channel map, z rebuilt),
 // WRINKLE_SAMPLE_LEVEL0 (the bump texture read at LOD 0), WRINKLE_FP16 (precision.glsl),
 // WRINKLE_UV_TRANSFORM (textures placed by KHR_texture_transform; the normal map's frame turns
-// and mirrors with its texture: scene/uv_transform.h).
+// and mirrors with its texture: scene/uv_transform.h); WRINKLE_USER_HEIGHT (the height is the
+// user's GLSL function, height_shader.glsl: blinn-height and surface-gradient read it in place of
+// a height texture, the analytic methods take its reference derivatives; the file may give the
+// base colour).
 #include "wrinkle_shared.h"
 #include "precision.glsl"
 #include "lighting.glsl"
 #include "tangent_frame.glsl"
 #ifdef WRINKLE_NORMAL_MAP
 #include "normal_decode.glsl"
+#endif
+#ifdef WRINKLE_USER_HEIGHT
+#include "height_shader.glsl"
 #endif
 #if defined(WRINKLE_METHOD_BLINN_ANALYTIC) || defined(WRINKLE_METHOD_EXACT) || \
     defined(WRINKLE_METHOD_BLINN_HEIGHT)
@@ -71,6 +77,9 @@ bool normalMapAt(vec2 uv, out real3 n) {
 #ifdef WRINKLE_HEIGHT_MAP
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_HEIGHT_MAP) uniform sampler2D heightMap;
 #include "bump_height.glsl"
+#elif defined(WRINKLE_USER_HEIGHT)
+#define WRINKLE_HEIGHT_FUNCTION height
+#include "bump_height.glsl"
 #endif
 #ifdef WRINKLE_BASE_COLOR_TEXTURE
 layout(set = WRINKLE_SET_FRAME, binding = WRINKLE_BINDING_BASE_COLOR) uniform sampler2D baseColorMap;
@@ -120,7 +129,7 @@ void main() {
 #ifdef WRINKLE_OBJECT_SPACE_BUMP
   Surface surface = evaluateSurface(int(frame.surface.x), vUv, vec4(frame.surface.yz, 0.0, 0.0));
 #if defined(WRINKLE_METHOD_BLINN_HEIGHT)
-  vec3 h = heightWithGradient(vUv, frame.heightMap.zw);  // one texel
+  vec3 h = heightWithGradient(vUv, frame.heightMap.zw);  // one texel (a shader height: its step)
 #else
   vec3 h = evaluateHeight(int(frame.height.x), vUv, frame.height.y, frame.height.z);
 #endif
@@ -144,17 +153,20 @@ void main() {
   if (!gl_FrontFacing) N = -N;
 #endif
 
-  vec3 baseColor = frame.baseColor.rgb;
+  vec3 albedo = frame.baseColor.rgb;
 #ifdef WRINKLE_BASE_COLOR_TEXTURE
   // sRGB view: sampled in linear light.
-  baseColor *= texture(baseColorMap, placeUv(frame.baseColorUv0, frame.baseColorUv1, vUv)).rgb;
+  albedo *= texture(baseColorMap, placeUv(frame.baseColorUv0, frame.baseColorUv1, vUv)).rgb;
+#endif
+#if defined(WRINKLE_USER_HEIGHT) && defined(PLAYGROUND_BASE_COLOR)
+  albedo = baseColor(vUv);
 #endif
 
   // A point light on the surface itself has no direction: it then lights along N.
   vec3 L = frame.lightPositionView.w > 0.5
                ? safeNormalize(frame.lightPositionView.xyz - vPositionView, vec3(N))
                : safeNormalize(frame.lightPositionView.xyz, vec3(N));
-  real3 color = phongLighting(N, V, real3(L), real3(baseColor), real3(frame.ambientColor.rgb),
+  real3 color = phongLighting(N, V, real3(L), real3(albedo), real3(frame.ambientColor.rgb),
                               real3(frame.lightColor.rgb), real4(frame.phong), frame.options.x > 0.5);
   outColor = vec4(vec3(color), 1.0);
 #ifdef WRINKLE_NORMAL_AOV

@@ -77,6 +77,13 @@ bool isRegularFile(const fs::path& p) {
 // always agree on which file an `#include` means.
 struct IncludeSearch {
   std::vector<fs::path> dirs;
+  IncludeMap aliases;  // names served by given files, before any folder
+
+  std::optional<fs::path> alias(std::string_view header) const {
+    auto it = aliases.find(std::string(header));
+    if (it == aliases.end()) return std::nullopt;
+    return it->second.lexically_normal();
+  }
 
   static fs::path localCandidate(std::string_view header, std::string_view includer) {
     return (fs::path(includer).parent_path() / header).lexically_normal();
@@ -90,6 +97,7 @@ struct IncludeSearch {
   }
   std::optional<fs::path> find(std::string_view header, std::string_view includer,
                                bool local) const {
+    if (std::optional<fs::path> mapped = alias(header)) return mapped;
     if (local) {
       fs::path candidate = localCandidate(header, includer);
       if (isRegularFile(candidate)) return candidate;
@@ -98,8 +106,8 @@ struct IncludeSearch {
   }
 };
 
-IncludeSearch makeSearch(const ShaderCompilerOptions& options) {
-  IncludeSearch search;
+IncludeSearch makeSearch(const ShaderCompilerOptions& options, const IncludeMap& includes) {
+  IncludeSearch search{.aliases = includes};
   for (const fs::path& dir : options.includeDirs) {
     if (!dir.empty()) search.dirs.push_back(dir);
   }
@@ -161,6 +169,7 @@ class FileIncluder : public glslang::TShader::Includer {
 
   IncludeResult* includeLocal(const char* header, const char* includer, size_t depth) override {
     if (depth > kMaxIncludeDepth) return nullptr;  // includeSystem says why
+    if (std::optional<fs::path> mapped = search_.alias(header)) return load(*mapped);
     fs::path candidate = IncludeSearch::localCandidate(header, includer);
     if (isRegularFile(candidate)) return load(candidate);
     localMiss_ = {header, candidate.generic_string()};
@@ -173,6 +182,7 @@ class FileIncluder : public glslang::TShader::Includer {
       return fail("include nesting deeper than " + std::to_string(kMaxIncludeDepth) +
                   " (an include cycle?)");
     }
+    if (std::optional<fs::path> mapped = search_.alias(header)) return load(*mapped);
     if (std::optional<fs::path> found = search_.findInDirs(header)) return load(*found);
     std::string tried;
     if (localMiss_.first == header) tried = localMiss_.second;
@@ -397,20 +407,22 @@ ShaderCompiler::~ShaderCompiler() = default;
 
 Result<CompiledShader> ShaderCompiler::compileFile(const std::filesystem::path& path,
                                                    ShaderStage stage,
-                                                   const std::vector<ShaderDefine>& defines) {
+                                                   const std::vector<ShaderDefine>& defines,
+                                                   const IncludeMap& includes) {
   std::optional<std::string> source = readText(path);
   if (!source) {
     return Error{path.string() + ": cannot open shader file (missing or unreadable)"};
   }
-  return compileSource(*source, path.string(), stage, defines);
+  return compileSource(*source, path.string(), stage, defines, includes);
 }
 
 Result<CompiledShader> ShaderCompiler::compileSource(std::string_view source,
                                                      const std::string& name, ShaderStage stage,
-                                                     const std::vector<ShaderDefine>& defines) {
+                                                     const std::vector<ShaderDefine>& defines,
+                                                     const IncludeMap& includes) {
   const std::string fileName = name.empty() ? "<source>" : name;
   if (std::optional<std::string> bad = checkDefines(defines)) return Error{fileName + ": " + *bad};
-  const IncludeSearch search = makeSearch(options_);
+  const IncludeSearch search = makeSearch(options_, includes);
 
   Hasher h;
   h.text(kCacheFormat);

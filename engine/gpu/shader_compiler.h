@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -29,6 +30,12 @@ struct ShaderDefine {
   std::string name;
   std::string value;  // empty: `#define NAME`
 };
+
+/// Include names served by given files, per compile: `#include "NAME"` reads the file mapped to
+/// NAME (before any folder is searched), and diagnostics inside it name that file. The engine
+/// uses it for a height written as a GLSL function in a file of the user's
+/// (HeightFunction::Shader: "wrinkle_height_shader.glsl").
+using IncludeMap = std::map<std::string, std::filesystem::path>;
 
 struct CompiledShader {
   std::vector<std::uint32_t> spirv;
@@ -57,13 +64,15 @@ class ShaderCompiler {
 
   /// Compiles the file at `path`; diagnostics name `path` (as given) and included files.
   Result<CompiledShader> compileFile(const std::filesystem::path& path, ShaderStage stage,
-                                     const std::vector<ShaderDefine>& defines = {});
+                                     const std::vector<ShaderDefine>& defines = {},
+                                     const IncludeMap& includes = {});
 
   /// Compiles `source`; `name` is the file name used in diagnostics and as the folder base for
   /// relative includes (its parent folder).
   Result<CompiledShader> compileSource(std::string_view source, const std::string& name,
                                        ShaderStage stage,
-                                       const std::vector<ShaderDefine>& defines = {});
+                                       const std::vector<ShaderDefine>& defines = {},
+                                       const IncludeMap& includes = {});
 
   const ShaderCompilerStats& stats() const { return stats_; }
   const ShaderCompilerOptions& options() const { return options_; }

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstring>
 #include <ctime>
+#include <fstream>
+#include <sstream>
 
 #include "core/clock.h"
 #include "gpu/context.h"
@@ -44,7 +46,21 @@ struct Variant {
   std::vector<ShaderDefine> fragmentDefines;
   std::vector<VertexStream> streams;
   std::string key;
+  IncludeMap includes;  // a shader height's file behind "wrinkle_height_shader.glsl"
 };
+
+// The include name a HeightFunction::Shader file is read under (shaders/include/height_shader.glsl).
+constexpr const char* kHeightShaderInclude = "wrinkle_height_shader.glsl";
+
+// What a pipeline of a shader height depends on besides the defines: the file and its content
+// now, so that a cache never serves the pipeline of an older version of the file.
+std::string heightShaderKey(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return "+shader=" + file.generic_string() + "#" +
+         std::to_string(std::hash<std::string>{}(std::move(text).str()));
+}
 
 // Only what the draw needs: a flat material gets no UV or tangent stream and no normal-map code.
 // blinn-height's central differences taken once at upload and sampled in one tap (heightGradientImage),
@@ -86,6 +102,11 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& 
   if (req.normalMapTwoChannel) v.fragmentDefines.push_back({"WRINKLE_NORMAL_MAP_RG", ""});
   if (req.bumpSampling != TextureSampling::Trilinear) v.fragmentDefines.push_back({"WRINKLE_SAMPLE_LEVEL0", ""});
   if (req.fp16) v.fragmentDefines.push_back({"WRINKLE_FP16", ""});
+  if (req.heightShader) {
+    v.fragmentDefines.push_back({"WRINKLE_USER_HEIGHT", ""});
+    v.vertexDefines.push_back({"WRINKLE_USER_HEIGHT", ""});  // displace.tese evaluates it too
+    v.includes = {{kHeightShaderInclude, m.height.shaderFile}};
+  }
   if (m.debugFlipScreenY) v.fragmentDefines.push_back({"WRINKLE_DEBUG_FLIP_SCREEN_Y", ""});
   if (req.method == BumpMethod::BlinnHeight && m.heightFilter == HeightFilter::Central && !heightDifferencesAtUpload(m))
     v.fragmentDefines.push_back({"WRINKLE_HEIGHT_TAPS", ""});
@@ -99,6 +120,7 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& 
     v.key += (v.key.empty() ? "" : "+") + d.name + (d.value.empty() ? "" : "=" + d.value);
   if (v.key.empty()) v.key = "flat";
   if (req.tessellated) v.key += "+tessellated";  // the same fragment stage after other stages
+  if (req.heightShader) v.key += heightShaderKey(m.height.shaderFile);
   return v;
 }
 
@@ -197,7 +219,41 @@ std::string recipeOf(const TextureDesc& d) {
          std::to_string(s.maxAnisotropy);
 }
 
+// The stages of a variant, compiled (or from the compiler's cache); the tessellation stages only
+// for a tessellated draw.
+struct VariantShaders {
+  Result<CompiledShader> vertex = Error{}, fragment = Error{}, tessControl = Error{}, tessEvaluation = Error{};
+};
+
+Result<VariantShaders> compileVariant(ShaderCompiler& compiler, const DrawRequirements& req, const Variant& variant) {
+  const std::filesystem::path dir = defaultShaderDir();
+  VariantShaders out;
+  out.vertex = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
+                                    variant.vertexDefines, variant.includes);
+  if (!out.vertex) return out.vertex.error();
+  out.fragment = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines,
+                                      variant.includes);
+  if (!out.fragment) return out.fragment.error();
+  if (req.tessellated) {
+    out.tessControl = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
+    if (!out.tessControl) return out.tessControl.error();
+    out.tessEvaluation = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation,
+                                              variant.vertexDefines, variant.includes);
+    if (!out.tessEvaluation) return out.tessEvaluation.error();
+  }
+  return out;
+}
+
 }  // namespace
+
+Status compileSceneShaders(ShaderCompiler& compiler, const Scene& scene, bool normalAov) {
+  for (const SceneObject& obj : scene.objects) {
+    const DrawRequirements req = requirementsOf(obj.material);
+    if (auto compiled = compileVariant(compiler, req, variantFor(req, normalAov, obj.material)); !compiled)
+      return compiled.error();
+  }
+  return {};
+}
 
 // GpuScene::create's steps, with what they share in reach.
 struct GpuScene::Builder {
@@ -218,20 +274,13 @@ struct GpuScene::Builder {
   }
 
   Result<CachedPipeline> makePipeline(const DrawRequirements& req, const Variant& variant) {
-    const std::filesystem::path dir = defaultShaderDir();
     auto t0 = Clock::now();
-    auto vs = compiler.compileFile(dir / (req.tessellated ? "displace.vert" : "mesh.vert"), ShaderStage::Vertex,
-                                   variant.vertexDefines);
-    if (!vs) return vs.error();
-    auto fs = compiler.compileFile(dir / "forward.frag", ShaderStage::Fragment, variant.fragmentDefines);
-    if (!fs) return fs.error();
+    auto shaders = compileVariant(compiler, req, variant);
+    if (!shaders) return shaders.error();
+    const Result<CompiledShader>&vs = shaders->vertex, &fs = shaders->fragment, &tcs = shaders->tessControl,
+                                &tes = shaders->tessEvaluation;
     std::vector<const CompiledShader*> compiled = {&*vs, &*fs};
-    Result<CompiledShader> tcs = Error{}, tes = Error{};
     if (req.tessellated) {
-      tcs = compiler.compileFile(dir / "displace.tesc", ShaderStage::TessControl, {});
-      if (!tcs) return tcs.error();
-      tes = compiler.compileFile(dir / "displace.tese", ShaderStage::TessEvaluation, variant.vertexDefines);
-      if (!tes) return tes.error();
       compiled.push_back(&*tcs);
       compiled.push_back(&*tes);
     }
@@ -408,6 +457,10 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
     if (m.heightMap)
       u.heightMap = {m.heightScale, m.heightOffset, 1.0f / float(m.heightMap->width),
                      1.0f / float(m.heightMap->height)};
+    if (m.height.function == HeightFunction::Shader) {  // the steps of its finite differences
+      u.height.z = m.height.referenceStep;
+      u.heightMap = {1.0f, 0.0f, m.height.step, m.height.step};
+    }
     glm::vec3 r0, r1;
     m.baseColorUv.rows(r0, r1);
     u.baseColorUv0 = glm::vec4(r0, 0.0f);

@@ -130,6 +130,11 @@ struct RenderResult {
 /// range. The zero matrix when M has rank 1 or 0.
 glm::mat3 normalMatrix(const glm::mat3& modelView);
 
+/// Compiles (or finds in the compiler's cache) every shader `scene` will draw with, without a
+/// device: a front end reports a shader's errors before it renders (the playground, whose render
+/// runs in another process). The first error comes back as it is.
+Status compileSceneShaders(ShaderCompiler& compiler, const Scene& scene, bool normalAov);
+
 /// The size limits of a target, checked before anything is allocated.
 Status checkTargetSize(std::uint32_t width, std::uint32_t height);
 

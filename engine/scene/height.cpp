@@ -117,6 +117,7 @@ Result<HeightFunction> parseHeightFunction(std::string_view name) {
 }
 
 const char* heightFunctionName(HeightFunction function) {
+  if (function == HeightFunction::Shader) return "shader";  // not a --height choice: a file
   return enumName<HeightFunction>(kHeightFunctionNames, function);
 }
 
@@ -130,6 +131,8 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
       return evaluateBumps(a, f, uv.x, uv.y);
     case HeightFunction::Bricks:
       return evaluateBricks(a, f, uv.x, uv.y);
+    case HeightFunction::Shader:  // GLSL only
+      return {};
   }
   return {};
 }

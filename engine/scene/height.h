@@ -2,6 +2,7 @@
 // tangent-space normal map from a height (the lecture's rgb = 0.5 n + 0.5).
 #pragma once
 
+#include <filesystem>
 #include <string_view>
 
 #include <glm/glm.hpp>
@@ -26,12 +27,25 @@ enum class HeightFunction {
   Sines = WRINKLE_HEIGHT_SINES,    // sum of three sines, smooth everywhere
   Bumps = WRINKLE_HEIGHT_BUMPS,    // grid of Gaussian bumps
   Bricks = WRINKLE_HEIGHT_BRICKS,  // running-bond bricks with rounded mortar joints, C2 everywhere
+  // `float height(vec2 uv)` in a GLSL file of the user's (HeightDesc::shaderFile; the playground),
+  // evaluated on the GPU only: the CPU cannot run it (evaluateHeight gives 0), so the normal map
+  // is baked on the GPU (render/height_bake.h), displacement is by tessellation, and blinn-height
+  // and surface-gradient read the function instead of a height texture.
+  Shader = WRINKLE_HEIGHT_SHADER,
 };
 
 struct HeightDesc {
   HeightFunction function = HeightFunction::Sines;
   float amplitude = 0.02f;  // in surface units (metres of the shape), before normal-map strength
   float frequency = 4.0f;   // features per unit of uv (bricks: bricks per unit u, 2x rows per v)
+  // HeightFunction::Shader: the file, and the steps in uv of its derivatives' finite differences
+  // (shaders/include/height_shader.glsl says why these): blinn-height's central differences
+  // (4 taps) take `step`; every other use (blinn-analytic, exact, the normal-map bake, the
+  // displaced vertices) takes the 6th-order central stencil (12 taps) with `referenceStep`.
+  // Powers of two, so that uv +- k step is exact in fp32.
+  std::filesystem::path shaderFile;
+  float step = 1.0f / 4096.0f;
+  float referenceStep = 1.0f / 512.0f;
 };
 
 Result<HeightFunction> parseHeightFunction(std::string_view name);

@@ -83,18 +83,46 @@ void displace(MeshData& mesh, const HeightDesc& height, const std::function<Surf
 
 }  // namespace
 
+glm::vec2 textureUnitSize(const ProceduralSceneDesc& desc) {
+  constexpr float kTwoPi = 2.0f * 3.14159265f;
+  switch (desc.shape) {
+    case ShapeKind::Plane:
+      return glm::vec2(desc.plane.width, desc.plane.height) / desc.plane.uvScale;
+    case ShapeKind::Sphere:
+      return {kTwoPi * desc.sphere.radius, 0.5f * kTwoPi * desc.sphere.radius};
+    case ShapeKind::Cone:
+      return {kTwoPi * desc.cone.radius,
+              std::sqrt(desc.cone.radius * desc.cone.radius + desc.cone.height * desc.cone.height)};
+    case ShapeKind::Torus:
+      return kTwoPi * glm::vec2(desc.torus.majorRadius + desc.torus.minorRadius, desc.torus.minorRadius);
+  }
+  return glm::vec2(1.0f);
+}
+
+namespace {
+
+// What the CPU would have to evaluate of a shader height, which only the GPU can.
+Status checkShaderHeight(const ProceduralSceneDesc& desc, const DrawRequirements& req, bool cpuDisplaced) {
+  if (desc.height.function != HeightFunction::Shader) return {};
+  if (cpuDisplaced) return Error{"a shader height displaces only on the GPU: use --displacement tessellation"};
+  if (req.normalMap && !desc.bakedNormalMap && desc.normalMapFile.empty())
+    return Error{"a shader height's normal map is baked on the GPU (render/height_bake.h): none was given"};
+  return {};
+}
+
+}  // namespace
+
 Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   Scene scene;
   SceneObject obj;
   obj.name = shapeName(desc.shape);
   const DrawRequirements req = requirementsOf(Material{.method = desc.method});
-  // Surface units spanned by one unit of u and of v, so the baked slopes match the geometry (exact
-  // for the plane; for the sphere exact at the equator, as for any single texture-space bake).
-  float uSize = 0, vSize = 0;
+  const glm::vec2 unitSize = textureUnitSize(desc);  // the bake's slopes match the geometry
   const bool displacedGeometry = desc.displaceMesh || desc.method == BumpMethod::Displaced;
   const bool tessellated = displacedGeometry && desc.displacement == Displacement::Tessellation;
   // The CPU displaces a dense mesh; with tessellation the GPU displaces a coarse one.
   const bool displaced = displacedGeometry && !tessellated;
+  if (Status s = checkShaderHeight(desc, req, displaced); !s) return s.error();
   const int dense = tessellated ? tessellationBaseFor(desc.displacedSegments) : desc.displacedSegments;
   std::function<SurfacePoint(glm::vec2)> surface;
   if (desc.shape == ShapeKind::Plane) {
@@ -102,34 +130,24 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
     if (displacedGeometry) plane.segmentsU = plane.segmentsV = dense;
     obj.mesh = makePlane(plane, req.tangents);
     surface = [plane](glm::vec2 uv) { return evaluatePlane(plane, uv); };
-    uSize = desc.plane.width / desc.plane.uvScale;
-    vSize = desc.plane.height / desc.plane.uvScale;
     obj.material.surface = {AnalyticSurface::Plane, {desc.plane.width, desc.plane.height}};
   } else if (desc.shape == ShapeKind::Sphere) {
     SphereDesc sphere = desc.sphere;
     if (displacedGeometry) sphere.segmentsU = 2 * dense, sphere.segmentsV = dense;
     obj.mesh = makeSphere(sphere, req.tangents);
     surface = [sphere](glm::vec2 uv) { return evaluateSphere(sphere, uv); };
-    uSize = 2.0f * 3.14159265f * desc.sphere.radius;
-    vSize = 3.14159265f * desc.sphere.radius;
     obj.material.surface = {AnalyticSurface::Sphere, {desc.sphere.radius, 0.0f}};
   } else if (desc.shape == ShapeKind::Cone) {
     ConeDesc cone = desc.cone;
     if (displacedGeometry) cone.segmentsU = 2 * dense, cone.segmentsV = dense;
     obj.mesh = makeCone(cone, req.tangents);
     surface = [cone](glm::vec2 uv) { return evaluateCone(cone, uv); };
-    // Exact at the base rim, like the sphere's bake at its equator.
-    uSize = 2.0f * 3.14159265f * desc.cone.radius;
-    vSize = std::sqrt(desc.cone.radius * desc.cone.radius + desc.cone.height * desc.cone.height);
     obj.material.surface = {AnalyticSurface::Cone, {desc.cone.radius, desc.cone.height}};
   } else {
     TorusDesc torus = desc.torus;
     if (displacedGeometry) torus.segmentsU = 2 * dense, torus.segmentsV = dense;
     obj.mesh = makeTorus(torus, req.tangents);
     surface = [torus](glm::vec2 uv) { return evaluateTorus(torus, uv); };
-    // Exact on the outer equator, like the sphere's bake at its equator.
-    uSize = 2.0f * 3.14159265f * (desc.torus.majorRadius + desc.torus.minorRadius);
-    vSize = 2.0f * 3.14159265f * desc.torus.minorRadius;
     obj.material.surface = {AnalyticSurface::Torus, {desc.torus.majorRadius, desc.torus.minorRadius}};
   }
   obj.material.height = desc.height;
@@ -139,12 +157,15 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   obj.material.bumpSampling = desc.bumpSampling;
   obj.material.precision = desc.precision;
   if (displaced) displace(obj.mesh, desc.height, surface);
-  if (req.heightMap)
+  if (req.heightMap && desc.height.function != HeightFunction::Shader)
     obj.material.heightMap = std::make_shared<ImageData>(
         bakeHeightMap(desc.height, desc.normalMapSize, obj.material.heightScale, obj.material.heightOffset));
   obj.material.baseColor = {0.75f, 0.55f, 0.35f};
   if (req.normalMap) {
-    if (!desc.normalMapFile.empty()) {
+    if (desc.bakedNormalMap) {
+      obj.material.normalMap = desc.bakedNormalMap;
+      obj.material.normalMapFormat = normalMapVkFormat(desc.normalMapFormat);
+    } else if (!desc.normalMapFile.empty()) {
       auto file = readNormalMapFile(desc.normalMapFile);
       if (!file) return file.error();
       obj.material.normalMapFormat = file->format;
@@ -152,7 +173,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
       if (file->warning) scene.warnings.push_back(*file->warning);
     } else {
       obj.material.normalMap = std::make_shared<ImageData>(bakeNormalMap(
-          desc.height, desc.normalMapSize, desc.normalMapSize, uSize, vSize, desc.normalMapFormat));
+          desc.height, desc.normalMapSize, desc.normalMapSize, unitSize.x, unitSize.y, desc.normalMapFormat));
       obj.material.normalMapFormat = normalMapVkFormat(desc.normalMapFormat);
     }
   }

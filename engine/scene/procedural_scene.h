@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string_view>
 
 #include "core/error.h"
@@ -40,6 +41,10 @@ struct ProceduralSceneDesc {
   int normalMapSize = 512;  // texels per side of the baked map
   NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
   std::filesystem::path normalMapFile;  // when set: read instead of baked
+  // When set: the normal map, in normalMapFormat, instead of the CPU's bake (a shader height's,
+  // which only the GPU evaluates: render/height_bake.h). Required for a shader height's
+  // normal-map methods.
+  std::shared_ptr<const ImageData> bakedNormalMap;
   float aspect = 1.0f;                  // of the target, for the camera
   SphereDesc sphere{.radius = 1.0f, .segmentsU = 128, .segmentsV = 64};
   PlaneDesc plane{.width = 2.0f, .height = 2.0f, .segmentsU = 1, .segmentsV = 1};
@@ -57,6 +62,13 @@ struct ProceduralSceneDesc {
 /// The camera each built-in shape is shown with by default (perspective, from the front-right).
 Camera defaultCamera(ShapeKind shape, float aspect);
 
+/// Surface units spanned by one unit of u and of v on the shape, which a bake of its normal map
+/// divides the height's slopes by: exact for the plane; for the sphere, cone and torus exact on
+/// the equator, base rim and outer equator, as for any single texture-space bake.
+glm::vec2 textureUnitSize(const ProceduralSceneDesc& desc);
+
+/// A shader height (HeightFunction::Shader) displaces only by tessellation and takes its normal
+/// map from bakedNormalMap: anything else is an Error that says so.
 Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc);
 
 }  // namespace wrinkle

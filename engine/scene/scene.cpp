@@ -94,15 +94,18 @@ DrawRequirements requirementsOf(const Material& material) {
     r.uvs = true;
     r.analyticSurface = true;
   }
+  // A height written as a shader function is read in place of a height texture.
+  r.heightShader = material.height.function == HeightFunction::Shader;
   if (material.method == BumpMethod::BlinnHeight) {
     r.uvs = true;
     r.analyticSurface = true;
-    r.heightMap = true;
+    r.heightMap = !r.heightShader;
   }
   if (material.method == BumpMethod::SurfaceGradient) {
     r.uvs = true;
-    r.heightMap = true;
+    r.heightMap = !r.heightShader;
   }
+  if (r.heightShader) r.uvs = true;  // the file's baseColor(uv) may be called in any variant
   if (material.method == BumpMethod::NormalMap) {
     r.uvs = true;
     r.tangents = true;

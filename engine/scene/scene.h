@@ -173,6 +173,9 @@ struct DrawRequirements {
   bool doubleSided = false;
   bool analyticSurface = false;  // the shader evaluates the surface (and maybe the height) at uv
   bool heightMap = false;
+  // The height is a GLSL function in a file (HeightFunction::Shader): every variant of the draw
+  // includes it (WRINKLE_USER_HEIGHT), blinn-height and surface-gradient need no height map.
+  bool heightShader = false;
   bool normalMapTwoChannel = false;  // RG normal map: z rebuilt
   bool tessellated = false;          // Material::tessellationLevel > 0
   bool uvTransform = false;  // a sampled texture lies on its UV set by a non-identity UvTransform

@@ -78,8 +78,10 @@ int runWindow(const Args& a, const RenderRequest& request) {
   WorkerClient worker({.deadline = std::chrono::milliseconds(a.deadlineMs),
                        .validation = a.scene.validation,
                        .device = a.scene.device});
-  ImageData shown = blankImage(request.width, request.height);
-  PanelState panel;
+  ImageData shaded = blankImage(request.width, request.height), heat = shaded;
+  PanelState panel{.errorView = a.view == "error", .errorScale = a.errorScale};
+  for (std::size_t i = 0; i < std::size(kLadder); ++i)
+    if (kLadder[i] == BumpMethod(request.method)) panel.method = int(i);
   std::optional<std::string> lastText;
   bool pending = false;
   auto lastPoll = Clock::now() - std::chrono::seconds(1);
@@ -92,17 +94,18 @@ int runWindow(const Args& a, const RenderRequest& request) {
       if (text != lastText) {
         lastText = text;
         pending = true;
+        for (MethodNumbers& n : panel.numbers) n = {};  // measured on the old file
       }
     }
     if (pending && !worker.busy()) {
       pending = false;
-      if (Status s = builder.build(); !s) {
+      RenderRequest r = request;
+      r.method = std::uint32_t(kLadder[panel.method]);
+      if (Status s = builder.build(r, {kLadder[panel.method]}); !s) {
         panel.error = s.error().message;
         panel.status = "compile error";
         report(s.error().message);  // "error: FILE:LINE: ..." lines, once (stdout only)
-      } else if (Status sent =
-                     worker.submit(request, builder.vertexSpirv(), builder.fragmentSpirv());
-                 !sent) {
+      } else if (Status sent = worker.submit(r, builder.absoluteFile()); !sent) {
         panel.error = sent.error().message;
         report("failed: " + sent.error().message);
       } else {
@@ -112,15 +115,18 @@ int runWindow(const Args& a, const RenderRequest& request) {
     if (auto outcome = worker.poll(std::chrono::milliseconds(0))) {
       switch (outcome->kind) {
         case RenderOutcome::Kind::Rendered:
-          shown = std::move(outcome->pixels);
+          shaded = std::move(outcome->pixels);
+          heat = std::move(outcome->heat);
           panel.renders++;
           panel.renderMs = outcome->renderMs;
+          panel.numbers[panel.method] = {true, outcome->error, outcome->gpuMs};
           panel.error.clear();
           panel.status = "rendered";
           if (!a.watchOut.empty())
-            if (Status s = writeImage(a.watchOut, shown); !s)
+            if (Status s = writeImage(a.watchOut, panel.errorView ? heat : shaded); !s)
               report("failed: " + s.error().message);
           report("rendered " + std::to_string(panel.renders));
+          report(errorLine(kLadder[panel.method], *outcome));
           break;
         case RenderOutcome::Kind::TimedOut:
           panel.error = outcome->message + "; the worker was killed and restarted";
@@ -140,9 +146,10 @@ int runWindow(const Args& a, const RenderRequest& request) {
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    if (uiVisible) drawPanel(a, panel, worker.pid());
+    if (uiVisible && drawPanel(a, panel, worker.pid())) pending = true;  // another method
     ImGui::Render();
-    auto presented = (*presenter)->present(shown, uiVisible ? ImGui::GetDrawData() : nullptr);
+    auto presented = (*presenter)->present(panel.errorView ? heat : shaded,
+                                           uiVisible ? ImGui::GetDrawData() : nullptr);
     if (!presented) {
       std::fprintf(stderr, "wrinkle-playground: error: %s\n", presented.error().message.c_str());
       return kExitRenderFailed;

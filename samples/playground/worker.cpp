@@ -6,18 +6,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <map>
+#include <algorithm>
 #include <memory>
 
-#include "gpu/buffer.h"
 #include "gpu/context.h"
-#include "gpu/descriptors.h"
-#include "gpu/offscreen.h"
-#include "gpu/pipeline.h"
-#include "scene/procedural_scene.h"
+#include "image/normal_error.h"
+#include "options.h"
+#include "playground.h"
+#include "render/height_bake.h"
 #include "render/renderer.h"
-#include "scene/shapes.h"
-#include "wrinkle_shared.h"
+#include "scene/procedural_scene.h"
 
 namespace wrinkle::playground {
 
@@ -47,64 +45,97 @@ bool writeAll(int fd, const void* data, std::size_t size) {
 
 namespace {
 
-struct PlaygroundUniforms {
-  glm::vec4 surface;  // x = surface units per u, y = per v, z = difference step in uv
-};
-
-// One shape's GPU mesh: positions, normals, uvs and tangents (the streams mesh.vert reads with
-// WRINKLE_UVS and WRINKLE_TANGENTS), plus the size of one unit of u and v on the surface.
-struct GpuMesh {
-  std::vector<Buffer> streams;
-  Buffer indices;
-  std::uint32_t indexCount = 0;
-  glm::vec2 unitSize{1.0f};
-};
-
-template <class T>
-std::span<const std::byte> bytesOf(const std::vector<T>& v) {
-  return std::as_bytes(std::span(v));
-}
-
-GpuMesh uploadMesh(Context& ctx, ShapeKind shape) {
-  // The same shapes and sizes makeProceduralScene() uses, so the slopes match the engine's bake.
-  const ProceduralSceneDesc desc;
-  constexpr float kTwoPi = 2.0f * 3.14159265f;
-  MeshData mesh;
-  GpuMesh m;
-  switch (shape) {
-    case ShapeKind::Plane:
-      mesh = makePlane(desc.plane, true);
-      m.unitSize = glm::vec2(desc.plane.width, desc.plane.height) / desc.plane.uvScale;
-      break;
-    case ShapeKind::Sphere:
-      mesh = makeSphere(desc.sphere, true);
-      m.unitSize = glm::vec2(kTwoPi * desc.sphere.radius, 0.5f * kTwoPi * desc.sphere.radius);
-      break;
-    case ShapeKind::Torus:  // surface units per unit of uv along the tube's centre line
-      mesh = makeTorus(desc.torus, true);
-      m.unitSize = kTwoPi * glm::vec2(desc.torus.majorRadius, desc.torus.minorRadius);
-      break;
-    case ShapeKind::Cone:  // around the base rim, along the slant
-      mesh = makeCone(desc.cone, true);
-      m.unitSize =
-          glm::vec2(kTwoPi * desc.cone.radius, std::hypot(desc.cone.radius, desc.cone.height));
-      break;
-  }
-  const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-  m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.positions), vb, "playground.positions"));
-  m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.normals), vb, "playground.normals"));
-  m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.uvs), vb, "playground.uvs"));
-  m.streams.push_back(uploadBuffer(ctx, bytesOf(mesh.tangents), vb, "playground.tangents"));
-  m.indices = uploadBuffer(ctx, bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                           "playground.indices");
-  m.indexCount = std::uint32_t(mesh.indices.size());
-  return m;
-}
-
 bool sendError(int out, const std::string& message, std::uint32_t validation) {
   RenderReply reply{
       .ok = 0, .messageBytes = std::uint32_t(message.size()), .validationMessages = validation};
   return writeAll(out, &reply, sizeof(reply)) && writeAll(out, message.data(), message.size());
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// What one request measured: the method's render, its reference's normals, the GPU time.
+struct Measured {
+  RenderResult method;
+  ImageData referenceNormals;
+  double gpuMs = NAN;
+};
+
+// The worker's engine objects, kept between requests.
+struct Engine {
+  Context& ctx;
+  ShaderCompiler compiler{ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir()}};
+  RenderCache cache;  // pipelines keyed by the file's content too (renderer.cpp): safe across edits
+};
+
+// The scene of `desc` seen as the request says; a normal-map method's map baked on the GPU first.
+Result<Scene> buildScene(Engine& e, ProceduralSceneDesc desc, const RenderRequest& req) {
+  constexpr auto kNoTimeout = std::chrono::hours(1);  // the parent owns the deadline
+  if (readsNormalMap(desc.method) && desc.normalMapFile.empty()) {
+    auto map = bakeShaderHeightNormalMap(e.ctx, e.compiler, desc.height, desc.normalMapSize,
+                                         textureUnitSize(desc), desc.normalMapFormat, kNoTimeout,
+                                         &e.cache);
+    if (!map) return map.error();
+    desc.bakedNormalMap = std::make_shared<ImageData>(std::move(*map));
+  }
+  auto scene = makeProceduralScene(desc);
+  if (!scene) return scene.error();
+  std::memcpy(&scene->camera.view, req.view, sizeof(req.view));
+  std::memcpy(&scene->camera.projection, req.projection, sizeof(req.projection));
+  scene->light.position = {req.light[0], req.light[1], req.light[2]};
+  scene->light.directional = req.lightDirectional != 0;
+  for (SceneObject& obj : scene->objects) obj.material.blinnPhong = req.blinnPhong != 0;
+  return scene;
+}
+
+Result<Measured> measure(Engine& e, const RenderRequest& req, const std::string& file) {
+  const ProceduralSceneDesc desc = sceneDesc(req, file);
+  auto scene = buildScene(e, desc, req);
+  if (!scene) return scene.error();
+  auto reference = buildScene(e, referenceDesc(desc), req);
+  if (!reference) return reference.error();
+  RenderOptions options{.width = req.width,
+                        .height = req.height,
+                        .normalAov = true,
+                        .timeout = std::chrono::hours(1),
+                        .cache = &e.cache};
+  auto exact = renderOffscreen(e.ctx, e.compiler, *reference, options);
+  if (!exact) return exact.error();
+  options.warmupFrames = req.timedFrames > 0 ? 1 : 0;
+  options.timedFrames = int(req.timedFrames);
+  auto method = renderOffscreen(e.ctx, e.compiler, *scene, options);
+  if (!method) return method.error();
+  Measured m{.method = std::move(*method), .referenceNormals = std::move(exact->normals)};
+  m.gpuMs = median(m.method.gpuMs);
+  return m;
+}
+
+bool sendMeasured(int out, const Engine& e, const RenderRequest& req, Measured& m, double ms) {
+  const std::vector<double> angles = normalAngles(m.method.normals, m.referenceNormals);
+  const AngleStats stats = angleStats(angles);
+  const ImageData heat =
+      angleHeatMap(angles, int(req.width), int(req.height), req.errorScale, kHeatBackground);
+  const RenderReply reply{.ok = 1,
+                          .width = req.width,
+                          .height = req.height,
+                          .validationMessages = std::uint32_t(e.ctx.validationMessageCount()),
+                          .renderMs = float(ms),
+                          .gpuMs = float(m.gpuMs),
+                          .errorPixels = std::uint32_t(stats.pixels),
+                          .errorMean = float(stats.mean),
+                          .errorP95 = float(stats.p95),
+                          .errorMax = float(stats.max),
+                          .hasNormals = req.wantNormals};
+  if (!writeAll(out, &reply, sizeof(reply)) ||
+      !writeAll(out, m.method.color.pixels.data(), m.method.color.byteSize()) ||
+      !writeAll(out, heat.pixels.data(), heat.byteSize()))
+    return false;
+  if (!req.wantNormals) return true;
+  return writeAll(out, m.method.normals.pixels.data(), m.method.normals.byteSize()) &&
+         writeAll(out, m.referenceNormals.pixels.data(), m.referenceNormals.byteSize());
 }
 
 }  // namespace
@@ -116,123 +147,27 @@ int runWorker(int in, int out, bool validation, const std::string& device) {
     (void)sendError(out, ctxResult.error().message, 0);
     return 1;
   }
-  Context& ctx = **ctxResult;
+  Engine engine{.ctx = **ctxResult};
   const std::uint32_t ready = kReadyMagic;
   if (!writeAll(out, &ready, sizeof(ready))) return 1;
-
-  DescriptorSetLayout layout(ctx,
-                             {{WRINKLE_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT},
-                              {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}},
-                             "playground.setLayout");
-  DescriptorPool pool(ctx, 1, 2, "playground.pool");
-  VkDescriptorSet set = pool.allocate(layout);
-  Buffer frameUniforms(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                       MemoryUsage::Upload, "playground.frame");
-  Buffer playgroundUniforms(ctx, sizeof(PlaygroundUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                            MemoryUsage::Upload, "playground.params");
-  writeUniformBuffer(ctx.device(), set, WRINKLE_BINDING_FRAME, frameUniforms.handle(),
-                     sizeof(gpu::FrameUniforms));
-  writeUniformBuffer(ctx.device(), set, 1, playgroundUniforms.handle(), sizeof(PlaygroundUniforms));
-  std::map<ShapeKind, GpuMesh> meshes;
-  std::unique_ptr<OffscreenTarget> target;
-  const std::vector<VertexStream> streams = {
-      {WRINKLE_LOCATION_POSITION, VK_FORMAT_R32G32B32_SFLOAT, 12},
-      {WRINKLE_LOCATION_NORMAL, VK_FORMAT_R32G32B32_SFLOAT, 12},
-      {WRINKLE_LOCATION_UV, VK_FORMAT_R32G32_SFLOAT, 8},
-      {WRINKLE_LOCATION_TANGENT, VK_FORMAT_R32G32B32A32_SFLOAT, 16}};
-
   for (;;) {
     RenderRequest req;
     if (!readAll(in, &req, sizeof(req))) return 0;  // the parent closed the pipe: done
-    if (req.magic != kRequestMagic || req.vertexWords > (1u << 24) ||
-        req.fragmentWords > (1u << 24))
-      return 1;
-    std::vector<std::uint32_t> vs(req.vertexWords), fs(req.fragmentWords);
-    if (!readAll(in, vs.data(), vs.size() * 4) || !readAll(in, fs.data(), fs.size() * 4)) return 0;
+    if (req.magic != kRequestMagic || req.fileBytes > 65536) return 1;
+    std::string file(req.fileBytes, '\0');
+    if (!readAll(in, file.data(), file.size())) return 0;
     const auto start = std::chrono::steady_clock::now();
-    if (Status s = checkTargetSize(req.width, req.height); !s) {
-      if (!sendError(out, s.error().message, std::uint32_t(ctx.validationMessageCount()))) return 1;
+    // No timeout of its own worth having: the parent owns the deadline and kills this process.
+    auto measured = measure(engine, req, file);
+    const auto seen = std::uint32_t(engine.ctx.validationMessageCount());
+    if (!measured) {
+      if (!sendError(out, measured.error().message, seen)) return 1;
+      if (engine.ctx.hung()) return 1;
       continue;
     }
-    if (!target || target->desc().width != req.width || target->desc().height != req.height)
-      target = std::make_unique<OffscreenTarget>(ctx, OffscreenDesc{req.width, req.height});
-    const auto shape = ShapeKind(req.shape);
-    if (!meshes.count(shape)) meshes.emplace(shape, uploadMesh(ctx, shape));
-    const GpuMesh& mesh = meshes.at(shape);
-    Pipeline pipeline(ctx, {.vertexSpirv = &vs,
-                            .fragmentSpirv = &fs,
-                            .vertexStreams = streams,
-                            .colorFormats = target->colorFormats(),
-                            .depthFormat = kDepthFormat,
-                            .setLayouts = {layout.handle()},
-                            .pushConstantSize = sizeof(gpu::DrawConstants),
-                            .name = "playground.pipeline"});
-
-    // Camera, light and material as the engine's built-in scene has them.
-    Camera camera;
-    std::memcpy(&camera.view, req.view, sizeof(req.view));
-    std::memcpy(&camera.projection, req.projection, sizeof(req.projection));
-    const Material material{.baseColor = {0.75f, 0.55f, 0.35f}, .blinnPhong = req.blinnPhong != 0};
-    const Light light{.position = {req.light[0], req.light[1], req.light[2]},
-                      .directional = req.lightDirectional != 0};
-    gpu::FrameUniforms u{};
-    u.clipFromView = camera.projection;
-    // Positions move with the view matrix; a direction (w = 0) only rotates.
-    const float w = light.directional ? 0.0f : 1.0f;
-    u.lightPositionView = glm::vec4(glm::vec3(camera.view * glm::vec4(light.position, w)), w);
-    u.lightColor = glm::vec4(light.color, 0.0f);
-    u.ambientColor = glm::vec4(light.ambient, 0.0f);
-    u.baseColor = glm::vec4(material.baseColor, 1.0f);
-    u.phong = {material.ka, material.kd, material.ks, material.shininess};
-    u.options = {material.blinnPhong ? 1.0f : 0.0f, 1.0f, 0.0f, 0.0f};
-    std::memcpy(frameUniforms.mapped(), &u, sizeof(u));
-    // A step of about half a texel of a 1024 map: small against any feature worth drawing, large
-    // enough that float32 differences keep ~4 digits.
-    const PlaygroundUniforms p{.surface = {mesh.unitSize.x, mesh.unitSize.y, 1.0f / 2048.0f, 0.0f}};
-    std::memcpy(playgroundUniforms.mapped(), &p, sizeof(p));
-    const glm::mat3 normalFromView = glm::transpose(glm::inverse(glm::mat3(camera.view)));
-    const gpu::DrawConstants pc{.viewFromModel = camera.view,
-                                .normalFromModel0 = glm::vec4(normalFromView[0], 0.0f),
-                                .normalFromModel1 = glm::vec4(normalFromView[1], 0.0f),
-                                .normalFromModel2 = glm::vec4(normalFromView[2], 0.0f),
-                                .params = {1.0f, 0.0f, 0.0f, 0.0f}};
-
-    // No timeout of its own worth having: the parent owns the deadline and kills this process.
-    Status s = ctx.submitAndWait(
-        [&](VkCommandBuffer cmd) {
-          target->beginRendering(cmd, Scene{}.background);
-          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
-          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.layout(), 0, 1,
-                                  &set, 0, nullptr);
-          vkCmdPushConstants(cmd, pipeline.layout(),
-                             VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                             sizeof(pc), &pc);
-          std::vector<VkBuffer> buffers;
-          for (const Buffer& b : mesh.streams) buffers.push_back(b.handle());
-          std::vector<VkDeviceSize> offsets(buffers.size(), 0);
-          vkCmdBindVertexBuffers(cmd, 0, std::uint32_t(buffers.size()), buffers.data(),
-                                 offsets.data());
-          vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-          vkCmdDrawIndexed(cmd, mesh.indexCount, 1, 0, 0, 0);
-          target->endRenderingAndCopy(cmd);
-        },
-        std::chrono::hours(1));
-    if (!s) {
-      (void)sendError(out, s.error().message, std::uint32_t(ctx.validationMessageCount()));
-      return 1;
-    }
-    const ImageData pixels = target->readColor();
-    const RenderReply reply{.ok = 1,
-                            .width = req.width,
-                            .height = req.height,
-                            .validationMessages = std::uint32_t(ctx.validationMessageCount()),
-                            .renderMs = float(std::chrono::duration<double, std::milli>(
-                                                  std::chrono::steady_clock::now() - start)
-                                                  .count())};
-    if (!writeAll(out, &reply, sizeof(reply)) ||
-        !writeAll(out, pixels.pixels.data(), pixels.byteSize()))
-      return 1;
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (!sendMeasured(out, engine, req, *measured, ms)) return 1;
   }
 }
 

@@ -125,19 +125,12 @@ Status WorkerClient::ensureStarted() {
   return {};
 }
 
-Status WorkerClient::submit(const RenderRequest& request,
-                            const std::vector<std::uint32_t>& vertexSpirv,
-                            const std::vector<std::uint32_t>& fragmentSpirv) {
+Status WorkerClient::submit(const RenderRequest& request, const std::string& file) {
   if (busy_) return Error{"a render is already in flight"};
   if (Status s = ensureStarted(); !s) return s;
   RenderRequest r = request;
-  r.vertexWords = std::uint32_t(vertexSpirv.size());
-  r.fragmentWords = std::uint32_t(fragmentSpirv.size());
-  // The pipe holds 64 KiB; a SPIR-V module larger than that blocks here until the worker reads,
-  // which it does at once (it is idle between renders).
-  if (!writeAll(toWorker_, &r, sizeof(r)) ||
-      !writeAll(toWorker_, vertexSpirv.data(), vertexSpirv.size() * 4) ||
-      !writeAll(toWorker_, fragmentSpirv.data(), fragmentSpirv.size() * 4)) {
+  r.fileBytes = std::uint32_t(file.size());
+  if (!writeAll(toWorker_, &r, sizeof(r)) || !writeAll(toWorker_, file.data(), file.size())) {
     kill();
     return Error{"the render worker stopped reading requests"};
   }
@@ -174,19 +167,33 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
                          .message = message,
                          .validationMessages = reply.validationMessages};
   }
-  ImageData pixels = ImageData::make(int(reply.width), int(reply.height), 4, PixelType::U8);
-  if (!readAll(fromWorker_, pixels.pixels.data(), pixels.byteSize()))
-    return fail("the render worker died while sending the pixels");
-  return RenderOutcome{.kind = RenderOutcome::Kind::Rendered,
-                       .pixels = std::move(pixels),
-                       .renderMs = reply.renderMs,
-                       .validationMessages = reply.validationMessages};
+  return readRendered(reply);
 }
 
-RenderOutcome WorkerClient::render(const RenderRequest& request,
-                                   const std::vector<std::uint32_t>& vertexSpirv,
-                                   const std::vector<std::uint32_t>& fragmentSpirv) {
-  if (Status s = submit(request, vertexSpirv, fragmentSpirv); !s)
+RenderOutcome WorkerClient::readRendered(const RenderReply& reply) {
+  RenderOutcome out{.kind = RenderOutcome::Kind::Rendered,
+                    .error = {reply.errorPixels, reply.errorMean, reply.errorP95, reply.errorMax},
+                    .gpuMs = reply.gpuMs,
+                    .renderMs = reply.renderMs,
+                    .validationMessages = reply.validationMessages};
+  const int w = int(reply.width), h = int(reply.height);
+  out.pixels = ImageData::make(w, h, 4, PixelType::U8);
+  out.heat = ImageData::make(w, h, 4, PixelType::U8);
+  if (!readAll(fromWorker_, out.pixels.pixels.data(), out.pixels.byteSize()) ||
+      !readAll(fromWorker_, out.heat.pixels.data(), out.heat.byteSize()))
+    return fail("the render worker died while sending the pixels");
+  if (reply.hasNormals) {
+    out.normals = ImageData::make(w, h, 4, PixelType::F32);
+    out.referenceNormals = ImageData::make(w, h, 4, PixelType::F32);
+    if (!readAll(fromWorker_, out.normals.pixels.data(), out.normals.byteSize()) ||
+        !readAll(fromWorker_, out.referenceNormals.pixels.data(), out.referenceNormals.byteSize()))
+      return fail("the render worker died while sending the normals");
+  }
+  return out;
+}
+
+RenderOutcome WorkerClient::render(const RenderRequest& request, const std::string& file) {
+  if (Status s = submit(request, file); !s)
     return {.kind = RenderOutcome::Kind::Failed, .message = s.error().message};
   for (;;)
     if (auto outcome = poll(std::chrono::milliseconds(100))) return std::move(*outcome);

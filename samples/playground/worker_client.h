@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "image/image_data.h"
+#include "image/normal_error.h"
 #include "worker.h"
 
 namespace wrinkle::playground {
@@ -28,7 +29,11 @@ struct WorkerOptions {
 /// How one render ended.
 struct RenderOutcome {
   enum class Kind { Rendered, TimedOut, Failed } kind = Kind::Failed;
-  ImageData pixels;     // Rendered
+  ImageData pixels;     // Rendered: the method's image
+  ImageData heat;       // Rendered: the angle to the reference, heat-mapped
+  ImageData normals, referenceNormals;  // Rendered, when the request asked for them
+  AngleStats error;     // Rendered: the angle to the reference, in degrees
+  double gpuMs = 0;     // Rendered: the method's GPU time per frame (NaN without timestamps)
   std::string message;  // TimedOut / Failed: what to tell the user
   pid_t killedPid = 0;  // TimedOut: the worker that was killed
   double renderMs = 0;  // as the worker measured it
@@ -45,15 +50,13 @@ class WorkerClient {
   /// Starts the worker if none runs and waits for its device; an Error if it cannot start.
   Status ensureStarted();
   /// Sends a render; poll() then reports its end. One render at a time.
-  Status submit(const RenderRequest& request, const std::vector<std::uint32_t>& vertexSpirv,
-                const std::vector<std::uint32_t>& fragmentSpirv);
+  Status submit(const RenderRequest& request, const std::string& file);
   bool busy() const { return busy_; }
   /// Waits up to `wait` for the reply of the render in flight; nothing while it is still within
   /// its deadline. Past the deadline the worker is killed and TimedOut returned.
   std::optional<RenderOutcome> poll(std::chrono::milliseconds wait);
   /// submit() and poll() until it ends.
-  RenderOutcome render(const RenderRequest& request, const std::vector<std::uint32_t>& vertexSpirv,
-                       const std::vector<std::uint32_t>& fragmentSpirv);
+  RenderOutcome render(const RenderRequest& request, const std::string& file);
   /// Validation messages the workers reported, summed over restarts.
   std::uint32_t validationMessages() const { return pastValidation_ + lastValidation_; }
   pid_t pid() const { return pid_; }
@@ -61,6 +64,7 @@ class WorkerClient {
  private:
   void kill();  // SIGKILL, reap, forget the pipes
   RenderOutcome fail(const std::string& message);
+  RenderOutcome readRendered(const RenderReply& reply);  // the payload of an ok reply
 
   WorkerOptions options_;
   pid_t pid_ = 0;

@@ -11,6 +11,8 @@
 float heightAt(vec2 uv) { return frame.heightMap.y + frame.heightMap.x * sampleBump(heightMap, uv).r; }
 #define WRINKLE_HEIGHT_FUNCTION heightAt
 #define WRINKLE_HEIGHT_TEXTURE
+#else
+#define heightAt WRINKLE_HEIGHT_FUNCTION
 #endif
 
 #ifdef WRINKLE_METHOD_BLINN_HEIGHT

@@ -5,6 +5,9 @@
 #define WRINKLE_HEIGHTS_GLSL
 
 #include "wrinkle_shared.h"  // WRINKLE_HEIGHT_*
+#ifdef WRINKLE_USER_HEIGHT
+#include "height_shader.glsl"  // the user's height(), with its reference derivatives
+#endif
 
 #ifndef WRINKLE_TWO_PI
 #define WRINKLE_TWO_PI 6.28318530718
@@ -48,7 +51,12 @@ vec3 heightBricks(vec2 uv, float a, float f) {
   return vec3(a * px.x * py.x, a * px.y * sx * 2.0 * f * py.x, a * px.x * py.y * sy * 2.0 * f);
 }
 
+// A WRINKLE_USER_HEIGHT variant evaluates the user's function, whatever `function` says, with
+// the reference derivatives of step f (FrameUniforms.height.z).
 vec3 evaluateHeight(int function, vec2 uv, float a, float f) {
+#ifdef WRINKLE_USER_HEIGHT
+  return heightShaderReference(uv, f);
+#endif
   if (function == WRINKLE_HEIGHT_BUMPS) return heightBumps(uv, a, f);
   if (function == WRINKLE_HEIGHT_BRICKS) return heightBricks(uv, a, f);
   return heightSines(uv, a, f);

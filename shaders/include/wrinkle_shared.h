@@ -24,6 +24,7 @@ using mat4 = glm::mat4;
 #define WRINKLE_HEIGHT_SINES 0
 #define WRINKLE_HEIGHT_BUMPS 1
 #define WRINKLE_HEIGHT_BRICKS 2
+#define WRINKLE_HEIGHT_SHADER 3  // a GLSL file's height(); its variants define WRINKLE_USER_HEIGHT
 #define WRINKLE_SHAPE_NONE -1  // no analytic surface: a mesh from a file
 #define WRINKLE_SHAPE_PLANE 0
 #define WRINKLE_SHAPE_SPHERE 1
@@ -49,8 +50,10 @@ struct FrameUniforms {
   vec4 phong;              // x = ka, y = kd, z = ks, w = shininess s
   vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale
   vec4 height;             // analytic height: x = WRINKLE_HEIGHT_*, y = amplitude, z = frequency
+                           // (WRINKLE_HEIGHT_SHADER: z = the reference derivatives' step in uv)
   vec4 surface;            // analytic surface: x = WRINKLE_SHAPE_*, y, z = its parameters
   vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v
+                           // (WRINKLE_HEIGHT_SHADER: z, w = blinn-height's difference step)
   // Texture placement (KHR_texture_transform), as rows: u' = dot(uv0.xyz, (u, v, 1)), v' likewise
   // with uv1; identity unless the variant defines WRINKLE_UV_TRANSFORM.
   vec4 baseColorUv0;

@@ -12,9 +12,8 @@ wrinkle_fuzz_target(fuzz_image fuzz_image.cpp)
 wrinkle_fuzz_target(fuzz_golden_manifest fuzz_golden_manifest.cpp ${_src}/tools/wrinkle/golden_manifest.cpp)
 target_include_directories(fuzz_golden_manifest PRIVATE ${_src}/tools/wrinkle)
 wrinkle_fuzz_target(fuzz_playground fuzz_playground.cpp ${_src}/samples/playground/shader_builder.cpp
-                    ${_src}/samples/common/options.cpp)
+                    ${_src}/samples/playground/ladder.cpp ${_src}/samples/common/options.cpp)
 target_include_directories(fuzz_playground PRIVATE ${_src}/samples/playground ${_src}/samples/common)
-target_compile_definitions(fuzz_playground PRIVATE WRINKLE_PLAYGROUND_DIR="${_src}/samples/playground")
 
 set(WRINKLE_FUZZ_TARGETS fuzz_gltf fuzz_image fuzz_golden_manifest fuzz_playground)
 add_custom_target(fuzz_all DEPENDS ${WRINKLE_FUZZ_TARGETS})

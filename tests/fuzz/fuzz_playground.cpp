@@ -1,4 +1,5 @@
-// libFuzzer target: the playground's wrapping and compilation of a user's GLSL (ShaderBuilder):
+// libFuzzer target: the playground's compilation of a user's GLSL into the engine's shaders
+// (ShaderBuilder, blinn-height and its exact reference):
 // any file must compile or give an Error naming the user's file. glslang's own time is bounded by
 // the input size (at most kMaxInput bytes) and libFuzzer's -timeout.
 #include <unistd.h>
@@ -32,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
   wrinkle::playground::ShaderBuilder builder(scratch);
-  (void)builder.build();
+  (void)builder.build(wrinkle::playground::RenderRequest{}, {wrinkle::BumpMethod::BlinnHeight});
   ::unlink(scratch.c_str());
   return 0;
 }

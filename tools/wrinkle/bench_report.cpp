@@ -365,31 +365,6 @@ std::string benchLabel(const BenchRow& r) {
   return out;
 }
 
-AngleStats normalAngleError(const ImageData& normals, const ImageData& exact) {
-  std::vector<double> angles;
-  const float* a = normals.data<float>();
-  const float* b = exact.data<float>();
-  for (std::size_t i = 0; i < std::size_t(normals.width) * std::size_t(normals.height); ++i) {
-    const float* p = a + i * 4;
-    const float* q = b + i * 4;
-    if (p[3] < 0.5f || q[3] < 0.5f) continue;
-    const double la = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
-    const double lb = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]);
-    const double c = (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2]) / (la * lb);
-    // A NaN or zero normal has no direction: the worst error, so it shows instead of poisoning the sort.
-    angles.push_back(std::isfinite(c) ? std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI : 180.0);
-  }
-  AngleStats s;
-  s.pixels = long(angles.size());
-  if (angles.empty()) return {0, NAN, NAN, NAN};
-  std::sort(angles.begin(), angles.end());
-  for (double v : angles) s.mean += v;
-  s.mean /= double(angles.size());
-  s.p95 = angles[angles.size() * 95 / 100];
-  s.max = angles.back();
-  return s;
-}
-
 double psnrRgb8(const ImageData& a, const ImageData& b) {
   double se = 0;
   for (int y = 0; y < a.height; ++y)
@@ -423,21 +398,14 @@ double ssimLuma8(const ImageData& a, const ImageData& b) {
 }
 
 ImageData errorHeatMap(const ImageData& a, const ImageData& b) {
-  // A small inferno-like ramp: black, purple, red, yellow, white.
-  static const std::array<std::array<double, 3>, 5> ramp{
-      {{0, 0, 0}, {90, 20, 130}, {220, 50, 40}, {250, 200, 30}, {255, 255, 255}}};
   ImageData out = ImageData::make(a.width, a.height, 4, PixelType::U8);
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
       const std::uint8_t *p = rgba8(a, x, y), *q = rgba8(b, x, y);
       const double d = std::abs((0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]) - (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]));
-      const double t = std::clamp(d / kHeatFullScale, 0.0, 1.0) * 4;
-      const int i = std::min(int(t), 3);
-      const double f = t - i;
+      const glm::u8vec3 c = heatColor(d / kHeatFullScale);
       std::uint8_t* o = out.data<std::uint8_t>() + (std::size_t(y) * std::size_t(a.width) + std::size_t(x)) * 4;
-      for (std::size_t c = 0; c < 3; ++c)
-        o[c] = std::uint8_t(std::lround(ramp[std::size_t(i)][c] * (1 - f) + ramp[std::size_t(i) + 1][c] * f));
-      o[3] = 255;
+      o[0] = c.r, o[1] = c.g, o[2] = c.b, o[3] = 255;
     }
   return out;
 }

@@ -9,15 +9,11 @@
 
 #include "core/error.h"
 #include "image/image_data.h"
+#include "image/normal_error.h"
 
 namespace wrinkle::cli {
 
-/// Angle between two RGBA32F normal AOVs, in degrees, over pixels covered in both (alpha >= 0.5).
-struct AngleStats {
-  long pixels = 0;
-  double mean = 0, p95 = 0, max = 0;
-};
-AngleStats normalAngleError(const ImageData& normals, const ImageData& exact);
+// The angle between two RGBA32F normal AOVs: AngleStats and normalAngleError (image/normal_error.h).
 
 /// PSNR in dB over the R, G and B of two RGBA8 images (infinite when they are equal).
 double psnrRgb8(const ImageData& a, const ImageData& b);
