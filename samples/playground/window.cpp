@@ -1,5 +1,6 @@
 // The playground's window: watches the user's file (its content, every 100 ms), recompiles on a
-// change, renders in the worker, and shows the last good image with the status in a small panel.
+// change, renders in the worker, and shows the last good image (or its error heat map) with the
+// status and every method's numbers in a small panel.
 // The window never waits on the worker: a render in flight is polled each turn of the loop.
 #include <algorithm>
 #include <cmath>
@@ -47,6 +48,113 @@ ImageData blankImage(std::uint32_t width, std::uint32_t height) {
   return img;
 }
 
+// What the window asks the worker for: the shown method on every change of the file or of the
+// method, and while the worker is otherwise idle the other methods of the ladder on the same
+// version of the file, so that the panel's table holds them all. One request at a time.
+class Renders {
+ public:
+  Renders(const Args& a, const RenderRequest& request, PanelState& panel)
+      : a_(a), request_(request), panel_(panel), builder_(a.file),
+        worker_({.deadline = std::chrono::milliseconds(a.deadlineMs),
+                 .validation = a.scene.validation,
+                 .device = a.scene.device}),
+        shaded_(blankImage(request.width, request.height)), heat_(shaded_) {}
+
+  void fileChanged() {
+    ++version_;
+    for (MethodNumbers& n : panel_.numbers) n = {};  // measured on the old file
+    methodChanged();
+  }
+  void methodChanged() {
+    pending_ = true;
+    queue_.clear();
+    for (std::size_t i = 0; i < std::size(kLadder); ++i)
+      if (int(i) != panel_.method && !panel_.numbers[i].measured) queue_.push_back(int(i));
+  }
+  // Submits what is due when the worker is free, and takes in what it finished.
+  void step() {
+    if (!worker_.busy() && pending_) {
+      pending_ = false;
+      submit(panel_.method, true);
+    } else if (!worker_.busy() && !queue_.empty()) {
+      const int next = queue_.front();
+      queue_.erase(queue_.begin());
+      submit(next, false);
+    }
+    if (auto outcome = worker_.poll(std::chrono::milliseconds(0))) take(*outcome);
+  }
+  const ImageData& shown() const { return panel_.errorView ? heat_ : shaded_; }
+  bool busy() const { return worker_.busy(); }
+  pid_t workerPid() const { return worker_.pid(); }
+  std::size_t validationMessages() const { return worker_.validationMessages(); }
+
+ private:
+  void submit(int method, bool shown) {
+    RenderRequest r = request_;
+    r.method = std::uint32_t(kLadder[method]);
+    if (Status s = builder_.build(r, {kLadder[method]}); !s) {
+      queue_.clear();  // the other methods include the same file
+      panel_.error = s.error().message;
+      panel_.status = "compile error";
+      report(s.error().message);  // "error: FILE:LINE: ..." lines, once (stdout only)
+    } else if (Status sent = worker_.submit(r, builder_.absoluteFile()); !sent) {
+      panel_.error = sent.error().message;
+      report("failed: " + sent.error().message);
+    } else {
+      inFlight_ = method;
+      inFlightShown_ = shown;
+      inFlightVersion_ = version_;
+      if (shown) panel_.status = "rendering...";
+    }
+  }
+  void take(RenderOutcome& outcome) {
+    switch (outcome.kind) {
+      case RenderOutcome::Kind::Rendered:
+        if (inFlightVersion_ == version_) panel_.numbers[inFlight_] = {true, outcome.error, outcome.gpuMs};
+        if (inFlightShown_) showRendered(outcome);
+        report(errorLine(kLadder[inFlight_], outcome));
+        break;
+      case RenderOutcome::Kind::TimedOut:
+        queue_.clear();
+        panel_.error = outcome.message + "; the worker was killed and restarted";
+        panel_.status = "timeout";
+        report("timeout: " + outcome.message + "; killed worker pid " +
+               std::to_string(outcome.killedPid));
+        std::fprintf(stderr, "wrinkle-playground: %s\n", outcome.message.c_str());
+        break;
+      case RenderOutcome::Kind::Failed:
+        queue_.clear();
+        panel_.error = outcome.message;
+        panel_.status = "render failed";
+        report("failed: " + outcome.message);
+        break;
+    }
+  }
+  void showRendered(RenderOutcome& outcome) {
+    shaded_ = std::move(outcome.pixels);
+    heat_ = std::move(outcome.heat);
+    panel_.renders++;
+    panel_.renderMs = outcome.renderMs;
+    panel_.error.clear();
+    panel_.status = "rendered";
+    if (!a_.watchOut.empty())
+      if (Status s = writeImage(a_.watchOut, shown()); !s) report("failed: " + s.error().message);
+    report("rendered " + std::to_string(panel_.renders));
+  }
+
+  const Args& a_;
+  const RenderRequest request_;
+  PanelState& panel_;
+  ShaderBuilder builder_;
+  WorkerClient worker_;
+  ImageData shaded_, heat_;
+  bool pending_ = false;
+  std::vector<int> queue_;  // kLadder indices still to measure on this version of the file
+  int version_ = 0;  // of the file: a change makes every number stale
+  int inFlight_ = 0, inFlightVersion_ = 0;
+  bool inFlightShown_ = false;
+};
+
 }  // namespace
 
 int runWindow(const Args& a, const RenderRequest& request) {
@@ -74,16 +182,11 @@ int runWindow(const Args& a, const RenderRequest& request) {
     return kExitRenderFailed;
   }
 
-  ShaderBuilder builder(a.file);
-  WorkerClient worker({.deadline = std::chrono::milliseconds(a.deadlineMs),
-                       .validation = a.scene.validation,
-                       .device = a.scene.device});
-  ImageData shaded = blankImage(request.width, request.height), heat = shaded;
   PanelState panel{.errorView = a.view == "error", .errorScale = a.errorScale};
   for (std::size_t i = 0; i < std::size(kLadder); ++i)
     if (kLadder[i] == BumpMethod(request.method)) panel.method = int(i);
+  Renders renders(a, request, panel);
   std::optional<std::string> lastText;
-  bool pending = false;
   auto lastPoll = Clock::now() - std::chrono::seconds(1);
   int frames = 0;
   while (!glfwWindowShouldClose(w)) {
@@ -93,74 +196,28 @@ int runWindow(const Args& a, const RenderRequest& request) {
       auto text = readText(a.file);
       if (text != lastText) {
         lastText = text;
-        pending = true;
-        for (MethodNumbers& n : panel.numbers) n = {};  // measured on the old file
+        renders.fileChanged();
       }
     }
-    if (pending && !worker.busy()) {
-      pending = false;
-      RenderRequest r = request;
-      r.method = std::uint32_t(kLadder[panel.method]);
-      if (Status s = builder.build(r, {kLadder[panel.method]}); !s) {
-        panel.error = s.error().message;
-        panel.status = "compile error";
-        report(s.error().message);  // "error: FILE:LINE: ..." lines, once (stdout only)
-      } else if (Status sent = worker.submit(r, builder.absoluteFile()); !sent) {
-        panel.error = sent.error().message;
-        report("failed: " + sent.error().message);
-      } else {
-        panel.status = "rendering...";
-      }
-    }
-    if (auto outcome = worker.poll(std::chrono::milliseconds(0))) {
-      switch (outcome->kind) {
-        case RenderOutcome::Kind::Rendered:
-          shaded = std::move(outcome->pixels);
-          heat = std::move(outcome->heat);
-          panel.renders++;
-          panel.renderMs = outcome->renderMs;
-          panel.numbers[panel.method] = {true, outcome->error, outcome->gpuMs};
-          panel.error.clear();
-          panel.status = "rendered";
-          if (!a.watchOut.empty())
-            if (Status s = writeImage(a.watchOut, panel.errorView ? heat : shaded); !s)
-              report("failed: " + s.error().message);
-          report("rendered " + std::to_string(panel.renders));
-          report(errorLine(kLadder[panel.method], *outcome));
-          break;
-        case RenderOutcome::Kind::TimedOut:
-          panel.error = outcome->message + "; the worker was killed and restarted";
-          panel.status = "timeout";
-          report("timeout: " + outcome->message + "; killed worker pid " +
-                 std::to_string(outcome->killedPid));
-          std::fprintf(stderr, "wrinkle-playground: %s\n", outcome->message.c_str());
-          break;
-        case RenderOutcome::Kind::Failed:
-          panel.error = outcome->message;
-          panel.status = "render failed";
-          report("failed: " + outcome->message);
-          break;
-      }
-    }
+    renders.step();
 
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    if (uiVisible && drawPanel(a, panel, worker.pid())) pending = true;  // another method
+    if (uiVisible && drawPanel(a, panel, renders.workerPid())) renders.methodChanged();
     ImGui::Render();
-    auto presented = (*presenter)->present(panel.errorView ? heat : shaded,
-                                           uiVisible ? ImGui::GetDrawData() : nullptr);
+    auto presented = (*presenter)->present(renders.shown(), uiVisible ? ImGui::GetDrawData() : nullptr);
     if (!presented) {
       std::fprintf(stderr, "wrinkle-playground: error: %s\n", presented.error().message.c_str());
       return kExitRenderFailed;
     }
     if (a.frames > 0 && ++frames >= a.frames) break;
     // Redraws are cheap but not free: the worker shares the two cores. Input wakes the loop.
-    glfwWaitEventsTimeout(worker.busy() ? 0.02 : 0.05);
+    glfwWaitEventsTimeout(renders.busy() ? 0.02 : 0.05);
   }
   presenter->reset();
   const std::size_t messages =
-      (*window)->context().validationMessageCount() + worker.validationMessages();
+      (*window)->context().validationMessageCount() + renders.validationMessages();
   window->reset();
   if (messages > 0) {
     std::fprintf(stderr, "wrinkle-playground: %zu validation messages\n", messages);

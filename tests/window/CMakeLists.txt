@@ -22,6 +22,8 @@ add_test(NAME window.playground_once
          COMMAND bash ${_here}/playground_once.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.playground_error
          COMMAND bash ${_here}/playground_error.sh $<TARGET_FILE:wrinkle-playground>)
+add_test(NAME window.playground_error_view
+         COMMAND bash ${_here}/playground_error_view.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.playground_watch
          COMMAND bash ${_here}/playground_watch.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.viewer_scripted_failures
@@ -31,7 +33,8 @@ add_test(NAME window.playground_messages
                  $<TARGET_FILE:wrinkle>)
 set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_command_line
                      window.viewer_resize
-                     window.viewer_outside_screenshot window.playground_once window.playground_error window.playground_watch
+                     window.viewer_outside_screenshot window.playground_once window.playground_error
+                     window.playground_error_view window.playground_watch
                      window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)
 
