@@ -18,7 +18,8 @@ std::vector<double> normalAngles(const ImageData& normals, const ImageData& exac
     const double la = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
     const double lb = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]);
     const double c = (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2]) / (la * lb);
-    // A NaN or zero normal has no direction: the worst error, so it shows instead of poisoning the sort.
+    // A NaN or zero normal has no direction: the worst error, so it shows instead of poisoning the
+    // sort.
     angles[i] = std::isfinite(c) ? std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI : 180.0;
   }
   return angles;
@@ -50,16 +51,18 @@ glm::u8vec3 heatColor(double t) {
   const double f = x - i;
   glm::u8vec3 out;
   for (std::size_t c = 0; c < 3; ++c)
-    out[int(c)] = std::uint8_t(std::lround(ramp[std::size_t(i)][c] * (1 - f) + ramp[std::size_t(i) + 1][c] * f));
+    out[int(c)] = std::uint8_t(
+        std::lround(ramp[std::size_t(i)][c] * (1 - f) + ramp[std::size_t(i) + 1][c] * f));
   return out;
 }
 
-ImageData angleHeatMap(const std::vector<double>& angles, int width, int height, double fullScaleDegrees,
-                       glm::u8vec3 background) {
+ImageData angleHeatMap(const std::vector<double>& angles, int width, int height,
+                       double fullScaleDegrees, glm::u8vec3 background) {
   ImageData out = ImageData::make(width, height, 4, PixelType::U8);
   std::uint8_t* o = out.data<std::uint8_t>();
   for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i, o += 4) {
-    const glm::u8vec3 c = std::isnan(angles[i]) ? background : heatColor(angles[i] / fullScaleDegrees);
+    const glm::u8vec3 c =
+        std::isnan(angles[i]) ? background : heatColor(angles[i] / fullScaleDegrees);
     o[0] = c.r, o[1] = c.g, o[2] = c.b, o[3] = 255;
   }
   return out;

@@ -1,5 +1,6 @@
 // The angle between two normal images (RGBA32F unit normals, alpha = coverage): what `wrinkle
-// bench` and the playground report for a bump method against the exact normal, and a heat map of it.
+// bench` and the playground report for a bump method against the exact normal, and a heat map of
+// it.
 #pragma once
 
 #include <cstdint>
@@ -30,7 +31,7 @@ AngleStats normalAngleError(const ImageData& normals, const ImageData& exact);
 glm::u8vec3 heatColor(double t);
 /// An RGBA8 image of `angles` (width x height, row-major), heatColor(angle / fullScaleDegrees),
 /// `background` where an angle is NaN.
-ImageData angleHeatMap(const std::vector<double>& angles, int width, int height, double fullScaleDegrees,
-                       glm::u8vec3 background);
+ImageData angleHeatMap(const std::vector<double>& angles, int width, int height,
+                       double fullScaleDegrees, glm::u8vec3 background);
 
 }  // namespace wrinkle

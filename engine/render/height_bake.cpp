@@ -5,9 +5,10 @@
 
 namespace wrinkle {
 
-Result<NormalField> bakeShaderHeightNormals(Context& ctx, ShaderCompiler& compiler, const HeightDesc& height,
-                                            int width, int height_px, glm::vec2 unitSize,
-                                            std::chrono::milliseconds timeout, RenderCache* cache) {
+Result<NormalField> bakeShaderHeightNormals(Context& ctx, ShaderCompiler& compiler,
+                                            const HeightDesc& height, int width, int height_px,
+                                            glm::vec2 unitSize, std::chrono::milliseconds timeout,
+                                            RenderCache* cache) {
   // The plane's eye-space normal, looking down -Z with +Y up, is its object-space normal: with
   // f_u = (U, 0, 0) and f_v = (0, -V, 0) the exact normal of f + phi n is normalize(-phi_u / U,
   // phi_v / V, 1), the tangent-space normal (x along +u, y image-up) a bake stores.
@@ -36,8 +37,9 @@ Result<NormalField> bakeShaderHeightNormals(Context& ctx, ShaderCompiler& compil
   return field;
 }
 
-Result<ImageData> bakeShaderHeightNormalMap(Context& ctx, ShaderCompiler& compiler, const HeightDesc& height,
-                                            int size, glm::vec2 unitSize, NormalMapFormat format,
+Result<ImageData> bakeShaderHeightNormalMap(Context& ctx, ShaderCompiler& compiler,
+                                            const HeightDesc& height, int size, glm::vec2 unitSize,
+                                            NormalMapFormat format,
                                             std::chrono::milliseconds timeout, RenderCache* cache) {
   auto field = bakeShaderHeightNormals(ctx, compiler, height, size, size, unitSize, timeout, cache);
   if (!field) return field.error();

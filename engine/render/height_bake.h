@@ -23,14 +23,17 @@ class RenderCache;
 /// Drawn as the exact method (the height's reference derivatives) on a unitSize.x x unitSize.y
 /// plane seen straight on by an orthographic camera, one pixel per texel, and read from the
 /// normal AOV. Fails as renderOffscreen() does (a shader error, a timeout).
-Result<NormalField> bakeShaderHeightNormals(Context& ctx, ShaderCompiler& compiler, const HeightDesc& height,
-                                            int width, int height_px, glm::vec2 unitSize,
-                                            std::chrono::milliseconds timeout, RenderCache* cache = nullptr);
+Result<NormalField> bakeShaderHeightNormals(Context& ctx, ShaderCompiler& compiler,
+                                            const HeightDesc& height, int width, int height_px,
+                                            glm::vec2 unitSize, std::chrono::milliseconds timeout,
+                                            RenderCache* cache = nullptr);
 
 /// The same normals as a texture holds them, as bakeNormalMap() (scene/height.h) gives them:
 /// encodeNormals(..., format, OpenGl, Opaque).
-Result<ImageData> bakeShaderHeightNormalMap(Context& ctx, ShaderCompiler& compiler, const HeightDesc& height,
-                                            int size, glm::vec2 unitSize, NormalMapFormat format,
-                                            std::chrono::milliseconds timeout, RenderCache* cache = nullptr);
+Result<ImageData> bakeShaderHeightNormalMap(Context& ctx, ShaderCompiler& compiler,
+                                            const HeightDesc& height, int size, glm::vec2 unitSize,
+                                            NormalMapFormat format,
+                                            std::chrono::milliseconds timeout,
+                                            RenderCache* cache = nullptr);
 
 }  // namespace wrinkle

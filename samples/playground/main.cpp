@@ -1,9 +1,9 @@
 // wrinkle-playground: write `float height(vec2 uv)` in a GLSL file and see it bump a plane, a
-// sphere, a torus or a cone by any method of the engine's ladder (the same shaders and renderer as
-// `wrinkle render`), with each method's angle to the exact normal and its GPU time. The window redraws on every save; a
-// compile error keeps the last good image and names FILE:LINE; a shader that never finishes is
-// killed at a deadline (it renders in a worker process). `--once --out FILE` does one render, no
-// window.
+// sphere, a torus or a cone by any method of the engine's ladder (the same shaders and renderer
+// as `wrinkle render`), with each method's angle to the exact normal and its GPU time. The window
+// redraws on every save; a compile error keeps the last good image and names FILE:LINE; a shader
+// that never finishes is killed at a deadline (it renders in a worker process). `--once --out
+// FILE` renders without a window.
 //
 // Exit codes: 0 success; 1 a render failed or timed out (or validation messages); 2 a compile
 // error, bad options or no display.
@@ -70,7 +70,8 @@ int runOnce(const Args& a, RenderRequest request) {
     Status s;
     if (i == 0 && s) s = outputs.writeImage(a.out, outcome.pixels);
     if (i == 0 && s && !a.errorOut.empty()) s = outputs.writeImage(a.errorOut, outcome.heat);
-    if (s && !a.normalsOut.empty()) s = outputs.writeImage(fs::path(a.normalsOut) / (name + ".exr"), outcome.normals);
+    if (s && !a.normalsOut.empty())
+      s = outputs.writeImage(fs::path(a.normalsOut) / (name + ".exr"), outcome.normals);
     if (s && !a.normalsOut.empty())
       s = outputs.writeImage(fs::path(a.normalsOut) / (name + "-reference.exr"), outcome.referenceNormals);
     if (!s) {

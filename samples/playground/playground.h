@@ -33,11 +33,13 @@ constexpr unsigned kPlaygroundSceneOptions = kShapeOptions | kMethodOptions | kC
                                              kOrthoOption | kLightOptions | kSizeOption |
                                              kDeviceOptions | kValidationOptions;
 
-/// The ladder the playground runs the user's height through (panel, `--compare all`), cheapest
-/// first; `exact` is the reference each is measured against.
-constexpr BumpMethod kLadder[] = {BumpMethod::Flat,       BumpMethod::BlinnHeight,
+/// The ladder the playground runs the user's height through (the panel, `--compare all`),
+/// cheapest first; the last, `exact`, is the reference each is measured against (its cost shows
+/// what the ground truth takes).
+constexpr BumpMethod kLadder[] = {BumpMethod::Flat,          BumpMethod::BlinnHeight,
                                   BumpMethod::BlinnAnalytic, BumpMethod::NormalMap,
-                                  BumpMethod::SurfaceGradient, BumpMethod::Displaced};
+                                  BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient,
+                                  BumpMethod::Displaced,     BumpMethod::Exact};
 
 /// The heat map's colour where no geometry is.
 constexpr glm::u8vec3 kHeatBackground{20, 20, 26};

@@ -103,6 +103,9 @@ Result<RenderRequest> makeRequest(const Args& a) {
   if (!o->procedural.normalMapFile.empty())
     return Error{"--normal-map: the playground bakes the user's height into the normal map"};
   const ProceduralSceneDesc& p = o->procedural;
+  if (p.heightFilter == HeightFilter::Gather)
+    return Error{"--height-filter gather: it gathers texels of a height map; the playground's "
+                 "height is a function (forward, central or sobel)"};
   RenderRequest r{.width = o->width,
                   .height = o->height,
                   .shape = std::uint32_t(p.shape),
@@ -127,9 +130,12 @@ Result<RenderRequest> makeRequest(const Args& a) {
   r.blinnPhong = o->blinnPhong ? 1 : 0;
   if (a.deadlineMs < 10 || a.deadlineMs > 600000)
     return Error{"--deadline-ms must be 10 to 600000"};
-  for (auto [name, v] : {std::pair{"--step", a.step}, std::pair{"--reference-step", a.referenceStep}})
-    if (!(v > 0.0f && v <= 0.125f)) return Error{std::string(name) + " must be above 0 and at most 0.125 (uv)"};
-  if (!(a.errorScale > 0.0f && a.errorScale <= 180.0f)) return Error{"--error-scale must be above 0 and at most 180 (degrees)"};
+  for (auto [name, v] :
+       {std::pair{"--step", a.step}, std::pair{"--reference-step", a.referenceStep}})
+    if (!(v > 0.0f && v <= 0.125f))
+      return Error{std::string(name) + " must be above 0 and at most 0.125 (uv)"};
+  if (!(a.errorScale > 0.0f && a.errorScale <= 180.0f))
+    return Error{"--error-scale must be above 0 and at most 180 (degrees)"};
   if (a.timedFrames < 0 || a.timedFrames > 100) return Error{"--timed-frames must be 0 to 100"};
   if (a.view != "shaded" && a.view != "error") return Error{"--view must be shaded or error"};
   return r;

@@ -16,7 +16,7 @@ REFERENCE_BOUND=5e-4
   --compare all --validation --size 96x96 --eye 0,0,3 --ortho 1 --timed-frames 1 \
   --deadline-ms 120000 >"$WORK/once.log" 2>&1 || fail "exit $?: $(cat "$WORK/once.log")"
 cat "$WORK/once.log"
-[ "$(grep -c '^error ' "$WORK/once.log")" -eq 6 ] || fail "not one error line per method of the ladder"
+[ "$(grep -c '^error ' "$WORK/once.log")" -eq 8 ] || fail "not one error line per method of the ladder"
 
 "$PYTHON_OIIO" - "$WORK/normals" "$WORK/once.log" "$REFERENCE_BOUND" <<'PY'
 import math, re, sys

@@ -31,10 +31,11 @@ start_xvfb
 "$PG" "$USER_FILE" --view error --watch-out "$WORK/shown.png" "${OPTIONS[@]}" >"$LOG" 2>"$WORK/stderr.log" &
 PG_PID=$!
 PIDS+=("$PG_PID")
-wait_lines 6 '^error '
+wait_lines 8 '^error '
 [ "$(imgtool maxdiff "$WORK/shown.png" "$WORK/once-error.png")" -eq 0 ] ||
   fail "the error view is not --once's heat map"
-for method in flat blinn-height blinn-analytic normal-map surface-gradient displaced; do
+for method in flat blinn-height blinn-analytic normal-map normal-map-cotangent surface-gradient \
+  displaced exact; do
   window=$(grep "^error $method:" "$LOG" | sed 's/; gpu.*//')
   once=$(grep "^error $method:" "$WORK/once.log" | sed 's/; gpu.*//')
   [ -n "$window" ] && [ "$window" = "$once" ] || fail "$method: window '$window', --once '$once'"
@@ -43,7 +44,7 @@ cp "$WORK/shown.png" "$WORK/first.png"
 
 sed 's/0\.01 \*/0.02 */' "$HERE/playground/sines.glsl" >"$WORK/edit.tmp"
 mv "$WORK/edit.tmp" "$USER_FILE"
-wait_lines 12 '^error '
+wait_lines 16 '^error '
 grep -q '^rendered 2$' "$LOG" || fail "the edit was not rendered: $(cat "$LOG")"
 first=$(grep '^error normal-map:' "$LOG" | head -n1 | sed 's/; gpu.*//')
 second=$(grep '^error normal-map:' "$LOG" | tail -n1 | sed 's/; gpu.*//')
