@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <algorithm>
+#include <fstream>
 #include <memory>
+#include <sstream>
 
 #include "gpu/context.h"
 #include "image/normal_error.h"
@@ -68,7 +70,19 @@ struct Measured {
 struct Engine {
   Context& ctx;
   ShaderCompiler compiler{ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir()}};
-  RenderCache cache;  // pipelines keyed by the file's content too (renderer.cpp): safe across edits
+  // Pipelines and textures shared by the requests on one version of the file; a new version
+  // starts a new cache, so that a long session does not keep every version's pipelines.
+  std::unique_ptr<RenderCache> cache = std::make_unique<RenderCache>();
+  std::size_t fileHash = 0;
+
+  void forVersionOf(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::size_t hash = std::hash<std::string>{}(std::move(text).str());
+    if (hash != fileHash) cache = std::make_unique<RenderCache>();
+    fileHash = hash;
+  }
 };
 
 // The scene of `desc` seen as the request says; a normal-map method's map baked on the GPU first.
@@ -77,7 +91,7 @@ Result<Scene> buildScene(Engine& e, ProceduralSceneDesc desc, const RenderReques
   if (readsNormalMap(desc.method) && desc.normalMapFile.empty()) {
     auto map = bakeShaderHeightNormalMap(e.ctx, e.compiler, desc.height, desc.normalMapSize,
                                          textureUnitSize(desc), desc.normalMapFormat, kNoTimeout,
-                                         &e.cache);
+                                         e.cache.get());
     if (!map) return map.error();
     desc.bakedNormalMap = std::make_shared<ImageData>(std::move(*map));
   }
@@ -92,6 +106,7 @@ Result<Scene> buildScene(Engine& e, ProceduralSceneDesc desc, const RenderReques
 }
 
 Result<Measured> measure(Engine& e, const RenderRequest& req, const std::string& file) {
+  e.forVersionOf(file);
   const ProceduralSceneDesc desc = sceneDesc(req, file);
   auto scene = buildScene(e, desc, req);
   if (!scene) return scene.error();
@@ -101,7 +116,7 @@ Result<Measured> measure(Engine& e, const RenderRequest& req, const std::string&
                         .height = req.height,
                         .normalAov = true,
                         .timeout = std::chrono::hours(1),
-                        .cache = &e.cache};
+                        .cache = e.cache.get()};
   auto exact = renderOffscreen(e.ctx, e.compiler, *reference, options);
   if (!exact) return exact.error();
   options.warmupFrames = req.timedFrames > 0 ? 1 : 0;

@@ -24,6 +24,9 @@
 // with "No function definition (body) found: height(vf2;", which the playground turns into a
 // message about the user's file.
 float height(vec2 uv);
+// Declared before the user's file too, which may include heights.glsl (whose evaluateHeight()
+// calls it in these variants).
+vec3 heightShaderReference(vec2 uv, float t);
 
 #include "wrinkle_height_shader.glsl"
 

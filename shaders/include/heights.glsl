@@ -5,9 +5,6 @@
 #define WRINKLE_HEIGHTS_GLSL
 
 #include "wrinkle_shared.h"  // WRINKLE_HEIGHT_*
-#ifdef WRINKLE_USER_HEIGHT
-#include "height_shader.glsl"  // the user's height(), with its reference derivatives
-#endif
 
 #ifndef WRINKLE_TWO_PI
 #define WRINKLE_TWO_PI 6.28318530718
@@ -50,6 +47,12 @@ vec3 heightBricks(vec2 uv, float a, float f) {
   vec2 px = jointProfile(dx), py = jointProfile(dy);
   return vec3(a * px.x * py.x, a * px.y * sx * 2.0 * f * py.x, a * px.x * py.y * sy * 2.0 * f);
 }
+
+#ifdef WRINKLE_USER_HEIGHT
+// The user's height(), with its reference derivatives; after the built-in heights, which the
+// user's file may call (its #include of this file then finds them defined).
+#include "height_shader.glsl"
+#endif
 
 // A WRINKLE_USER_HEIGHT variant evaluates the user's function, whatever `function` says, with
 // the reference derivatives of step f (FrameUniforms.height.z).

@@ -5,6 +5,7 @@
 // file's content.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "gpu_test.h"
@@ -67,16 +68,22 @@ TEST_F(ShaderHeight, TheBuiltInSinesAsAFileGiveTheirNormals) {
                     .shaderFile = writeFile(dir, "sines.glsl", sinesFile(0.02f, 4.0f))};
   for (BumpMethod method : {BumpMethod::Exact, BumpMethod::BlinnAnalytic, BumpMethod::BlinnHeight,
                             BumpMethod::Displaced}) {
-    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = method, .height = builtIn};
+    // blinn-height's built-in reads a height texture; the file's reads the function itself
+    // (central differences, step 2^-12): it is compared with the built-in Blinn of the exact
+    // derivatives, blinn-analytic.
+    const BumpMethod builtInMethod =
+        method == BumpMethod::BlinnHeight ? BumpMethod::BlinnAnalytic : method;
+    ProceduralSceneDesc desc{.shape = ShapeKind::Sphere, .method = builtInMethod, .height = builtIn};
     desc.displacement = Displacement::Tessellation;
     desc.displacedSegments = 64;
     const RenderResult expected = render(desc);
+    desc.method = method;
     desc.height = shader;
     const RenderResult got = render(desc);
-    // blinn-height's built-in reads a 16-bit height texture; the file's, the function itself
-    // (central differences, step 2^-12): both near the exact slopes, not equal to each other.
-    const double bound = method == BumpMethod::BlinnHeight ? 0.05 : 0.002;
-    EXPECT_LT(maxAngle(got.normals, expected.normals), bound) << bumpMethodName(method);
+    const double bound = method == BumpMethod::BlinnHeight ? 0.01 : 0.002;
+    const double angle = maxAngle(got.normals, expected.normals);
+    EXPECT_LT(angle, bound) << bumpMethodName(method);
+    std::printf("%s: the file's height against the built-in: max %.2e deg\n", bumpMethodName(method), angle);
   }
 }
 
