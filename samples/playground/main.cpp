@@ -111,7 +111,9 @@ int main(int argc, char** argv) {
       "(eps = 2^-24, tuned for features of L = 1/16 uv: slope error ~2e-5); the reference\n"
       "(exact), blinn-analytic, the normal-map bake and the displaced vertices take the\n"
       "6th-order stencil with --reference-step ~ 0.16 L (L = 1/80 uv: slope error under\n"
-      "4e-6 for L from 1/16 to 1/64; a slope error e tilts the normal by at most e/2 rad)."};
+      "4e-6 for L from 1/16 to 1/64; a slope error e tilts the normal by at most e/2 rad).\n"
+      "Against a sine's closed form the reference is off by at most 1.7e-4 deg (measured by\n"
+      "tests/window/playground_error.sh, which holds it under 5e-4 deg)."};
   Args a;
   app.add_option("file", a.file, "The GLSL file to watch");
   addSceneOptions(app, a.scene, kPlaygroundSceneOptions, "Render and window size WIDTHxHEIGHT");
