@@ -51,7 +51,10 @@ struct Args {
                           .normalMapSize = 256,
                           .displacement = "tessellation",
                           .size = "512x512"};
-  int deadlineMs = 2000;
+  // Per measurement: the method drawn 2 + --timed-frames times (a warm-up, the timed frames and
+  // the first, whose pipelines lavapipe compiles) and the reference once; the displaced method at
+  // 512x512 takes 2 to 3 s of that on two loaded cores.
+  int deadlineMs = 10000;
   bool once = false;
   std::string out;
   std::string watchOut;
