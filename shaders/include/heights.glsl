@@ -48,7 +48,18 @@ vec3 heightBricks(vec2 uv, float a, float f) {
   return vec3(a * px.x * py.x, a * px.y * sx * 2.0 * f * py.x, a * px.x * py.y * sy * 2.0 * f);
 }
 
+#ifdef WRINKLE_USER_HEIGHT
+// The user's height(), with its reference derivatives; after the built-in heights, which the
+// user's file may call (its #include of this file then finds them defined).
+#include "height_shader.glsl"
+#endif
+
+// A WRINKLE_USER_HEIGHT variant evaluates the user's function, whatever `function` says, with
+// the reference derivatives of step f (FrameUniforms.height.z).
 vec3 evaluateHeight(int function, vec2 uv, float a, float f) {
+#ifdef WRINKLE_USER_HEIGHT
+  return heightShaderReference(uv, f);
+#endif
   if (function == WRINKLE_HEIGHT_BUMPS) return heightBumps(uv, a, f);
   if (function == WRINKLE_HEIGHT_BRICKS) return heightBricks(uv, a, f);
   return heightSines(uv, a, f);

@@ -55,8 +55,7 @@ for ((i = 1; i <= RELOADS; i++)); do
     before=$(count '^error:'); edit "$EX/broken.glsl" "$i"; wait_more '^error:' "$before"
   else
     source=$([ $((i % 4)) -eq 0 ] && echo ripples || echo bricks)
-    before=$(count '^rendered '); edit "$EX/$source.glsl" "$i"; wait_more '^stats:.*worker [0-9]' "$(count '^stats:.*worker [0-9]')"
-    [ "$(count '^rendered ')" -gt "$before" ] || { echo "FAIL reload $i did not render"; exit 1; }
+    before=$(count '^rendered '); edit "$EX/$source.glsl" "$i"; wait_more '^rendered ' "$before"
     samples+=("$(sample "$i")")
   fi
   [ $((i % 50)) -eq 0 ] && echo "  reload $i: $(sample "$i")"  # progress: N RSS fds wRSS wfds live
