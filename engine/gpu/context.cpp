@@ -325,11 +325,16 @@ void Context::keepWhileHung(std::shared_ptr<void> resources) {
 //  - OpenImageIO 2.4.7 leaks one error string per truncated PNG: PNGInput's libpng read callback
 //    copies geterror() into a std::string and libpng then longjmps past its destructor. OIIO has
 //    no frame pointers, so the fast unwinder's stack ends at geterror, the only frame to name.
-//  - After a timeout the driver's threads still run the lost work, and what lavapipe allocated for
-//    it stays. One such block is reported although it is reachable: a Mesa ralloc context with no
-//    children (ralloc_context(NULL): malloc of its 48-byte header, and the pointer ralloc hands
-//    out is the header's end, which LSan does not count as pointing into the block). lavapipe is
-//    stripped, so its module is the only name the report's stack has (docs/platform.md).
+//  - After a timeout the lost work's objects are kept on purpose (keepWhileHung), its pipeline
+//    too, and LSan reports the 48 bytes lavapipe's vkCreateGraphicsPipelines allocated for it
+//    although they are reachable: an empty Mesa ralloc context (malloc of the 48-byte header; the
+//    pointer ralloc hands out, which the pipeline keeps, is the header's end, and LSan counts only
+//    pointers into a block). A pipeline destroyed normally frees it. lavapipe is stripped, so its
+//    module is the only name the report has (docs/platform.md).
+// The table of suppressions used is not printed: a run's stderr stays its own messages (the e2e
+// tests count its lines, also in the asan build). The suppressions are the ones above.
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
+
 extern "C" const char* __lsan_default_suppressions() {
   return wrinkle::anyContextHung ? "leak:OpenImageIO_v2_4::ImageInput::geterror\nleak:libvulkan_lvp.so\n"
                                  : "leak:OpenImageIO_v2_4::ImageInput::geterror\n";
