@@ -16,7 +16,18 @@ start_xvfb
 cd "$WORK"
 printf 'the old file, not an image\n' >old
 cp "$HERE/../../samples/playground/examples/ripples.glsl" ripples.glsl
-FIFOS=32  # counters 0..31: the temporaries a run makes before its image (probe files, caches)
+# Counters 0..31: the temporaries a run makes before its image (probe files, caches). A writer
+# that stages its outputs (cli/outputs.h OutputBatch: the playground's --once) writes each through
+# a second temporary named after the first, so those names are prepared too.
+prepare_fifos() {  # prepare_fifos STEM PID: prints how many were made
+  local n m made=0
+  for n in $(seq 0 31); do
+    mkfifo ".$1.wrinkle-tmp-$2-$n.png"; made=$((made + 1))
+    [ "$n" -lt 8 ] || continue
+    for m in $(seq 0 31); do mkfifo "..$1.wrinkle-tmp-$2-$n.wrinkle-tmp-$2-$m.png"; made=$((made + 1)); done
+  done
+  echo "$made"
+}
 
 # interrupted NAME SIGNAL OUT COMMAND...: COMMAND writes OUT; it gets SIGNAL while blocked there.
 interrupted() {
@@ -28,7 +39,8 @@ interrupted() {
   PIDS+=("$pid")
   for _ in $(seq 600); do [ "$(cut -d' ' -f3 "/proc/$pid/stat")" = T ] && break; sleep 0.05; done
   [ "$(cut -d' ' -f3 "/proc/$pid/stat")" = T ] || fail "$name: the starter did not stop"
-  for n in $(seq 0 $((FIFOS - 1))); do mkfifo ".${out%.png}.wrinkle-tmp-$pid-$n.png"; done
+  local fifos
+  fifos=$(prepare_fifos "${out%.png}" "$pid")
   kill -CONT "$pid"
   local blocked=""
   for _ in $(seq 1200); do
@@ -45,8 +57,8 @@ interrupted() {
   cmp -s "$out" old || fail "$name: $out is not the old file"
   local left
   left=$(find . -name "*wrinkle-tmp-$pid-*" | wc -l)
-  [ "$left" -eq $((FIFOS - 1)) ] ||
-    fail "$name: the temporary being written stayed ($left of the $FIFOS prepared are left)"
+  [ "$left" -lt "$fifos" ] ||
+    fail "$name: the temporary being written stayed ($left of the $fifos prepared are left)"
   find . -name "*wrinkle-tmp-$pid-*" -delete
   echo "ok   $name: exit $code, $out intact, its temporary removed"
 }
