@@ -1,11 +1,13 @@
 #include "gpu/context.h"
 
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "gpu/vk_check.h"
@@ -129,7 +131,76 @@ Result<std::vector<PhysicalDeviceSummary>> Context::listDevices() {
   return out;
 }
 
+namespace {
+
+constexpr const char* kDriverFiles = "VK_DRIVER_FILES";
+std::atomic<bool> loaderLimitSet{false};  // by limitLoaderToDefaultDriver, not by the user
+
+std::string envOr(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::string(v) : fallback;
+}
+
+// lavapipe's manifests (lvp_icd.json, lvp_icd.<machine>.json, as Mesa names them) in the folders
+// the loader searches on Linux, in its order, joined with ':' as VK_DRIVER_FILES takes them.
+std::string lavapipeManifests() {
+  const std::string home = envOr("HOME", "");
+  std::vector<std::string> roots = {envOr("XDG_CONFIG_HOME", home + "/.config")};
+  auto addAll = [&](const std::string& list) {
+    for (std::size_t at = 0; at <= list.size();) {
+      const std::size_t colon = std::min(list.find(':', at), list.size());
+      if (colon > at) roots.push_back(list.substr(at, colon - at));
+      at = colon + 1;
+    }
+  };
+  addAll(envOr("XDG_CONFIG_DIRS", "/etc/xdg"));
+  roots.push_back("/etc");
+  roots.push_back(envOr("XDG_DATA_HOME", home + "/.local/share"));
+  addAll(envOr("XDG_DATA_DIRS", "/usr/local/share:/usr/share"));
+  utsname machine{};
+  uname(&machine);
+  const std::string names[] = {"lvp_icd.json", std::string("lvp_icd.") + machine.machine + ".json"};
+  std::string files;
+  for (const std::string& root : roots)
+    for (const std::string& name : names) {
+      const std::string path = root + "/vulkan/icd.d/" + name;
+      if (access(path.c_str(), R_OK) == 0) files += (files.empty() ? "" : ":") + path;
+    }
+  return files;
+}
+
+}  // namespace
+
+bool limitLoaderToDefaultDriver(const ContextOptions& options) {
+  if (!options.device.empty()) {  // any driver's device may be asked for: the limit is lifted
+    if (loaderLimitSet.exchange(false)) unsetenv(kDriverFiles);
+    return false;
+  }
+  if (loaderLimitSet) return true;
+  for (const char* v : {kDriverFiles, "VK_ICD_FILENAMES", "VK_ADD_DRIVER_FILES", "VK_LOADER_DRIVERS_SELECT",
+                        "VK_LOADER_DRIVERS_DISABLE"})
+    if (std::getenv(v) != nullptr) return false;
+  // The manifests' paths, not VK_LOADER_DRIVERS_SELECT: with that, the loader reports each driver
+  // it leaves out as a warning through the validation layer's messenger.
+  const std::string files = lavapipeManifests();
+  if (files.empty() || setenv(kDriverFiles, files.c_str(), 0) != 0) return false;
+  loaderLimitSet = true;
+  return true;
+}
+
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
+  limitLoaderToDefaultDriver(options);
+  auto ctx = createOnce(options);
+  if (!ctx && loaderLimitSet.exchange(false)) {
+    // No lavapipe after all (or another failure, which the retry reports as it is): every driver,
+    // and the first device of any, as without the limit.
+    unsetenv(kDriverFiles);
+    ctx = createOnce(options);
+  }
+  return ctx;
+}
+
+Result<std::unique_ptr<Context>> Context::createOnce(const ContextOptions& options) {
   std::unique_ptr<Context> ctx(new Context());
   ctx->onValidationMessage_ = options.onValidationMessage;
   if (Status s = ctx->createInstance(options); !s) return s.error();

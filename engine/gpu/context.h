@@ -57,6 +57,17 @@ struct PhysicalDeviceSummary {
 
 const char* deviceTypeName(VkPhysicalDeviceType type);
 
+/// Called before a process's first Vulkan call (Context::create calls it too, but a front end
+/// that starts threads first calls it before them: it sets an environment variable). For the
+/// default device (`options.device` empty, lavapipe), has the loader load lavapipe's driver alone
+/// (VK_DRIVER_FILES set to lavapipe's manifests, lvp_icd.*.json, where the loader would find
+/// them): the other drivers (radv, anv, hasvk on Debian 12) are not used, and dynamically linking
+/// them costs ~40 ms of CPU per process here. A user's own choice through the loader's variables
+/// (VK_DRIVER_FILES, VK_ICD_FILENAMES, VK_ADD_DRIVER_FILES, VK_LOADER_DRIVERS_SELECT,
+/// VK_LOADER_DRIVERS_DISABLE) is left alone, and so is a loader without lavapipe's manifest.
+/// Returns true when the limit is set; Context::create lifts it and retries when it then fails.
+bool limitLoaderToDefaultDriver(const ContextOptions& options);
+
 /// What a front end's main() returns through: `code`, or, once a submit of any Context in this
 /// process has timed out, the process ends here with `code` via _exit. The driver's threads still
 /// run the lost work then, and a normal exit's static destructors (LLVM's, which lavapipe compiles
@@ -116,7 +127,8 @@ class Context {
 
  private:
   Context() = default;
-  // create()'s steps, in order.
+  // create() with the loader as it is set; its steps, in order.
+  static Result<std::unique_ptr<Context>> createOnce(const ContextOptions& options);
   Status createInstance(const ContextOptions& options);
   Status choosePhysicalDevice(const ContextOptions& options);
   void createDevice(const ContextOptions& options);

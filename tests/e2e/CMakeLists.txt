@@ -20,6 +20,8 @@ add_test(NAME e2e.render_embedded_glb
                  ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.render_no_oiio
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_no_oiio.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
+add_test(NAME e2e.render_drivers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_drivers.sh $<TARGET_FILE:wrinkle>)
 add_test(NAME e2e.info_gltf
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/info_gltf.sh $<TARGET_FILE:wrinkle> ${WRINKLE_ASSETS_DIR})
 add_test(NAME e2e.golden_runner
@@ -32,5 +34,5 @@ add_test(NAME golden.suite
                  --junit ${PROJECT_BINARY_DIR}/tests/golden-junit.xml)
 set_tests_properties(e2e.cli_bad_input e2e.interrupt e2e.cli_runs e2e.render_default e2e.bench_quick e2e.bench_shard
                      e2e.render_embedded_glb
-                     e2e.info_gltf e2e.render_no_oiio e2e.golden_runner golden.suite PROPERTIES
+                     e2e.info_gltf e2e.render_no_oiio e2e.render_drivers e2e.golden_runner golden.suite PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};WRINKLE_TEST_PRELOAD=${WRINKLE_GPU_PRELOAD}")

@@ -162,6 +162,7 @@ int runRender(const RenderArgs& a) {
 
   // The scene (meshes, bakes, texture decoding) is built on a second thread while this one starts
   // Vulkan (loader, driver, LLVM: mostly dynamic linking, one core): neither needs the other.
+  limitLoaderToDefaultDriver(o.context);  // sets an environment variable: before the thread
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
   auto sceneJob = std::async(std::launch::async, [&] {
