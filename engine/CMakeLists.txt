@@ -15,6 +15,7 @@ add_library(wrinkle_engine STATIC
   gpu/buffer.cpp
   gpu/context.cpp
   gpu/descriptors.cpp
+  gpu/huge_page_memory.cpp
   gpu/offscreen.cpp
   gpu/pipeline.cpp
   gpu/shader_compiler.cpp

@@ -6,6 +6,7 @@
 
 #include "core/huge_pages.h"
 #include "gpu/context.h"
+#include "gpu/huge_page_memory.h"
 #include "gpu/texture.h"
 #include "gpu/vk_check.h"
 
@@ -39,18 +40,13 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
   vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props);
   coherent_ = (props.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
 
-  VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
-                             .allocationSize = req.size,
-                             .memoryTypeIndex = type};
-  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
-  VK_CHECK(vkBindBufferMemory(device_, buffer_.get(), memory_.get(), 0));
-  if (memory != MemoryUsage::DeviceLocal) {
-    VK_CHECK(vkMapMemory(device_, memory_.get(), 0, VK_WHOLE_SIZE, 0, &mapped_));
-    // On lavapipe the mapping is fresh anonymous memory that the caller fills page by page (a
-    // staging buffer of a 2048^2 texture is 21 MB): huge pages make that a fault per 2 MiB.
-    // Elsewhere (device memory behind a BAR) madvise refuses, and nothing changes.
-    adviseHugePages(mapped_, std::size_t(size));
-  }
+  // On lavapipe the memory is fresh anonymous memory that the caller or a copy fills page by page
+  // (a staging buffer of a 2048^2 texture is 21 MB, a 1024^2 readback 4 MB): placed on huge pages,
+  // that is a fault per 2 MiB (gpu/huge_page_memory.h).
+  const VkDeviceSize offset = allocateOnHugePages(ctx, req, type, memory_);
+  VK_CHECK(vkBindBufferMemory(device_, buffer_.get(), memory_.get(), offset));
+  if (memory != MemoryUsage::DeviceLocal)
+    VK_CHECK(vkMapMemory(device_, memory_.get(), offset, VK_WHOLE_SIZE, 0, &mapped_));
 }
 
 Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }

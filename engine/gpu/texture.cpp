@@ -13,6 +13,7 @@
 
 #include "gpu/buffer.h"
 #include "gpu/context.h"
+#include "gpu/huge_page_memory.h"
 #include "gpu/device_handle.h"
 #include "gpu/vk_check.h"
 #include "core/huge_pages.h"
@@ -84,21 +85,6 @@ void writeLevel0(const ImageData& src, const FormatInfo& fi, std::byte* out) {
   }
 }
 
-// lavapipe's device memory is host memory, mappable, and fresh: the first copy into a 2048^2
-// texture's 21 MB takes a page fault per 4 KiB (~5 ms per MB here, core/huge_pages.h). Asked for
-// huge pages before anything touches it, that is one fault per 2 MiB. A GPU's device-local
-// memory is not host-visible, or madvise refuses it; nothing changes there.
-void adviseHugePagesIfMappable(const Context& ctx, VkDeviceMemory memory, const VkMemoryAllocateInfo& alloc) {
-  if (alloc.allocationSize < kHugePageBytes) return;
-  VkPhysicalDeviceMemoryProperties props;
-  vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props);
-  if (!(props.memoryTypes[alloc.memoryTypeIndex].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)) return;
-  void* p = nullptr;
-  if (vkMapMemory(ctx.device(), memory, 0, VK_WHOLE_SIZE, 0, &p) != VK_SUCCESS) return;
-  adviseHugePages(p, std::size_t(alloc.allocationSize));
-  vkUnmapMemory(ctx.device(), memory);
-}
-
 }  // namespace
 
 VkImageAspectFlags Image::aspect() const {
@@ -129,13 +115,12 @@ Image::Image(const Context& ctx, const ImageDesc& desc)
   ctx.setName(image_.get(), VK_OBJECT_TYPE_IMAGE, desc.name);
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(device_, image_.get(), &req);
-  VkMemoryAllocateInfo alloc{
-      .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
-      .allocationSize = req.size,
-      .memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
-  VK_CHECK(vkAllocateMemory(device_, &alloc, nullptr, memory_.receive(device_)));
-  adviseHugePagesIfMappable(ctx, memory_.get(), alloc);
-  VK_CHECK(vkBindImageMemory(device_, image_.get(), memory_.get(), 0));
+  // lavapipe's device memory is fresh host memory: on huge pages, the first copy into a 2048^2
+  // texture's 21 MB, or the first draw into a 1024^2 attachment, takes a fault per 2 MiB instead
+  // of one per 4 KiB (gpu/huge_page_memory.h). A GPU's device-local memory is allocated as asked.
+  const std::uint32_t type = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  const VkDeviceSize offset = allocateOnHugePages(ctx, req, type, memory_);
+  VK_CHECK(vkBindImageMemory(device_, image_.get(), memory_.get(), offset));
   VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
                                  .image = image_.get(),
                                  .viewType = VK_IMAGE_VIEW_TYPE_2D,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpu_test.h"
+#include "gpu/buffer.h"
 #include "gpu/offscreen.h"
 #include "oracle.h"
 #include "gpu/pipeline.h"
@@ -181,6 +182,43 @@ TEST_F(Readback, TriangleCoversExactlyThePixelsWhoseCentresAreInside) {
   EXPECT_FALSE(at(5, 1));   // centre (5.5, 1.5) is above the upper edge (y = 2.57 there)
   EXPECT_TRUE(at(20, 6));   // just left of the right vertex
   EXPECT_FALSE(at(22, 6));  // beyond it
+}
+
+// lavapipe's device memory is host memory: a buffer or image of 1 MiB or more is bound where its
+// host address is 2 MiB-aligned, so that the first writes fault once per huge page
+// (gpu/huge_page_memory.h). Checked on the mapping, and through the GPU: bytes written at the
+// offset come back from a copy, so the offset is the one the buffer is bound at.
+TEST_F(Readback, LargeHostBuffersStartOnAHugePageBoundaryAndCopyThroughIt) {
+  const VkDeviceSize size = (VkDeviceSize{3} << 20) + 4096;  // not a whole number of huge pages
+  Buffer src(gpu(), size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload, "test.hugeSrc");
+  Buffer dst(gpu(), size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback, "test.hugeDst");
+  for (const Buffer* b : {&src, &dst}) {
+    ASSERT_NE(b->mapped(), nullptr);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(b->mapped()) % (std::uintptr_t{2} << 20), 0u)
+        << "lavapipe's memory is host memory, so the mapping is placed";
+  }
+  auto* in = static_cast<std::uint32_t*>(src.mapped());
+  for (std::size_t i = 0; i < size / 4; ++i) in[i] = std::uint32_t(i * 2654435761u);
+  ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    const VkBufferCopy region{0, 0, size};
+    vkCmdCopyBuffer(cmd, src.handle(), dst.handle(), 1, &region);
+    VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                            .srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT,
+                            .srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
+                            .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
+    VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1,
+                         .pMemoryBarriers = &toHost};
+    vkCmdPipelineBarrier2(cmd, &dep);
+  }));
+  dst.invalidate();
+  const auto* out = static_cast<const std::uint32_t*>(dst.mapped());
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < size / 4; ++i) wrong += out[i] != std::uint32_t(i * 2654435761u);
+  EXPECT_EQ(wrong, 0u);
+  // A small buffer is allocated as asked; it works the same.
+  Buffer small(gpu(), 4096, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback, "test.small");
+  EXPECT_NE(small.mapped(), nullptr);
 }
 
 }  // namespace
