@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <numbers>
 #include <string>
@@ -171,10 +172,14 @@ glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
   return length > 0.0f ? n / length : s.normal;
 }
 
-NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize) {
-  NormalField field{width, height, {}};
-  field.normals.reserve(std::size_t(width) * std::size_t(height));
-  for (int y = 0; y < height; ++y) {
+namespace {
+
+// Rows [y0, y1) of sampleNormals(desc, width, height, ...), as a field of y1 - y0 rows.
+NormalField sampleNormalRows(const HeightDesc& desc, int width, int height, int y0, int y1, float uSize,
+                             float vSize) {
+  NormalField field{width, y1 - y0, {}};
+  field.normals.reserve(std::size_t(width) * std::size_t(y1 - y0));
+  for (int y = y0; y < y1; ++y) {
     for (int x = 0; x < width; ++x) {
       const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
                          (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
@@ -184,10 +189,29 @@ NormalField sampleNormals(const HeightDesc& desc, int width, int height, float u
   return field;
 }
 
+}  // namespace
+
+NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize) {
+  return sampleNormalRows(desc, width, height, 0, height, uSize, vSize);
+}
+
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
                         NormalMapFormat format) {
-  return encodeNormals(sampleNormals(desc, width, height, uSize, vSize), format,
-                       NormalConvention::OpenGl, NormalMapAlpha::Opaque);
+  // Encoded in bands of rows, so that the float field (12 bytes a texel, 3 MB at 512^2) is never
+  // held whole: the band's memory is reused, where the whole field would be fresh pages, which
+  // cost ~10 ms per MB here (core/huge_pages.h). The same normals and codes as
+  // encodeNormals(sampleNormals(...)).
+  constexpr int kBandRows = 16;
+  ImageData image = encodeNormals(NormalField{width, 0, {}}, format, NormalConvention::OpenGl,
+                                  NormalMapAlpha::Opaque);  // the layout, no rows yet
+  image = ImageData::make(width, height, image.channels, image.type);
+  for (int y0 = 0; y0 < height; y0 += kBandRows) {
+    const int y1 = std::min(height, y0 + kBandRows);
+    ImageData band = encodeNormals(sampleNormalRows(desc, width, height, y0, y1, uSize, vSize), format,
+                                   NormalConvention::OpenGl, NormalMapAlpha::Opaque);
+    std::memcpy(image.pixels.data() + std::size_t(y0) * image.rowBytes(), band.pixels.data(), band.byteSize());
+  }
+  return image;
 }
 
 ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFormat format) {

@@ -4,10 +4,12 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
 
+#include "image/normal_map.h"
 #include "scene/height.h"
 
 namespace wrinkle {
@@ -215,6 +217,25 @@ glm::vec3 expectedNormal(const HeightDesc& desc, const ImageData& image, int x, 
                          float vSize) {
   const glm::vec2 uv((x + 0.5f) / image.width, (y + 0.5f) / image.height);
   return tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize);
+}
+
+// The bake encodes in bands of rows (so that the whole float field is never held): the same bytes
+// as encoding the whole field at once, in every format, for a height that is not a whole number
+// of bands and a map of one row.
+TEST(BakeNormalMapTest, BandsGiveTheBytesOfTheWholeField) {
+  const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = 0.03f, .frequency = 5.0f};
+  for (NormalMapFormat format : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8, NormalMapFormat::Rgb16}) {
+    for (auto [w, h] : {std::pair{37, 53}, std::pair{64, 16}, std::pair{9, 1}}) {
+      const ImageData banded = bakeNormalMap(desc, w, h, 1.5f, 0.75f, format);
+      const ImageData whole = encodeNormals(sampleNormals(desc, w, h, 1.5f, 0.75f), format,
+                                            NormalConvention::OpenGl, NormalMapAlpha::Opaque);
+      EXPECT_EQ(banded.width, whole.width);
+      EXPECT_EQ(banded.height, whole.height);
+      EXPECT_EQ(banded.channels, whole.channels);
+      EXPECT_EQ(banded.type, whole.type);
+      EXPECT_TRUE(banded.pixels == whole.pixels) << w << "x" << h << " format " << int(format);
+    }
+  }
 }
 
 TEST(BakeNormalMapTest, FlatHeightIsTheFlatCode) {
