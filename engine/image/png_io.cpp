@@ -105,12 +105,13 @@ bool writeRows(png_structp png, png_infop info, const ImageData& image, png_byte
   png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height),
                image.type == PixelType::U16 ? 16 : 8, kColorTypes[image.channels - 1],
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // One filter (Paeth) and zlib's run-length strategy instead of libpng's default (every filter
-  // tried on every row, zlib level 6): measured on a 1024^2 render, 36 ms for 328 kB against
-  // 95 ms for 372 kB with all filters at level 3 (what OpenImageIO was told), and within 10% of
-  // the size on a photographic texture at half the time. Renders are written far more often
-  // than they are archived.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+  // One filter (Average) and zlib's run-length strategy instead of libpng's default (every filter
+  // tried on every row, zlib level 6): measured on a 1024^2 render, 36 ms for 328 kB with Paeth
+  // against 95 ms for 372 kB with all filters at level 3 (what OpenImageIO was told). Average
+  // costs 24% less CPU than Paeth (17.4 against 22.9 ms of thread time, the same render, 7 runs'
+  // best) for 6% more bytes (349 kB): libpng 1.6 has no SIMD Paeth for writing. Renders are
+  // written far more often than they are archived.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_AVG);
   png_set_compression_strategy(png, Z_RLE);
   png_set_compression_level(png, 1);
   png_write_info(png, info);

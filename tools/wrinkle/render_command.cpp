@@ -47,7 +47,7 @@ struct RenderArgs {
 struct CommandTimes {
   Clock::time_point start;
   double startupMs = 0;  // exec to runRender, 10 ms steps (msSinceProcessStart)
-  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0, teardownMs = 0;
+  double parseMs = 0, sceneMs = 0, contextMs = 0, parallelMs = 0, writeMs = 0, teardownMs = 0, finishMs = 0;
   std::string device;  // the device's name, for the table's header
   GltfLoadReport gltf;  // its image decode times are part of sceneMs
 };
@@ -146,8 +146,9 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
                 t.sceneMs + st.uploadMs, (t.sceneMs + st.uploadMs) / std::max(t.gltf.imageDecodeSumMs, 1e-3));
   std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
   std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
-  std::printf("  %-22s %8.2f ms\n", "file write", t.writeMs);
-  std::printf("  %-22s %8.2f ms\n", "Vulkan teardown", t.teardownMs);
+  std::printf("  %-22s %8.2f ms\n", "file write | teardown", t.finishMs);
+  std::printf("  %-22s %8.2f ms\n", "  file write", t.writeMs);
+  std::printf("  %-22s %8.2f ms  (on its own thread)\n", "  Vulkan teardown", t.teardownMs);
   std::printf("  %-22s %8.2f ms  (the process, but its exit)\n", "total", t.startupMs + msSince(t.start));
   std::printf("wrote %s\n", fs::absolute(a.out).c_str());
   if (!a.normalsOut.empty()) std::printf("wrote %s\n", fs::absolute(a.normalsOut).c_str());
@@ -195,17 +196,22 @@ int runRender(const RenderArgs& a) {
                                  .timeout = std::chrono::milliseconds(a.timeoutMs)});
   if (!result) return fail(result.error().message, kExitFailure);
 
-  t0 = Clock::now();
-  if (Status s = writeOutputs(a, *result); !s) return fail(s.error().message, kExitFailure);
-  times.writeMs = msSince(t0);
-
-  // Vulkan's teardown (device, instance, the driver's threads) is timed too, so that the table
-  // accounts for the process but its start-up (~20 ms of dynamic linking).
+  // The images are in host memory now: Vulkan's teardown (device, instance, the driver's threads)
+  // runs on a thread of its own while they are encoded and written (a PNG's deflate and the
+  // teardown are each ~15-25 ms at 1024^2). Timed too, so that the table accounts for the process
+  // but its start-up.
   const std::size_t messages = (*ctx)->validationMessageCount();
   times.device = (*ctx)->deviceSummary().name + ((*ctx)->validationEnabled() ? " (validation on)" : "");
   t0 = Clock::now();
-  ctx->reset();
-  times.teardownMs = msSince(t0);
+  auto teardown = std::async(std::launch::async, [&] {
+    ctx->reset();
+    times.teardownMs = msSince(t0);
+  });
+  const Status written = writeOutputs(a, *result);
+  times.writeMs = msSince(t0);
+  teardown.get();
+  times.finishMs = msSince(t0);
+  if (!written) return fail(written.error().message, kExitFailure);
   if (!a.quiet) printStageTable(a, o, *scene, result->times, times);
   if (messages > 0) return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   return kExitOk;
