@@ -34,6 +34,7 @@ add_library(wrinkle_engine STATIC
   gltf/primitive.cpp
   gltf/source.cpp
   gltf/summary.cpp
+  render/angle_stats.cpp
   render/render_cache.cpp
   render/renderer.cpp
 )

@@ -12,7 +12,8 @@
 // WRINKLE_DOUBLE_SIDED, WRINKLE_NORMAL_AOV; WRINKLE_NORMAL_MAP_RG (two-channel map, z rebuilt),
 // WRINKLE_SAMPLE_LEVEL0 (the bump texture read at LOD 0), WRINKLE_FP16 (precision.glsl),
 // WRINKLE_UV_TRANSFORM (textures placed by KHR_texture_transform; the normal map's frame turns
-// and mirrors with its texture: scene/uv_transform.h).
+// and mirrors with its texture: scene/uv_transform.h); WRINKLE_DEBUG_VIEW = WRINKLE_DEBUG_*: what
+// debug_view.glsl writes instead of the lit colour (DebugView, scene/scene.h).
 #include "wrinkle_shared.h"
 #include "precision.glsl"
 #include "lighting.glsl"
@@ -20,9 +21,14 @@
 #ifdef WRINKLE_NORMAL_MAP
 #include "normal_decode.glsl"
 #endif
+#if defined(WRINKLE_DEBUG_VIEW) && WRINKLE_DEBUG_VIEW == WRINKLE_DEBUG_ANGLE_ERROR
+#define WRINKLE_DEBUG_EXACT  // the view compares N with the exact method's normal
+#endif
 #if defined(WRINKLE_METHOD_BLINN_ANALYTIC) || defined(WRINKLE_METHOD_EXACT) || \
     defined(WRINKLE_METHOD_BLINN_HEIGHT)
 #define WRINKLE_OBJECT_SPACE_BUMP
+#endif
+#if defined(WRINKLE_OBJECT_SPACE_BUMP) || defined(WRINKLE_DEBUG_EXACT)
 #include "bump_analytic.glsl"
 #include "heights.glsl"
 layout(push_constant, std430) uniform Push { DrawConstants draw; };
@@ -90,6 +96,28 @@ layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormal;
 #endif
 
+#if defined(WRINKLE_OBJECT_SPACE_BUMP) || defined(WRINKLE_DEBUG_EXACT)
+// Object to eye space by the cofactor matrix (renderer.h, normalMatrix).
+mat3 normalFromModel() {
+  return mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz, draw.normalFromModel2.xyz);
+}
+Surface surfaceAt(vec2 uv) {
+  return evaluateSurface(int(frame.surface.x), uv, vec4(frame.surface.yz, 0.0, 0.0));
+}
+#endif
+#if defined(WRINKLE_METHOD_EXACT) || defined(WRINKLE_DEBUG_EXACT)
+// The ground truth: the exact normal of f + phi n at uv, eye space, always float, and unit before
+// any conversion (|N~| reaches 1e10 at amplitude 1e3, past fp16's 65504: converted first it would
+// overflow to the fallback). Where the surface degenerates (a pole), `fallback`.
+vec3 exactNormalAt(vec2 uv, vec3 fallback) {
+  vec3 h = evaluateHeight(int(frame.height.x), uv, frame.height.y, frame.height.z);
+  return safeNormalize(normalFromModel() * exactDisplacedNormal(surfaceAt(uv), h), fallback);
+}
+#endif
+#ifdef WRINKLE_DEBUG_VIEW
+#include "debug_view.glsl"
+#endif
+
 void main() {
   // Shading runs in `real` (precision.glsl): float, or float16_t in fp16 variants.
   // Normalized in float before any conversion: eye-space distances and scaled normals may exceed
@@ -117,24 +145,16 @@ void main() {
   N = real3(safeNormalize(surfaceGradientNormal(vec3(N), vPositionView, heightAt(vUv)), vec3(N)));
 #endif
 
-#ifdef WRINKLE_OBJECT_SPACE_BUMP
-  Surface surface = evaluateSurface(int(frame.surface.x), vUv, vec4(frame.surface.yz, 0.0, 0.0));
+#ifdef WRINKLE_METHOD_EXACT
+  N = real3(exactNormalAt(vUv, vec3(N)));
+#elif defined(WRINKLE_OBJECT_SPACE_BUMP)
 #if defined(WRINKLE_METHOD_BLINN_HEIGHT)
   vec3 h = heightWithGradient(vUv, frame.heightMap.zw);  // one texel
 #else
   vec3 h = evaluateHeight(int(frame.height.x), vUv, frame.height.y, frame.height.z);
 #endif
-  // Object to eye space by the cofactor matrix (renderer.h, normalMatrix); where the surface
-  // degenerates (a pole, where f_u = 0), keep the interpolated normal.
-  mat3 normalFromModel =
-      mat3(draw.normalFromModel0.xyz, draw.normalFromModel1.xyz, draw.normalFromModel2.xyz);
-#ifdef WRINKLE_METHOD_EXACT
-  // The ground truth: always float, and unit before any conversion (|N~| reaches 1e10 at
-  // amplitude 1e3, past fp16's 65504: converted first it would overflow to the fallback).
-  N = real3(safeNormalize(normalFromModel * exactDisplacedNormal(surface, h), vec3(N)));
-#else
-  N = safeNormalize(real3x3(normalFromModel) * blinnNormal(surface, h), N);
-#endif
+  // Where the surface degenerates (a pole, where f_u = 0), keep the interpolated normal.
+  N = safeNormalize(real3x3(normalFromModel()) * blinnNormal(surfaceAt(vUv), h), N);
 #endif
 
 #ifdef WRINKLE_DOUBLE_SIDED
@@ -142,6 +162,11 @@ void main() {
   // is negated (glTF 2.0, material.doubleSided). gl_FrontFacing already accounts for mirroring
   // transforms, whose front face the renderer sets per draw.
   if (!gl_FrontFacing) N = -N;
+#endif
+
+#ifdef WRINKLE_DEBUG_VIEW
+  writeDebugView(vec3(N), Vf);
+  return;
 #endif
 
   vec3 baseColor = frame.baseColor.rgb;

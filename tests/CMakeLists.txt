@@ -58,6 +58,7 @@ add_executable(wrinkle-gpu-tests
   gltf/test_texture_transform.cpp
   gltf/test_gltfpack_renders.cpp
   render/test_bump_methods.cpp
+  render/test_debug_views.cpp
   render/test_render_cache.cpp
 )
 target_include_directories(wrinkle-gpu-tests PRIVATE support)

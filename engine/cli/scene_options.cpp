@@ -31,6 +31,9 @@ void addMethodOptions(CLI::App& app, SceneOptionValues& v) {
   };
   withDefault("--normal-map-size", v.normalMapSize, "Texels per side of the baked normal map");
   withDefault("--normal-map-format", v.normalMapFormat, "Baked normal map format: rgb8, rg8 (z rebuilt) or rgb16");
+  withDefault("--normal-scale", v.normalScale,
+              "The normal map's x and y scaled by this (glTF normalTexture.scale; on a glTF scene it replaces "
+              "the materials' own)");
   withDefault("--height-filter", v.heightFilter, "blinn-height's differences: forward, central, sobel or gather");
   withDefault("--sampling", v.sampling,
               "Bump texture sampling: trilinear, level0 (explicit LOD 0, bilinear) or nearest. A glTF material "
@@ -81,6 +84,9 @@ Status checkRanges(const SceneOptionValues& v) {
   if (!std::isfinite(v.amplitude)) return Error{typed("--amplitude", v.amplitude) + ": must be a finite number"};
   if (!(std::isfinite(v.frequency) && v.frequency > 0))
     return Error{typed("--frequency", v.frequency) + ": must be a finite number above 0"};
+  if (!std::isfinite(v.normalScale)) return Error{typed("--normal-scale", v.normalScale) + ": must be a finite number"};
+  if (!(std::isfinite(v.debugScale) && v.debugScale > 0))
+    return Error{typed("--debug-scale", v.debugScale) + ": must be a finite number of degrees above 0"};
   if (!(v.fov > 0.0f && v.fov < 180.0f))
     return Error{typed("--fov", v.fov) + ": must be above 0 and below 180 degrees"};
   if (v.given.count("--ortho") && !(std::isfinite(v.ortho) && v.ortho > 0.0f))
@@ -99,6 +105,22 @@ Status checkCamera(const SceneOptions& o) {
 bool readsNormalMap(BumpMethod m) { return m == BumpMethod::NormalMap || m == BumpMethod::NormalMapCotangent; }
 bool readsBumpTexture(BumpMethod m) {
   return readsNormalMap(m) || m == BumpMethod::BlinnHeight || m == BumpMethod::SurfaceGradient;
+}
+
+// The debug view against what the scene has: a normal map to show, the exact surface to compare with.
+Status checkDebugView(const SceneOptions& o) {
+  const DebugView view = o.procedural.debugView;
+  const std::string name = std::string("--debug-view ") + debugViewName(view);
+  const BumpMethod m = o.procedural.method;
+  const bool file = !o.gltfPath.empty();
+  if (view == DebugView::AngleError && file)
+    return Error{name + ": needs the exact surface under the mesh, which only a procedural shape has"};
+  if (view == DebugView::NormalTexture && !file && !readsNormalMap(m))
+    return Error{name + ": --method " + bumpMethodName(m) + " reads no normal map (normal-map, normal-map-cotangent do)"};
+  const bool tangentView = view == DebugView::Tangent || view == DebugView::Bitangent || view == DebugView::Handedness;
+  if (tangentView && !file && m == BumpMethod::Displaced && o.procedural.displacement == Displacement::Tessellation)
+    return Error{name + ": GPU displacement builds no tangent frame; use --displacement mesh"};
+  return {};
 }
 
 // Options given that change nothing in this run, and the combination that works badly: a
@@ -131,6 +153,9 @@ std::vector<std::string> uselessOptionWarnings(const SceneOptionValues& v, const
                                                             : "--normal-map reads the map instead of baking one");
   }
   if (!readsBumpTexture(m)) noEffect("--sampling", method + " samples no bump texture");
+  if (!file && !readsNormalMap(m)) noEffect("--normal-scale", "only normal-map and normal-map-cotangent read a normal map, not " + method);
+  if (o.procedural.debugView != DebugView::AngleError)
+    noEffect("--debug-scale", "only --debug-view angle-error has a scale");
   if (o.ortho > 0) noEffect("--fov", "--ortho makes an orthographic camera");
   if (m == BumpMethod::SurfaceGradient && o.procedural.bumpSampling == TextureSampling::Nearest)
     w.push_back("--method surface-gradient with --sampling nearest: the screen derivatives of a height that is "
@@ -153,11 +178,14 @@ Status parseEnums(const SceneOptionValues& v, ProceduralSceneDesc& d) {
   auto sampling = parseTextureSampling(v.sampling);
   auto displacement = parseDisplacement(v.displacement);
   auto precision = parseShadingPrecision(v.precision);
+  auto debugView = parseDebugView(v.debugView);
   for (Status s : {named("--shape", shape), named("--method", method), named("--height", height),
                    named("--height-filter", filter), named("--normal-map-format", format),
                    named("--sampling", sampling), named("--displacement", displacement),
-                   named("--precision", precision)})
+                   named("--precision", precision), named("--debug-view", debugView)})
     if (!s) return s;
+  d.debugView = *debugView;
+  d.debugScaleDeg = v.debugScale;
   d.shape = *shape;
   d.method = *method;
   d.height = {.function = *height, .amplitude = v.amplitude, .frequency = v.frequency};
@@ -205,6 +233,17 @@ void addSceneOptions(CLI::App& app, SceneOptionValues& v, unsigned groups, const
     app.add_flag("--no-validation", v.noValidation, "Disable the validation layer in Debug builds");
   }
   if (groups & kMemoryBudgetOption) addMemoryBudgetOption(app, v.memoryBudget);
+  if (groups & kDebugViewOptions) {
+    app.add_option("--debug-view", v.debugView,
+                   "Show a value instead of the lit colour: none, shading-normal, geometric-normal, tangent, "
+                   "bitangent, handedness (green +1, red -1), uv, normal-texture (the normal map's texel), or "
+                   "angle-error (the angle to the exact normal, a heat map up to --debug-scale degrees: black, "
+                   "purple, red, yellow, white; procedural shapes only). Vectors are eye space, shown as "
+                   "v * 0.5 + 0.5, each value v as the sRGB code 255 v; --normals-out then holds the raw values")
+        ->capture_default_str();
+    app.add_option("--debug-scale", v.debugScale, "Degrees at the top of the angle-error heat map")
+        ->capture_default_str();
+  }
   recordGiven(app, v);
 }
 
@@ -241,6 +280,9 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
 #endif
   o.context.device = v.device;
   o.samplingGiven = v.given.count("--sampling") > 0;
+  o.normalScale = v.normalScale;
+  o.normalScaleGiven = v.given.count("--normal-scale") > 0;
+  if (Status s = checkDebugView(o); !s) return s.error();
   o.warnings = uselessOptionWarnings(v, o);
   return o;
 }
@@ -270,6 +312,9 @@ Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnin
     // Material options apply to glTF materials too (the procedural scene already has them).
     obj.material.bumpSampling = o.procedural.bumpSampling;
     obj.material.precision = o.procedural.precision;
+    if (o.gltfPath.empty() || o.normalScaleGiven) obj.material.normalScale = o.normalScale;
+    obj.material.debugView = o.procedural.debugView;
+    obj.material.debugScaleDeg = o.procedural.debugScaleDeg;
   }
   scene->camera = sceneCamera(o, o.procedural.aspect, scene->camera);
   scene->light = sceneLight(o, scene->light);

@@ -50,6 +50,9 @@ struct SceneOptionValues {
   bool validation = false;
   bool noValidation = false;
   std::string memoryBudget;
+  float normalScale = 1.0f;
+  std::string debugView = "none";
+  float debugScale = Material{}.debugScaleDeg;
   bool methodGiven = false;  // --method was on the command line (it then overrides glTF materials)
   std::set<std::string> given;  // every option on the command line, by its long name ("--ortho")
 };
@@ -67,7 +70,8 @@ enum SceneOptionGroup : unsigned {
   kValidationOptions = 1u << 8,  // --validation, --no-validation
   kOrthoOption = 1u << 9,    // --ortho
   kMemoryBudgetOption = 1u << 10,  // --memory-budget (cli/text_values.h)
-  kAllSceneOptions = 0x7ffu,
+  kDebugViewOptions = 1u << 11,    // --debug-view, --debug-scale
+  kAllSceneOptions = 0xfffu,
 };
 
 /// Registers the groups' options on `app`, writing into `values` (which must outlive parsing).
@@ -88,6 +92,8 @@ struct SceneOptions {
   std::uint32_t width = 1024, height = 1024;
   ContextOptions context;
   bool samplingGiven = false;  // --sampling was on the command line (it then replaces a file's samplers)
+  float normalScale = 1.0f;
+  bool normalScaleGiven = false;  // --normal-scale was given (it then replaces a file's normalTexture.scale)
   /// Options that change nothing in this run, and combinations that work badly: for the front end
   /// to print (buildScene adds them to its warnings).
   std::vector<std::string> warnings;

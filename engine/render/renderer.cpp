@@ -93,6 +93,8 @@ Variant variantFor(const DrawRequirements& req, bool normalAov, const Material& 
   if (req.uvTransform) v.fragmentDefines.push_back({"WRINKLE_UV_TRANSFORM", ""});
   if (req.doubleSided) v.fragmentDefines.push_back({"WRINKLE_DOUBLE_SIDED", ""});
   if (normalAov) v.fragmentDefines.push_back({"WRINKLE_NORMAL_AOV", ""});
+  if (m.debugView != DebugView::None)
+    v.fragmentDefines.push_back({"WRINKLE_DEBUG_VIEW", std::to_string(int(m.debugView))});
   // The key names every define and its value: variants differing only in a value (blinn-height's
   // filter) must not share a pipeline.
   for (const auto& d : v.fragmentDefines)
@@ -126,10 +128,27 @@ Status checkTargetSize(std::uint32_t width, std::uint32_t height) {
 
 namespace {
 
+// What the material's debug view needs that the mesh or the method may lack.
+Status checkDebugView(const SceneObject& obj, const DrawRequirements& req) {
+  const Material& m = obj.material;
+  const std::string view = std::string("the ") + debugViewName(m.debugView) + " debug view";
+  if (m.debugView == DebugView::NormalTexture && !req.normalMap)
+    return Error{view + " needs a method that reads a normal map (normal-map, normal-map-cotangent), not " +
+                 bumpMethodName(m.method)};
+  if (m.debugView == DebugView::AngleError && m.surface.kind == AnalyticSurface::None)
+    return Error{view + " needs the exact surface under the mesh: use a procedural shape"};
+  if (req.tangents && !req.normalMap && obj.mesh.tangents.size() != obj.mesh.vertexCount())
+    return Error{view + " needs tangents, which this mesh lacks (a glTF mesh gets them with a normal map)"};
+  if (m.debugView == DebugView::AngleError && !(m.debugScaleDeg > 0.0f && std::isfinite(m.debugScaleDeg)))
+    return Error{view + ": the full scale must be above 0 degrees"};
+  return {};
+}
+
 // What a draw of `obj` needs that the device, the mesh or the material may lack.
 Status checkDrawable(const Context& ctx, const SceneObject& obj, const DrawRequirements& req) {
   const Material& m = obj.material;
   const std::string where = "object '" + obj.name + "'";
+  if (Status s = checkDebugView(obj, req); !s) return Error{where + ": " + s.error().message};
   if (req.normalMap && !m.normalMap) return Error{where + ": normal-map material has no normal map"};
   if (req.heightMap && !m.heightMap)
     return Error{where + ": " + std::string(bumpMethodName(m.method)) + " needs a height map"};
@@ -402,7 +421,7 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
     u.ambientColor = glm::vec4(light.ambient, 0.0f);
     u.baseColor = glm::vec4(m.baseColor, 1.0f);
     u.phong = {m.ka, m.kd, m.ks, m.shininess};
-    u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, 0.0f, 0.0f};
+    u.options = {m.blinnPhong ? 1.0f : 0.0f, m.normalScale, m.debugScaleDeg, 0.0f};
     u.height = {float(int(m.height.function)), m.height.amplitude, m.height.frequency, 0.0f};
     u.surface = {float(int(m.surface.kind)), m.surface.params.x, m.surface.params.y, 0.0f};
     if (m.heightMap)

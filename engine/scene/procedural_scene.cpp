@@ -87,7 +87,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   Scene scene;
   SceneObject obj;
   obj.name = shapeName(desc.shape);
-  const DrawRequirements req = requirementsOf(Material{.method = desc.method});
+  const DrawRequirements req = requirementsOf(Material{.method = desc.method, .debugView = desc.debugView});
   // Surface units spanned by one unit of u and of v, so the baked slopes match the geometry (exact
   // for the plane; for the sphere exact at the equator, as for any single texture-space bake).
   float uSize = 0, vSize = 0;
@@ -138,6 +138,8 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   if (tessellated) obj.material.tessellationLevel = tessellationLevelFor(desc.displacedSegments);
   obj.material.bumpSampling = desc.bumpSampling;
   obj.material.precision = desc.precision;
+  obj.material.debugView = desc.debugView;
+  obj.material.debugScaleDeg = desc.debugScaleDeg;
   if (displaced) displace(obj.mesh, desc.height, surface);
   if (req.heightMap)
     obj.material.heightMap = std::make_shared<ImageData>(

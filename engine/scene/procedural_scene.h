@@ -50,6 +50,8 @@ struct ProceduralSceneDesc {
   HeightFilter heightFilter = HeightFilter::Central;
   TextureSampling bumpSampling = TextureSampling::Trilinear;
   ShadingPrecision precision = ShadingPrecision::Fp32;
+  DebugView debugView = DebugView::None;  // what the material shows (Material::debugView)
+  float debugScaleDeg = Material{}.debugScaleDeg;
   TorusDesc torus{.majorRadius = 1.0f, .minorRadius = 0.4f, .segmentsU = 128, .segmentsV = 64};
   ConeDesc cone{.radius = 0.8f, .height = 1.6f, .segmentsU = 128, .segmentsV = 32};
 };

@@ -44,6 +44,27 @@ Result<TextureSampling> parseTextureSampling(std::string_view name) {
 }
 const char* textureSamplingName(TextureSampling sampling) { return enumName<TextureSampling>(kSamplings, sampling); }
 
+constexpr std::pair<DebugView, const char*> kDebugViews[] = {
+    {DebugView::None, "none"},
+    {DebugView::ShadingNormal, "shading-normal"},
+    {DebugView::GeometricNormal, "geometric-normal"},
+    {DebugView::Tangent, "tangent"},
+    {DebugView::Bitangent, "bitangent"},
+    {DebugView::Handedness, "handedness"},
+    {DebugView::Uv, "uv"},
+    {DebugView::NormalTexture, "normal-texture"},
+    {DebugView::AngleError, "angle-error"}};
+
+Result<DebugView> parseDebugView(std::string_view name) {
+  return parseEnum<DebugView>(kDebugViews, "debug view", name);
+}
+const char* debugViewName(DebugView view) { return enumName<DebugView>(kDebugViews, view); }
+std::vector<DebugView> allDebugViews() {
+  std::vector<DebugView> out;
+  for (const auto& [view, name] : kDebugViews) out.push_back(view);
+  return out;
+}
+
 Result<ShadingPrecision> parseShadingPrecision(std::string_view name) {
   return parseEnum<ShadingPrecision>(kPrecisions, "precision", name);
 }
@@ -115,6 +136,16 @@ DrawRequirements requirementsOf(const Material& material) {
   if (material.baseColorTexture) {
     r.uvs = true;
     r.baseColorTexture = true;
+  }
+  const DebugView view = material.debugView;
+  if (view == DebugView::Tangent || view == DebugView::Bitangent || view == DebugView::Handedness) {
+    r.uvs = true;
+    r.tangents = true;
+  }
+  if (view == DebugView::Uv) r.uvs = true;
+  if (view == DebugView::AngleError) {
+    r.uvs = true;
+    r.analyticSurface = true;
   }
   r.doubleSided = material.doubleSided;
   if (material.tessellationLevel > 0) {

@@ -79,6 +79,34 @@ const char* shadingPrecisionName(ShadingPrecision precision);
 Result<BumpMethod> parseBumpMethod(std::string_view name);
 const char* bumpMethodName(BumpMethod method);
 
+/// What the fragment stage writes instead of the lit colour (as glTF-Sample-Viewer's debug
+/// channels). Vectors are eye space, shown as v * 0.5 + 0.5; the colour holds the shown value as
+/// its sRGB code (value * 255, not sRGB-encoded), and the normal AOV, when on, the raw value:
+///   ShadingNormal: the method's normal N (the normal AOV without a debug view).
+///   GeometricNormal: the interpolated vertex normal, before any bump.
+///   Tangent, Bitangent: T and B = w cross(N, T) of the vertex frame the normal map is decoded in
+///     (needs tangents); Handedness: w, green +1, red -1 (AOV: w, 0, 0).
+///   Uv: (u, v, 0), the mesh's UV set.
+///   NormalTexture: the normal map's texel as sampled, raw (needs a method that reads one).
+///   AngleError: the angle between N and the exact normal of f + phi n at the pixel's (u, v) (the
+///     exact method's normal) as a heat map (WRINKLE_HEAT_STOP*) from 0 to debugScaleDeg; the AOV
+///     holds (degrees, 0, 0). Needs the exact surface: a procedural shape.
+enum class DebugView {
+  None = 0,
+  ShadingNormal = WRINKLE_DEBUG_SHADING_NORMAL,
+  GeometricNormal = WRINKLE_DEBUG_GEOMETRIC_NORMAL,
+  Tangent = WRINKLE_DEBUG_TANGENT,
+  Bitangent = WRINKLE_DEBUG_BITANGENT,
+  Handedness = WRINKLE_DEBUG_HANDEDNESS,
+  Uv = WRINKLE_DEBUG_UV,
+  NormalTexture = WRINKLE_DEBUG_NORMAL_TEXTURE,
+  AngleError = WRINKLE_DEBUG_ANGLE_ERROR,
+};
+Result<DebugView> parseDebugView(std::string_view name);
+const char* debugViewName(DebugView view);
+/// Every debug view, None first, in the order above (what the viewer's panel lists).
+std::vector<DebugView> allDebugViews();
+
 struct Material {
   BumpMethod method = BumpMethod::Flat;
   glm::vec3 baseColor{0.8f, 0.8f, 0.8f};  // linear
@@ -126,6 +154,9 @@ struct Material {
   // shader, as before they were taken at upload (a test compares the two; float height maps always
   // take the four taps).
   bool debugHeightTaps = false;
+  // What the fragment stage shows (DebugView); the angle-error view's full scale in degrees.
+  DebugView debugView = DebugView::None;
+  float debugScaleDeg = 10.0f;
 };
 
 struct Light {

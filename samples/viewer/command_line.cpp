@@ -39,20 +39,30 @@ std::string vec3(glm::vec3 v) { return number(v.x) + "," + number(v.y) + "," + n
 // The options given on the viewer's command line that the panel does not edit, with their values.
 std::vector<std::pair<std::string, std::string>> passedThrough(const SceneOptionValues& v) {
   const std::vector<std::pair<std::string, std::string>> all = {
-      {"--normal-map", v.normalMapFile},
-      {"--normal-map-size", std::to_string(v.normalMapSize)},
-      {"--height-filter", v.heightFilter},
-      {"--sampling", v.sampling},
-      {"--precision", v.precision},
-      {"--displaced-segments", std::to_string(v.displacedSegments)},
-      {"--displacement", v.displacement},
-      {"--blinn-phong", ""},
-      {"--device", v.device},
-      {"--validation", ""},
-      {"--no-validation", ""}};
+      {"--normal-map", v.normalMapFile}, {"--blinn-phong", ""},  {"--device", v.device},
+      {"--validation", ""},              {"--no-validation", ""}};
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [name, value] : all)
     if (v.given.count(name)) out.emplace_back(name, value);
+  return out;
+}
+
+// The method's options the panel edits: each where it was given or differs from its default.
+std::vector<std::pair<std::string, std::string>> methodOptions(const SceneOptionValues& given,
+                                                               const SceneSettings& s) {
+  const ProceduralSceneDesc d;
+  std::vector<std::pair<std::string, std::string>> out;
+  auto option = [&](const char* name, const std::string& value, bool isDefault) {
+    if (given.given.count(name) || !isDefault) out.emplace_back(name, value);
+  };
+  if (s.sampling) out.emplace_back("--sampling", textureSamplingName(*s.sampling));
+  if (s.normalScale) out.emplace_back("--normal-scale", number(*s.normalScale));
+  option("--precision", shadingPrecisionName(s.precision), s.precision == d.precision);
+  if (s.showGltf) return out;
+  option("--normal-map-size", std::to_string(s.normalMapSize), s.normalMapSize == d.normalMapSize);
+  option("--height-filter", heightFilterName(s.heightFilter), s.heightFilter == d.heightFilter);
+  option("--displacement", displacementName(s.displacement), s.displacement == d.displacement);
+  option("--displaced-segments", std::to_string(s.displacedSegments), s.displacedSegments == d.displacedSegments);
   return out;
 }
 
@@ -67,7 +77,7 @@ std::string renderCommandLine(const SceneOptionValues& given, const SceneSetting
   };
   if (s.showGltf) {
     add("--scene", s.gltfPath);
-    if (given.methodGiven) add("--method", s.method);
+    if (s.methodSet) add("--method", s.method);
   } else {
     add("--shape", shapeName(s.shape));
     add("--method", s.method);
@@ -76,7 +86,10 @@ std::string renderCommandLine(const SceneOptionValues& given, const SceneSetting
     add("--frequency", number(s.frequency));
     add("--normal-map-format", normalMapFormatName(s.normalMapFormat));
   }
+  for (const auto& [option, value] : methodOptions(given, s)) add(option, value);
   for (const auto& [option, value] : passedThrough(given)) add(option, value);
+  if (s.debugView != DebugView::None) add("--debug-view", debugViewName(s.debugView));
+  if (s.debugView == DebugView::AngleError) add("--debug-scale", number(s.debugScale));
   add("--size", std::to_string(view.width) + "x" + std::to_string(view.height));
   if (view.eye) {
     add("--eye", vec3(*view.eye));

@@ -56,6 +56,16 @@ int runViewer(const Args& a) {
   o.scene.amplitude = scene->procedural.height.amplitude;
   o.scene.frequency = scene->procedural.height.frequency;
   o.scene.normalMapFormat = scene->procedural.normalMapFormat;
+  o.scene.debugView = scene->procedural.debugView;
+  o.scene.debugScale = scene->procedural.debugScaleDeg;
+  o.scene.methodSet = scene->methodGiven;
+  if (scene->samplingGiven) o.scene.sampling = scene->procedural.bumpSampling;
+  if (scene->normalScaleGiven) o.scene.normalScale = scene->normalScale;
+  o.scene.precision = scene->procedural.precision;
+  o.scene.heightFilter = scene->procedural.heightFilter;
+  o.scene.displacement = scene->procedural.displacement;
+  o.scene.displacedSegments = scene->procedural.displacedSegments;
+  o.scene.normalMapSize = scene->procedural.normalMapSize;
   o.frames = a.frames;
   o.screenshot = a.screenshot;
   if (!a.script.empty()) {
@@ -135,7 +145,10 @@ int main(int argc, char** argv) {
   app.add_option("--script", a.script,
                  "Test steps, comma-separated: FRAME:WxH, FRAME:iconify, FRAME:restore, or "
                  "FRAME:KEY=VALUE with KEY shape, method, height, amplitude, frequency, "
-                 "normal-map-format, light (x,y,z), orbit (yaw,pitch radians) or zoom (factor)");
+                 "normal-map-format, debug-view, debug-scale, sampling, precision, normal-scale, "
+                 "height-filter, displacement, displaced-segments, normal-map-size, split (the right "
+                 "side's method, or off), split-at (0 to 1), light (x,y,z), orbit (yaw,pitch "
+                 "radians) or zoom (factor)");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {

@@ -40,7 +40,24 @@ Status checkSetting(const std::string& key, const std::string& value) {
   if (key == "method") return check(parseBumpMethod(value));
   if (key == "height") return check(parseHeightFunction(value));
   if (key == "normal-map-format") return check(parseNormalMapFormat(value));
-  if (key == "amplitude" || key == "frequency" || key == "zoom") {
+  if (key == "debug-view") return check(parseDebugView(value));
+  if (key == "sampling") return check(parseTextureSampling(value));
+  if (key == "precision") return check(parseShadingPrecision(value));
+  if (key == "height-filter") return check(parseHeightFilter(value));
+  if (key == "displacement") return check(parseDisplacement(value));
+  if (key == "split") return value == "off" ? Status{} : check(parseBumpMethod(value));
+  if (key == "displaced-segments" || key == "normal-map-size") {
+    try {
+      std::size_t used = 0;
+      const int n = std::stoi(value, &used);
+      if (used == value.size() && n >= 1 && n <= (key == "normal-map-size" ? 8192 : 4096)) return {};
+    } catch (const std::exception&) {
+    }
+    return Error{key + " takes a whole number (1 to " + (key == "normal-map-size" ? "8192" : "4096") + "), not '" +
+                 value + "'"};
+  }
+  if (key == "amplitude" || key == "frequency" || key == "zoom" || key == "debug-scale" ||
+      key == "normal-scale" || key == "split-at") {
     try {
       std::size_t used = 0;
       (void)std::stof(value, &used);
@@ -52,8 +69,9 @@ Status checkSetting(const std::string& key, const std::string& value) {
   if (key == "light") return check(parseVec3("light", value));
   if (key == "orbit") return check(parseVec3("orbit", value + ",0"));
   return Error{"unknown setting '" + key +
-               "' (shape, method, height, amplitude, frequency, normal-map-format, light, orbit, "
-               "zoom)"};
+               "' (shape, method, height, amplitude, frequency, normal-map-format, debug-view, "
+               "debug-scale, sampling, precision, normal-scale, height-filter, displacement, "
+               "displaced-segments, normal-map-size, split, split-at, light, orbit, zoom)"};
 }
 
 Result<ScriptStep> parseItem(const std::string& item) {

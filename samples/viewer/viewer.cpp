@@ -77,32 +77,62 @@ Camera Viewer::currentCamera(float aspect) const {
   return scene_ ? scene_->camera : defaultCamera(ShapeKind::Sphere, aspect);
 }
 
-Status Viewer::rebuildScene() {
-  const SceneSettings& s = options_.scene;
+Result<SceneOptions> Viewer::sceneOptionsFor(const SceneSettings& s, const std::string& methodName,
+                                             DebugView view) const {
   const VkExtent2D size = presenter_.framebufferSize();
-  const float aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
   // The options as given, with the panel's edits on top: one scene builder for every front end.
   SceneOptions o = options_.base;
   o.gltfPath = s.showGltf ? s.gltfPath : std::string();
-  auto method = parseBumpMethod(s.method);
+  auto method = parseBumpMethod(methodName);
   if (!method) return method.error();
-  o.procedural.shape = s.shape;
-  o.procedural.method = *method;
-  o.procedural.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
-  o.procedural.normalMapFormat = s.normalMapFormat;
-  o.procedural.aspect = aspect;
+  ProceduralSceneDesc& d = o.procedural;
+  d.shape = s.shape;
+  d.method = *method;
+  d.height = {.function = s.height, .amplitude = s.amplitude, .frequency = s.frequency};
+  d.normalMapFormat = s.normalMapFormat;
+  d.debugView = view;
+  d.debugScaleDeg = s.debugScale;
+  d.bumpSampling = s.sampling.value_or(TextureSampling::Trilinear);
+  d.precision = s.precision;
+  d.heightFilter = s.heightFilter;
+  d.displacement = s.displacement;
+  d.displacedSegments = s.displacedSegments;
+  d.normalMapSize = s.normalMapSize;
+  d.aspect = size.height ? float(size.width) / float(size.height) : 1.0f;
+  o.methodGiven = s.methodSet;
+  o.samplingGiven = s.sampling.has_value();
+  o.normalScale = s.normalScale.value_or(1.0f);
+  o.normalScaleGiven = s.normalScale.has_value();
+  return o;
+}
+
+Result<std::unique_ptr<GpuScene>> Viewer::makeGpuScene(const SceneSettings& s, const std::string& method,
+                                                       DebugView view, const TargetFormats& formats) {
+  auto o = sceneOptionsFor(s, method, view);
+  if (!o) return o.error();
+  auto scene = buildScene(*o);
+  if (!scene) return scene.error();
+  return GpuScene::create(window_.context(), compiler_, *scene, formats);
+}
+
+Status Viewer::rebuildScene() {
+  const SceneSettings& s = options_.scene;
+  auto o = sceneOptionsFor(s, s.method, s.debugView);
+  if (!o) return o.error();
   std::vector<std::string> warnings;
-  auto scene = buildScene(o, &warnings);
+  auto scene = buildScene(*o, &warnings);
   for (const std::string& w : warnings) warn(w);
   if (!scene) return scene.error();
-  if (!target_) target_ = std::make_unique<OffscreenTarget>(window_.context(), targetDesc(size));
-  auto gs = GpuScene::create(window_.context(), compiler_, *scene,
-                             {target_->colorFormats(), kDepthFormat});
+  // The angle-error view's numbers are read from its AOV (degrees per pixel).
+  ensureTarget(presenter_.framebufferSize(), s.debugView == DebugView::AngleError);
+  auto gs = GpuScene::create(window_.context(), compiler_, *scene, {target_->colorFormats(), kDepthFormat});
   if (!gs) return gs.error();
+  if (Status st = rebuildSplit(s); !st) return st;
   const bool firstScene = !scene_;
   scene_ = std::make_unique<Scene>(std::move(*scene));
   gpuScene_ = std::move(*gs);
   built_ = s;
+  info_.angleError.reset();
   if (firstScene) light_ = scene_->light.position;
   if (s.showGltf && !camera_.explicitEye) {
     // Orbit around a point in front of the file's camera, as far away as the camera's origin.
@@ -115,38 +145,146 @@ Status Viewer::rebuildScene() {
   return {};
 }
 
-OffscreenDesc Viewer::targetDesc(VkExtent2D size) const {
+Status Viewer::rebuildSplit(const SceneSettings& s) {
+  std::unique_ptr<GpuScene> right, errorLeft, errorRight;
+  if (!s.splitMethod.empty()) {
+    auto r = makeGpuScene(s, s.splitMethod, s.debugView, {target_->colorFormats(), kDepthFormat});
+    if (!r) return Error{"split view, right side: " + r.error().message};
+    right = std::move(*r);
+    // Each side's error against the exact normal, from the angle-error view (procedural scenes).
+    if (!s.showGltf) {
+      if (!errorTarget_) {
+        const VkExtent2D size = presenter_.framebufferSize();
+        errorTarget_ = std::make_unique<OffscreenTarget>(
+            window_.context(), OffscreenDesc{.width = size.width, .height = size.height, .normalAov = true});
+      }
+      const TargetFormats formats{errorTarget_->colorFormats(), kDepthFormat};
+      auto l = makeGpuScene(s, s.method, DebugView::AngleError, formats);
+      auto e = makeGpuScene(s, s.splitMethod, DebugView::AngleError, formats);
+      if (!l) return Error{"split view, left side's error: " + l.error().message};
+      if (!e) return Error{"split view, right side's error: " + e.error().message};
+      errorLeft = std::move(*l);
+      errorRight = std::move(*e);
+    }
+  }
+  right_ = std::move(right);
+  errorLeft_ = std::move(errorLeft);
+  errorRight_ = std::move(errorRight);
+  for (auto& times : sideMs_) times.clear();
+  for (SplitSide& side : sides_) side = {};
+  return {};
+}
+
+std::uint32_t Viewer::dividerColumn(std::uint32_t width) const {
+  const auto column = std::uint32_t(std::lround(double(splitAt_) * width));
+  return std::clamp<std::uint32_t>(column, 1, std::max(width, 2u) - 1);
+}
+
+OffscreenDesc Viewer::targetDesc(VkExtent2D size, bool normalAov) const {
   // In the swapchain's own format (B8G8R8A8_SRGB or R8G8B8A8_SRGB), each frame reaches the
   // window by a copy, not a blit; the pixels (sRGB codes) are the same either way.
-  return {
-      .width = size.width, .height = size.height, .colorFormat = presenter_.swapchain().format()};
+  return {.width = size.width,
+          .height = size.height,
+          .normalAov = normalAov,
+          .colorFormat = presenter_.swapchain().format()};
+}
+
+void Viewer::ensureTarget(VkExtent2D size, bool normalAov) {
+  const OffscreenDesc want = targetDesc(size, normalAov);
+  if (target_ && target_->desc().width == want.width && target_->desc().height == want.height &&
+      target_->desc().normalAov == want.normalAov)
+    return;
+  // The frames in flight may still copy from the old target.
+  if (target_) VK_CHECK(vkDeviceWaitIdle(window_.context().device()));
+  target_ = std::make_unique<OffscreenTarget>(window_.context(), want);
+}
+
+void Viewer::recordSides(VkCommandBuffer cmd, const OffscreenTarget& target, const GpuScene& left,
+                         const GpuScene* right, bool timed) const {
+  if (!right) {
+    left.record(cmd);
+    return;
+  }
+  // The sides share the viewport (the whole frame) and split the scissor at the divider, so each
+  // side's pixels are the ones its method's frame has there.
+  const std::uint32_t w = target.desc().width, h = target.desc().height, d = dividerColumn(w);
+  const VkRect2D sides[2] = {{{0, 0}, {d, h}}, {{std::int32_t(d), 0}, {w - d, h}}};
+  const GpuScene* scenes[2] = {&left, right};
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    vkCmdSetScissor(cmd, 0, 1, &sides[i]);
+    if (timed) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_.get(), 2 * i);
+    scenes[i]->record(cmd);
+    if (timed) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_.get(), 2 * i + 1);
+  }
+}
+
+void Viewer::readSideTimes() {
+  std::uint64_t ticks[4] = {};
+  VK_CHECK(vkGetQueryPoolResults(window_.context().device(), queries_.get(), 0, 4, sizeof(ticks), ticks,
+                                 sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  const double period = window_.context().capabilities().timestampPeriodNs * 1e-6;
+  for (int i = 0; i < 2; ++i) {
+    sideMs_[i].push_back(double(ticks[2 * i + 1] - ticks[2 * i]) * period);
+    if (sideMs_[i].size() > 30) sideMs_[i].pop_front();
+    sides_[i].gpuMs = mean(sideMs_[i]);
+  }
 }
 
 Status Viewer::renderFrame(VkExtent2D size, bool readback) {
   Context& ctx = window_.context();
-  if (!target_ || target_->desc().width != size.width || target_->desc().height != size.height) {
-    // The frames in flight may still blit from the old target.
+  ensureTarget(size, built_.debugView == DebugView::AngleError);
+  // The angle-error view's numbers: from its AOV, read back every tenth frame (and with pixels).
+  const bool stats = target_->desc().normalAov && (readback || frame_ % 10 == 0 || !info_.angleError);
+  readback = readback || stats;
+  // The split view's errors, every tenth frame too, in a target of the frame's size.
+  const bool errors = errorLeft_ && (readback || frame_ % 10 == 0 || !sides_[0].error);
+  if (errors && (errorTarget_->desc().width != size.width || errorTarget_->desc().height != size.height)) {
     VK_CHECK(vkDeviceWaitIdle(ctx.device()));
-    target_ = std::make_unique<OffscreenTarget>(ctx, targetDesc(size));
+    errorTarget_ = std::make_unique<OffscreenTarget>(
+        ctx, OffscreenDesc{.width = size.width, .height = size.height, .normalAov = true});
+  }
+  const bool timed = right_ && ctx.capabilities().timestamps;
+  if (timed && !queries_) {
+    VkQueryPoolCreateInfo qi{.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                             .queryType = VK_QUERY_TYPE_TIMESTAMP,
+                             .queryCount = 4};
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &qi, nullptr, queries_.receive(ctx.device())));
   }
   const float aspect = float(size.width) / float(size.height);
   Scene& scene = *scene_;
   Light light = scene.light;
   light.position = light_;
-  gpuScene_->updateUniforms(currentCamera(aspect), light);
+  const Camera camera = currentCamera(aspect);
+  for (GpuScene* gs : {gpuScene_.get(), right_.get(), errorLeft_.get(), errorRight_.get()})
+    if (gs) gs->updateUniforms(camera, light);
   // The offscreen pass is waited on here, so the uniforms are never in use when the next frame
   // writes them. The presenter's blit to the window follows in its own submission; the next
   // frame's pass waits for that blit before it clears the target (OffscreenTarget's barriers).
   Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    if (timed) vkCmdResetQueryPool(cmd, queries_.get(), 0, 4);
     target_->beginRendering(cmd, scene.background);
-    gpuScene_->record(cmd);
+    recordSides(cmd, *target_, *gpuScene_, right_.get(), timed);
     target_->endRendering(cmd);
     if (readback) target_->copyToReadback(cmd);
+    if (errors) {
+      errorTarget_->beginRendering(cmd, scene.background);
+      recordSides(cmd, *errorTarget_, *errorLeft_, errorRight_.get(), false);
+      errorTarget_->endRenderingAndCopy(cmd);
+    }
   });
   if (!s) return s;
+  if (timed) readSideTimes();
   if (readback) {
     pixels_ = target_->readColor();
     pixelsFrame_ = frame_;
+  }
+  if (stats) info_.angleError = angleErrorStats(target_->readNormals());
+  if (!target_->desc().normalAov) info_.angleError.reset();
+  if (errors) {
+    const ImageData degrees = errorTarget_->readNormals();
+    const int d = int(dividerColumn(size.width));
+    sides_[0].error = angleErrorStats(degrees, 0, d);
+    sides_[1].error = angleErrorStats(degrees, d, int(size.width));
   }
   return {};
 }
@@ -170,9 +308,20 @@ void Viewer::handleMouse() {
   const float dx = float(x - lastX_), dy = float(y - lastY_);
   lastX_ = x;
   lastY_ = y;
-  if (uiVisible_ && ImGui::GetIO().WantCaptureMouse) return;
-  if (glfwGetMouseButton(window_.handle(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS &&
-      (dx != 0 || dy != 0)) {
+  const bool leftDown = glfwGetMouseButton(window_.handle(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  if (!leftDown) draggingDivider_ = false;
+  if (uiVisible_ && ImGui::GetIO().WantCaptureMouse && !draggingDivider_) return;
+  // The split view's divider moves with a drag that starts on it (within 6 pixels).
+  int windowWidth = 0, windowHeight = 0;
+  glfwGetWindowSize(window_.handle(), &windowWidth, &windowHeight);
+  if (right_ && leftDown && windowWidth > 0) {
+    if (!draggingDivider_ && std::abs(float(x) - splitAt_ * float(windowWidth)) <= 6.0f) draggingDivider_ = true;
+    if (draggingDivider_) {
+      splitAt_ = std::clamp(float(x) / float(windowWidth), 0.0f, 1.0f);
+      return;
+    }
+  }
+  if (leftDown && (dx != 0 || dy != 0)) {
     makeCameraExplicit();
     camera_.orbit(-dx * 0.01f, dy * 0.01f);
   }
@@ -253,10 +402,33 @@ void Viewer::applySetting(const std::string& key, const std::string& value) {
     s.showGltf = false;
   } else if (key == "method") {
     s.method = value;
+    s.methodSet = true;
   } else if (key == "height") {
     s.height = *parseHeightFunction(value);
   } else if (key == "normal-map-format") {
     s.normalMapFormat = *parseNormalMapFormat(value);
+  } else if (key == "sampling") {
+    s.sampling = *parseTextureSampling(value);
+  } else if (key == "precision") {
+    s.precision = *parseShadingPrecision(value);
+  } else if (key == "normal-scale") {
+    s.normalScale = std::stof(value);
+  } else if (key == "height-filter") {
+    s.heightFilter = *parseHeightFilter(value);
+  } else if (key == "displacement") {
+    s.displacement = *parseDisplacement(value);
+  } else if (key == "displaced-segments") {
+    s.displacedSegments = std::stoi(value);
+  } else if (key == "normal-map-size") {
+    s.normalMapSize = std::stoi(value);
+  } else if (key == "split") {
+    s.splitMethod = value == "off" ? std::string() : value;
+  } else if (key == "split-at") {
+    splitAt_ = std::clamp(std::stof(value), 0.0f, 1.0f);
+  } else if (key == "debug-view") {
+    s.debugView = *parseDebugView(value);
+  } else if (key == "debug-scale") {
+    s.debugScale = std::stof(value);
   } else if (key == "amplitude") {
     s.amplitude = std::stof(value);
   } else if (key == "frequency") {
@@ -273,7 +445,7 @@ void Viewer::applySetting(const std::string& key, const std::string& value) {
   }
 }
 
-std::string Viewer::commandLine(const std::string& out) const {
+std::string Viewer::commandLine(const std::string& out, bool rightSide) const {
   ViewState view;
   const VkExtent2D size = target_ ? VkExtent2D{target_->desc().width, target_->desc().height}
                                   : presenter_.framebufferSize();
@@ -291,7 +463,12 @@ std::string Viewer::commandLine(const std::string& out) const {
     view.light = light_;
     view.directionalLight = scene_->light.directional;
   }
-  return renderCommandLine(options_.given, built_, view, out);
+  SceneSettings shown = built_;
+  if (rightSide) {
+    shown.method = built_.splitMethod;
+    shown.methodSet = true;
+  }
+  return renderCommandLine(options_.given, shown, view, out);
 }
 
 void Viewer::runScript() {
@@ -363,9 +540,17 @@ int Viewer::run() {
       info_.frameMs = mean(frameTimes_);
       info_.validationMessages = window_.context().validationMessageCount();
       info_.command = commandLine("frame.png");
+      info_.rightCommand = right_ ? commandLine("right.png", true) : std::string();
       glm::vec3 light = light_;
-      drawPanel(options_.scene, light, info_);
+      drawPanel(options_.scene, light, splitAt_, info_);
       light_ = light;
+      if (right_) {
+        int windowWidth = 0, windowHeight = 0;
+        glfwGetWindowSize(w, &windowWidth, &windowHeight);
+        sides_[0].method = built_.method;
+        sides_[1].method = built_.splitMethod;
+        drawSplitLabels(splitAt_ * float(windowWidth), sides_[0], sides_[1]);
+      }
     }
     ImGui::Render();
     const Presenter::GpuImage frame{target_->colorImage(), target_->desc().colorFormat, size.width,
@@ -411,6 +596,12 @@ int Viewer::run() {
       frame_, size.width, size.height, info_.deviceName.c_str(), info_.presentMode.c_str(),
       median(allFrameTimes_), median(allRenderTimes_), presenter_.recreations());
   std::printf("wrinkle-viewer: the last frame offscreen: %s\n", commandLine("frame.png").c_str());
+  if (right_) {
+    // The split view: the left side is the frame above, the right one this (columns from the divider).
+    std::printf("wrinkle-viewer: the right side offscreen: %s\n", commandLine("right.png", true).c_str());
+    std::printf("wrinkle-viewer: divider at column %u of %u\n", dividerColumn(target_->desc().width),
+                target_->desc().width);
+  }
   const std::size_t messages = window_.context().validationMessageCount();
   if (messages > 0) {
     std::fprintf(stderr, "wrinkle-viewer: %zu validation messages (see above)\n", messages);

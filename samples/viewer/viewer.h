@@ -14,9 +14,11 @@
 
 #include "cli/scene_options.h"
 #include "command_line.h"
+#include "gpu/device_handle.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
 #include "presenter.h"
+#include "render/angle_stats.h"
 #include "render/renderer.h"
 #include "scene/height.h"
 #include "scene/procedural_scene.h"
@@ -34,12 +36,29 @@ struct SceneSettings {
   float amplitude = ProceduralSceneDesc{}.height.amplitude;
   float frequency = ProceduralSceneDesc{}.height.frequency;
   NormalMapFormat normalMapFormat = NormalMapFormat::Rgb8;
+  DebugView debugView = DebugView::None;  // what the frame shows instead of the lit colour
+  float debugScale = Material{}.debugScaleDeg;
+  // The method's options (as `wrinkle render` names them). For a glTF scene the method, the
+  // sampling and the normal-map scale replace the file's own only when set.
+  bool methodSet = false;
+  std::optional<TextureSampling> sampling;
+  std::optional<float> normalScale;
+  ShadingPrecision precision = ShadingPrecision::Fp32;
+  HeightFilter heightFilter = HeightFilter::Central;
+  Displacement displacement = Displacement::Mesh;
+  int displacedSegments = ProceduralSceneDesc{}.displacedSegments;
+  int normalMapSize = ProceduralSceneDesc{}.normalMapSize;
+  // The split view: when set, the right side of the divider shows this method (the left `method`).
+  std::string splitMethod;
   bool operator==(const SceneSettings&) const = default;
 };
 
 /// One scripted step for tests: at frame `frame`, resize the window, (de)iconify it, or set what
 /// the panel or the mouse sets (Set: `key` is shape, method, height, amplitude, frequency,
-/// normal-map-format, light (x,y,z), orbit (yaw,pitch in radians) or zoom (a factor)).
+/// normal-map-format, debug-view, debug-scale, sampling, precision, normal-scale, height-filter,
+/// displacement, displaced-segments, normal-map-size, split (the right side's method, or off),
+/// split-at (the divider, a fraction of the width), light (x,y,z), orbit (yaw,pitch in radians) or
+/// zoom (a factor)).
 struct ScriptStep {
   int frame = 0;
   enum class Action { Resize, Iconify, Restore, Set } action = Action::Resize;
@@ -80,10 +99,23 @@ struct PanelInfo {
   std::size_t validationMessages = 0;
   std::string message;  // the last error or notice
   std::string command;  // the `wrinkle render` command line of what is shown
+  std::optional<AngleStats> angleError;  // the angle-error view's frame (render/angle_stats.h)
+  std::string rightCommand;              // the split view's right side
+  float splitAt = 0.5f;                  // the divider, a fraction of the width
 };
 
-/// Draws the panel; returns true when `settings` changed. `light` may be dragged too.
-bool drawPanel(SceneSettings& settings, glm::vec3& light, const PanelInfo& info);
+/// One side of the split view, as its label shows it.
+struct SplitSide {
+  std::string method;
+  double gpuMs = -1;                // mean GPU time of its draws (timestamps); < 0: none
+  std::optional<AngleStats> error;  // against the exact normal, over its pixels
+};
+
+/// Draws the panel; returns true when `settings` changed. `light` and the divider may be dragged
+/// too.
+bool drawPanel(SceneSettings& settings, glm::vec3& light, float& splitAt, const PanelInfo& info);
+/// The split view's divider and each side's label, over the frame (not in screenshots).
+void drawSplitLabels(float dividerX, const SplitSide& left, const SplitSide& right);
 
 class Viewer {
  public:
@@ -98,7 +130,22 @@ class Viewer {
 
  private:
   Status rebuildScene();
-  OffscreenDesc targetDesc(VkExtent2D size) const;
+  /// The scene options of `s` with `method` and `view` (one scene builder for every front end).
+  Result<SceneOptions> sceneOptionsFor(const SceneSettings& s, const std::string& method, DebugView view) const;
+  /// A GpuScene of `s` with `method` and `view`, for attachments of `formats`.
+  Result<std::unique_ptr<GpuScene>> makeGpuScene(const SceneSettings& s, const std::string& method,
+                                                 DebugView view, const TargetFormats& formats);
+  /// The split view's scenes (right side; each side's angle error) for settings `s`.
+  Status rebuildSplit(const SceneSettings& s);
+  /// The divider's column in a frame `width` pixels wide: both sides at least one column.
+  std::uint32_t dividerColumn(std::uint32_t width) const;
+  /// Records the frame's draws into the begun pass of `target` (both sides when split).
+  void recordSides(VkCommandBuffer cmd, const OffscreenTarget& target, const GpuScene& left,
+                   const GpuScene* right, bool timed) const;
+  void readSideTimes();
+  OffscreenDesc targetDesc(VkExtent2D size, bool normalAov) const;
+  /// The target for frames of `size` with or without the normal AOV, made anew where it differs.
+  void ensureTarget(VkExtent2D size, bool normalAov);
   /// Renders into target_ (left in TRANSFER_SRC_OPTIMAL for the presenter's blit); with
   /// `readback` also copies it into pixels_ (for a screenshot).
   Status renderFrame(VkExtent2D size, bool readback);
@@ -107,7 +154,8 @@ class Viewer {
   void runScript();
   void applySetting(const std::string& key, const std::string& value);
   /// The `wrinkle render` command line that writes the frame shown now to `out`.
-  std::string commandLine(const std::string& out) const;
+  /// With `rightSide`: the split view's right side's.
+  std::string commandLine(const std::string& out, bool rightSide = false) const;
   Camera currentCamera(float aspect) const;
   bool saveScreenshot(const std::string& path);  // false (and reported) when it cannot be written
 
@@ -119,6 +167,16 @@ class Viewer {
   std::unique_ptr<Scene> scene_;
   std::unique_ptr<GpuScene> gpuScene_;
   std::unique_ptr<OffscreenTarget> target_;
+  // The split view: the right side's scene, each side's angle-error scene (procedural scenes) and
+  // the target they are drawn into, the timestamps around each side's draws.
+  std::unique_ptr<GpuScene> right_, errorLeft_, errorRight_;
+  std::unique_ptr<OffscreenTarget> errorTarget_;
+  UniqueQueryPool queries_;
+  bool timesWritten_ = false;
+  std::deque<double> sideMs_[2];
+  SplitSide sides_[2];
+  float splitAt_ = 0.5f;
+  bool draggingDivider_ = false;
   ImageData pixels_;      // the last frame read back (screenshots only)
   int pixelsFrame_ = -1;  // the frame pixels_ holds
   OrbitCamera camera_;

@@ -33,6 +33,22 @@ using mat4 = glm::mat4;
 #define WRINKLE_HEIGHT_FILTER_CENTRAL 1
 #define WRINKLE_HEIGHT_FILTER_SOBEL 2
 #define WRINKLE_HEIGHT_FILTER_GATHER 3
+// DebugView (scene/scene.h): the value of the define WRINKLE_DEBUG_VIEW (none: not defined).
+#define WRINKLE_DEBUG_SHADING_NORMAL 1
+#define WRINKLE_DEBUG_GEOMETRIC_NORMAL 2
+#define WRINKLE_DEBUG_TANGENT 3
+#define WRINKLE_DEBUG_BITANGENT 4
+#define WRINKLE_DEBUG_HANDEDNESS 5
+#define WRINKLE_DEBUG_UV 6
+#define WRINKLE_DEBUG_NORMAL_TEXTURE 7
+#define WRINKLE_DEBUG_ANGLE_ERROR 8
+// The angle-error view's heat map: sRGB codes / 255 at 0, 1/4, 1/2, 3/4 and 1 of its full scale
+// (black, purple, red, yellow, white), linear in between; the viewer's legend draws the same.
+#define WRINKLE_HEAT_STOP0 0.0, 0.0, 0.0
+#define WRINKLE_HEAT_STOP1 0.5, 0.0, 0.5
+#define WRINKLE_HEAT_STOP2 1.0, 0.0, 0.0
+#define WRINKLE_HEAT_STOP3 1.0, 1.0, 0.0
+#define WRINKLE_HEAT_STOP4 1.0, 1.0, 1.0
 
 // Vertex attribute locations; a stream exists only when the variant needs it.
 #define WRINKLE_LOCATION_POSITION 0
@@ -47,7 +63,8 @@ struct FrameUniforms {
   vec4 ambientColor;       // Ia, rgb
   vec4 baseColor;          // diffuse (and ambient) reflectance colour, linear rgb
   vec4 phong;              // x = ka, y = kd, z = ks, w = shininess s
-  vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale
+  vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale;
+                           // z = the angle-error debug view's full scale, in degrees
   vec4 height;             // analytic height: x = WRINKLE_HEIGHT_*, y = amplitude, z = frequency
   vec4 surface;            // analytic surface: x = WRINKLE_SHAPE_*, y, z = its parameters
   vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v

@@ -73,6 +73,10 @@ expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png
 expect_refused "bad fov"               render --fov 0 --out a.png
+expect_says "unknown debug view"       "unknown debug view 'normals'" render --debug-view normals --out a.png
+expect_says "debug scale zero"         "--debug-scale 0" render --debug-view angle-error --debug-scale 0 --out a.png
+expect_says "no normal map to show"    "reads no normal map" render --method blinn-analytic --debug-view normal-texture --out a.png
+expect_says "no exact surface in glTF" "only a procedural shape" render --scene "$here/../assets/gltf/OrientationTest/glTF/OrientationTest.gltf" --debug-view angle-error --out a.png
 # Issue 16: outputs that cannot be written are refused before any work, with exit 2 in every
 # command (as root, permissions do not stop a write; /sys takes no new files whoever asks), and a
 # refused second output leaves no first one.

@@ -13,6 +13,12 @@ add_test(NAME window.viewer_matches_offscreen
 add_test(NAME window.viewer_command_line
          COMMAND bash ${_here}/viewer_command_line.sh $<TARGET_FILE:wrinkle-viewer>
                  $<TARGET_FILE:wrinkle>)
+add_test(NAME window.viewer_debug_views
+         COMMAND bash ${_here}/viewer_debug_views.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle>)
+add_test(NAME window.viewer_split_view
+         COMMAND bash ${_here}/viewer_split_view.sh $<TARGET_FILE:wrinkle-viewer>
+                 $<TARGET_FILE:wrinkle>)
 add_test(NAME window.viewer_resize
          COMMAND bash ${_here}/viewer_resize.sh $<TARGET_FILE:wrinkle-viewer>
                  $<TARGET_FILE:wrinkle>)
@@ -28,6 +34,7 @@ add_test(NAME window.playground_messages
          COMMAND bash ${_here}/playground_messages.sh $<TARGET_FILE:wrinkle-playground>
                  $<TARGET_FILE:wrinkle>)
 set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_command_line
+                     window.viewer_debug_views window.viewer_split_view
                      window.viewer_resize
                      window.viewer_outside_screenshot window.playground_once window.playground_watch
                      window.viewer_scripted_failures window.playground_messages
@@ -41,4 +48,7 @@ add_executable(wrinkle-panel-tests test_panels.cpp
 target_include_directories(wrinkle-panel-tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer
                                                        ${PROJECT_SOURCE_DIR}/samples/playground)
 target_link_libraries(wrinkle-panel-tests PRIVATE wrinkle_window_common GTest::gtest_main)
+# Ten viewers and ten renders: more than the others' three.
+set_tests_properties(window.viewer_debug_views PROPERTIES TIMEOUT 600)
+
 gtest_discover_tests(wrinkle-panel-tests TEST_PREFIX "window." DISCOVERY_TIMEOUT 60)

@@ -95,8 +95,9 @@ start_xvfb() {
 # Image facts through OpenImageIO (PNG, and PPM from `xwdtopnm | pamdepth 255`), 8-bit files
 # only, codes as stored (alpha neither applied nor compared; grey counts as r = g = b):
 #   imgtool size FILE             -> "W H"
-#   imgtool maxdiff A B           -> largest per-channel difference in codes (RGB); 255 and a
-#                                    message on stderr when the sizes differ
+#   imgtool maxdiff A B [X0 X1]   -> largest per-channel difference in codes (RGB), over the
+#                                    columns [X0, X1) when given; 255 and a message on stderr when
+#                                    the sizes differ
 #   imgtool mean FILE X Y W H     -> "r g b", the mean of the region, two decimals
 imgtool() {
   "$PYTHON_OIIO" - "$@" <<'PY'
@@ -134,7 +135,10 @@ elif cmd == 'maxdiff':
               file=sys.stderr)
         print(255)
     else:
-        print(int(np.abs(a - b).max()))
+        x0, x1 = (int(args[2]), int(args[3])) if len(args) > 3 else (0, a.shape[1])
+        if not 0 <= x0 < x1 <= a.shape[1]:
+            raise SystemExit(f'columns {x0} to {x1} outside {a.shape[1]}')
+        print(int(np.abs(a[:, x0:x1] - b[:, x0:x1]).max()))
 elif cmd == 'mean':
     rgb = read(args[0])
     x, y, w, h = map(int, args[1:5])
@@ -156,4 +160,26 @@ wait_for_window() {
     sleep 0.1
   done
   return 1
+}
+
+# run_viewer_and_command NAME SCRIPT [VIEWER ARGS...]: runs "$VIEWER" for 10 frames at 240x200 with
+# validation and --script SCRIPT, saving its screenshot as $WORK/NAME.viewer.png, then runs the
+# `wrinkle render` command line the viewer printed for its last frame ("$WRINKLE", with --out
+# $WORK/NAME.cli.png). Sets $cmd (the printed command) and $diff (the largest difference between
+# the two images, in codes). The printed words are shell-quoted, so the shell reads them back as
+# the viewer meant them; the viewer ran with --validation, so the command holds it.
+run_viewer_and_command() {
+  local name=$1 script=$2
+  shift 2
+  "$VIEWER" --frames 10 --size 240x200 --validation --no-vsync --script "$script" "$@" \
+    --screenshot "$WORK/$name.viewer.png" >"$WORK/$name.log" 2>&1 ||
+    fail "$name: viewer exited $?: $(cat "$WORK/$name.log")"
+  cmd=$(sed -n 's/^wrinkle-viewer: the last frame offscreen: //p' "$WORK/$name.log")
+  [[ "$cmd" == "wrinkle render "*" --out frame.png" ]] || fail "$name: no command line: $(cat "$WORK/$name.log")"
+  [[ "$cmd" == *" --validation"* ]] || fail "$name: --validation not in: $cmd"
+  local args=${cmd#wrinkle render }
+  args=${args% --out frame.png}
+  eval "\"\$WRINKLE\" render --quiet --out \"\$WORK/\$name.cli.png\" $args" ||
+    fail "$name: the printed command failed: $cmd"
+  diff=$(imgtool maxdiff "$WORK/$name.viewer.png" "$WORK/$name.cli.png")
 }

@@ -54,7 +54,8 @@ struct ViewerPanel {
   samples::PanelInfo info{.deviceName = "llvmpipe (LLVM 15.0.6, 256 bits)",
                           .presentMode = "FIFO",
                           .methods = {"flat", "normal-map"}};
-  void operator()() { samples::drawPanel(settings, light, info); }
+  float splitAt = 0.5f;
+  void operator()() { samples::drawPanel(settings, light, splitAt, info); }
 };
 
 TEST_F(Panels, ViewerTitleBarIsBackOnScreenAfterTheWindowWasTiny) {

@@ -13,24 +13,10 @@ start_xvfb
 check() {
   local name=$1 script=$2
   shift 2
-  "$VIEWER" --frames 10 --size 240x200 --validation --no-vsync --script "$script" \
-    --screenshot "$WORK/$name.viewer.png" >"$WORK/$name.log" 2>&1 ||
-    fail "$name: viewer exited $?: $(cat "$WORK/$name.log")"
-  local cmd
-  cmd=$(sed -n 's/^wrinkle-viewer: the last frame offscreen: //p' "$WORK/$name.log")
-  [[ "$cmd" == "wrinkle render "*" --out frame.png" ]] || fail "$name: no command line: $(cat "$WORK/$name.log")"
+  run_viewer_and_command "$name" "$script"
   for fragment in "$@"; do
     [[ "$cmd" == *"$fragment"* ]] || fail "$name: '$fragment' not in: $cmd"
   done
-  local args=${cmd#wrinkle render }
-  args=${args% --out frame.png}
-  # The printed words are shell-quoted, so the shell reads them back as the viewer meant them.
-  # The viewer ran with --validation, so the command holds it (given twice it would be refused).
-  [[ "$cmd" == *" --validation"* ]] || fail "$name: --validation not in: $cmd"
-  eval "\"\$WRINKLE\" render --quiet --out \"\$WORK/\$name.cli.png\" $args" ||
-    fail "$name: the printed command failed: $cmd"
-  local diff
-  diff=$(imgtool maxdiff "$WORK/$name.viewer.png" "$WORK/$name.cli.png")
   [ "$diff" -le 1 ] || fail "$name: viewer and its command line differ by $diff codes: $cmd"
   echo "$name: max difference $diff codes: $cmd"
 }

@@ -379,15 +379,7 @@ AngleStats normalAngleError(const ImageData& normals, const ImageData& exact) {
     // A NaN or zero normal has no direction: the worst error, so it shows instead of poisoning the sort.
     angles.push_back(std::isfinite(c) ? std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI : 180.0);
   }
-  AngleStats s;
-  s.pixels = long(angles.size());
-  if (angles.empty()) return {0, NAN, NAN, NAN};
-  std::sort(angles.begin(), angles.end());
-  for (double v : angles) s.mean += v;
-  s.mean /= double(angles.size());
-  s.p95 = angles[angles.size() * 95 / 100];
-  s.max = angles.back();
-  return s;
+  return summarizeAngles(std::move(angles));
 }
 
 double psnrRgb8(const ImageData& a, const ImageData& b) {

@@ -9,14 +9,12 @@
 
 #include "core/error.h"
 #include "image/image_data.h"
+#include "render/angle_stats.h"
 
 namespace wrinkle::cli {
 
-/// Angle between two RGBA32F normal AOVs, in degrees, over pixels covered in both (alpha >= 0.5).
-struct AngleStats {
-  long pixels = 0;
-  double mean = 0, p95 = 0, max = 0;
-};
+/// Angle between two RGBA32F normal AOVs, in degrees, over pixels covered in both (alpha >= 0.5),
+/// summarized by summarizeAngles() (render/angle_stats.h).
 AngleStats normalAngleError(const ImageData& normals, const ImageData& exact);
 
 /// PSNR in dB over the R, G and B of two RGBA8 images (infinite when they are equal).

@@ -25,6 +25,7 @@
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
 #include "image/image_data.h"
+#include "render/angle_stats.h"
 #include "render/renderer.h"
 
 namespace fs = std::filesystem;
@@ -181,7 +182,9 @@ int runRender(const RenderArgs& a) {
   if (!a.normalsOut.empty()) preloadImageIo();
   // Every attachment the render allocates, against this device's limits: a size it cannot hold
   // is bad input, refused before anything is allocated.
-  if (Status s = checkOffscreenTarget(**ctx, {o.width, o.height, !a.normalsOut.empty()}); !s)
+  // The angle-error view's numbers come from its AOV (degrees per pixel).
+  const bool angleError = o.procedural.debugView == DebugView::AngleError;
+  if (Status s = checkOffscreenTarget(**ctx, {o.width, o.height, !a.normalsOut.empty() || angleError}); !s)
     return fail(std::string(a.normalsOut.empty() ? "--size: " : "--size with --normals-out: ") + s.error().message);
 
   ShaderCompilerOptions compilerOptions;
@@ -190,7 +193,7 @@ int runRender(const RenderArgs& a) {
   auto result = renderOffscreen(**ctx, compiler, *scene,
                                 {.width = o.width,
                                  .height = o.height,
-                                 .normalAov = !a.normalsOut.empty(),
+                                 .normalAov = !a.normalsOut.empty() || angleError,
                                  .timeout = std::chrono::milliseconds(a.timeoutMs)});
   if (!result) return fail(result.error().message, kExitFailure);
 
@@ -206,6 +209,12 @@ int runRender(const RenderArgs& a) {
   ctx->reset();
   times.teardownMs = msSince(t0);
   if (!a.quiet) printStageTable(a, o, *scene, result->times, times);
+  if (!a.quiet && angleError) {
+    const AngleStats e = angleErrorStats(result->normals);
+    std::printf("angle to the exact normal: mean %.4f, p95 %.4f, max %.4f degrees over %ld pixels "
+                "(heat map 0 to %g degrees)\n",
+                e.mean, e.p95, e.max, e.pixels, double(o.procedural.debugScaleDeg));
+  }
   if (messages > 0) return fail(std::to_string(messages) + " validation messages (see above)", kExitFailure);
   return kExitOk;
 }
@@ -224,7 +233,7 @@ Command addRenderCommand(CLI::App& app) {
       "UV origin top-left (glTF); normal maps are OpenGL-style (+Y up in the image).");
   addSceneOptions(*render, a->scene, kAllSceneOptions);
   render->add_option("--out", a->out, "Output PNG (8-bit sRGB)")->capture_default_str();
-  render->add_option("--normals-out", a->normalsOut, "Also write the eye-space shading normals (RGBA32F EXR; alpha = coverage)");
+  render->add_option("--normals-out", a->normalsOut, "Also write the eye-space shading normals (RGBA32F EXR; alpha = coverage); with --debug-view, the view's raw values");
   render->add_option("--timeout-ms", a->timeoutMs,
                      "Give up on the GPU after this long: one error line, exit 1, no output")
       ->capture_default_str();
