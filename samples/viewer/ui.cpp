@@ -89,11 +89,11 @@ void drawMethodOptions(SceneSettings& s, const std::string& method) {
   if (readsBumpTexture(method) || s.showGltf) {
     // glTF: unset is the file's own samplers (no --sampling).
     const char* samplings[] = {"the file's own", "trilinear", "level0", "nearest"};
-    int sampling = s.sampling ? int(*s.sampling) + 1 : (s.showGltf ? 0 : 1);
-    if (ImGui::Combo("sampling", &sampling, s.showGltf ? samplings : samplings + 1, s.showGltf ? 4 : 3)) {
-      if (!s.showGltf) ++sampling;
-      s.sampling = sampling == 0 ? std::nullopt : std::optional(TextureSampling(sampling - 1));
-    }
+    // Entries: (the file's own,) then TextureSampling's order.
+    const int first = s.showGltf ? 1 : 0;
+    int entry = s.sampling ? int(*s.sampling) + first : 0;
+    if (ImGui::Combo("sampling", &entry, samplings + 1 - first, 3 + first))
+      s.sampling = entry < first ? std::nullopt : std::optional(TextureSampling(entry - first));
   }
   enumCombo("precision", s.precision, {ShadingPrecision::Fp32, ShadingPrecision::Fp16}, shadingPrecisionName);
   if (readsNormalMap(method) || s.showGltf) {
@@ -138,9 +138,9 @@ void drawSplitLabels(float dividerX, const SplitSide& left, const SplitSide& rig
   for (int i = 0; i < 2; ++i) {
     const SplitSide& side = i == 0 ? left : right;
     char time[64] = "GPU time: no timestamps", error[96] = "no exact normal";
-    if (side.gpuMs >= 0) std::snprintf(time, sizeof time, "GPU %.3f ms (its half)", side.gpuMs);
+    if (side.gpuMs >= 0) std::snprintf(time, sizeof time, "GPU %.2f ms a frame", side.gpuMs);
     if (side.error)
-      std::snprintf(error, sizeof error, "error mean %.3f, p95 %.3f deg", side.error->mean, side.error->p95);
+      std::snprintf(error, sizeof error, "error mean %.3f, p95 %.3f deg (its side)", side.error->mean, side.error->p95);
     const std::string lines[3] = {side.method, time, error};
     float width = 0;
     for (const std::string& l : lines) width = std::max(width, ImGui::CalcTextSize(l.c_str()).x);

@@ -172,6 +172,8 @@ Status Viewer::rebuildSplit(const SceneSettings& s) {
   errorRight_ = std::move(errorRight);
   for (auto& times : sideMs_) times.clear();
   for (SplitSide& side : sides_) side = {};
+  sides_[0].method = s.method;
+  sides_[1].method = s.splitMethod;
   return {};
 }
 
@@ -200,7 +202,7 @@ void Viewer::ensureTarget(VkExtent2D size, bool normalAov) {
 }
 
 void Viewer::recordSides(VkCommandBuffer cmd, const OffscreenTarget& target, const GpuScene& left,
-                         const GpuScene* right, bool timed) const {
+                         const GpuScene* right) const {
   if (!right) {
     left.record(cmd);
     return;
@@ -212,9 +214,22 @@ void Viewer::recordSides(VkCommandBuffer cmd, const OffscreenTarget& target, con
   const GpuScene* scenes[2] = {&left, right};
   for (std::uint32_t i = 0; i < 2; ++i) {
     vkCmdSetScissor(cmd, 0, 1, &sides[i]);
-    if (timed) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_.get(), 2 * i);
     scenes[i]->record(cmd);
-    if (timed) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_.get(), 2 * i + 1);
+  }
+}
+
+void Viewer::recordSideTimes(VkCommandBuffer cmd, glm::vec4 background) const {
+  // Each side's whole frame in a pass of its own between timestamps, as renderOffscreen() times a
+  // frame: timestamps between draws inside one pass do not see the rasterization (lavapipe bins
+  // the draws and rasterizes them when the pass ends).
+  vkCmdResetQueryPool(cmd, queries_.get(), 0, 4);
+  const GpuScene* scenes[2] = {gpuScene_.get(), right_.get()};
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_.get(), 2 * i);
+    timingTarget_->beginRendering(cmd, background);
+    scenes[i]->record(cmd);
+    timingTarget_->endRendering(cmd);
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_.get(), 2 * i + 1);
   }
 }
 
@@ -225,7 +240,7 @@ void Viewer::readSideTimes() {
   const double period = window_.context().capabilities().timestampPeriodNs * 1e-6;
   for (int i = 0; i < 2; ++i) {
     sideMs_[i].push_back(double(ticks[2 * i + 1] - ticks[2 * i]) * period);
-    if (sideMs_[i].size() > 30) sideMs_[i].pop_front();
+    if (sideMs_[i].size() > 10) sideMs_[i].pop_front();
     sides_[i].gpuMs = mean(sideMs_[i]);
   }
 }
@@ -243,7 +258,14 @@ Status Viewer::renderFrame(VkExtent2D size, bool readback) {
     errorTarget_ = std::make_unique<OffscreenTarget>(
         ctx, OffscreenDesc{.width = size.width, .height = size.height, .normalAov = true});
   }
-  const bool timed = right_ && ctx.capabilities().timestamps;
+  // Each side's GPU time, every fifth frame, in a target like the frame's.
+  const bool timed = right_ && ctx.capabilities().timestamps && frame_ % 5 == 0;
+  if (timed && (!timingTarget_ || !(timingTarget_->desc().width == size.width &&
+                                    timingTarget_->desc().height == size.height &&
+                                    timingTarget_->desc().normalAov == target_->desc().normalAov))) {
+    VK_CHECK(vkDeviceWaitIdle(ctx.device()));
+    timingTarget_ = std::make_unique<OffscreenTarget>(ctx, target_->desc());
+  }
   if (timed && !queries_) {
     VkQueryPoolCreateInfo qi{.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
                              .queryType = VK_QUERY_TYPE_TIMESTAMP,
@@ -261,14 +283,14 @@ Status Viewer::renderFrame(VkExtent2D size, bool readback) {
   // writes them. The presenter's blit to the window follows in its own submission; the next
   // frame's pass waits for that blit before it clears the target (OffscreenTarget's barriers).
   Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    if (timed) vkCmdResetQueryPool(cmd, queries_.get(), 0, 4);
     target_->beginRendering(cmd, scene.background);
-    recordSides(cmd, *target_, *gpuScene_, right_.get(), timed);
+    recordSides(cmd, *target_, *gpuScene_, right_.get());
     target_->endRendering(cmd);
+    if (timed) recordSideTimes(cmd, scene.background);
     if (readback) target_->copyToReadback(cmd);
     if (errors) {
       errorTarget_->beginRendering(cmd, scene.background);
-      recordSides(cmd, *errorTarget_, *errorLeft_, errorRight_.get(), false);
+      recordSides(cmd, *errorTarget_, *errorLeft_, errorRight_.get());
       errorTarget_->endRenderingAndCopy(cmd);
     }
   });
@@ -547,8 +569,6 @@ int Viewer::run() {
       if (right_) {
         int windowWidth = 0, windowHeight = 0;
         glfwGetWindowSize(w, &windowWidth, &windowHeight);
-        sides_[0].method = built_.method;
-        sides_[1].method = built_.splitMethod;
         drawSplitLabels(splitAt_ * float(windowWidth), sides_[0], sides_[1]);
       }
     }
@@ -601,6 +621,11 @@ int Viewer::run() {
     std::printf("wrinkle-viewer: the right side offscreen: %s\n", commandLine("right.png", true).c_str());
     std::printf("wrinkle-viewer: divider at column %u of %u\n", dividerColumn(target_->desc().width),
                 target_->desc().width);
+    for (const SplitSide& side : sides_)
+      std::printf("wrinkle-viewer: split side %s: GPU %.3f ms (its whole frame, mean of the last 10 timings), error mean %.4f, "
+                  "p95 %.4f degrees\n",
+                  side.method.c_str(), side.gpuMs, side.error ? side.error->mean : NAN,
+                  side.error ? side.error->p95 : NAN);
   }
   const std::size_t messages = window_.context().validationMessageCount();
   if (messages > 0) {

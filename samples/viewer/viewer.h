@@ -107,7 +107,7 @@ struct PanelInfo {
 /// One side of the split view, as its label shows it.
 struct SplitSide {
   std::string method;
-  double gpuMs = -1;                // mean GPU time of its draws (timestamps); < 0: none
+  double gpuMs = -1;                // mean GPU time of its whole frame (timestamps); < 0: none
   std::optional<AngleStats> error;  // against the exact normal, over its pixels
 };
 
@@ -141,7 +141,9 @@ class Viewer {
   std::uint32_t dividerColumn(std::uint32_t width) const;
   /// Records the frame's draws into the begun pass of `target` (both sides when split).
   void recordSides(VkCommandBuffer cmd, const OffscreenTarget& target, const GpuScene& left,
-                   const GpuScene* right, bool timed) const;
+                   const GpuScene* right) const;
+  /// Records each side's whole frame into timingTarget_, between timestamps.
+  void recordSideTimes(VkCommandBuffer cmd, glm::vec4 background) const;
   void readSideTimes();
   OffscreenDesc targetDesc(VkExtent2D size, bool normalAov) const;
   /// The target for frames of `size` with or without the normal AOV, made anew where it differs.
@@ -168,9 +170,9 @@ class Viewer {
   std::unique_ptr<GpuScene> gpuScene_;
   std::unique_ptr<OffscreenTarget> target_;
   // The split view: the right side's scene, each side's angle-error scene (procedural scenes) and
-  // the target they are drawn into, the timestamps around each side's draws.
+  // the target they are drawn into; the target each side's frame is timed in, and the timestamps.
   std::unique_ptr<GpuScene> right_, errorLeft_, errorRight_;
-  std::unique_ptr<OffscreenTarget> errorTarget_;
+  std::unique_ptr<OffscreenTarget> errorTarget_, timingTarget_;
   UniqueQueryPool queries_;
   bool timesWritten_ = false;
   std::deque<double> sideMs_[2];
