@@ -9,6 +9,7 @@
 
 #include "gpu_test.h"
 #include "oracle.h"
+#include "gltf/import.h"
 #include "render/angle_stats.h"
 #include "render/renderer.h"
 #include "scene/procedural_scene.h"
@@ -225,6 +226,51 @@ TEST(DebugViewHeat, StopsAndClamping) {
   EXPECT_EQ(heatColor(7.0), glm::vec3(1, 1, 1));
   EXPECT_EQ(heatColor(-1.0), glm::vec3(0, 0, 0));
   EXPECT_EQ(heatColor(0.625), glm::vec3(1, 0.5f, 0));
+}
+
+// On NormalTangentMirrorTest the handedness view is the sign of the file's TANGENT w under each
+// pixel (interpolated over the triangle the pixel's ray meets, tests/support/oracle.h): the
+// mirrored cells red (-1), the others green (+1).
+TEST_F(DebugViews, HandednessIsTheSignOfTheFilesTangentW) {
+  auto scene = loadGltf(WRINKLE_ASSETS_DIR "/gltf/NormalTangentMirrorTest/glTF/NormalTangentMirrorTest.gltf");
+  ASSERT_TRUE(scene) << scene.error().message;
+  for (SceneObject& o : scene->objects) o.material.debugView = DebugView::Handedness;
+  // The oracle culls back faces; a double-sided material's are drawn: seen through the triangles
+  // wound the other way.
+  std::vector<SceneObject> targets = scene->objects;
+  for (const SceneObject& o : scene->objects) {
+    if (!o.material.doubleSided) continue;
+    SceneObject back = o;
+    for (std::size_t i = 0; i + 2 < back.mesh.indices.size(); i += 3)
+      std::swap(back.mesh.indices[i + 1], back.mesh.indices[i + 2]);
+    targets.push_back(std::move(back));
+  }
+  scene->camera = orthographicCamera({0, 0, -5}, {0, 0, 0}, 1.3f, 1.0f);  // its front faces -Z
+  auto r = renderOffscreen(gpu(), compiler(), *scene, {.width = kSize, .height = kSize, .normalAov = true});
+  ASSERT_TRUE(r) << r.error().message;
+  int counts[2] = {0, 0};  // -1, +1
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      glm::vec3 o, d;
+      pixelRay(scene->camera, x, y, kSize, kSize, o, d);
+      std::optional<Hit> nearest;
+      float mirror = 1.0f;
+      for (const SceneObject& obj : targets)
+        if (auto hit = intersect(obj, scene->camera.view, o, d); hit && (!nearest || hit->t < nearest->t)) {
+          nearest = hit;
+          mirror = glm::determinant(glm::mat3(scene->camera.view * obj.model)) < 0 ? -1.0f : 1.0f;
+        }
+      // Where w changes sign across a triangle the pixel may fall either way.
+      if (!nearest || std::abs(nearest->tangentView.w) < 0.99f || nearest->minBarycentric < 0.02f) continue;
+      const glm::vec4 aov = pixelNormal(r->normals, x, y);
+      ASSERT_GE(aov.w, 0.5f) << x << "," << y;
+      const float want = nearest->tangentView.w * mirror < 0 ? -1.0f : 1.0f;
+      ASSERT_EQ(aov.x, want) << x << "," << y;
+      expectCodes(r->color, x, y, want > 0 ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0));
+      ++counts[want > 0];
+    }
+  EXPECT_GT(counts[0], kSize * kSize / 50) << "no mirrored pixels";
+  EXPECT_GT(counts[1], kSize * kSize / 50) << "no unmirrored pixels";
 }
 
 // What a view needs and the scene lacks is an error naming the view, not a picture.
