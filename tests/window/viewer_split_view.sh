@@ -2,7 +2,8 @@
 # The split view: the columns left of the divider are the frame of the left side's method, the
 # columns from the divider on the frame of the right side's, each the image of the `wrinkle render`
 # command line the viewer printed for that side, within 1/255 per channel, with zero validation
-# messages. The two sides really differ (another method), and the divider follows --script.
+# messages. The two sides really differ (another method), the divider follows --script, and a drag
+# that starts on the divider moves it.
 # Usage: viewer_split_view.sh WRINKLE_VIEWER WRINKLE
 source "$(dirname "$0")/lib.sh"
 VIEWER=$1
@@ -38,4 +39,39 @@ check torus "2:shape=torus,3:method=flat,4:split=blinn-analytic,5:split-at=0.4,6
 [ "$divider" -eq 96 ] || fail "split-at 0.4 of 240 columns put the divider at $divider"
 check sphere-heat "2:height=bricks,3:split=normal-map-cotangent,4:split-at=0.7,5:debug-view=angle-error"
 [ "$divider" -eq 168 ] || fail "split-at 0.7 of 240 columns put the divider at $divider"
+
+# Dragging the divider: each step waits until the viewer has drawn a frame after it (a screenshot
+# asked for by the P key is written at the end of the frame that saw the key; the file, since the
+# log is written at exit), so no step depends on how fast the viewer runs.
+viewer_abs=$(realpath "$VIEWER")
+(cd "$WORK" && exec "$viewer_abs" --size 240x200 --validation --no-vsync --hide-ui --script "1:split=exact" >"$WORK/drag.log" 2>&1) &
+viewer_pid=$!
+PIDS+=("$viewer_pid")
+id=$(wait_for_window wrinkle-viewer) || fail "drag: no viewer window: $(cat "$WORK/drag.log")"
+shots=0
+# frame_after: press P and wait (up to 60 s) for the screenshot of a frame after this moment.
+frame_after() {
+  xdotool key --window "$id" p
+  local name
+  name=$(printf 'wrinkle-viewer-%03d.png' "$shots")
+  for _ in $(seq 600); do [ -s "$WORK/$name" ] && break; sleep 0.1; done
+  [ -s "$WORK/$name" ] || fail "drag: no frame after step $shots: $(cat "$WORK/drag.log")"
+  shots=$((shots + 1))
+}
+frame_after  # the split is on from frame 1
+xdotool mousemove --window "$id" 120 100
+frame_after
+xdotool mousedown 1
+frame_after
+xdotool mousemove --window "$id" 60 100
+frame_after
+xdotool mouseup 1
+frame_after
+# The key-up may reach a window that is already gone: only the exit below counts.
+xdotool key --window "$id" Escape 2>/dev/null || true
+# Exit 1 with any validation message.
+wait "$viewer_pid" || fail "drag: the viewer exited $?: $(cat "$WORK/drag.log")"
+grep -q "divider at column 60 of 240" "$WORK/drag.log" ||
+  fail "drag: the divider did not follow the mouse from column 120 to 60: $(grep divider "$WORK/drag.log")"
+echo "drag: $(grep divider "$WORK/drag.log")"
 echo PASS
