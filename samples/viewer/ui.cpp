@@ -12,8 +12,9 @@
 namespace wrinkle::samples {
 namespace {
 
-// The colour ImGui draws (into the sRGB swapchain, which encodes it) as sRGB code c * 255.
-ImU32 shownAsCode(glm::vec3 c) {
+// The colour ImGui draws (into the sRGB swapchain, which encodes it) as the sRGB codes `code`.
+ImU32 shownAsCode(glm::u8vec3 code) {
+  const glm::vec3 c = glm::vec3(code) / 255.0f;
   auto linear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
   return ImGui::ColorConvertFloat4ToU32(ImVec4(linear(c.r), linear(c.g), linear(c.b), 1.0f));
 }

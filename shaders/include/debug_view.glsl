@@ -12,13 +12,14 @@ vec3 srgbToLinear(vec3 v) {
   return mix(high, low, lessThanEqual(v, vec3(0.04045)));
 }
 
-// The heat map at t in [0, 1] (clamped): linear between the five stops of wrinkle_shared.h.
+// The heat map at t in [0, 1] (clamped), as codes / 255: linear between the five stops of
+// wrinkle_shared.h, as image/normal_error.h's heatColor() on the CPU.
 vec3 heatColor(float t) {
   const vec3 stops[5] = vec3[](vec3(WRINKLE_HEAT_STOP0), vec3(WRINKLE_HEAT_STOP1), vec3(WRINKLE_HEAT_STOP2),
                                vec3(WRINKLE_HEAT_STOP3), vec3(WRINKLE_HEAT_STOP4));
   float x = clamp(t, 0.0, 1.0) * 4.0;
   int i = min(int(x), 3);
-  return mix(stops[i], stops[i + 1], x - float(i));
+  return mix(stops[i], stops[i + 1], x - float(i)) / 255.0;
 }
 
 // N: the shading normal as drawn (after the double-sided flip); V: towards the eye.

@@ -24,6 +24,7 @@ using mat4 = glm::mat4;
 #define WRINKLE_HEIGHT_SINES 0
 #define WRINKLE_HEIGHT_BUMPS 1
 #define WRINKLE_HEIGHT_BRICKS 2
+#define WRINKLE_HEIGHT_SHADER 3  // a GLSL file's height(); its variants define WRINKLE_USER_HEIGHT
 #define WRINKLE_SHAPE_NONE -1  // no analytic surface: a mesh from a file
 #define WRINKLE_SHAPE_PLANE 0
 #define WRINKLE_SHAPE_SPHERE 1
@@ -42,13 +43,14 @@ using mat4 = glm::mat4;
 #define WRINKLE_DEBUG_UV 6
 #define WRINKLE_DEBUG_NORMAL_TEXTURE 7
 #define WRINKLE_DEBUG_ANGLE_ERROR 8
-// The angle-error view's heat map: sRGB codes / 255 at 0, 1/4, 1/2, 3/4 and 1 of its full scale
-// (black, purple, red, yellow, white), linear in between; the viewer's legend draws the same.
-#define WRINKLE_HEAT_STOP0 0.0, 0.0, 0.0
-#define WRINKLE_HEAT_STOP1 0.5, 0.0, 0.5
-#define WRINKLE_HEAT_STOP2 1.0, 0.0, 0.0
-#define WRINKLE_HEAT_STOP3 1.0, 1.0, 0.0
-#define WRINKLE_HEAT_STOP4 1.0, 1.0, 1.0
+// The heat map of angle errors (image/normal_error.h heatColor, the angle-error debug view): sRGB
+// codes at 0, 1/4, 1/2, 3/4 and 1 of its full scale (black, purple, red, yellow, white), linear in
+// between.
+#define WRINKLE_HEAT_STOP0 0, 0, 0
+#define WRINKLE_HEAT_STOP1 90, 20, 130
+#define WRINKLE_HEAT_STOP2 220, 50, 40
+#define WRINKLE_HEAT_STOP3 250, 200, 30
+#define WRINKLE_HEAT_STOP4 255, 255, 255
 
 // Vertex attribute locations; a stream exists only when the variant needs it.
 #define WRINKLE_LOCATION_POSITION 0
@@ -66,8 +68,10 @@ struct FrameUniforms {
   vec4 options;            // x = 1: Blinn-Phong (N.H) instead of Phong (R.V); y = normal-map scale;
                            // z = the angle-error debug view's full scale, in degrees
   vec4 height;             // analytic height: x = WRINKLE_HEIGHT_*, y = amplitude, z = frequency
+                           // (WRINKLE_HEIGHT_SHADER: z = the reference derivatives' step in uv)
   vec4 surface;            // analytic surface: x = WRINKLE_SHAPE_*, y, z = its parameters
   vec4 heightMap;          // x = scale, y = offset (phi = y + x t), z, w = texel size in u, v
+                           // (WRINKLE_HEIGHT_SHADER: z, w = blinn-height's difference step)
   // Texture placement (KHR_texture_transform), as rows: u' = dot(uv0.xyz, (u, v, 1)), v' likewise
   // with uv1; identity unless the variant defines WRINKLE_UV_TRANSFORM.
   vec4 baseColorUv0;
