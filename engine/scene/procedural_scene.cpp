@@ -116,7 +116,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   Scene scene;
   SceneObject obj;
   obj.name = shapeName(desc.shape);
-  const DrawRequirements req = requirementsOf(Material{.method = desc.method});
+  const DrawRequirements req = requirementsOf(Material{.method = desc.method, .debugView = desc.debugView});
   const glm::vec2 unitSize = textureUnitSize(desc);  // the bake's slopes match the geometry
   const bool displacedGeometry = desc.displaceMesh || desc.method == BumpMethod::Displaced;
   const bool tessellated = displacedGeometry && desc.displacement == Displacement::Tessellation;
@@ -156,6 +156,8 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   if (tessellated) obj.material.tessellationLevel = tessellationLevelFor(desc.displacedSegments);
   obj.material.bumpSampling = desc.bumpSampling;
   obj.material.precision = desc.precision;
+  obj.material.debugView = desc.debugView;
+  obj.material.debugScaleDeg = desc.debugScaleDeg;
   if (displaced) displace(obj.mesh, desc.height, surface);
   if (req.heightMap && desc.height.function != HeightFunction::Shader)
     obj.material.heightMap = std::make_shared<ImageData>(
