@@ -1,5 +1,7 @@
 #include "image/normal_error.h"
 
+#include "wrinkle_shared.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -44,8 +46,12 @@ AngleStats normalAngleError(const ImageData& normals, const ImageData& exact) {
 
 glm::u8vec3 heatColor(double t) {
   // A small inferno-like ramp: black, purple, red, yellow, white.
-  static const std::array<std::array<double, 3>, 5> ramp{
-      {{0, 0, 0}, {90, 20, 130}, {220, 50, 40}, {250, 200, 30}, {255, 255, 255}}};
+  // The stops the angle-error debug view's shader reads too (wrinkle_shared.h).
+  static const std::array<std::array<double, 3>, 5> ramp{{{WRINKLE_HEAT_STOP0},
+                                                          {WRINKLE_HEAT_STOP1},
+                                                          {WRINKLE_HEAT_STOP2},
+                                                          {WRINKLE_HEAT_STOP3},
+                                                          {WRINKLE_HEAT_STOP4}}};
   const double x = std::clamp(std::isnan(t) ? 0.0 : t, 0.0, 1.0) * 4;
   const int i = std::min(int(x), 3);
   const double f = x - i;
