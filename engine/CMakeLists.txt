@@ -17,6 +17,7 @@ add_library(wrinkle_engine STATIC
   gpu/context.cpp
   gpu/descriptors.cpp
   gpu/huge_page_memory.cpp
+  gpu/live_objects.cpp
   gpu/offscreen.cpp
   gpu/pipeline.cpp
   gpu/shader_compiler.cpp

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "gpu/live_objects.h"
 #include "gpu/vk_check.h"
 
 // GCC defines __SANITIZE_ADDRESS__ under ASan, clang only answers __has_feature.
@@ -246,10 +247,12 @@ Status Context::createInstance(const ContextOptions& options) {
   if (VkResult r = vkCreateInstance(&instanceInfo, nullptr, &instance_); r != VK_SUCCESS)
     return Error{std::string("cannot create a Vulkan 1.3 instance (") + vkResultName(r) +
                  "): install libvulkan1 and mesa-vulkan-drivers (tools/setup-debian12.sh)"};
+  countVulkanObject(VK_OBJECT_TYPE_INSTANCE, +1);
   if (options.validation) {
     auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
     VK_CHECK(createMessenger(instance_, &messengerInfo, nullptr, &messenger_));
+    countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, +1);
   }
 
   return {};
@@ -340,6 +343,7 @@ void Context::createDevice(const ContextOptions& options) {
       .enabledExtensionCount = static_cast<std::uint32_t>(options.deviceExtensions.size()),
       .ppEnabledExtensionNames = options.deviceExtensions.data()};
   VK_CHECK(vkCreateDevice(physicalDevice_, &deviceInfo, nullptr, &device_));
+  countVulkanObject(VK_OBJECT_TYPE_DEVICE, +1);
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
   if (options.validation)
     setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
@@ -352,6 +356,7 @@ void Context::createCommandObjects() {
                                    .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
                                    .queueFamilyIndex = queueFamily_};
   VK_CHECK(vkCreateCommandPool(device_, &poolInfo, nullptr, &commandPool_));
+  countVulkanObject(VK_OBJECT_TYPE_COMMAND_POOL, +1);
   VkCommandBufferAllocateInfo cbInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
                                      .commandPool = commandPool_,
                                      .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
@@ -359,6 +364,7 @@ void Context::createCommandObjects() {
   VK_CHECK(vkAllocateCommandBuffers(device_, &cbInfo, &commandBuffer_));
   VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VK_CHECK(vkCreateFence(device_, &fenceInfo, nullptr, &fence_));
+  countVulkanObject(VK_OBJECT_TYPE_FENCE, +1);
   setName(commandPool_, VK_OBJECT_TYPE_COMMAND_POOL, "context.commandPool");
   setName(commandBuffer_, VK_OBJECT_TYPE_COMMAND_BUFFER, "context.commandBuffer");
   setName(fence_, VK_OBJECT_TYPE_FENCE, "context.fence");
@@ -381,6 +387,32 @@ void Context::keepWhileHung(std::shared_ptr<void> resources) {
   hungResources().push_back(std::move(resources));
 }
 
+}  // namespace wrinkle
+
+// LeakSanitizer's suppressions from the program, the one definition for every wrinkle executable
+// (no effect without -fsanitize). LSan asks for them when it first checks (at exit, or in
+// exitCodeAfterGpuWork: checked with gcc 12 and clang 14), so the second line holds only in a
+// process whose GPU work timed out.
+//  - OpenImageIO 2.4.7 leaks one error string per truncated PNG: PNGInput's libpng read callback
+//    copies geterror() into a std::string and libpng then longjmps past its destructor. OIIO has
+//    no frame pointers, so the fast unwinder's stack ends at geterror, the only frame to name.
+//  - After a timeout the lost work's objects are kept on purpose (keepWhileHung), its pipeline
+//    too, and LSan reports the 48 bytes lavapipe's vkCreateGraphicsPipelines allocated for it
+//    although they are reachable: an empty Mesa ralloc context (malloc of the 48-byte header; the
+//    pointer ralloc hands out, which the pipeline keeps, is the header's end, and LSan counts only
+//    pointers into a block). A pipeline destroyed normally frees it. lavapipe is stripped, so its
+//    module is the only name the report has (docs/platform.md).
+// The table of suppressions used is not printed: a run's stderr stays its own messages (the e2e
+// tests count its lines, also in the asan build). The suppressions are the ones above.
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
+
+extern "C" const char* __lsan_default_suppressions() {
+  return wrinkle::anyContextHung ? "leak:OpenImageIO_v2_4::ImageInput::geterror\nleak:libvulkan_lvp.so\n"
+                                 : "leak:OpenImageIO_v2_4::ImageInput::geterror\n";
+}
+
+namespace wrinkle {
+
 int exitCodeAfterGpuWork(int code) {
   if (!anyContextHung) return code;
   std::fflush(nullptr);
@@ -399,21 +431,25 @@ Context::~Context() {
       auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
           vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
       destroy(instance_, messenger_, nullptr);
+      countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, -1);
     }
     return;
   }
   if (device_) {
     vkDeviceWaitIdle(device_);
-    vkDestroyFence(device_, fence_, nullptr);
-    vkDestroyCommandPool(device_, commandPool_, nullptr);
+    if (fence_) vkDestroyFence(device_, fence_, nullptr), countVulkanObject(VK_OBJECT_TYPE_FENCE, -1);
+    if (commandPool_)
+      vkDestroyCommandPool(device_, commandPool_, nullptr), countVulkanObject(VK_OBJECT_TYPE_COMMAND_POOL, -1);
     vkDestroyDevice(device_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DEVICE, -1);
   }
   if (messenger_) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
     destroy(instance_, messenger_, nullptr);
+    countVulkanObject(VK_OBJECT_TYPE_DEBUG_UTILS_MESSENGER_EXT, -1);
   }
-  if (instance_) vkDestroyInstance(instance_, nullptr);
+  if (instance_) vkDestroyInstance(instance_, nullptr), countVulkanObject(VK_OBJECT_TYPE_INSTANCE, -1);
 }
 
 std::vector<std::string> Context::validationMessages() const {

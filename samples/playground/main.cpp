@@ -16,6 +16,7 @@
 
 #include "cli/command_line.h"
 #include "cli/inputs.h"
+#include "core/temporaries.h"
 #include "cli/outputs.h"
 #include "image/image_data.h"
 #include "options.h"
@@ -137,11 +138,14 @@ int main(int argc, char** argv) {
   app.add_option("--watch-out", a.watchOut, "Window: write each new image to this PNG");
   app.add_option("--frames", a.frames, "Window: exit after this many frames (0: until closed)");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
+  app.add_flag("--stats", a.stats,
+               "Window: after each render, print the live Vulkan objects of the worker and the window");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     if (a.worker) return runWorker(3, 4, a.scene.validation, a.scene.device);
+    installInterruptHandler();  // SIGINT, SIGTERM: an image being written goes, the old file stays
     if (a.file.empty()) return fail("give the GLSL file to watch");
     if (Status s = checkInputFile("FILE", a.file, /*allowEmpty=*/true); !s) return fail(s.error().message);
     auto request = makeRequest(a);

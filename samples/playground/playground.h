@@ -68,6 +68,7 @@ struct Args {
   int frames = 0;
   bool noVsync = false;
   bool worker = false;
+  bool stats = false;  // window: a "stats:" line after each render (a soak's figure)
 };
 
 /// Compiles, in this process, every shader the worker will draw the user's height with: the

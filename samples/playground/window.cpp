@@ -14,6 +14,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
+#include "gpu/live_objects.h"
 #include "image/image_data.h"
 #include "options.h"
 #include "playground.h"
@@ -129,6 +130,11 @@ class Renders {
         report("failed: " + outcome.message);
         break;
     }
+    if (a_.stats)
+      report("stats: live Vulkan objects: worker " +
+             (outcome.workerLiveObjects < 0 ? std::string("restarted")
+                                            : std::to_string(outcome.workerLiveObjects)) +
+             ", window " + liveVulkanObjectsSummary());
   }
   void showRendered(RenderOutcome& outcome) {
     shaded_ = std::move(outcome.pixels);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gpu/context.h"
+#include "gpu/live_objects.h"
 #include "image/normal_error.h"
 #include "options.h"
 #include "playground.h"
@@ -48,8 +49,10 @@ bool writeAll(int fd, const void* data, std::size_t size) {
 namespace {
 
 bool sendError(int out, const std::string& message, std::uint32_t validation) {
-  RenderReply reply{
-      .ok = 0, .messageBytes = std::uint32_t(message.size()), .validationMessages = validation};
+  RenderReply reply{.ok = 0,
+                    .messageBytes = std::uint32_t(message.size()),
+                    .validationMessages = validation,
+                    .liveObjects = std::uint32_t(liveVulkanObjects())};
   return writeAll(out, &reply, sizeof(reply)) && writeAll(out, message.data(), message.size());
 }
 
@@ -143,7 +146,8 @@ bool sendMeasured(int out, const Engine& e, const RenderRequest& req, Measured& 
                           .errorMean = float(stats.mean),
                           .errorP95 = float(stats.p95),
                           .errorMax = float(stats.max),
-                          .hasNormals = req.wantNormals};
+                          .hasNormals = req.wantNormals,
+                          .liveObjects = std::uint32_t(liveVulkanObjects())};
   if (!writeAll(out, &reply, sizeof(reply)) ||
       !writeAll(out, m.method.color.pixels.data(), m.method.color.byteSize()) ||
       !writeAll(out, heat.pixels.data(), heat.byteSize()))

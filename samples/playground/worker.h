@@ -53,6 +53,7 @@ struct RenderReply {
   std::uint32_t errorPixels = 0;
   float errorMean = 0, errorP95 = 0, errorMax = 0;
   std::uint32_t hasNormals = 0;
+  std::uint32_t liveObjects = 0;  // the worker's live Vulkan objects after the render (live_objects.h)
 };
 
 /// The worker's main loop on file descriptors `in` (requests) and `out` (replies); returns the

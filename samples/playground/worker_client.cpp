@@ -165,7 +165,8 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
       return fail("the render worker died");
     return RenderOutcome{.kind = RenderOutcome::Kind::Failed,
                          .message = message,
-                         .validationMessages = reply.validationMessages};
+                         .validationMessages = reply.validationMessages,
+                         .workerLiveObjects = reply.liveObjects};
   }
   return readRendered(reply);
 }
@@ -175,7 +176,8 @@ RenderOutcome WorkerClient::readRendered(const RenderReply& reply) {
                     .error = {reply.errorPixels, reply.errorMean, reply.errorP95, reply.errorMax},
                     .gpuMs = reply.gpuMs,
                     .renderMs = reply.renderMs,
-                    .validationMessages = reply.validationMessages};
+                    .validationMessages = reply.validationMessages,
+                    .workerLiveObjects = reply.liveObjects};
   const int w = int(reply.width), h = int(reply.height);
   out.pixels = ImageData::make(w, h, 4, PixelType::U8);
   out.heat = ImageData::make(w, h, 4, PixelType::U8);

@@ -10,6 +10,7 @@
 #include "cli/command_line.h"
 #include "cli/front_end.h"
 #include "cli/scene_options.h"
+#include "core/temporaries.h"
 #include "options.h"
 #include "presenter.h"
 #include "viewer.h"
@@ -27,6 +28,7 @@ struct Args {
   std::string screenshot;
   std::string script;
   bool hideUi = false;
+  int stats = 0;
 };
 
 // The scene options the viewer honours: all of `wrinkle render`'s but --ortho (the orbit camera
@@ -68,6 +70,8 @@ int runViewer(const Args& a) {
   o.scene.normalMapSize = scene->procedural.normalMapSize;
   o.frames = a.frames;
   o.screenshot = a.screenshot;
+  if (a.stats < 0) return fail("--stats must be 0 (none) or more");
+  o.statsEvery = a.stats;
   if (!a.script.empty()) {
     auto steps = parseScript(a.script);
     if (!steps) return fail(steps.error().message);
@@ -150,7 +154,10 @@ int main(int argc, char** argv) {
                  "side's method, or off), split-at (0 to 1), light (x,y,z), orbit (yaw,pitch "
                  "radians) or zoom (factor)");
   app.add_flag("--hide-ui", a.hideUi, "Start with the panel hidden");
+  app.add_option("--stats", a.stats,
+                 "Print the live Vulkan objects every N frames and at exit (a soak's figure)");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
+  installInterruptHandler();  // SIGINT, SIGTERM: a screenshot being written goes, the old file stays
   try {
     return runViewer(a);
   } catch (const std::exception& e) {
