@@ -240,7 +240,9 @@ TEST_F(BumpMethods, BlinnHeightWithCentralDifferencesIsCloseToBlinnAnalytic) {
     }
     // The default's differences are taken at upload and their mips filtered (the four taps of the
     // height's mips, before, measured 0.081 deg mean here; one tap of the differences 0.028).
-    if (f == HeightFilter::Central) EXPECT_LE(s.mean, 0.05);
+    if (f == HeightFilter::Central) {
+      EXPECT_LE(s.mean, 0.05);
+    }
   }
 }
 
