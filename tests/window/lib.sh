@@ -162,6 +162,17 @@ wait_for_window() {
   return 1
 }
 
+# close_with_escape WINDOW PID WHAT LOG: presses Escape in WINDOW and requires the program PID
+# (named WHAT in messages) to exit within 5 s with code 0; LOG is shown when it does not.
+close_with_escape() {
+  local wid=$1 pid=$2 what=$3 log=$4
+  # The key-up may reach a window that is already gone: only the exit below counts.
+  xdotool key --window "$wid" Escape 2>/dev/null || true
+  for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.05; done
+  kill -0 "$pid" 2>/dev/null && fail "the $what did not exit on Escape"
+  wait "$pid" || fail "the $what exited $?: $(cat "$log")"
+}
+
 # run_viewer_and_command NAME SCRIPT [VIEWER ARGS...]: runs "$VIEWER" for 10 frames at 240x200 with
 # validation and --script SCRIPT, saving its screenshot as $WORK/NAME.viewer.png, then runs the
 # `wrinkle render` command line the viewer printed for its last frame ("$WRINKLE", with --out

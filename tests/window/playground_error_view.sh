@@ -52,9 +52,6 @@ second=$(grep '^error normal-map:' "$LOG" | tail -n1 | sed 's/; gpu.*//')
 [ "$(imgtool maxdiff "$WORK/shown.png" "$WORK/first.png")" -gt 0 ] || fail "the edit left the heat map"
 
 wid=$(wait_for_window wrinkle-playground) || fail "no playground window"
-xdotool key --window "$wid" Escape 2>/dev/null || true
-for _ in $(seq 100); do kill -0 "$PG_PID" 2>/dev/null || break; sleep 0.05; done
-kill -0 "$PG_PID" 2>/dev/null && fail "the playground did not exit on Escape"
-wait "$PG_PID" || fail "the playground exited $?: $(cat "$WORK/stderr.log")"
+close_with_escape "$wid" "$PG_PID" playground "$WORK/stderr.log"
 cat "$LOG"
 echo PASS

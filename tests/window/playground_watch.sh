@@ -65,10 +65,6 @@ wait_line "^rendered 4$"
 [ "$(imgtool maxdiff "$OUT" "$WORK/ripples.png")" -gt 0 ] || fail "the edit after the timeout did not render anew"
 
 wid=$(wait_for_window wrinkle-playground) || fail "no playground window"
-# The key-up may reach a window that is already gone: only the exit below counts.
-xdotool key --window "$wid" Escape 2>/dev/null || true
-for _ in $(seq 100); do kill -0 "$PG_PID" 2>/dev/null || break; sleep 0.05; done
-kill -0 "$PG_PID" 2>/dev/null && fail "the playground did not exit on Escape"
-wait "$PG_PID" || fail "the playground exited $?: $(cat "$WORK/stderr.log")"
+close_with_escape "$wid" "$PG_PID" playground "$WORK/stderr.log"
 cat "$LOG"
 echo PASS

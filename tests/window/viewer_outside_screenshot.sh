@@ -21,11 +21,7 @@ xwd -root -silent -display "$DISPLAY" >"$WORK/root.xwd"
 # masks' 8-bit codes times 257), pamdepth back into the 8-bit codes themselves.
 { xwdtopnm "$WORK/root.xwd" | pamdepth 255 >"$WORK/root.ppm"; } 2>"$WORK/netpbm.log" ||
   fail "xwdtopnm: $(cat "$WORK/netpbm.log")"
-# The key-up may reach a window that is already gone: only the exit below counts.
-xdotool key --window "$wid" Escape 2>/dev/null || true
-for _ in $(seq 100); do kill -0 "$VIEWER_PID" 2>/dev/null || break; sleep 0.05; done
-kill -0 "$VIEWER_PID" 2>/dev/null && fail "the viewer did not exit on Escape"
-wait "$VIEWER_PID" || fail "the viewer exited $?: $(cat "$WORK/viewer.log")"
+close_with_escape "$wid" "$VIEWER_PID" viewer "$WORK/viewer.log"
 
 eval "$(xdotool getwindowgeometry --shell "$wid" 2>/dev/null || echo X=0 Y=0)"
 ox=${X:-0}
