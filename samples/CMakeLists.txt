@@ -22,9 +22,13 @@ add_library(wrinkle_window_common STATIC
   common/panel.cpp
   common/swapchain.cpp
   common/presenter.cpp
-  common/window.cpp)
+  common/window.cpp
+  common/x11_shm.cpp)
 target_include_directories(wrinkle_window_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(wrinkle_window_common PUBLIC wrinkle::cli wrinkle_imgui_backends glfw)
+# MIT-SHM presents (common/x11_shm.cpp) go through a connection of their own.
+pkg_check_modules(XCB_SHM REQUIRED IMPORTED_TARGET xcb xcb-shm)
+target_link_libraries(wrinkle_window_common PUBLIC wrinkle::cli wrinkle_imgui_backends glfw
+                      PRIVATE PkgConfig::XCB_SHM)
 
 add_executable(wrinkle-viewer viewer/main.cpp viewer/viewer.cpp viewer/ui.cpp viewer/script.cpp
                viewer/command_line.cpp)

@@ -9,7 +9,7 @@ packages=(
   glslang-dev glslang-tools spirv-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev libjpeg62-turbo-dev libopenimageio-dev openimageio-tools
   libcli11-dev libfmt-dev libgtest-dev
-  libglfw3-dev libimgui-dev xvfb x11-apps xdotool netpbm python3-openimageio python3-numpy
+  libglfw3-dev libimgui-dev libxcb1-dev libxcb-shm0-dev xvfb x11-apps xdotool netpbm python3-openimageio python3-numpy
   chromium
   python3  # test inputs (tests/data/*/make_*.py, tests/support/pack_glb.py) and e2e checks
   clang-14 libclang-rt-14-dev  # the fuzz preset: libFuzzer, ASan and UBSan runtimes (tests/fuzz)

@@ -317,7 +317,11 @@ Status Context::choosePhysicalDevice(const ContextOptions& options) {
   return {};
 }
 
-// Exactly what is required plus the optional features the device has.
+bool Context::hasDeviceExtension(const std::string& name) const {
+  return std::find(deviceExtensions_.begin(), deviceExtensions_.end(), name) != deviceExtensions_.end();
+}
+
+// Exactly what is required plus the optional features (and extensions) the device has.
 void Context::createDevice(const ContextOptions& options) {
   VkPhysicalDeviceVulkan13Features use13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
                                          .synchronization2 = VK_TRUE,
@@ -330,6 +334,19 @@ void Context::createDevice(const ContextOptions& options) {
   use.features.fillModeNonSolid = caps_.fillModeNonSolid;
   use.features.samplerAnisotropy = caps_.samplerAnisotropy;
 
+  std::vector<const char*> extensions = options.deviceExtensions;
+  if (!options.optionalDeviceExtensions.empty()) {
+    std::uint32_t n = 0;
+    VK_CHECK(vkEnumerateDeviceExtensionProperties(physicalDevice_, nullptr, &n, nullptr));
+    std::vector<VkExtensionProperties> supported(n);
+    VK_CHECK(vkEnumerateDeviceExtensionProperties(physicalDevice_, nullptr, &n, supported.data()));
+    for (const char* name : options.optionalDeviceExtensions)
+      if (std::any_of(supported.begin(), supported.end(),
+                      [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; }))
+        extensions.push_back(name);
+  }
+  deviceExtensions_.assign(extensions.begin(), extensions.end());
+
   float priority = 1.0f;
   VkDeviceQueueCreateInfo queueInfo{.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
                                     .queueFamilyIndex = queueFamily_,
@@ -340,8 +357,8 @@ void Context::createDevice(const ContextOptions& options) {
       .pNext = &use,
       .queueCreateInfoCount = 1,
       .pQueueCreateInfos = &queueInfo,
-      .enabledExtensionCount = static_cast<std::uint32_t>(options.deviceExtensions.size()),
-      .ppEnabledExtensionNames = options.deviceExtensions.data()};
+      .enabledExtensionCount = static_cast<std::uint32_t>(extensions.size()),
+      .ppEnabledExtensionNames = extensions.data()};
   VK_CHECK(vkCreateDevice(physicalDevice_, &deviceInfo, nullptr, &device_));
   countVulkanObject(VK_OBJECT_TYPE_DEVICE, +1);
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);

@@ -27,6 +27,8 @@ struct ContextOptions {
   std::string appName = "wrinkle";
   std::vector<const char*> instanceExtensions;  // e.g. a window sample's surface extensions
   std::vector<const char*> deviceExtensions;    // e.g. VK_KHR_swapchain
+  // Enabled where the device has them (hasDeviceExtension() says which were).
+  std::vector<const char*> optionalDeviceExtensions;
   // With validation: also called with every message, including those printed while the context is
   // destroyed (the object tracker's list of objects never destroyed, at vkDestroyDevice), which
   // validationMessages() can no longer be asked for. From the thread that made the Vulkan call.
@@ -94,6 +96,8 @@ class Context {
   const VkPhysicalDeviceProperties& properties() const { return properties_; }
   const Capabilities& capabilities() const { return caps_; }
   bool validationEnabled() const { return messenger_ != VK_NULL_HANDLE; }
+  /// Whether `name` was enabled on the device (required, or optional and supported).
+  bool hasDeviceExtension(const std::string& name) const;
   /// True after a submit timed out: the device may still be reading every resource it was given.
   bool hung() const { return hung_; }
   /// Keeps `resources` (the objects the timed-out work uses) alive for the rest of the process:
@@ -148,6 +152,7 @@ class Context {
   VkFence fence_ = VK_NULL_HANDLE;
   bool hung_ = false;
   PhysicalDeviceSummary summary_;
+  std::vector<std::string> deviceExtensions_;  // enabled on device_
   VkPhysicalDeviceProperties properties_{};
   Capabilities caps_;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;

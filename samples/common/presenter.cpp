@@ -20,8 +20,9 @@ void checkImguiVk(VkResult result) {
 
 constexpr VkPipelineStageFlags2 kTransfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
 
-// The UI pass loads what the blit left and leaves the image ready to present.
-VkRenderPass makeUiPass(VkDevice device, VkFormat format) {
+// The UI pass loads what the blit left and leaves the image ready to present (PRESENT_SRC_KHR
+// for the swapchain, GENERAL for MIT-SHM, where the X server reads the memory).
+VkRenderPass makeUiPass(VkDevice device, VkFormat format, VkImageLayout finalLayout) {
   VkAttachmentDescription color{.format = format,
                                 .samples = VK_SAMPLE_COUNT_1_BIT,
                                 .loadOp = VK_ATTACHMENT_LOAD_OP_LOAD,
@@ -29,7 +30,7 @@ VkRenderPass makeUiPass(VkDevice device, VkFormat format) {
                                 .stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE,
                                 .stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
                                 .initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                .finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR};
+                                .finalLayout = finalLayout};
   VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   VkSubpassDescription subpass{.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS,
                                .colorAttachmentCount = 1,
@@ -55,13 +56,15 @@ VkRenderPass makeUiPass(VkDevice device, VkFormat format) {
   return pass;
 }
 
-// Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a swapchain image.
-Status checkBlitFormats(const Context& ctx, VkFormat swapchainFormat) {
+// Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a window image
+// (optimal for the swapchain's, linear for MIT-SHM's).
+Status checkBlitFormats(const Context& ctx, VkFormat swapchainFormat, bool linear) {
   VkFormatProperties src{}, dst{};
   vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), VK_FORMAT_R8G8B8A8_SRGB, &src);
   vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), swapchainFormat, &dst);
+  const VkFormatFeatureFlags dstFeatures = linear ? dst.linearTilingFeatures : dst.optimalTilingFeatures;
   if (!(src.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT) ||
-      !(dst.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT))
+      !(dstFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT))
     return Error{"device '" + ctx.deviceSummary().name +
                  "' cannot blit R8G8B8A8_SRGB images onto its swapchain's format"};
   return {};
@@ -95,9 +98,20 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
     ctx.setName(f.fence, VK_OBJECT_TYPE_FENCE, name + ".fence");
     ctx.setName(f.imageAvailable, VK_OBJECT_TYPE_SEMAPHORE, name + ".imageAvailable");
   }
+  const bool cpuDevice = ctx.deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  if (options.path == PresentPath::X11Shm ||
+      (options.path == PresentPath::Auto && !options.vsync && cpuDevice)) {
+    auto shm = X11ShmOutput::open(ctx, window);
+    if (shm) {
+      p->shm_ = std::move(*shm);
+    } else if (options.path == PresentPath::X11Shm) {
+      return Error{"cannot present through X11 shared memory: " + shm.error().message};
+    }
+  }
   if (Status s = p->recreateSwapchain(); !s) return s.error();
-  if (Status s = checkBlitFormats(ctx, p->swapchain_.format()); !s) return s.error();
-  p->uiPass_ = makeUiPass(device, p->swapchain_.format());
+  if (Status s = checkBlitFormats(ctx, p->format(), p->shm_ != nullptr); !s) return s.error();
+  p->uiPass_ = makeUiPass(device, p->format(),
+                          p->shm_ ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
   ctx.setName(p->uiPass_, VK_OBJECT_TYPE_RENDER_PASS, "window.uiPass");
   if (Status s = p->recreateSwapchain(); !s) return s.error();  // now with framebuffers
 
@@ -122,8 +136,8 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   init.QueueFamily = ctx.queueFamily();
   init.Queue = ctx.queue();
   init.DescriptorPool = p->imguiPool_;
-  init.MinImageCount = p->swapchain_.minImageCount();
-  init.ImageCount = static_cast<std::uint32_t>(p->swapchain_.images().size());
+  init.MinImageCount = p->shm_ ? X11ShmOutput::kImageCount : p->swapchain_.minImageCount();
+  init.ImageCount = p->imageCount();
   init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
   init.CheckVkResultFn = checkImguiVk;
   p->imguiVulkan_ = ImGui_ImplVulkan_Init(&init, p->uiPass_);
@@ -154,6 +168,16 @@ Presenter::~Presenter() {
 
 VkExtent2D Presenter::framebufferSize() const { return samples::framebufferSize(window_); }
 
+VkFormat Presenter::format() const { return shm_ ? X11ShmOutput::kFormat : swapchain_.format(); }
+
+std::string Presenter::presentPathName() const {
+  return shm_ ? "x11-shm" : presentModeName(swapchain_.presentMode());
+}
+
+std::uint32_t Presenter::imageCount() const {
+  return shm_ ? X11ShmOutput::kImageCount : static_cast<std::uint32_t>(swapchain_.images().size());
+}
+
 void Presenter::destroySwapchainResources() {
   for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(ctx_.device(), fb, nullptr);
   for (VkSemaphore s : renderFinished_) vkDestroySemaphore(ctx_.device(), s, nullptr);
@@ -167,28 +191,30 @@ Status Presenter::recreateSwapchain() {
   // Every frame in flight may still use the old images, framebuffers and semaphores.
   VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
   destroySwapchainResources();
-  if (Status s = swapchain_.recreate(size.width, size.height); !s) return s;
+  if (Status s = shm_ ? shm_->resize(size) : swapchain_.recreate(size.width, size.height); !s) return s;
   ++recreations_;
   VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  for (std::size_t i = 0; i < swapchain_.images().size(); ++i) {
+  for (std::uint32_t i = 0; !shm_ && i < imageCount(); ++i) {  // MIT-SHM has no semaphores
     VkSemaphore s = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSemaphore(ctx_.device(), &sem, nullptr, &s));
     ctx_.setName(s, VK_OBJECT_TYPE_SEMAPHORE, "window.renderFinished" + std::to_string(i));
     renderFinished_.push_back(s);
-    if (uiPass_ == VK_NULL_HANDLE) continue;
-    VkImageView view = swapchain_.views()[i];
+  }
+  for (std::uint32_t i = 0; uiPass_ != VK_NULL_HANDLE && i < imageCount(); ++i) {
+    VkImageView view = shm_ ? shm_->view(i) : swapchain_.views()[i];
     VkFramebufferCreateInfo fb{.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
                                .renderPass = uiPass_,
                                .attachmentCount = 1,
                                .pAttachments = &view,
-                               .width = swapchain_.extent().width,
-                               .height = swapchain_.extent().height,
+                               .width = extent().width,
+                               .height = extent().height,
                                .layers = 1};
     VkFramebuffer handle = VK_NULL_HANDLE;
     VK_CHECK(vkCreateFramebuffer(ctx_.device(), &fb, nullptr, &handle));
     framebuffers_.push_back(handle);
   }
-  if (imguiVulkan_) ImGui_ImplVulkan_SetMinImageCount(swapchain_.minImageCount());
+  if (imguiVulkan_)
+    ImGui_ImplVulkan_SetMinImageCount(shm_ ? X11ShmOutput::kImageCount : swapchain_.minImageCount());
   return {};
 }
 
@@ -209,9 +235,10 @@ Result<Presenter::Frame> Presenter::present(const GpuImage& source, ImDrawData* 
 Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawData* ui) {
   const VkExtent2D size = framebufferSize();
   if (size.width == 0 || size.height == 0) return Frame::Skipped;  // minimized: nothing to show
-  if (size.width != swapchain_.extent().width || size.height != swapchain_.extent().height) {
+  if (size.width != extent().width || size.height != extent().height) {
     if (Status s = recreateSwapchain(); !s) return Frame::Skipped;
   }
+  if (shm_) return presentShm(upload, ui);
 
   FrameResources& f = frames_[frameIndex_];
   VK_CHECK(vkWaitForFences(ctx_.device(), 1, &f.fence, VK_TRUE, UINT64_MAX));
@@ -225,13 +252,7 @@ Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawDat
   if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
   VK_CHECK(vkResetFences(ctx_.device(), 1, &f.fence));
 
-  // The fence above means this frame's command buffer, staging buffer and source image are free.
-  VK_CHECK(vkResetCommandBuffer(f.cmd, 0));
-  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
-                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
-  VK_CHECK(vkBeginCommandBuffer(f.cmd, &begin));
-  recordBlitAndUi(f.cmd, upload(f, f.cmd), imageIndex, ui);
-  VK_CHECK(vkEndCommandBuffer(f.cmd));
+  recordCommands(f, upload, imageIndex, ui);
 
   VkSemaphoreSubmitInfo wait{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                              .semaphore = f.imageAvailable,
@@ -268,6 +289,37 @@ Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawDat
   return Frame::Presented;
 }
 
+Result<Presenter::Frame> Presenter::presentShm(const Upload& upload, ImDrawData* ui) {
+  FrameResources& f = frames_[frameIndex_];
+  auto imageIndex = shm_->acquire();
+  if (!imageIndex) return imageIndex.error();
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &f.fence));  // signalled: waited on below last time
+  recordCommands(f, upload, *imageIndex, ui);
+  VkCommandBufferSubmitInfo cmdInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                    .commandBuffer = f.cmd};
+  VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                       .commandBufferInfoCount = 1,
+                       .pCommandBufferInfos = &cmdInfo};
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &submit, f.fence));
+  // The server reads the pixels as soon as it has the request: they must be there (as Mesa's
+  // software present waits for the frame too).
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &f.fence, VK_TRUE, UINT64_MAX));
+  if (Status s = shm_->present(*imageIndex); !s) return s.error();
+  frameIndex_ = (frameIndex_ + 1) % kFramesInFlight;
+  return Frame::Presented;
+}
+
+void Presenter::recordCommands(FrameResources& f, const Upload& upload, std::uint32_t imageIndex,
+                               ImDrawData* ui) {
+  // The frame's fence has signalled: its command buffer, staging buffer and source image are free.
+  VK_CHECK(vkResetCommandBuffer(f.cmd, 0));
+  VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                                 .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(f.cmd, &begin));
+  recordBlitAndUi(f.cmd, upload(f, f.cmd), imageIndex, ui);
+  VK_CHECK(vkEndCommandBuffer(f.cmd));
+}
+
 Presenter::GpuImage Presenter::recordUpload(FrameResources& f, VkCommandBuffer cmd,
                                             const ImageData& pixels) {
   const auto w = static_cast<std::uint32_t>(pixels.width),
@@ -301,7 +353,7 @@ Presenter::GpuImage Presenter::recordUpload(FrameResources& f, VkCommandBuffer c
 
 void Presenter::recordBlit(VkCommandBuffer cmd, const GpuImage& source, VkImage target) {
   const std::uint32_t w = source.width, h = source.height;
-  const VkExtent2D ext = swapchain_.extent();
+  const VkExtent2D ext = extent();
   constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
   if (w != ext.width || h != ext.height) {
     // A frame rendered for the previous size (one frame during a resize): scaled to fill.
@@ -326,15 +378,15 @@ void Presenter::recordBlit(VkCommandBuffer cmd, const GpuImage& source, VkImage 
 void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
                                 std::uint32_t imageIndex, ImDrawData* ui) {
   const std::uint32_t w = source.width, h = source.height;
-  const VkExtent2D ext = swapchain_.extent();
-  VkImage target = swapchain_.images()[imageIndex];
+  const VkExtent2D ext = extent();
+  VkImage target = windowImage(imageIndex);
   constexpr VkImageAspectFlags kColor = VK_IMAGE_ASPECT_COLOR_BIT;
   // The source scope is the acquire semaphore's wait stage, so the layout change happens after
   // the presentation engine has let go of the image.
   transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE, kTransfer,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  if (source.format == swapchain_.format() && w == ext.width && h == ext.height) {
+  if (source.format == format() && w == ext.width && h == ext.height) {
     // The same format and size: the bytes as they are (the viewer's frames).
     VkImageCopy region{.srcSubresource = {kColor, 0, 0, 1},
                        .dstSubresource = {kColor, 0, 0, 1},
@@ -344,10 +396,15 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
   } else {
     recordBlit(cmd, source, target);
   }
-  if (!ui) {  // no panel: straight to the presentation engine
-    transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+  if (!ui) {  // no panel: straight to the presentation engine (or the X server's reads)
+    if (shm_)
+      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                      kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
+    else
+      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
     return;
   }
   transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
@@ -362,6 +419,15 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
   vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
   ImGui_ImplVulkan_RenderDrawData(ui, cmd);
   vkCmdEndRenderPass(cmd);
+  if (!shm_) return;
+  // The pass left the image in GENERAL; its writes are made visible to the host's reads.
+  VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                          .srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                          .srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                          .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
+                          .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1, .pMemoryBarriers = &toHost};
+  vkCmdPipelineBarrier2(cmd, &dep);
 }
 
 }  // namespace wrinkle::samples

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -24,6 +25,7 @@
 #include "gpu/texture.h"
 #include "image/image_data.h"
 #include "swapchain.h"
+#include "x11_shm.h"
 
 struct ImDrawData;
 
@@ -33,8 +35,14 @@ class Context;
 
 namespace wrinkle::samples {
 
+/// How frames reach the window: the Vulkan swapchain, or MIT-SHM (x11_shm.h). Auto takes MIT-SHM
+/// where it can for a CPU device without vsync (the swapchain's FIFO is the only pacing there
+/// is), else the swapchain.
+enum class PresentPath { Auto, Swapchain, X11Shm };
+
 struct PresenterOptions {
   bool vsync = true;
+  PresentPath path = PresentPath::Auto;
 };
 
 class Presenter {
@@ -70,7 +78,11 @@ class Presenter {
 
   /// The size a frame should be rendered at to be shown 1:1 (the window's framebuffer size).
   VkExtent2D framebufferSize() const;
-  const Swapchain& swapchain() const { return swapchain_; }
+  /// The window images' format (B8G8R8A8_SRGB or R8G8B8A8_SRGB).
+  VkFormat format() const;
+  /// "mailbox", "fifo (vsync)", ... or "x11-shm".
+  std::string presentPathName() const;
+  /// Swapchain (or MIT-SHM image) creations, the first included.
   int recreations() const { return recreations_; }
 
  private:
@@ -86,11 +98,19 @@ class Presenter {
   Presenter(Context& ctx, GLFWwindow* window, VkSurfaceKHR surface, bool vsync)
       : ctx_(ctx), window_(window), swapchain_(ctx, surface, vsync) {}
   Status recreateSwapchain();
+  Status makeFramebuffers();
+  VkExtent2D extent() const { return shm_ ? shm_->extent() : swapchain_.extent(); }
+  std::uint32_t imageCount() const;
+  VkImage windowImage(std::uint32_t i) const { return shm_ ? shm_->image(i) : swapchain_.images()[i]; }
   void destroySwapchainResources();
   /// Acquires an image, records `upload` (which returns the image to blit from, in
   /// TRANSFER_SRC_OPTIMAL) then the blit and the UI, submits and presents.
   using Upload = std::function<GpuImage(FrameResources&, VkCommandBuffer)>;
   Result<Frame> presentFrame(const Upload& upload, ImDrawData* ui);
+  /// presentFrame() through shm_: render into its image, wait, then put it on the window.
+  Result<Frame> presentShm(const Upload& upload, ImDrawData* ui);
+  /// Begins, records the upload, the blit and the UI into `f.cmd`, and ends it.
+  void recordCommands(FrameResources& f, const Upload& upload, std::uint32_t imageIndex, ImDrawData* ui);
   GpuImage recordUpload(FrameResources& f, VkCommandBuffer cmd, const ImageData& pixels);
   void recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source, std::uint32_t imageIndex,
                        ImDrawData* ui);
@@ -98,7 +118,8 @@ class Presenter {
 
   Context& ctx_;
   GLFWwindow* window_;
-  Swapchain swapchain_;
+  Swapchain swapchain_;           // not made when shm_ shows the frames
+  std::unique_ptr<X11ShmOutput> shm_;
   VkRenderPass uiPass_ = VK_NULL_HANDLE;
   VkDescriptorPool imguiPool_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;

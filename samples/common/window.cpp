@@ -73,6 +73,8 @@ Result<std::unique_ptr<Window>> Window::create(const Desc& desc) {
   if (!required) return Error{"GLFW found no Vulkan surface extensions: " + gLastGlfwError};
   for (std::uint32_t i = 0; i < count; ++i) options.instanceExtensions.push_back(required[i]);
   options.deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  // MIT-SHM presents (x11_shm.h) render into shared memory imported with it.
+  options.optionalDeviceExtensions.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
   auto ctx = Context::create(options);
   if (!ctx) return ctx.error();
   w->ctx_ = std::move(*ctx);

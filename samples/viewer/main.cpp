@@ -2,6 +2,7 @@
 // Options mirror `wrinkle render`, so the same command line shows in the window what the CLI
 // writes to a file; `--frames N --screenshot FILE` makes that a test.
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,7 @@ namespace {
 struct Args {
   SceneOptionValues scene;
   bool noVsync = false;
+  PresentPath present = PresentPath::Auto;
   int frames = 0;
   std::string screenshot;
   std::string script;
@@ -116,7 +118,7 @@ int runViewer(const Args& a) {
         (*v)->onDrop(paths[0]);
     });
     auto presenter =
-        Presenter::create((*window)->context(), w, (*window)->surface(), {.vsync = !a.noVsync});
+        Presenter::create((*window)->context(), w, (*window)->surface(), {.vsync = !a.noVsync, .path = a.present});
     if (!presenter) {
       glfwTerminate();
       return fail(presenter.error().message, kExitFailure);
@@ -143,6 +145,14 @@ int main(int argc, char** argv) {
                  "glTF scene file to show (or drop one on the window; as --scene)");
   addSceneOptions(app, a.scene, kViewerSceneOptions, "Initial window size WIDTHxHEIGHT");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
+  const std::map<std::string, PresentPath> paths{
+      {"auto", PresentPath::Auto}, {"swapchain", PresentPath::Swapchain}, {"x11-shm", PresentPath::X11Shm}};
+  app.add_option("--present", a.present,
+                 "How frames reach the window: swapchain (Vulkan's), x11-shm (X11 shared memory "
+                 "images, MIT-SHM, not paced by vsync), or auto: x11-shm for a CPU device (lavapipe) "
+                 "with --no-vsync where the X server has MIT-SHM, else swapchain")
+      ->transform(CLI::CheckedTransformer(paths))
+      ->default_str("auto");
   app.add_option("--frames", a.frames, "Render this many frames, then exit (0: until closed)");
   app.add_option("--screenshot", a.screenshot,
                  "With --frames: save the last frame (no panel) as PNG");

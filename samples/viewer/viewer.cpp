@@ -59,7 +59,7 @@ Viewer::Viewer(Window& window, Presenter& presenter, ViewerOptions options)
       compiler_(ShaderCompilerOptions{.diskCacheDir = defaultCacheDir()}),
       uiVisible_(options_.showUi) {
   info_.deviceName = window.context().deviceSummary().name;
-  info_.presentMode = presentModeName(presenter.swapchain().presentMode());
+  info_.presentMode = presenter.presentPathName();
   info_.methods = availableBumpMethods();
   if (options_.base.eye || options_.base.target) {
     // As `wrinkle render` does with --eye/--target: a perspective camera with --fov.
@@ -189,7 +189,7 @@ OffscreenDesc Viewer::targetDesc(VkExtent2D size, bool normalAov) const {
   return {.width = size.width,
           .height = size.height,
           .normalAov = normalAov,
-          .colorFormat = presenter_.swapchain().format()};
+          .colorFormat = presenter_.format()};
 }
 
 void Viewer::ensureTarget(VkExtent2D size, bool normalAov) {
