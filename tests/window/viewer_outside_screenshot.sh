@@ -13,6 +13,9 @@ cd "$WORK"
 check() {
   local path=$1
   rm -f "$WORK/wrinkle-viewer-000.png"
+  # The last run's Escape key-up may have gone to its window as it closed, leaving the key down
+  # in the server: its auto-repeat would close this run's window. Released here for the server.
+  xdotool keyup Escape 2>/dev/null || true
   "$VIEWER" --size 320x240 --hide-ui --validation --eye 0.4,0.5,3 --present "$path" >"$WORK/viewer.log" 2>&1 &
   VIEWER_PID=$!
   PIDS+=("$VIEWER_PID")
