@@ -101,7 +101,7 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   const bool cpuDevice = ctx.deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   if (options.path == PresentPath::X11Shm ||
       (options.path == PresentPath::Auto && !options.vsync && cpuDevice)) {
-    auto shm = X11ShmOutput::open(ctx, window);
+    auto shm = X11ShmOutput::open(ctx, window, p->framebufferSize());
     if (shm) {
       p->shm_ = std::move(*shm);
     } else if (options.path == PresentPath::X11Shm) {

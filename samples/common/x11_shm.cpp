@@ -98,7 +98,8 @@ Status checkDevice(const Context& ctx) {
 
 }  // namespace
 
-Result<std::unique_ptr<X11ShmOutput>> X11ShmOutput::open(Context& ctx, GLFWwindow* window) {
+Result<std::unique_ptr<X11ShmOutput>> X11ShmOutput::open(Context& ctx, GLFWwindow* window,
+                                                         VkExtent2D size) {
   if (Status s = checkDevice(ctx); !s) return s.error();
   Display* display = glfwGetX11Display();
   if (!display) return Error{"the window is not an X11 one"};
@@ -125,6 +126,7 @@ Result<std::unique_ptr<X11ShmOutput>> X11ShmOutput::open(Context& ctx, GLFWwindo
   vkGetPhysicalDeviceProperties2(ctx.physicalDevice(), &props);
   out->importAlignment_ = std::max<VkDeviceSize>(host.minImportedHostPointerAlignment,
                                                  VkDeviceSize(sysconf(_SC_PAGESIZE)));
+  if (Status s = out->resize(size); !s) return s.error();
   return out;
 }
 
@@ -152,6 +154,7 @@ void X11ShmOutput::destroyImages() {
 }
 
 Status X11ShmOutput::resize(VkExtent2D size) {
+  if (!images_.empty() && size.width == extent_.width && size.height == extent_.height) return {};
   destroyImages();
   extent_ = size;
   for (std::uint32_t i = 0; i < kImageCount; ++i) {

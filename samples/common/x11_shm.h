@@ -38,15 +38,17 @@ class X11ShmOutput {
   static constexpr VkFormat kFormat = VK_FORMAT_B8G8R8A8_SRGB;
   static constexpr std::uint32_t kImageCount = 2;
 
-  /// Opens its own connection to the window's X server. An Error says why this window cannot take
-  /// frames this way (not X11, no MIT-SHM, another visual, no host memory import); the caller then
-  /// presents through the Vulkan swapchain.
-  static Result<std::unique_ptr<X11ShmOutput>> open(Context& ctx, GLFWwindow* window);
+  /// Opens its own connection to the window's X server and makes the images at `size`. An Error
+  /// says why this window cannot take frames this way (not X11, no MIT-SHM, another visual, a
+  /// server that cannot attach this process's memory (a remote one), no host memory import); the
+  /// caller then presents through the Vulkan swapchain.
+  static Result<std::unique_ptr<X11ShmOutput>> open(Context& ctx, GLFWwindow* window, VkExtent2D size);
   ~X11ShmOutput();
   X11ShmOutput(const X11ShmOutput&) = delete;
   X11ShmOutput& operator=(const X11ShmOutput&) = delete;
 
-  /// (Re)makes the images at `size`; the caller has waited for the device to be idle.
+  /// (Re)makes the images at `size` (nothing when they have it); the caller has waited for the
+  /// device to be idle.
   Status resize(VkExtent2D size);
   VkExtent2D extent() const { return extent_; }
   VkImage image(std::uint32_t i) const;

@@ -24,6 +24,8 @@ add_test(NAME window.viewer_resize
                  $<TARGET_FILE:wrinkle>)
 add_test(NAME window.viewer_outside_screenshot
          COMMAND bash ${_here}/viewer_outside_screenshot.sh $<TARGET_FILE:wrinkle-viewer>)
+add_test(NAME window.viewer_present_paths
+         COMMAND bash ${_here}/viewer_present_paths.sh $<TARGET_FILE:wrinkle-viewer>)
 add_test(NAME window.playground_once
          COMMAND bash ${_here}/playground_once.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.playground_error
@@ -40,7 +42,7 @@ add_test(NAME window.playground_messages
 set_tests_properties(window.no_display window.viewer_matches_offscreen window.viewer_command_line
                      window.viewer_debug_views window.viewer_split_view
                      window.viewer_resize
-                     window.viewer_outside_screenshot window.playground_once window.playground_error
+                     window.viewer_outside_screenshot window.viewer_present_paths window.playground_once window.playground_error
                      window.playground_error_view window.playground_watch
                      window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -63,10 +63,12 @@ fail() {
 # open display" on a display that exists (issue 17). Without resets, a connection queued on the
 # listening socket is always served. -displayfd: the server picks a free number itself (it binds
 # the abstract socket @/tmp/.X11-unix/X<n>, which only one process can hold, so parallel tests
-# never share one) and reports it only once its sockets listen.
+# never share one) and reports it only once its sockets listen. Arguments are the server's too
+# (e.g. -extension MIT-SHM: a server without it). One server at a time: stop_xvfb ends it.
 start_xvfb() {
   local fdfile="$WORK/display"
-  Xvfb -displayfd 3 -noreset -nolisten tcp -screen 0 1280x720x24 \
+  : >"$fdfile"
+  Xvfb -displayfd 3 -noreset -nolisten tcp -screen 0 1280x720x24 "$@" \
     3>"$fdfile" >"$WORK/xvfb.log" 2>&1 &
   XVFB_PID=$!
   # The number arrives as one line; wait for its newline, not merely for a non-empty file.
@@ -90,6 +92,12 @@ start_xvfb() {
   done
   [ "$geometry" = "1280 720" ] ||
     fail "no client could use Xvfb on $DISPLAY (got '$geometry'): $(cat "$WORK/xvfb.log")"
+}
+
+stop_xvfb() {
+  if [ -n "$XVFB_PID" ]; then end_process "$XVFB_PID"; fi
+  XVFB_PID=""
+  unset DISPLAY
 }
 
 # Image facts through OpenImageIO (PNG, and PPM from `xwdtopnm | pamdepth 255`), 8-bit files
