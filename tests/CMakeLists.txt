@@ -50,6 +50,7 @@ add_executable(wrinkle-gpu-tests
   support/gpu_test_main.cpp
   gpu/test_readback.cpp
   gpu/test_ownership.cpp
+  gpu/test_context.cpp
   gpu/test_sync_validation.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp

@@ -340,10 +340,10 @@ void Context::createDevice(const ContextOptions& options) {
     VK_CHECK(vkEnumerateDeviceExtensionProperties(physicalDevice_, nullptr, &n, nullptr));
     std::vector<VkExtensionProperties> supported(n);
     VK_CHECK(vkEnumerateDeviceExtensionProperties(physicalDevice_, nullptr, &n, supported.data()));
-    for (const char* name : options.optionalDeviceExtensions)
-      if (std::any_of(supported.begin(), supported.end(),
-                      [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; }))
-        extensions.push_back(name);
+    for (const char* name : options.optionalDeviceExtensions) {
+      auto same = [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; };
+      if (std::any_of(supported.begin(), supported.end(), same)) extensions.push_back(name);
+    }
   }
   deviceExtensions_.assign(extensions.begin(), extensions.end());
 

@@ -62,7 +62,8 @@ Status checkBlitFormats(const Context& ctx, VkFormat swapchainFormat, bool linea
   VkFormatProperties src{}, dst{};
   vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), VK_FORMAT_R8G8B8A8_SRGB, &src);
   vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), swapchainFormat, &dst);
-  const VkFormatFeatureFlags dstFeatures = linear ? dst.linearTilingFeatures : dst.optimalTilingFeatures;
+  const VkFormatFeatureFlags dstFeatures =
+      linear ? dst.linearTilingFeatures : dst.optimalTilingFeatures;
   if (!(src.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT) ||
       !(dstFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT))
     return Error{"device '" + ctx.deviceSummary().name +
@@ -191,7 +192,8 @@ Status Presenter::recreateSwapchain() {
   // Every frame in flight may still use the old images, framebuffers and semaphores.
   VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
   destroySwapchainResources();
-  if (Status s = shm_ ? shm_->resize(size) : swapchain_.recreate(size.width, size.height); !s) return s;
+  if (Status s = shm_ ? shm_->resize(size) : swapchain_.recreate(size.width, size.height); !s)
+    return s;
   ++recreations_;
   VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   for (std::uint32_t i = 0; !shm_ && i < imageCount(); ++i) {  // MIT-SHM has no semaphores
@@ -214,7 +216,8 @@ Status Presenter::recreateSwapchain() {
     framebuffers_.push_back(handle);
   }
   if (imguiVulkan_)
-    ImGui_ImplVulkan_SetMinImageCount(shm_ ? X11ShmOutput::kImageCount : swapchain_.minImageCount());
+    ImGui_ImplVulkan_SetMinImageCount(shm_ ? X11ShmOutput::kImageCount
+                                           : swapchain_.minImageCount());
   return {};
 }
 
@@ -398,9 +401,9 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
   }
   if (!ui) {  // no panel: straight to the presentation engine (or the X server's reads)
     if (shm_)
-      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
-                      kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
+      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_IMAGE_LAYOUT_GENERAL, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     else
       transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                       VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
@@ -426,7 +429,9 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
                           .srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                           .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
                           .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
-  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1, .pMemoryBarriers = &toHost};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                       .memoryBarrierCount = 1,
+                       .pMemoryBarriers = &toHost};
   vkCmdPipelineBarrier2(cmd, &dep);
 }
 

@@ -6,7 +6,9 @@
 //
 // Two frames in flight, each with its own command buffer, fence, acquire semaphore, staging
 // buffer and source image; one "render finished" semaphore per swapchain image, because a
-// present may still wait on it after the next frame's fence has signalled.
+// present may still wait on it after the next frame's fence has signalled. Through MIT-SHM
+// (x11_shm.h) the window's images are the shared-memory ones instead: each frame's commands are
+// waited for, then the X server is sent the image; no swapchain, semaphores or vsync.
 #pragma once
 
 #include <array>
@@ -101,7 +103,9 @@ class Presenter {
   Status makeFramebuffers();
   VkExtent2D extent() const { return shm_ ? shm_->extent() : swapchain_.extent(); }
   std::uint32_t imageCount() const;
-  VkImage windowImage(std::uint32_t i) const { return shm_ ? shm_->image(i) : swapchain_.images()[i]; }
+  VkImage windowImage(std::uint32_t i) const {
+    return shm_ ? shm_->image(i) : swapchain_.images()[i];
+  }
   void destroySwapchainResources();
   /// Acquires an image, records `upload` (which returns the image to blit from, in
   /// TRANSFER_SRC_OPTIMAL) then the blit and the UI, submits and presents.
@@ -110,7 +114,8 @@ class Presenter {
   /// presentFrame() through shm_: render into its image, wait, then put it on the window.
   Result<Frame> presentShm(const Upload& upload, ImDrawData* ui);
   /// Begins, records the upload, the blit and the UI into `f.cmd`, and ends it.
-  void recordCommands(FrameResources& f, const Upload& upload, std::uint32_t imageIndex, ImDrawData* ui);
+  void recordCommands(FrameResources& f, const Upload& upload, std::uint32_t imageIndex,
+                      ImDrawData* ui);
   GpuImage recordUpload(FrameResources& f, VkCommandBuffer cmd, const ImageData& pixels);
   void recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source, std::uint32_t imageIndex,
                        ImDrawData* ui);
@@ -118,7 +123,7 @@ class Presenter {
 
   Context& ctx_;
   GLFWwindow* window_;
-  Swapchain swapchain_;           // not made when shm_ shows the frames
+  Swapchain swapchain_;  // not made when shm_ shows the frames
   std::unique_ptr<X11ShmOutput> shm_;
   VkRenderPass uiPass_ = VK_NULL_HANDLE;
   VkDescriptorPool imguiPool_ = VK_NULL_HANDLE;

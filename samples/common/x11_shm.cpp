@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <string>
 
+#include <X11/Xlib.h>
 #include <xcb/shm.h>
 #include <xcb/xcb.h>
-#include <X11/Xlib.h>
 #undef Status  // Xlib's int; wrinkle::Status is meant below
 
 // GLFW's X11 accessors, as glfw3native.h declares them (that header, with GLFW_EXPOSE_NATIVE_X11,
@@ -35,9 +35,9 @@ struct X11ShmOutput::ShmImage {
   UniqueMemory memory;
   UniqueImage image;
   UniqueImageView view;
-  VkDeviceSize offset = 0;      // of the pixels in the segment
-  std::uint32_t rowPixels = 0;  // row pitch / 4
-  bool pending = false;         // a ShmPutImage the server may still be reading
+  VkDeviceSize offset = 0;               // of the pixels in the segment
+  std::uint32_t rowPixels = 0;           // row pitch / 4
+  bool pending = false;                  // a ShmPutImage the server may still be reading
   xcb_get_input_focus_cookie_t after{};  // a request sent after it: its reply means it is done
 };
 
@@ -80,16 +80,21 @@ Status checkDevice(const Context& ctx) {
   if (!ctx.hasDeviceExtension(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME))
     return Error{"the device cannot import host memory (VK_EXT_external_memory_host)"};
   VkPhysicalDeviceExternalImageFormatInfo external{
-      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_IMAGE_FORMAT_INFO, .handleType = kHostMemory};
-  VkPhysicalDeviceImageFormatInfo2 info{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_IMAGE_FORMAT_INFO_2,
-                                        .pNext = &external,
-                                        .format = X11ShmOutput::kFormat,
-                                        .type = VK_IMAGE_TYPE_2D,
-                                        .tiling = VK_IMAGE_TILING_LINEAR,
-                                        .usage = kUsage};
-  VkExternalImageFormatProperties externalProps{.sType = VK_STRUCTURE_TYPE_EXTERNAL_IMAGE_FORMAT_PROPERTIES};
-  VkImageFormatProperties2 props{.sType = VK_STRUCTURE_TYPE_IMAGE_FORMAT_PROPERTIES_2, .pNext = &externalProps};
-  if (vkGetPhysicalDeviceImageFormatProperties2(ctx.physicalDevice(), &info, &props) != VK_SUCCESS ||
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_IMAGE_FORMAT_INFO,
+      .handleType = kHostMemory};
+  VkPhysicalDeviceImageFormatInfo2 info{
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_IMAGE_FORMAT_INFO_2,
+      .pNext = &external,
+      .format = X11ShmOutput::kFormat,
+      .type = VK_IMAGE_TYPE_2D,
+      .tiling = VK_IMAGE_TILING_LINEAR,
+      .usage = kUsage};
+  VkExternalImageFormatProperties externalProps{
+      .sType = VK_STRUCTURE_TYPE_EXTERNAL_IMAGE_FORMAT_PROPERTIES};
+  VkImageFormatProperties2 props{.sType = VK_STRUCTURE_TYPE_IMAGE_FORMAT_PROPERTIES_2,
+                                 .pNext = &externalProps};
+  if (vkGetPhysicalDeviceImageFormatProperties2(ctx.physicalDevice(), &info, &props) !=
+          VK_SUCCESS ||
       !(externalProps.externalMemoryProperties.externalMemoryFeatures &
         VK_EXTERNAL_MEMORY_FEATURE_IMPORTABLE_BIT))
     return Error{"the device cannot render into linear B8G8R8A8_SRGB images in host memory"};
@@ -122,7 +127,8 @@ Result<std::unique_ptr<X11ShmOutput>> X11ShmOutput::open(Context& ctx, GLFWwindo
       vkGetDeviceProcAddr(ctx.device(), "vkGetMemoryHostPointerPropertiesEXT"));
   VkPhysicalDeviceExternalMemoryHostPropertiesEXT host{
       .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_MEMORY_HOST_PROPERTIES_EXT};
-  VkPhysicalDeviceProperties2 props{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, .pNext = &host};
+  VkPhysicalDeviceProperties2 props{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
+                                    .pNext = &host};
   vkGetPhysicalDeviceProperties2(ctx.physicalDevice(), &props);
   out->importAlignment_ = std::max<VkDeviceSize>(host.minImportedHostPointerAlignment,
                                                  VkDeviceSize(sysconf(_SC_PAGESIZE)));
@@ -163,7 +169,8 @@ Status X11ShmOutput::resize(VkExtent2D size) {
       destroyImages();
       return s;
     }
-    ctx_.setName(images_.back()->image.get(), VK_OBJECT_TYPE_IMAGE, "window.shm.image" + std::to_string(i));
+    ctx_.setName(images_.back()->image.get(), VK_OBJECT_TYPE_IMAGE,
+                 "window.shm.image" + std::to_string(i));
   }
   next_ = 0;
   return {};
@@ -173,8 +180,8 @@ Status X11ShmOutput::resize(VkExtent2D size) {
 // memory imported and bound to the image.
 Status X11ShmOutput::makeImage(ShmImage& out) {
   VkDevice device = ctx_.device();
-  VkExternalMemoryImageCreateInfo external{.sType = VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_IMAGE_CREATE_INFO,
-                                           .handleTypes = kHostMemory};
+  VkExternalMemoryImageCreateInfo external{
+      .sType = VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_IMAGE_CREATE_INFO, .handleTypes = kHostMemory};
   VkImageCreateInfo info{.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO,
                          .pNext = &external,
                          .imageType = VK_IMAGE_TYPE_2D,
@@ -204,24 +211,28 @@ Status X11ShmOutput::makeImage(ShmImage& out) {
   out.address = shmat(out.shmid, nullptr, 0);
   if (out.address == reinterpret_cast<void*>(-1)) out.address = nullptr;
   out.segment = xcb_generate_id(conn_);
-  xcb_generic_error_t* refused = out.address
-      ? xcb_request_check(conn_, xcb_shm_attach_checked(conn_, out.segment, std::uint32_t(out.shmid), 1))
-      : nullptr;
+  xcb_generic_error_t* refused =
+      out.address ? xcb_request_check(conn_, xcb_shm_attach_checked(conn_, out.segment,
+                                                                    std::uint32_t(out.shmid), 1))
+                  : nullptr;
   out.attached = out.address && !refused;
   std::free(refused);
   shmctl(out.shmid, IPC_RMID, nullptr);  // gone once both sides have detached
   if (!out.attached) return Error{"the X server cannot attach this process's shared memory"};
 
-  VkMemoryHostPointerPropertiesEXT pointer{.sType = VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
+  VkMemoryHostPointerPropertiesEXT pointer{
+      .sType = VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
   VK_CHECK(hostPointerProperties_(device, kHostMemory, out.address, &pointer));
-  VkImportMemoryHostPointerInfoEXT import{.sType = VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT,
-                                          .handleType = kHostMemory,
-                                          .pHostPointer = out.address};
-  VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
-                             .pNext = &import,
-                             .allocationSize = out.size,
-                             .memoryTypeIndex = ctx_.findMemoryType(pointer.memoryTypeBits & req.memoryTypeBits,
-                                                                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)};
+  VkImportMemoryHostPointerInfoEXT import{
+      .sType = VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT,
+      .handleType = kHostMemory,
+      .pHostPointer = out.address};
+  VkMemoryAllocateInfo alloc{
+      .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
+      .pNext = &import,
+      .allocationSize = out.size,
+      .memoryTypeIndex = ctx_.findMemoryType(pointer.memoryTypeBits & req.memoryTypeBits,
+                                             VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)};
   VK_CHECK(vkAllocateMemory(device, &alloc, nullptr, out.memory.receive(device)));
   VK_CHECK(vkBindImageMemory(device, out.image.get(), out.memory.get(), 0));
   VkImageViewCreateInfo view{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
@@ -264,9 +275,10 @@ Result<std::uint32_t> X11ShmOutput::acquire() {
 
 Status X11ShmOutput::present(std::uint32_t i) {
   ShmImage& image = *images_[i];
-  xcb_shm_put_image(conn_, window_, gc_, std::uint16_t(image.rowPixels), std::uint16_t(extent_.height), 0, 0,
-                    std::uint16_t(extent_.width), std::uint16_t(extent_.height), 0, 0, depth_,
-                    XCB_IMAGE_FORMAT_Z_PIXMAP, 0, image.segment, std::uint32_t(image.offset));
+  xcb_shm_put_image(conn_, window_, gc_, std::uint16_t(image.rowPixels),
+                    std::uint16_t(extent_.height), 0, 0, std::uint16_t(extent_.width),
+                    std::uint16_t(extent_.height), 0, 0, depth_, XCB_IMAGE_FORMAT_Z_PIXMAP, 0,
+                    image.segment, std::uint32_t(image.offset));
   image.after = xcb_get_input_focus(conn_);
   image.pending = true;
   if (xcb_flush(conn_) <= 0) return Error{"the X server connection was lost"};

@@ -42,7 +42,8 @@ class X11ShmOutput {
   /// says why this window cannot take frames this way (not X11, no MIT-SHM, another visual, a
   /// server that cannot attach this process's memory (a remote one), no host memory import); the
   /// caller then presents through the Vulkan swapchain.
-  static Result<std::unique_ptr<X11ShmOutput>> open(Context& ctx, GLFWwindow* window, VkExtent2D size);
+  static Result<std::unique_ptr<X11ShmOutput>> open(Context& ctx, GLFWwindow* window,
+                                                    VkExtent2D size);
   ~X11ShmOutput();
   X11ShmOutput(const X11ShmOutput&) = delete;
   X11ShmOutput& operator=(const X11ShmOutput&) = delete;

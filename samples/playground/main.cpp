@@ -137,7 +137,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--watch-out", a.watchOut, "Window: write each new image to this PNG");
   app.add_option("--frames", a.frames, "Window: exit after this many frames (0: until closed)");
-  app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
+  app.add_flag("--no-vsync", a.noVsync,
+               "Present without vsync: MAILBOX or IMMEDIATE, or for a CPU device X11 shared "
+               "memory (MIT-SHM) where the X server has it");
   app.add_flag("--stats", a.stats,
                "Window: after each render, print the live Vulkan objects of the worker and the window");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")

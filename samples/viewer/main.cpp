@@ -117,8 +117,8 @@ int runViewer(const Args& a) {
           v && *v && count > 0)
         (*v)->onDrop(paths[0]);
     });
-    auto presenter =
-        Presenter::create((*window)->context(), w, (*window)->surface(), {.vsync = !a.noVsync, .path = a.present});
+    auto presenter = Presenter::create((*window)->context(), w, (*window)->surface(),
+                                       {.vsync = !a.noVsync, .path = a.present});
     if (!presenter) {
       glfwTerminate();
       return fail(presenter.error().message, kExitFailure);
@@ -144,9 +144,12 @@ int main(int argc, char** argv) {
   app.add_option("gltf", a.scene.scene,
                  "glTF scene file to show (or drop one on the window; as --scene)");
   addSceneOptions(app, a.scene, kViewerSceneOptions, "Initial window size WIDTHxHEIGHT");
-  app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
-  const std::map<std::string, PresentPath> paths{
-      {"auto", PresentPath::Auto}, {"swapchain", PresentPath::Swapchain}, {"x11-shm", PresentPath::X11Shm}};
+  app.add_flag("--no-vsync", a.noVsync,
+               "Present without vsync: MAILBOX or IMMEDIATE, or for a CPU device X11 shared "
+               "memory (see --present)");
+  const std::map<std::string, PresentPath> paths{{"auto", PresentPath::Auto},
+                                                 {"swapchain", PresentPath::Swapchain},
+                                                 {"x11-shm", PresentPath::X11Shm}};
   app.add_option("--present", a.present,
                  "How frames reach the window: swapchain (Vulkan's), x11-shm (X11 shared memory "
                  "images, MIT-SHM, not paced by vsync), or auto: x11-shm for a CPU device (lavapipe) "
