@@ -2,7 +2,6 @@
 // Options mirror `wrinkle render`, so the same command line shows in the window what the CLI
 // writes to a file; `--frames N --screenshot FILE` makes that a test.
 #include <cstdio>
-#include <map>
 #include <optional>
 #include <string>
 
@@ -25,13 +24,18 @@ namespace {
 struct Args {
   SceneOptionValues scene;
   bool noVsync = false;
-  PresentPath present = PresentPath::Auto;
+  std::string present = "auto";
   int frames = 0;
   std::string screenshot;
   std::string script;
   bool hideUi = false;
   int stats = 0;
 };
+
+PresentPath presentPath(const std::string& name) {  // one of --present's words
+  if (name == "swapchain") return PresentPath::Swapchain;
+  return name == "x11-shm" ? PresentPath::X11Shm : PresentPath::Auto;
+}
 
 // The scene options the viewer honours: all of `wrinkle render`'s but --ortho (the orbit camera
 // is a perspective one).
@@ -118,7 +122,7 @@ int runViewer(const Args& a) {
         (*v)->onDrop(paths[0]);
     });
     auto presenter = Presenter::create((*window)->context(), w, (*window)->surface(),
-                                       {.vsync = !a.noVsync, .path = a.present});
+                                       {.vsync = !a.noVsync, .path = presentPath(a.present)});
     if (!presenter) {
       glfwTerminate();
       return fail(presenter.error().message, kExitFailure);
@@ -147,15 +151,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-vsync", a.noVsync,
                "Present without vsync: MAILBOX or IMMEDIATE, or for a CPU device X11 shared "
                "memory (see --present)");
-  const std::map<std::string, PresentPath> paths{{"auto", PresentPath::Auto},
-                                                 {"swapchain", PresentPath::Swapchain},
-                                                 {"x11-shm", PresentPath::X11Shm}};
   app.add_option("--present", a.present,
                  "How frames reach the window: swapchain (Vulkan's), x11-shm (X11 shared memory "
                  "images, MIT-SHM, not paced by vsync), or auto: x11-shm for a CPU device (lavapipe) "
                  "with --no-vsync where the X server has MIT-SHM, else swapchain")
-      ->transform(CLI::CheckedTransformer(paths))
-      ->default_str("auto");
+      ->check(CLI::IsMember({"auto", "swapchain", "x11-shm"}))
+      ->capture_default_str();
   app.add_option("--frames", a.frames, "Render this many frames, then exit (0: until closed)");
   app.add_option("--screenshot", a.screenshot,
                  "With --frames: save the last frame (no panel) as PNG");
