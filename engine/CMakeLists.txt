@@ -8,6 +8,7 @@ add_library(wrinkle_engine STATIC
   core/memory_budget.cpp
   core/temporaries.cpp
   image/image_data.cpp
+  image/image_compare.cpp
   image/image_header.cpp
   image/jpeg_io.cpp
   image/png_io.cpp

@@ -28,6 +28,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_shapes.cpp
   scene/test_height.cpp
   image/test_image_data.cpp
+  image/test_image_compare.cpp
   gltf/test_gltf_import.cpp
   gltf/test_gltf_extensions.cpp
   gltf/test_gltf_images.cpp

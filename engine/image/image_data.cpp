@@ -31,6 +31,7 @@
 
 #include "core/install_dirs.h"
 #include "core/temporaries.h"
+#include "image/image_compare.h"
 #include "image/image_header.h"
 #include "image/image_io_module.h"
 #include "image/jpeg_io.h"
@@ -341,14 +342,9 @@ Status writeImage(const fs::path& path, const ImageData& image) {
   return {};
 }
 
-Result<ImageComparison> compareImages(const ImageData& a, const ImageData& b, double failThreshold,
-                                      ImageData* diff, float diffGain) {
-  if (a.width != b.width || a.height != b.height || a.channels != b.channels || a.type != b.type)
-    return Error{"the images differ in layout: " + std::to_string(a.width) + "x" + std::to_string(a.height) + "x" +
-                 std::to_string(a.channels) + " " + pixelTypeName(a.type) + " against " + std::to_string(b.width) +
-                 "x" + std::to_string(b.height) + "x" + std::to_string(b.channels) + " " + pixelTypeName(b.type)};
-  if (a.pixels.size() != a.byteSize() || b.pixels.size() != b.byteSize() || a.pixels.empty())
-    return Error{"an image to compare holds no pixels or the wrong number of bytes"};
+Result<ImageComparison> compareImagesWithImageIo(const ImageData& a, const ImageData& b, double failThreshold,
+                                                 ImageData* diff, float diffGain) {
+  if (Status s = checkComparable(a, b); !s) return s.error();
   const Module& m = module();
   if (!m.compare) return Error{m.error};
   ImageComparison out;

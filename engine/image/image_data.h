@@ -69,9 +69,11 @@ struct ImageReadOptions {
 
 /// OpenImageIO is not linked into the engine: its ~250 libraries cost ~0.4 s of process start-up.
 /// PNG and (8-bit grey or colour) JPEG never need it: libpng and libjpeg read them, libpng writes
-/// PNG. So a render loads it only for an EXR output or a golden comparison. The first image call that needs it loads it (libwrinkle-oiio.so: named by WRINKLE_OIIO_MODULE, else an
-/// installed wrinkle's (core/install_dirs.h), else <exe dir>/../lib as in the build tree, else the
-/// path it was built at) and returns an Error naming the file if it cannot.
+/// PNG, and compareImages needs it not at all. So a render or a golden run loads it only for an
+/// EXR file (or another format but PNG and JPEG). The first image call that needs it loads it
+/// (libwrinkle-oiio.so: named by WRINKLE_OIIO_MODULE, else an installed wrinkle's
+/// (core/install_dirs.h), else <exe dir>/../lib as in the build tree, else the path it was built
+/// at) and returns an Error naming the file if it cannot.
 /// preloadImageIo() starts that load on a background thread now, so that it overlaps other work;
 /// image calls wait for it. Call it after the Vulkan instance exists (glibc serializes dlopen, and
 /// the Vulkan loader's own dlopen of the driver should not queue behind OpenImageIO's).
@@ -107,8 +109,8 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
 /// half-written file. Fails with a clear message if the folder does not exist.
 Status writeImage(const std::filesystem::path& path, const ImageData& image);
 
-/// Two images compared channel by channel in [0, 1] units (8-bit codes / 255) by OpenImageIO's
-/// ImageBufAlgo::compare.
+/// Two images compared channel by channel in [0, 1] units (8-bit codes / 255), with the figures of
+/// OpenImageIO 2.4's ImageBufAlgo::compare, computed without loading OpenImageIO.
 struct ImageComparison {
   double meanError = 0;
   double rmsError = 0;
@@ -120,8 +122,14 @@ struct ImageComparison {
 };
 
 /// Compares `a` with `b` (same size, channel count and pixel type); `failThreshold` in [0, 1]
-/// units. With `diff`, also writes |a - b| of the colour channels, scaled by `diffGain`, as RGB8.
+/// units. With `diff`, also writes |a - b| of the colour channels, scaled by `diffGain`, as RGB8
+/// (a grey image's to all three). The figures, the verdict and the difference image are those of
+/// OpenImageIO's compare, absdiff and mul, value for value (compareImagesWithImageIo).
 Result<ImageComparison> compareImages(const ImageData& a, const ImageData& b, double failThreshold,
                                       ImageData* diff = nullptr, float diffGain = 8.0f);
+
+/// The same through OpenImageIO itself (loading it): the reference compareImages is tested against.
+Result<ImageComparison> compareImagesWithImageIo(const ImageData& a, const ImageData& b, double failThreshold,
+                                                 ImageData* diff = nullptr, float diffGain = 8.0f);
 
 }  // namespace wrinkle

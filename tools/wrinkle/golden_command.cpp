@@ -3,6 +3,8 @@
 // Exit codes: 0 all pass, 1 any fails (or a render fails), 2 the manifest or a case is bad.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -354,6 +356,20 @@ Status checkOutputs(const GoldenArgs& a, const std::vector<PreparedCase>& cases)
   return {};
 }
 
+// Whether a golden is in a format only OpenImageIO reads or writes (an EXR normal AOV): then its
+// ~0.4 s load starts now, beside the first renders. PNG goldens never load it: libpng reads them
+// and compareImages compares without it.
+bool needsImageIo(const std::vector<PreparedCase>& cases) {
+  for (const PreparedCase& p : cases)
+    for (const fs::path* golden : {&p.c->golden, &p.c->normalsGolden})
+      if (!golden->empty()) {
+        std::string ext = golden->extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+        if (ext != ".png") return true;
+      }
+  return false;
+}
+
 void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, const CaseResult& r) {
   if (terminal && !quiet) {
     std::fprintf(stderr, "\r[%zu/%zu] %-40.40s %s", i + 1, n, r.name.c_str(), r.passed ? "pass" : "FAIL");
@@ -376,7 +392,7 @@ int runGolden(const GoldenArgs& a) {
   if (!device) return fail(device.error().message);
   auto ctx = Context::create(device->context);
   if (!ctx) return fail(ctx.error().message, a.device.device.empty() ? kExitFailure : kExitBadInput);
-  preloadImageIo();
+  if (needsImageIo(*cases)) preloadImageIo();
   ShaderCompiler compiler({.diskCacheDir = defaultSpirvCacheDir()});
   GoldenRun run(a, **ctx, compiler);
 
