@@ -288,10 +288,10 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& v) {
 }
 
 Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnings,
-                         GltfLoadReport* gltfReport) {
+                         GltfLoadReport* gltfReport, ProceduralBakeCache* bakes) {
   Result<Scene> scene = Error{};
   if (o.gltfPath.empty()) {
-    scene = makeProceduralScene(o.procedural);
+    scene = makeProceduralScene(o.procedural, bakes);
   } else {
     GltfLoadReport report;
     scene = loadGltf(o.gltfPath, {.aspect = o.procedural.aspect}, &report);

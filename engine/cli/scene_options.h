@@ -109,9 +109,10 @@ Result<SceneOptions> checkSceneOptions(const SceneOptionValues& values);
 /// --method follows overrideMethod() (scene.h): refused for what needs a procedural surface,
 /// replaced by flat with a warning where a material has no normal map; an explicit --sampling
 /// replaces the file's samplers, with a note naming what the file asked for. With `gltfReport`, a
-/// glTF load's report (tangents, image decode times) is copied there.
+/// glTF load's report (tangents, image decode times) is copied there. With `bakes`, a procedural
+/// scene's height and normal maps come from that batch's cache (procedural_scene.h).
 Result<Scene> buildScene(const SceneOptions& options, std::vector<std::string>* warnings = nullptr,
-                         GltfLoadReport* gltfReport = nullptr);
+                         GltfLoadReport* gltfReport = nullptr, ProceduralBakeCache* bakes = nullptr);
 
 /// The camera the options ask for at this aspect, or `fallback` when they name none.
 Camera sceneCamera(const SceneOptions& options, float aspect, const Camera& fallback);

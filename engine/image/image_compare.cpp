@@ -41,56 +41,68 @@ T fromFloat(float v) {
   }
 }
 
+// kIntegers: values of an integer image, all finite and in [0, 1], which lets OIIO's special
+// cases go: the PSNR peak stays 1, and a difference over the threshold always has a non-zero mean
+// magnitude (the relative test passes exactly when the difference is not 0).
+template <bool kIntegers>
 struct Accumulator {
   ImageComparison out;
   double batchError = 0, batchSquared = 0;
   float maxValue = 1.0f;  // PSNR's peak: 1, or the largest magnitude seen
   bool failed = false;    // the current pixel already counted
   double failThreshold = 0;
+  std::size_t maxAt = 0;  // the value index of maxError
 
-  // One channel of one pixel (OIIO's compare_value). NaN matches NaN and Inf matches Inf; any
-  // other non-finite pair makes the largest error infinite, once.
-  void value(float a, float b, int x, int y, int c) {
-    if (!std::isfinite(a) || !std::isfinite(b)) {
-      if (std::isnan(a) == std::isnan(b) && std::isinf(a) == std::isinf(b)) return;
-      if (std::isfinite(out.maxError)) {
-        out.maxError = std::numeric_limits<float>::infinity();
-        out.maxX = x, out.maxY = y, out.maxChannel = c;
-        return;
+  // One channel of one pixel, value index `at` (OIIO's compare_value). NaN matches NaN and Inf
+  // matches Inf; any other non-finite pair makes the largest error infinite, once.
+  void value(float a, float b, std::size_t at) {
+    if constexpr (!kIntegers) {
+      if (!std::isfinite(a) || !std::isfinite(b)) {
+        if (std::isnan(a) == std::isnan(b) && std::isinf(a) == std::isinf(b)) return;
+        if (std::isfinite(out.maxError)) {
+          out.maxError = std::numeric_limits<float>::infinity();
+          maxAt = at;
+          return;
+        }
       }
     }
-    const float aAbs = std::fabs(a), bAbs = std::fabs(b);
-    const float meanAbs = float(double(aAbs) * 0.5 + double(bAbs) * 0.5);
-    maxValue = std::max(maxValue, std::max(aAbs, bAbs));  // in this order: NaN stays out
+    if constexpr (!kIntegers) maxValue = std::max(maxValue, std::max(std::fabs(a), std::fabs(b)));  // NaN stays out
     const double f = std::fabs(a - b);  // the difference in float, as OIIO takes it
     batchError += f;
     batchSquared += f * f;
     // !(f <= m) rather than f > m: a NaN difference counts.
-    if (!(f <= out.maxError)) out.maxError = f, out.maxX = x, out.maxY = y, out.maxChannel = c;
-    // OIIO also asks the difference relative to the mean magnitude to pass a threshold, 0 here:
-    // which only leaves out a NaN or zero mean (NaN against Inf does not fail).
-    const double relative = meanAbs > 0.0f ? f / meanAbs : 0.0;
-    if (!failed && !(f <= failThreshold) && !(relative <= 0.0)) ++out.failPixels, failed = true;
+    if (!(f <= out.maxError)) out.maxError = f, maxAt = at;
+    if (failed || f <= failThreshold) return;
+    if constexpr (kIntegers) {
+      if (f > 0) ++out.failPixels, failed = true;
+    } else {
+      const float aAbs = std::fabs(a), bAbs = std::fabs(b);
+      const float meanAbs = float(double(aAbs) * 0.5 + double(bAbs) * 0.5);
+      // OIIO also asks the difference relative to the mean magnitude to pass a threshold, 0 here:
+      // which only leaves out a NaN or zero mean (NaN against Inf does not fail).
+      const double relative = meanAbs > 0.0f ? f / meanAbs : 0.0;
+      if (!(relative <= 0.0)) ++out.failPixels, failed = true;
+    }
   }
 };
 
 template <class T>
 ImageComparison compareTyped(const ImageData& a, const ImageData& b, double failThreshold) {
-  Accumulator acc;
+  Accumulator<!std::is_same_v<T, float>> acc;
   acc.failThreshold = double(float(failThreshold));  // OIIO takes the threshold as a float
   const T* pa = a.data<T>();
   const T* pb = b.data<T>();
-  const int n = a.channels;
+  const std::size_t n = std::size_t(a.channels);
   const std::size_t pixels = std::size_t(a.width) * std::size_t(a.height);
   // OIIO sums in batches of 4096 pixels (less cancellation): the same order gives the same sums.
   constexpr std::size_t kBatch = 4096;
   double total = 0, totalSquared = 0;
   for (std::size_t start = 0; start < pixels; start += kBatch) {
     acc.batchError = acc.batchSquared = 0;
-    for (std::size_t i = start; i < std::min(pixels, start + kBatch); ++i) {
+    const std::size_t end = std::min(pixels, start + kBatch) * n;
+    for (std::size_t i = start * n; i < end; i += n) {
       acc.failed = false;
-      const int x = int(i % std::size_t(a.width)), y = int(i / std::size_t(a.width));
-      for (int c = 0; c < n; ++c) acc.value(toFloat(pa[i * n + c]), toFloat(pb[i * n + c]), x, y, c);
+      for (std::size_t c = 0; c < n; ++c) acc.value(toFloat(pa[i + c]), toFloat(pb[i + c]), i + c);
     }
     total += acc.batchError;
     totalSquared += acc.batchSquared;
@@ -101,6 +113,9 @@ ImageComparison compareTyped(const ImageData& a, const ImageData& b, double fail
   out.rmsError = std::sqrt(totalSquared / values);
   out.psnr = 20.0 * std::log10(acc.maxValue / out.rmsError);
   out.pixels = pixels;
+  out.maxChannel = int(acc.maxAt % n);
+  out.maxX = int(acc.maxAt / n % std::size_t(a.width));
+  out.maxY = int(acc.maxAt / n / std::size_t(a.width));
   return out;
 }
 

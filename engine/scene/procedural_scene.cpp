@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <initializer_list>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/enum_names.h"
@@ -112,7 +115,55 @@ Status checkShaderHeight(const ProceduralSceneDesc& desc, const DrawRequirements
 
 }  // namespace
 
-Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
+ProceduralBakeCache::HeightMap ProceduralBakeCache::heightMap(const std::string& key,
+                                                              const std::function<HeightMap()>& bake) {
+  if (auto it = heightMaps_.find(key); it != heightMaps_.end()) return ++reused_, it->second;
+  ++baked_;
+  return heightMaps_.emplace(key, bake()).first->second;
+}
+
+std::shared_ptr<const ImageData> ProceduralBakeCache::normalMap(
+    const std::string& key, const std::function<std::shared_ptr<const ImageData>()>& bake) {
+  if (auto it = normalMaps_.find(key); it != normalMaps_.end()) return ++reused_, it->second;
+  ++baked_;
+  return normalMaps_.emplace(key, bake()).first->second;
+}
+
+namespace {
+
+// Everything a CPU bake of `height` depends on, exactly (floats in hexadecimal).
+std::string bakeKey(const HeightDesc& height, int size, std::initializer_list<float> more) {
+  std::ostringstream key;
+  key << std::hexfloat << int(height.function) << ' ' << height.amplitude << ' ' << height.frequency << ' '
+      << height.step << ' ' << height.referenceStep << ' ' << size;
+  for (float f : more) key << ' ' << f;
+  key << ' ' << height.shaderFile.string();
+  return key.str();
+}
+
+ProceduralBakeCache::HeightMap heightMapOf(const ProceduralSceneDesc& desc, ProceduralBakeCache* bakes) {
+  auto bake = [&desc] {
+    ProceduralBakeCache::HeightMap m;
+    m.image = std::make_shared<ImageData>(bakeHeightMap(desc.height, desc.normalMapSize, m.scale, m.offset));
+    return m;
+  };
+  return bakes ? bakes->heightMap(bakeKey(desc.height, desc.normalMapSize, {}), bake) : bake();
+}
+
+std::shared_ptr<const ImageData> normalMapOf(const ProceduralSceneDesc& desc, glm::vec2 unitSize,
+                                             ProceduralBakeCache* bakes) {
+  auto bake = [&desc, unitSize]() -> std::shared_ptr<const ImageData> {
+    return std::make_shared<ImageData>(bakeNormalMap(desc.height, desc.normalMapSize, desc.normalMapSize, unitSize.x,
+                                                     unitSize.y, desc.normalMapFormat));
+  };
+  if (!bakes) return bake();
+  return bakes->normalMap(
+      bakeKey(desc.height, desc.normalMapSize, {unitSize.x, unitSize.y, float(int(desc.normalMapFormat))}), bake);
+}
+
+}  // namespace
+
+Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc, ProceduralBakeCache* bakes) {
   Scene scene;
   SceneObject obj;
   obj.name = shapeName(desc.shape);
@@ -159,9 +210,12 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
   obj.material.debugView = desc.debugView;
   obj.material.debugScaleDeg = desc.debugScaleDeg;
   if (displaced) displace(obj.mesh, desc.height, surface);
-  if (req.heightMap && desc.height.function != HeightFunction::Shader)
-    obj.material.heightMap = std::make_shared<ImageData>(
-        bakeHeightMap(desc.height, desc.normalMapSize, obj.material.heightScale, obj.material.heightOffset));
+  if (req.heightMap && desc.height.function != HeightFunction::Shader) {
+    const ProceduralBakeCache::HeightMap map = heightMapOf(desc, bakes);
+    obj.material.heightMap = map.image;
+    obj.material.heightScale = map.scale;
+    obj.material.heightOffset = map.offset;
+  }
   obj.material.baseColor = {0.75f, 0.55f, 0.35f};
   if (req.normalMap) {
     if (desc.bakedNormalMap) {
@@ -174,8 +228,7 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc) {
       obj.material.normalMap = std::move(file->image);
       if (file->warning) scene.warnings.push_back(*file->warning);
     } else {
-      obj.material.normalMap = std::make_shared<ImageData>(bakeNormalMap(
-          desc.height, desc.normalMapSize, desc.normalMapSize, unitSize.x, unitSize.y, desc.normalMapFormat));
+      obj.material.normalMap = normalMapOf(desc, unitSize, bakes);
       obj.material.normalMapFormat = normalMapVkFormat(desc.normalMapFormat);
     }
   }

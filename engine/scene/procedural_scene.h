@@ -4,7 +4,10 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "core/error.h"
@@ -69,8 +72,32 @@ Camera defaultCamera(ShapeKind shape, float aspect);
 /// the equator, base rim and outer equator, as for any single texture-space bake.
 glm::vec2 textureUnitSize(const ProceduralSceneDesc& desc);
 
+/// The CPU's bakes shared by the scenes of a batch (wrinkle golden's cases): the height map of a
+/// height at a size, and the normal map of a height at a size, texel spacing and format, each baked
+/// once and handed to every later scene that asks for the same (the same pixels, not copied: the
+/// render cache then finds their textures at once). One per batch; it keeps what it baked.
+class ProceduralBakeCache {
+ public:
+  struct HeightMap {
+    std::shared_ptr<const ImageData> image;
+    float scale = 1.0f, offset = 0.0f;  // Material::heightScale, heightOffset
+  };
+  /// `bake` runs only when nothing was baked for `key` before.
+  HeightMap heightMap(const std::string& key, const std::function<HeightMap()>& bake);
+  std::shared_ptr<const ImageData> normalMap(const std::string& key,
+                                             const std::function<std::shared_ptr<const ImageData>()>& bake);
+  int baked() const { return baked_; }
+  int reused() const { return reused_; }
+
+ private:
+  std::map<std::string, HeightMap> heightMaps_;
+  std::map<std::string, std::shared_ptr<const ImageData>> normalMaps_;
+  int baked_ = 0, reused_ = 0;
+};
+
 /// A shader height (HeightFunction::Shader) displaces only by tessellation and takes its normal
-/// map from bakedNormalMap: anything else is an Error that says so.
-Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc);
+/// map from bakedNormalMap: anything else is an Error that says so. With `bakes`, the height and
+/// normal maps come from it (the same pixels as baked here).
+Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc, ProceduralBakeCache* bakes = nullptr);
 
 }  // namespace wrinkle

@@ -71,8 +71,9 @@ check "a bless beyond the bound is refused" 1 $rc
 grep -q "refused: .* beyond normal-map's bound" out.txt && [ ! -e coarse.png ] || { echo "FAIL refusal: $(cat out.txt); $(ls)"; failures=$((failures + 1)); }
 
 # Reuse across cases: comparing 6 cases of 2 variants (normal-map, flat), 2 normal maps (the
-# sphere's, twice, and the torus's) and 2 sizes creates 2 pipelines, 2 textures and 2 targets; the
-# images are the same bit for bit with --no-reuse and as single `wrinkle render` runs.
+# sphere's, twice, and the torus's) and 2 sizes creates 2 pipelines, 2 textures and 2 targets, and
+# bakes the 2 normal maps once each (the sphere's is reused once); the images are the same bit for
+# bit with --no-reuse and as single `wrinkle render` runs.
 mkdir -p reuse noreuse
 rcase() {  # NAME RENDER-JSON
   printf '{"name": "%s", "render": %s, "golden": "%s.png"}' "$1" "$2" "$1"
@@ -92,7 +93,7 @@ wrinkle golden reuse/m.json --bless --validation > out.txt 2>&1; rc=$?
 check "bless with reuse" 0 $rc
 wrinkle golden reuse/m.json --validation > out.txt 2>&1; rc=$?
 check "the blessed cases pass" 0 $rc
-grep -q "golden: 6 cases, 6 renders: created 2 pipelines, 2 textures, 2 targets; reused 4, 1, 4" out.txt ||
+grep -q "golden: 6 cases, 6 renders: created 2 pipelines, 2 textures, 2 targets; reused 4, 1, 4; baked 2 height or normal maps, reused 1" out.txt ||
   { echo "FAIL reuse counts: $(cat out.txt)"; failures=$((failures + 1)); }
 wrinkle golden noreuse/m.json --bless --no-reuse --validation > out.txt 2>&1; rc=$?
 check "bless with --no-reuse" 0 $rc

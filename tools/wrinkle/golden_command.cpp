@@ -1,13 +1,16 @@
 // wrinkle golden MANIFEST.json: render every case of a manifest in one process (one instance,
 // device and shader compiler) and compare each with its goldens; or, with --bless, write them.
 // Exit codes: 0 all pass, 1 any fails (or a render fails), 2 the manifest or a case is bad.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -126,14 +129,38 @@ ImageData angleHeatMap(const ImageData& a, const ImageData& b) {
   return out;
 }
 
+// Wall time of each stage over all cases (--stats), in milliseconds.
+struct GoldenStageTimes {
+  double readGolden = 0, scene = 0, compare = 0;
+  StageTimes render;  // summed over the renders
+  void add(const StageTimes& t) {
+    render.pipelineMs += t.pipelineMs, render.uploadMs += t.uploadMs;
+    render.drawMs += t.drawMs, render.readbackMs += t.readbackMs;
+  }
+};
+
 class GoldenRun {
  public:
   GoldenRun(const GoldenArgs& a, Context& ctx, ShaderCompiler& compiler) : a_(a), ctx_(ctx), compiler_(compiler) {}
 
-  CaseResult run(const PreparedCase& p) {
+  /// Runs case i of `cases`. Comparing, it also starts reading case i + 1's golden and building
+  /// its scene on a thread, beside this case's render and comparison.
+  CaseResult run(const std::vector<PreparedCase>& cases, std::size_t i) {
+    const PreparedCase& p = cases[i];
     CaseResult r{.name = p.c->name, .golden = p.c->golden};
     const auto start = Clock::now();
-    if (Status s = a_.bless ? bless(p, r) : check(p, r); !s) {
+    Status s;
+    if (a_.bless) {
+      s = bless(p, r);
+    } else {
+      Inputs in = next_.valid() && nextIndex_ == i ? next_.get() : load(p);
+      if (i + 1 < cases.size()) {
+        nextIndex_ = i + 1;
+        next_ = std::async(std::launch::async, [this, &next = cases[i + 1]] { return load(next); });
+      }
+      s = check(p, in, r);
+    }
+    if (!s) {
       r.passed = false;
       r.message = s.error().message;
     }
@@ -145,31 +172,65 @@ class GoldenRun {
   /// into place only here, once every case passed; otherwise the destructor removes them.
   OutputBatch& blessed() { return blessed_; }
   const RenderCacheStats& reuse() const { return cache_.stats(); }
+  const ProceduralBakeCache& bakes() const { return bakes_; }
+  const GoldenStageTimes& times() const { return times_; }
 
  private:
+  // A case's golden and scene (built only when the golden was read, as errors come in that order).
+  struct Inputs {
+    Result<ImageData> golden = Error{};
+    Result<Scene> scene = Error{};
+  };
+
+  // On the case thread: only it uses bakes_ and these two times while a render runs.
+  Inputs load(const PreparedCase& p) {
+    Inputs in;
+    auto start = Clock::now();
+    in.golden = readImage(p.c->golden);
+    times_.readGolden += msSince(start);
+    if (in.golden) in.scene = buildScene(p.options);
+    return in;
+  }
+
+  Result<Scene> buildScene(const SceneOptions& o) {
+    const auto start = Clock::now();
+    auto scene = wrinkle::buildScene(o, nullptr, nullptr, a_.noReuse ? nullptr : &bakes_);
+    times_.scene += msSince(start);
+    return scene;
+  }
+
   // Every case's pipelines, textures and target from one cache (unless --no-reuse).
+  Result<RenderResult> render(const Scene& scene, const SceneOptions& o, bool aov) {
+    auto result = renderOffscreen(ctx_, compiler_, scene,
+                                  {.width = o.width, .height = o.height, .normalAov = aov,
+                                   .cache = a_.noReuse ? nullptr : &cache_});
+    if (result) times_.add(result->times);
+    return result;
+  }
+
   Result<RenderResult> render(const SceneOptions& o, bool aov) {
     auto scene = buildScene(o);
     if (!scene) return scene.error();
-    return renderOffscreen(ctx_, compiler_, *scene,
-                           {.width = o.width, .height = o.height, .normalAov = aov,
-                            .cache = a_.noReuse ? nullptr : &cache_});
+    return render(*scene, o, aov);
   }
 
-  Status check(const PreparedCase& p, CaseResult& r) {
+  Status check(const PreparedCase& p, Inputs& in, CaseResult& r) {
     const GoldenCase& c = *p.c;
-    auto golden = readImage(c.golden);
+    auto& golden = in.golden;
     if (!golden) return Error{golden.error().message + " (write it with --bless)"};
-    auto result = render(p.options, !c.normalsGolden.empty());
+    if (!in.scene) return Error{"render failed: " + in.scene.error().message};
+    auto result = render(*in.scene, p.options, !c.normalsGolden.empty());
     if (!result) return Error{"render failed: " + result.error().message};
     if (golden->width != int(p.options.width) || golden->height != int(p.options.height) || golden->channels != 4 ||
         golden->type != PixelType::U8)
       return Error{c.golden.string() + ": " + std::to_string(golden->width) + "x" + std::to_string(golden->height) +
                    " " + pixelTypeName(golden->type) + ", the render is " + std::to_string(p.options.width) + "x" +
                    std::to_string(p.options.height) + " 8-bit RGBA"};
-    ImageData diff;
     // OIIO compares in [0, 1]; half a code of slack keeps "at most N codes" exact under rounding.
-    auto cmp = compareImages(result->color, *golden, (c.tolerance.maxCodes + 0.5) / 255.0, &diff);
+    const double threshold = (c.tolerance.maxCodes + 0.5) / 255.0;
+    const auto start = Clock::now();
+    auto cmp = compareImages(result->color, *golden, threshold);
+    times_.compare += msSince(start);
     if (!cmp) return cmp.error();
     r.colour = *cmp;
     const double fraction = double(cmp->failPixels) / double(cmp->pixels);
@@ -196,7 +257,11 @@ class GoldenRun {
     }
     r.passed = why.tellp() == 0;
     r.message = why.str();
-    if (!r.passed && !a_.outDir.empty()) return writeFailure(c, *result, diff, normalsHeat, r);
+    if (!r.passed && !a_.outDir.empty()) {
+      ImageData diff;  // only a failure's report shows it
+      if (auto again = compareImages(result->color, *golden, threshold, &diff); !again) return again.error();
+      return writeFailure(c, *result, diff, normalsHeat, r);
+    }
     return {};
   }
 
@@ -261,7 +326,11 @@ class GoldenRun {
   Context& ctx_;
   ShaderCompiler& compiler_;
   RenderCache cache_;
+  ProceduralBakeCache bakes_;  // the height and normal maps of the procedural cases
   OutputBatch blessed_;
+  GoldenStageTimes times_;
+  std::future<Inputs> next_;  // the next case's, being loaded
+  std::size_t nextIndex_ = 0;
 };
 
 std::string xml(const std::string& s) { return htmlEscape(s); }
@@ -382,7 +451,19 @@ void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, cons
   }
 }
 
+// The cases allocate and free the same large blocks again and again (meshes, staging, lavapipe's
+// device memory and vertex buffers). glibc gives blocks over its mmap threshold back to the kernel
+// when freed, and trims the heap's top: the next case then touches fresh pages, ~25 us each on
+// this project's VM (perf stat: 24k page faults for the 20-case bench against 7k for one render).
+// Freed memory stays in the process for the batch instead (peak memory stays what it was).
+void keepFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks up to it come from the heap
+  mallopt(M_TRIM_THRESHOLD, INT_MAX);
+}
+
 int runGolden(const GoldenArgs& a) {
+  const auto commandStart = Clock::now();
+  keepFreedMemory();
   auto manifest = readGoldenManifest(a.manifest);
   if (!manifest) return fail(manifest.error().message);
   auto cases = prepare(a, *manifest);
@@ -401,7 +482,7 @@ int runGolden(const GoldenArgs& a) {
   int failed = 0;
   installInterruptHandler(/*defer=*/true);  // SIGINT: stop after this case, report the finished ones
   for (std::size_t i = 0; i < cases->size() && !interruptRequested(); ++i) {
-    results.push_back(run.run((*cases)[i]));
+    results.push_back(run.run(*cases, i));
     failed += results.back().passed ? 0 : 1;
     printProgress(terminal, a.quiet, i, cases->size(), results.back());
     if (a.stats) std::printf("stats: case %zu, live Vulkan objects %s\n", i + 1, liveVulkanObjectsSummary().c_str());
@@ -416,9 +497,18 @@ int runGolden(const GoldenArgs& a) {
               a.bless ? " (bless)" : "");
   if (!a.noReuse && !a.quiet) {
     const RenderCacheStats& r = run.reuse();
-    std::printf("golden: %zu cases, %d renders: created %d pipelines, %d textures, %d targets; reused %d, %d, %d\n",
+    std::printf("golden: %zu cases, %d renders: created %d pipelines, %d textures, %d targets; reused %d, %d, %d; "
+                "baked %d height or normal maps, reused %d\n",
                 results.size(), r.targetsCreated + r.targetsReused, r.pipelinesCreated, r.texturesCreated,
-                r.targetsCreated, r.pipelinesReused, r.texturesReused, r.targetsReused);
+                r.targetsCreated, r.pipelinesReused, r.texturesReused, r.targetsReused, run.bakes().baked(),
+                run.bakes().reused());
+  }
+  if (a.stats) {
+    const GoldenStageTimes& t = run.times();
+    std::printf("stats: stages over %zu cases: read goldens %.1f ms, scenes %.1f ms (beside the renders when comparing), pipelines %.1f ms, upload %.1f ms, "
+                "draw %.1f ms, readback %.1f ms, compare %.1f ms; the command %.0f ms so far\n",
+                results.size(), t.readGolden, t.scene, t.render.pipelineMs, t.render.uploadMs, t.render.drawMs,
+                t.render.readbackMs, t.compare, msSince(commandStart));
   }
   const std::string unblessed = a.bless ? "; no golden was written" : "";
   if (interruptRequested())
@@ -451,7 +541,7 @@ Command addGoldenCommand(CLI::App& app) {
   cmd->add_option("--shard", a->shard, "K/N: only the K-th of N disjoint slices of the cases");
   cmd->add_flag("--bless", a->bless, "Write the goldens of the selected cases instead of comparing: all or none (none when a case fails or the run is interrupted)");
   cmd->add_flag("--quiet", a->quiet, "Print only failures and the summary");
-  cmd->add_flag("--stats", a->stats, "After each case, print the live Vulkan objects (a soak's figure)");
+  cmd->add_flag("--stats", a->stats, "After each case, print the live Vulkan objects (a soak's figure); at the end, the time of each stage");
   cmd->add_flag("--no-reuse", a->noReuse,
                 "Create every case's pipelines, textures and target anew (the images are the same; for checking that)");
   addSceneOptions(*cmd, a->device, kDeviceOptions | kValidationOptions | kMemoryBudgetOption);
