@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "image/image_data.h"
@@ -101,6 +102,10 @@ ImageComparison compareTyped(const ImageData& a, const ImageData& b, double fail
     acc.batchError = acc.batchSquared = 0;
     const std::size_t end = std::min(pixels, start + kBatch) * n;
     for (std::size_t i = start * n; i < end; i += n) {
+      // An integer pixel stored alike adds +0 to every sum and neither a maximum nor a failure:
+      // skipping it changes no bit of the figures (most pixels of a passing golden).
+      if constexpr (!std::is_same_v<T, float>)
+        if (std::memcmp(pa + i, pb + i, n * sizeof(T)) == 0) continue;
       acc.failed = false;
       for (std::size_t c = 0; c < n; ++c) acc.value(toFloat(pa[i + c]), toFloat(pb[i + c]), i + c);
     }
