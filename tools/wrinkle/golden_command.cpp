@@ -2,12 +2,15 @@
 // device and shader compiler) and compare each with its goldens; or, with --bless, write them.
 // Exit codes: 0 all pass, 1 any fails (or a render fails), 2 the manifest or a case is bad.
 #include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <climits>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <future>
@@ -451,23 +454,39 @@ void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, cons
   }
 }
 
-// The cases allocate and free the same large blocks again and again (meshes, staging, lavapipe's
-// device memory and vertex buffers). glibc gives blocks over its mmap threshold back to the kernel
-// when freed, and trims the heap's top: the next case then touches fresh pages, ~25 us each on
-// this project's VM (perf stat: 24k page faults for the 20-case bench against 7k for one render).
-// Freed memory stays in the process for the batch instead (peak memory stays what it was).
-void keepFreedMemory() {
+// A batch touches much more fresh memory than one render (the 20-case bench: 175 MB peak resident
+// against 83 MB for one case, 19k page faults against 6.4k), and on this project's VM each fault
+// of a fresh 4 KiB page costs ~25 us, mostly the trap itself. So for the batch glibc keeps what is
+// freed (no mmap for blocks up to 32 MiB, no trimming: the next case reuses pages already there),
+// every thread allocates from the main heap (lavapipe's queue and raster threads too, which would
+// otherwise each grow a heap of their own), and that heap is grown once at the start by `bytes`,
+// its pages populated by one madvise(MADV_POPULATE_WRITE) per block instead of one trap each,
+// then freed for the cases to carve from. Measured on the bench: 19k faults down to 3.8k, and the
+// population costs less than the faults it saves also for a single case.
+void prepareBatchMemory(std::size_t bytes) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks up to it come from the heap
   mallopt(M_TRIM_THRESHOLD, INT_MAX);
+  mallopt(M_ARENA_MAX, 1);
+  constexpr std::size_t kBlock = std::size_t{16} << 20, kPage = 4096;
+  std::vector<void*> blocks;
+  for (std::size_t grown = 0; grown < bytes; grown += kBlock) {
+    void* p = std::malloc(kBlock);
+    if (!p) break;
+    const std::uintptr_t at = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    ::madvise(reinterpret_cast<void*>(at), kBlock - kPage, MADV_POPULATE_WRITE);  // best effort
+    blocks.push_back(p);
+  }
+  for (void* p : blocks) std::free(p);
 }
 
 int runGolden(const GoldenArgs& a) {
   const auto commandStart = Clock::now();
-  keepFreedMemory();
   auto manifest = readGoldenManifest(a.manifest);
   if (!manifest) return fail(manifest.error().message);
   auto cases = prepare(a, *manifest);
   if (!cases) return fail(cases.error().message);
+  // 32 MB and 4 MB per case, up to 128 MB: the bench's 20 cases touch ~90 MB more than one.
+  prepareBatchMemory(std::min<std::size_t>(32 + 4 * cases->size(), 128) << 20);
   if (Status s = checkOutputs(a, *cases); !s) return fail(s.error().message);
   auto device = checkSceneOptions(a.device);
   if (!device) return fail(device.error().message);
