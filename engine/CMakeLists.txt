@@ -18,6 +18,7 @@ add_library(wrinkle_engine STATIC
   gpu/descriptors.cpp
   gpu/huge_page_memory.cpp
   gpu/live_objects.cpp
+  gpu/mip_chain.cpp
   gpu/offscreen.cpp
   gpu/pipeline.cpp
   gpu/shader_compiler.cpp

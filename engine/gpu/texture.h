@@ -87,10 +87,13 @@ struct TextureDesc {
 /// R16, RGBA16 (UNORM) and RGBA16F.
 bool textureFormatSupported(VkFormat format);
 
-/// Where Texture::create puts each mip level in its staging memory: level m at regions[m].offset
-/// (aligned to 8 bytes, as Vulkan wants a multiple of the texel size and of 4), `size` in all.
+/// Where Texture::create puts each mip level in its staging memory, or in a linear image's own
+/// (Texture::create): level m at regions[m].offset, rowPitches[m] bytes from one row to the next,
+/// `size` in all. mipChainLayout()'s rows are tight and each level aligned to 8 bytes (Vulkan
+/// wants a buffer offset that is a multiple of the texel size and of 4).
 struct MipChainLayout {
   std::vector<UploadBatch::ImageRegion> regions;
+  std::vector<VkDeviceSize> rowPitches;
   VkDeviceSize size = 0;
 };
 
@@ -98,7 +101,8 @@ struct MipChainLayout {
 /// The format must be textureFormatSupported().
 MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps);
 
-/// The texel bytes Texture::create uploads, written into `out` (layout.size bytes): level 0 as
+/// The texel bytes Texture::create uploads, written into `out` (layout.size bytes; each row once,
+/// the bytes between rows are not touched): level 0 as
 /// stored (bit-exact; 3 channels widened with alpha = 1, float as half), each level below the
 /// 2 x 2 box mean of the one above in float (in linear light for sRGB; for MipFilter::NormalMap
 /// the renormalized mean of the decoded vectors, downsampleNormals()), rounded once. `pixels` must

@@ -1,0 +1,369 @@
+// The texels Texture::create uploads (texture.h: mipChainLayout, writeMipChain): level 0 as
+// stored, each level below from the one above in float, rounded once. Each level's rows are
+// written once, at the layout's row pitch (a staging buffer's tight rows or a linear image's
+// rowPitch), in one row band per core where the level is large.
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include <glm/gtc/packing.hpp>
+
+#include "core/huge_pages.h"
+#include "gpu/texture.h"
+#include "gpu/texture_format.h"
+#include "image/normal_map.h"
+
+namespace wrinkle {
+namespace {
+
+// fn(y0, y1) over [0, rows) split into one band per core: the first mips of a 2048^2 map are
+// ~10^7 independent texel reductions. Small levels stay on this thread.
+template <class Fn>
+void forRowBands(std::uint32_t rows, std::size_t texels, const Fn& fn) {
+  const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::uint32_t bands = texels < (std::size_t(1) << 18) ? 1u : std::min(cores, rows);
+  std::vector<std::thread> threads;
+  for (std::uint32_t b = 1; b < bands; ++b)
+    threads.emplace_back([&fn, rows, bands, b] { fn(rows * b / bands, rows * (b + 1) / bands); });
+  fn(0, rows / bands);
+  for (std::thread& t : threads) t.join();
+}
+
+float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+
+// 8-bit values both ways without a pow or a division per texel (2048^2 colour maps have 12M
+// channels): the 256 decoded values (and 2 v - 1, a normal's component), and the linear values
+// halfway between consecutive sRGB codes, so that encoding is round(255 * srgb(l)): the count of
+// those at or below l, searched from where the bucket of l's float bits starts.
+struct ByteTables {
+  float decode[256];
+  float unorm[256];  // b / 255, the UNORM value
+  float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
+  float threshold[255];
+  std::uint32_t firstKey = 0;
+  std::vector<std::uint8_t> start;  // per key (float bits >> 16) from firstKey's
+
+  ByteTables() {
+    for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
+    for (int i = 0; i < 256; ++i) unorm[i] = float(i) / 255.0f;
+    for (int i = 0; i < 256; ++i) normalDecode[i] = 2 * decode[i] - 1;
+    for (int i = 0; i < 256; ++i) normalUnorm[i] = 2 * unorm[i] - 1;
+    for (int i = 0; i < 255; ++i) threshold[i] = srgbToLinear((float(i) + 0.5f) / 255.0f);
+    firstKey = std::bit_cast<std::uint32_t>(threshold[0]) >> 16;
+    const std::uint32_t lastKey = std::bit_cast<std::uint32_t>(threshold[254]) >> 16;
+    for (std::uint32_t key = firstKey; key <= lastKey; ++key) {
+      const float lowest = std::bit_cast<float>(key << 16);
+      start.push_back(std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
+    }
+  }
+  // The first threshold above `linear`: 0 below the first, 255 from the last on (and for NaN).
+  std::uint8_t encodeSrgb(float linear) const {
+    if (linear < threshold[0]) return 0;
+    if (!(linear < threshold[254])) return 255;
+    std::uint32_t code = start[(std::bit_cast<std::uint32_t>(linear) >> 16) - firstKey];
+    while (threshold[code] <= linear) ++code;  // stops by threshold[254] at the latest
+    return std::uint8_t(code);
+  }
+};
+const ByteTables& byteTables() {
+  static const ByteTables tables;
+  return tables;
+}
+
+// round(clamp(v, 0, 1) * maxValue), halves away from zero (std::lround) without its call: x - r
+// is exact for x below 2^23.
+std::uint32_t roundUnorm(float v, float maxValue) {
+  const float x = std::clamp(v, 0.0f, 1.0f) * maxValue;
+  const auto r = static_cast<std::uint32_t>(x);
+  return r + (x - float(r) >= 0.5f ? 1u : 0u);
+}
+
+// Stores linear values as the format holds them.
+struct Encoder {
+  FormatInfo fi;
+  bool srgb;
+  const ByteTables& tables = byteTables();
+  int channelBytes() const { return fi.bytesPerTexel / fi.channels; }
+  void store(float v, int c, std::byte* dst) const {
+    if (srgb && c != 3) {
+      *dst = std::byte(tables.encodeSrgb(v));
+    } else if (fi.type == PixelType::U8) {
+      *dst = std::byte(static_cast<std::uint8_t>(roundUnorm(v, 255.0f)));
+    } else if (fi.type == PixelType::U16) {
+      const auto u = static_cast<std::uint16_t>(roundUnorm(v, 65535.0f));
+      std::memcpy(dst, &u, 2);
+    } else if (channelBytes() == 4) {
+      std::memcpy(dst, &v, 4);
+    } else {
+      const std::uint16_t h = glm::packHalf1x16(v);
+      std::memcpy(dst, &h, 2);
+    }
+  }
+};
+
+// Where a level's rows go: row y at base + y * pitch.
+struct Rows {
+  std::byte* base;
+  std::size_t pitch;
+  std::byte* row(std::uint32_t y) const { return base + std::size_t(y) * pitch; }
+};
+Rows rowsOf(const MipChainLayout& layout, std::size_t m, std::span<std::byte> out) {
+  return {out.data() + layout.regions[m].offset, std::size_t(layout.rowPitches[m])};
+}
+
+// Level 0's texel bytes for `count` texels from texel `first` of `src`, written to `out`: widens
+// RGB to RGBA (alpha = 1), converts float to half where the format holds half floats. Same
+// channel count and an integer type: one copy.
+void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first, std::size_t count, std::byte* out) {
+  if (src.channels == fi.channels && fi.type != PixelType::F32) {
+    std::memcpy(out, src.pixels.data() + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
+    return;
+  }
+  if (src.channels == 3 && fi.channels == 4 && fi.type == PixelType::U8) {  // most colour maps
+    const std::uint8_t* from = src.data<std::uint8_t>() + first * 3;
+    auto* to = reinterpret_cast<std::uint8_t*>(out);
+    for (std::size_t i = 0; i < count; ++i, from += 3, to += 4) {
+      to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 0xff;
+    }
+    return;
+  }
+  const std::size_t size = pixelTypeSize(src.type);
+  const Encoder one{fi, false};  // 1.0 as each type holds it, for a missing alpha
+  for (std::size_t i = 0; i < count; ++i) {
+    for (int c = 0; c < fi.channels; ++c) {
+      std::byte* dst = out + (i * fi.channels + c) * one.channelBytes();
+      if (c >= src.channels) {
+        one.store(1.0f, c, dst);
+        continue;
+      }
+      const std::byte* s = src.pixels.data() + ((first + i) * src.channels + c) * size;
+      if (fi.type == PixelType::F32 && one.channelBytes() == 2) {
+        float f;
+        std::memcpy(&f, s, 4);
+        const std::uint16_t h = glm::packHalf1x16(f);
+        std::memcpy(dst, &h, 2);
+      } else {
+        std::memcpy(dst, s, size);
+      }
+    }
+  }
+}
+
+void writeLevel0(const ImageData& src, const FormatInfo& fi, const Rows& rows) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  forRowBands(h, std::size_t(w) * h, [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y) writeTexels0(src, fi, std::size_t(y) * w, w, rows.row(y));
+  });
+}
+
+// Level `level` of the chain: halves each side (at least 1). Odd sides drop their last row or
+// column into the clamped neighbour, which is what a 2x2 box does at the border. Holds the
+// channels [0, channels) of the texture (or alpha alone for a normal map); the texture's channels
+// the source lacks are 1 at every level and not held.
+struct Level {
+  std::uint32_t width, height;
+  int channels;
+  // channels x width x height, linear values; on huge pages and not zero-filled first (every
+  // value is written): fresh 4 KiB pages cost ~5 ms per MB here (core/huge_pages.h).
+  HugeVector<float> texels;
+};
+
+Level downsample(const Level& src) {
+  const int n = src.channels;
+  Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), n, {}};
+  dst.texels.resize(std::size_t(dst.width) * dst.height * n);
+  forRowBands(dst.height, dst.texels.size() / std::max(n, 1), [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y)
+      for (std::uint32_t x = 0; x < dst.width; ++x) {
+        const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
+        const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
+        float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (auto sy : ys)
+            for (auto sx : xs) sum += src.texels[(std::size_t(sy) * src.width + sx) * n + c];
+          out[c] = sum * 0.25f;
+        }
+      }
+  });
+  return dst;
+}
+
+// Channel c of source texel i as the float level 0 holds it: 8/16-bit normalized (8-bit sRGB
+// colour decoded to linear), float as is, a missing alpha 1.
+float sourceValue(const ImageData& src, std::size_t i, int c, bool srgb) {
+  if (c >= src.channels) return 1.0f;
+  const std::size_t k = i * std::size_t(src.channels) + std::size_t(c);
+  if (src.type == PixelType::U8) {
+    const std::uint8_t b = src.data<std::uint8_t>()[k];
+    return srgb && c != 3 ? byteTables().decode[b] : byteTables().unorm[b];
+  }
+  if (src.type == PixelType::U16) return float(src.data<std::uint16_t>()[k]) / 65535.0f;
+  return src.data<float>()[k];
+}
+
+// fn(value) with value(i, c) = sourceValue(src, i, c, srgb) (normal: 2 v - 1), for 8-bit
+// sources one table look-up per channel.
+template <class Fn>
+void withSourceValues(const ImageData& src, bool srgb, bool normal, const Fn& fn) {
+  if (src.type != PixelType::U8) {
+    fn([&](std::size_t i, int c) {
+      const float v = sourceValue(src, i, c, srgb);
+      return normal ? 2 * v - 1 : v;
+    });
+    return;
+  }
+  const ByteTables& t = byteTables();
+  std::array<const float*, 4> table{};
+  for (int c = 0; c < src.channels; ++c) {
+    const bool decode = srgb && c != 3;
+    table[std::size_t(c)] = normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
+  }
+  const std::uint8_t* p = src.data<std::uint8_t>();
+  const std::size_t sc = std::size_t(src.channels);
+  fn([&, p, sc](std::size_t i, int c) { return table[std::size_t(c)][p[i * sc + std::size_t(c)]]; });
+}
+
+// The 2 x 2 block of level 1's texel (x, y) in a w x h level 0: source texel indices in the
+// order downsample() adds them (rows, then columns; clamped at an odd or single border).
+std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::uint32_t w, std::uint32_t h) {
+  const std::size_t x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+  const std::size_t y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
+  return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
+}
+
+// Level 1 of source channels [first, first + n) straight from the source, decoding each texel
+// once: the same values as downsample() of a float level 0, without that level (48 MB for a
+// 2048^2 RGB map).
+Level firstMip(const ImageData& src, int first, int n, bool srgb) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  Level dst{std::max(1u, w / 2), std::max(1u, h / 2), n, {}};
+  if (n == 0) return dst;
+  dst.texels.resize(std::size_t(dst.width) * dst.height * n);
+  withSourceValues(src, srgb, false, [&](const auto& value) {
+    forRowBands(dst.height, std::size_t(dst.width) * dst.height, [&](std::uint32_t y0, std::uint32_t y1) {
+      for (std::uint32_t y = y0; y < y1; ++y)
+        for (std::uint32_t x = 0; x < dst.width; ++x) {
+          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+          float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
+          for (int c = 0; c < n; ++c) {
+            float sum = 0;
+            for (std::size_t i : block) sum += value(i, first + c);
+            out[c] = sum * 0.25f;
+          }
+        }
+    });
+  });
+  return dst;
+}
+
+// Level 1 of a normal map's vectors: downsampleNormals() of the decoded level 0 (n = 2 rgb - 1;
+// two channels: x, y, and z >= 0 rebuilt, as the shader does), without it.
+NormalField firstNormalMip(const ImageData& src, int channels, bool srgb) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  NormalField field{int(std::max(1u, w / 2)), int(std::max(1u, h / 2)), {}};
+  reserveHuge(field.normals, std::size_t(field.width) * field.height);
+  field.normals.resize(std::size_t(field.width) * field.height);
+  withSourceValues(src, srgb, true, [&](const auto& value) {
+    forRowBands(std::uint32_t(field.height), field.normals.size(), [&](std::uint32_t y0, std::uint32_t y1) {
+      for (std::uint32_t y = y0; y < y1; ++y)
+        for (std::uint32_t x = 0; x < std::uint32_t(field.width); ++x) {
+          glm::vec3 sum(0.0f);
+          for (std::size_t i : sourceBlock(x, y, w, h)) {
+            glm::vec3 n(value(i, 0), value(i, 1), 0.0f);
+            n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : value(i, 2);
+            sum += n;
+          }
+          field.normals[std::size_t(y) * field.width + x] = blockMeanNormal(sum);
+        }
+    });
+  });
+  return field;
+}
+
+// Level m's texel bytes from value(i, c), the linear value of channel c of texel i.
+template <class Value>
+void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, const Rows& rows, const Value& value) {
+  const int channels = enc.fi.channels, bytes = enc.channelBytes();
+  forRowBands(height, std::size_t(width) * height, [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y) {
+      std::byte* out = rows.row(y);
+      for (std::uint32_t x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c, out += bytes) enc.store(value(std::size_t(y) * width + x, c), c, out);
+    }
+  });
+}
+
+// The levels below 0 of a box-filtered texture.
+void writeBoxLevels(const ImageData& pixels, const Encoder& enc, const MipChainLayout& layout,
+                    std::span<std::byte> out) {
+  Level level = firstMip(pixels, 0, std::min(enc.fi.channels, pixels.channels), enc.srgb);
+  for (std::size_t m = 1; m < layout.regions.size(); ++m) {
+    if (m > 1) level = downsample(level);
+    const auto n = std::size_t(level.channels);
+    encodeLevel(level.width, level.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
+      return std::size_t(c) < n ? level.texels[i * n + std::size_t(c)] : 1.0f;
+    });
+  }
+}
+
+// The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
+// (downsampleNormals(); x, y for two channels), alpha its box average.
+void writeNormalLevels(const ImageData& pixels, const Encoder& enc, const MipChainLayout& layout,
+                       std::span<std::byte> out) {
+  const int channels = enc.fi.channels;
+  Level alpha = firstMip(pixels, 3, channels == 4 && pixels.channels == 4 ? 1 : 0, enc.srgb);
+  NormalField normals = firstNormalMip(pixels, channels, enc.srgb);
+  for (std::size_t m = 1; m < layout.regions.size(); ++m) {
+    if (m > 1) {
+      alpha = downsample(alpha);
+      normals = downsampleNormals(normals);
+    }
+    const bool alphaHeld = alpha.channels > 0;
+    encodeLevel(alpha.width, alpha.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
+      if (c < 3) return 0.5f * normals.normals[i][c] + 0.5f;
+      return alphaHeld ? alpha.texels[i] : 1.0f;
+    });
+  }
+}
+
+}  // namespace
+
+MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps) {
+  FormatInfo fi{};
+  formatInfo(format, fi);
+  const std::uint32_t mips = mipmaps ? std::bit_width(std::max(width, height)) : 1;
+  MipChainLayout layout;
+  for (std::uint32_t m = 0; m < mips; ++m) {
+    layout.size = (layout.size + 7) / 8 * 8;
+    const VkDeviceSize pitch = VkDeviceSize(width) * fi.bytesPerTexel;
+    layout.regions.push_back({layout.size, m, width, height});
+    layout.rowPitches.push_back(pitch);
+    layout.size += pitch * height;
+    width = std::max(1u, width / 2);
+    height = std::max(1u, height / 2);
+  }
+  return layout;
+}
+
+void writeMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
+                   std::span<std::byte> out) {
+  FormatInfo fi{};
+  formatInfo(desc.format, fi);
+  writeLevel0(pixels, fi, rowsOf(layout, 0, out));  // as stored (bit-exact)
+  if (layout.regions.size() < 2) return;
+  const Encoder enc{fi, desc.format == VK_FORMAT_R8G8B8A8_SRGB};
+  if (desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2) {
+    writeNormalLevels(pixels, enc, layout, out);
+  } else {
+    writeBoxLevels(pixels, enc, layout, out);
+  }
+}
+
+}  // namespace wrinkle
