@@ -51,6 +51,7 @@ add_executable(wrinkle-gpu-tests
   gpu/test_readback.cpp
   gpu/test_ownership.cpp
   gpu/test_sync_validation.cpp
+  gpu/test_texture_upload.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp
   render/test_requirements.cpp

@@ -94,8 +94,12 @@ std::span<std::byte> UploadBatch::image(VkImage image, std::uint32_t mipLevels, 
   return {static_cast<std::byte*>(staging.mapped()), std::size_t(size)};
 }
 
+void UploadBatch::hostWrittenImage(VkImage image, std::uint32_t mipLevels) {
+  hostWritten_.emplace_back(image, mipLevels);
+}
+
 Status UploadBatch::submit() {
-  if (buffers_.empty() && images_.empty()) return {};
+  if (buffers_.empty() && images_.empty() && hostWritten_.empty()) return {};
   Status s = ctx_.submitAndWait([&](VkCommandBuffer cmd) {
     for (const PendingBuffer& b : buffers_) {
       VkBufferCopy region{.size = b.size};
@@ -119,6 +123,14 @@ Status UploadBatch::submit() {
                       VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     }
+    // The host's writes before the submit are visible to it (Vulkan's host write ordering); the
+    // layout transition keeps them (PREINITIALIZED, not UNDEFINED).
+    for (const auto& [image, mipLevels] : hostWritten_)
+      transitionImage(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_PREINITIALIZED,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, 0, mipLevels);
     // Vertex and index buffers are read by the vertex input stage of later submits; a global
     // barrier covers them all.
     VkMemoryBarrier2 barrier{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
@@ -134,6 +146,7 @@ Status UploadBatch::submit() {
   staging_.clear();
   buffers_.clear();
   images_.clear();
+  hostWritten_.clear();
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -69,6 +70,10 @@ class UploadBatch {
   std::span<std::byte> image(VkImage image, std::uint32_t mipLevels, VkDeviceSize size,
                              std::vector<ImageRegion> regions, const std::string& name);
 
+  /// An image whose texels the host has written (LINEAR tiling, PREINITIALIZED; no copy):
+  /// submit() moves its `mipLevels` levels to SHADER_READ_ONLY_OPTIMAL.
+  void hostWrittenImage(VkImage image, std::uint32_t mipLevels);
+
   /// Records every copy into one command buffer, submits it and waits. Staging is freed after.
   Status submit();
 
@@ -89,6 +94,7 @@ class UploadBatch {
   std::vector<Buffer> staging_;
   std::vector<PendingBuffer> buffers_;
   std::vector<PendingImage> images_;
+  std::vector<std::pair<VkImage, std::uint32_t>> hostWritten_;  // image, mip levels
 };
 
 /// A device-local buffer filled with `bytes` through a staging buffer (one submit, waited on).

@@ -298,6 +298,7 @@ Status Context::choosePhysicalDevice(const ContextOptions& options) {
   caps.shaderFloat16 = has12.shaderFloat16;
   caps.timestamps = family->timestampValidBits > 0;
   caps.timestampPeriodNs = properties_.limits.timestampPeriod;
+  caps.hostWrittenTextures = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !options.stagedTextures;
   VkPhysicalDeviceMaintenance4Properties m4{
       .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
   VkPhysicalDeviceMaintenance3Properties m3{

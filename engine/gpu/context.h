@@ -27,6 +27,9 @@ struct ContextOptions {
   std::string appName = "wrinkle";
   std::vector<const char*> instanceExtensions;  // e.g. a window sample's surface extensions
   std::vector<const char*> deviceExtensions;    // e.g. VK_KHR_swapchain
+  // Every texture through a staging buffer, also on a CPU device where Texture::create writes
+  // them in place (Capabilities::hostWrittenTextures): the fallback path, for tests comparing both.
+  bool stagedTextures = false;
   // With validation: also called with every message, including those printed while the context is
   // destroyed (the object tracker's list of objects never destroyed, at vkDestroyDevice), which
   // validationMessages() can no longer be asked for. From the thread that made the Vulkan call.
@@ -42,6 +45,10 @@ struct Capabilities {
   bool shaderFloat16 = false;
   bool timestamps = false;  // timestampValidBits > 0 on the queue
   float timestampPeriodNs = 1.0f;
+  // A CPU device (lavapipe), unless ContextOptions::stagedTextures: Texture::create writes a
+  // texture's texels straight into a mapped LINEAR image where the format allows it with the
+  // texture's mip count (gpu/texture.h). On a GPU, optimal tiling samples faster.
+  bool hostWrittenTextures = false;
   // Size limits, for checking a render's allocations before any is made.
   VkDeviceSize maxMemoryAllocationSize = 0;  // one vkAllocateMemory (Vulkan 1.1)
   VkDeviceSize maxBufferSize = 0;            // one buffer (Vulkan 1.3)

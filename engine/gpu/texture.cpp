@@ -32,10 +32,10 @@ Image::Image(const Context& ctx, const ImageDesc& desc)
                          .mipLevels = desc.mipLevels,
                          .arrayLayers = 1,
                          .samples = VK_SAMPLE_COUNT_1_BIT,
-                         .tiling = VK_IMAGE_TILING_OPTIMAL,
+                         .tiling = desc.hostWritten ? VK_IMAGE_TILING_LINEAR : VK_IMAGE_TILING_OPTIMAL,
                          .usage = desc.usage,
                          .sharingMode = VK_SHARING_MODE_EXCLUSIVE,
-                         .initialLayout = VK_IMAGE_LAYOUT_UNDEFINED};
+                         .initialLayout = desc.hostWritten ? VK_IMAGE_LAYOUT_PREINITIALIZED : VK_IMAGE_LAYOUT_UNDEFINED};
   VK_CHECK(vkCreateImage(device_, &info, nullptr, image_.receive(device_)));
   ctx.setName(image_.get(), VK_OBJECT_TYPE_IMAGE, desc.name);
   VkMemoryRequirements req;
@@ -43,9 +43,19 @@ Image::Image(const Context& ctx, const ImageDesc& desc)
   // lavapipe's device memory is fresh host memory: on huge pages, the first copy into a 2048^2
   // texture's 21 MB, or the first draw into a 1024^2 attachment, takes a fault per 2 MiB instead
   // of one per 4 KiB (gpu/huge_page_memory.h). A GPU's device-local memory is allocated as asked.
-  const std::uint32_t type = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  const std::uint32_t type =
+      desc.hostWritten ? ctx.findMemoryType(req.memoryTypeBits,
+                                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                                            VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)
+                       : ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   const VkDeviceSize offset = allocateOnHugePages(ctx, req, type, memory_);
   VK_CHECK(vkBindImageMemory(device_, image_.get(), memory_.get(), offset));
+  if (desc.hostWritten) {
+    void* p = nullptr;
+    VK_CHECK(vkMapMemory(device_, memory_.get(), offset, req.size, 0, &p));
+    mapped_ = static_cast<std::byte*>(p);
+    mappedSize_ = req.size;
+  }
   VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
                                  .image = image_.get(),
                                  .viewType = VK_IMAGE_VIEW_TYPE_2D,
@@ -66,6 +76,8 @@ Image& Image::operator=(Image&& other) noexcept {
     width_ = other.width_;
     height_ = other.height_;
     mipLevels_ = other.mipLevels_;
+    mapped_ = std::exchange(other.mapped_, nullptr);
+    mappedSize_ = std::exchange(other.mappedSize_, 0);
   }
   return *this;
 }
@@ -114,6 +126,81 @@ void Texture::destroySampler() {
 }
 Texture::~Texture() { destroySampler(); }
 
+namespace {
+
+// Sampled, and a copy source (tests read each level back); staged textures are copied into.
+constexpr VkImageUsageFlags kTextureUsage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+
+// Whether a `width` x `height` texture of `format` with `mips` levels can be a host-written
+// LINEAR image here: a CPU device (Capabilities::hostWrittenTextures) whose linear tiling of the
+// format is sampled, filtered and copied from, at that size and mip count. lavapipe allows 15
+// levels; the specification guarantees only one (a GPU driver may well stop there).
+bool writableInPlace(const Context& ctx, VkFormat format, std::uint32_t width, std::uint32_t height,
+                     std::uint32_t mips) {
+  if (!ctx.capabilities().hostWrittenTextures) return false;
+  VkFormatProperties props;
+  vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), format, &props);
+  constexpr VkFormatFeatureFlags kNeeded = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT |
+                                           VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+                                           VK_FORMAT_FEATURE_TRANSFER_SRC_BIT;
+  if ((props.linearTilingFeatures & kNeeded) != kNeeded) return false;
+  VkImageFormatProperties limits;
+  if (vkGetPhysicalDeviceImageFormatProperties(ctx.physicalDevice(), format, VK_IMAGE_TYPE_2D,
+                                               VK_IMAGE_TILING_LINEAR, kTextureUsage, 0, &limits) != VK_SUCCESS)
+    return false;
+  return limits.maxMipLevels >= mips && limits.maxExtent.width >= width && limits.maxExtent.height >= height;
+}
+
+// Where the driver keeps each level of a host-written image: offsets and row pitches from
+// vkGetImageSubresourceLayout, no tight packing assumed. `size` ends at the last byte written
+// (the last row's texels): lavapipe gives each level's `size` as the whole image's.
+MipChainLayout linearLayout(const Context& ctx, const Image& image, const FormatInfo& fi) {
+  MipChainLayout layout;
+  std::uint32_t width = image.width(), height = image.height();
+  for (std::uint32_t m = 0; m < image.mipLevels(); ++m) {
+    const VkImageSubresource sub{VK_IMAGE_ASPECT_COLOR_BIT, m, 0};
+    VkSubresourceLayout placed;
+    vkGetImageSubresourceLayout(ctx.device(), image.handle(), &sub, &placed);
+    layout.regions.push_back({placed.offset, m, width, height});
+    layout.rowPitches.push_back(placed.rowPitch);
+    const VkDeviceSize rowBytes = VkDeviceSize(width) * VkDeviceSize(fi.bytesPerTexel);
+    layout.size = std::max(layout.size, placed.offset + placed.rowPitch * (height - 1) + rowBytes);
+    width = std::max(1u, width / 2);
+    height = std::max(1u, height / 2);
+  }
+  return layout;
+}
+
+}  // namespace
+
+void Texture::writeTexels(UploadBatch& batch, const Context& ctx, const ImageData& pixels, const TextureDesc& desc,
+                          std::uint32_t mips) {
+  const auto width = static_cast<std::uint32_t>(pixels.width);
+  const auto height = static_cast<std::uint32_t>(pixels.height);
+  const bool inPlace = writableInPlace(ctx, desc.format, width, height, mips);
+  image_ = Image(ctx, {.width = width,
+                       .height = height,
+                       .format = desc.format,
+                       .usage = kTextureUsage | (inPlace ? 0 : VK_IMAGE_USAGE_TRANSFER_DST_BIT),
+                       .mipLevels = mips,
+                       .name = desc.name,
+                       .hostWritten = inPlace});
+  if (inPlace) {  // no staging memory and no copy: the texels go where the sampler reads them
+    FormatInfo fi{};
+    formatInfo(desc.format, fi);
+    const MipChainLayout layout = linearLayout(ctx, image_, fi);
+    if (layout.size > image_.mappedSize())
+      throw VulkanError(VK_ERROR_UNKNOWN, desc.name + ": the image's levels lie beyond its memory");
+    writeMipChain(pixels, desc, layout, {image_.mapped(), std::size_t(layout.size)});
+    batch.hostWrittenImage(image_.handle(), mips);
+    return;
+  }
+  // Written straight into the staging memory: no copy of the texels on the way.
+  const MipChainLayout layout = mipChainLayout(width, height, desc.format, desc.mipmaps);
+  const std::span<std::byte> staging = batch.image(image_.handle(), mips, layout.size, layout.regions, desc.name);
+  writeMipChain(pixels, desc, layout, staging);
+}
+
 Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const TextureDesc& desc) {
   UploadBatch batch(ctx);
   auto tex = create(batch, ctx, pixels, desc);
@@ -146,16 +233,7 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
 
   Texture tex;
   tex.device_ = ctx.device();
-  tex.image_ = Image(ctx, {.width = width,
-                           .height = height,
-                           .format = desc.format,
-                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                           .mipLevels = mips,
-                           .name = desc.name});
-  // Written straight into the staging memory: no copy of the texels on the way.
-  const MipChainLayout layout = mipChainLayout(width, height, desc.format, desc.mipmaps);
-  const std::span<std::byte> staging = batch.image(tex.image_.handle(), mips, layout.size, layout.regions, desc.name);
-  writeMipChain(pixels, desc, layout, staging);
+  tex.writeTexels(batch, ctx, pixels, desc, mips);
 
   const SamplerDesc& sd = desc.sampler;
   VkSamplerCreateInfo info{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,

@@ -25,6 +25,9 @@ struct ImageDesc {
   VkImageUsageFlags usage = 0;
   std::uint32_t mipLevels = 1;
   std::string name;
+  // LINEAR tiling in host-visible, coherent memory, mapped, PREINITIALIZED: the host writes its
+  // texels (Image::mapped(), at vkGetImageSubresourceLayout's offsets and row pitches).
+  bool hostWritten = false;
 };
 
 class Image {
@@ -43,6 +46,10 @@ class Image {
   std::uint32_t height() const { return height_; }
   std::uint32_t mipLevels() const { return mipLevels_; }
   VkImageAspectFlags aspect() const;
+  /// A hostWritten image's memory from the image's first byte (offset 0 of its subresource
+  /// layouts), `mappedSize()` bytes; nullptr otherwise.
+  std::byte* mapped() const { return mapped_; }
+  VkDeviceSize mappedSize() const { return mappedSize_; }
 
  private:
   VkDevice device_ = VK_NULL_HANDLE;
@@ -52,6 +59,8 @@ class Image {
   UniqueImageView view_;
   VkFormat format_ = VK_FORMAT_UNDEFINED;
   std::uint32_t width_ = 0, height_ = 0, mipLevels_ = 1;
+  std::byte* mapped_ = nullptr;  // unmapped when the memory is freed
+  VkDeviceSize mappedSize_ = 0;
 };
 
 /// One image layout transition with synchronization2 (all mips and layers).
@@ -120,8 +129,10 @@ class Texture {
   /// Uploads `pixels` (channels and type must fit the format: U8 for 8-bit formats, U16 for
   /// R16/RGBA16, F32 for RGBA16F; 3 channels are widened to 4 with alpha = 1) with its mip chain,
   /// built on the CPU (exact level 0, rounded box or renormalized levels below). An unsupported
-  /// combination is an Error naming both. The texel copies are recorded into `batch`: the texture
-  /// is ready once batch.submit() has returned.
+  /// combination is an Error naming both. On a CPU device the chain is written straight into a
+  /// mapped LINEAR image where the format allows (hostWritten()), else into staging memory whose
+  /// copy is recorded into `batch`; either way the texture is ready once batch.submit() has
+  /// returned (which moves a host-written image to SHADER_READ_ONLY_OPTIMAL).
   static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
                                 const TextureDesc& desc);
   /// The same, submitted and waited on at once.
@@ -129,8 +140,14 @@ class Texture {
 
   const Image& image() const { return image_; }
   VkSampler sampler() const { return sampler_; }
+  /// Whether the texels were written in place into a LINEAR image (Capabilities::
+  /// hostWrittenTextures and a format that allows it), not copied from a staging buffer.
+  bool hostWritten() const { return image_.mapped() != nullptr; }
 
  private:
+  // The image and its texels: in place where writable (hostWritten()), else through staging.
+  void writeTexels(UploadBatch& batch, const Context& ctx, const ImageData& pixels, const TextureDesc& desc,
+                   std::uint32_t mips);
   void destroySampler();
   Image image_;
   VkDevice device_ = VK_NULL_HANDLE;
