@@ -67,7 +67,8 @@ struct ByteTables {
     if (linear < threshold[0]) return 0;
     if (!(linear < threshold[254])) return 255;
     std::uint32_t code = start[(std::bit_cast<std::uint32_t>(linear) >> 16) - firstKey];
-    while (threshold[code] <= linear) ++code;  // stops by threshold[254] at the latest
+    code += threshold[code] <= linear ? 1u : 0u;  // a bucket spans less than a code (0.44 at most, near 1)
+    while (threshold[code] <= linear) ++code;     // so never taken; stops by threshold[254] at the latest
     return std::uint8_t(code);
   }
 };
@@ -238,55 +239,6 @@ std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::ui
   return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
 }
 
-// Level 1 of source channels [first, first + n) straight from the source, decoding each texel
-// once: the same values as downsample() of a float level 0, without that level (48 MB for a
-// 2048^2 RGB map).
-Level firstMip(const ImageData& src, int first, int n, bool srgb) {
-  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
-  Level dst{std::max(1u, w / 2), std::max(1u, h / 2), n, {}};
-  if (n == 0) return dst;
-  dst.texels.resize(std::size_t(dst.width) * dst.height * n);
-  withSourceValues(src, srgb, false, [&](const auto& value) {
-    forRowBands(dst.height, std::size_t(dst.width) * dst.height, [&](std::uint32_t y0, std::uint32_t y1) {
-      for (std::uint32_t y = y0; y < y1; ++y)
-        for (std::uint32_t x = 0; x < dst.width; ++x) {
-          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-          float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
-          for (int c = 0; c < n; ++c) {
-            float sum = 0;
-            for (std::size_t i : block) sum += value(i, first + c);
-            out[c] = sum * 0.25f;
-          }
-        }
-    });
-  });
-  return dst;
-}
-
-// Level 1 of a normal map's vectors: downsampleNormals() of the decoded level 0 (n = 2 rgb - 1;
-// two channels: x, y, and z >= 0 rebuilt, as the shader does), without it.
-NormalField firstNormalMip(const ImageData& src, int channels, bool srgb) {
-  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
-  NormalField field{int(std::max(1u, w / 2)), int(std::max(1u, h / 2)), {}};
-  reserveHuge(field.normals, std::size_t(field.width) * field.height);
-  field.normals.resize(std::size_t(field.width) * field.height);
-  withSourceValues(src, srgb, true, [&](const auto& value) {
-    forRowBands(std::uint32_t(field.height), field.normals.size(), [&](std::uint32_t y0, std::uint32_t y1) {
-      for (std::uint32_t y = y0; y < y1; ++y)
-        for (std::uint32_t x = 0; x < std::uint32_t(field.width); ++x) {
-          glm::vec3 sum(0.0f);
-          for (std::size_t i : sourceBlock(x, y, w, h)) {
-            glm::vec3 n(value(i, 0), value(i, 1), 0.0f);
-            n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : value(i, 2);
-            sum += n;
-          }
-          field.normals[std::size_t(y) * field.width + x] = blockMeanNormal(sum);
-        }
-    });
-  });
-  return field;
-}
-
 // Level m's texel bytes from value(i, c), the linear value of channel c of texel i.
 template <class Value>
 void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, const Rows& rows, const Value& value) {
@@ -300,32 +252,160 @@ void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, 
   });
 }
 
-// The levels below 0 of a box-filtered texture.
-void writeBoxLevels(const ImageData& pixels, const Encoder& enc, const MipChainLayout& layout,
+// Levels 1 and 2 in one pass over level 1, two of its rows at a time in each band: level 1 is
+// stored as its rows are made and never held whole (a 2048^2 map's would be 12 MB of fresh
+// memory), level 2 is kept for the levels below. make(y, row) makes level 1's row y (`rowItems`
+// values of T), store(y, row) stores it; reduce(y, a, b) makes level 2's row y from level 1's
+// rows 2y and 2y + 1 (the same row twice where level 1 has one, the clamped border of a 2x2 box).
+// Without a level 2 (a chain of two levels), level 1 alone.
+template <class T, class Make, class Store, class Reduce>
+void firstTwoLevels(std::uint32_t width1, std::uint32_t height1, std::size_t rowItems, bool level2,
+                    const Make& make, const Store& store, const Reduce& reduce) {
+  const std::uint32_t pairs = level2 ? std::max(1u, height1 / 2) : (height1 + 1) / 2;
+  forRowBands(pairs, std::size_t(width1) * height1, [&](std::uint32_t p0, std::uint32_t p1) {
+    std::vector<T> a(rowItems), b(rowItems);
+    for (std::uint32_t p = p0; p < p1; ++p) {
+      const std::uint32_t ya = 2 * p, yb = std::min(2 * p + 1, height1 - 1);
+      make(ya, a.data());
+      store(ya, a.data());
+      if (yb != ya) {
+        make(yb, b.data());
+        store(yb, b.data());
+      }
+      if (level2) reduce(p, a.data(), yb != ya ? b.data() : a.data());
+    }
+    // The last band: an odd level 1's last row, which level 2's box leaves out.
+    for (std::uint32_t y = 2 * pairs; p1 == pairs && y < height1; ++y) {
+      make(y, a.data());
+      store(y, a.data());
+    }
+  });
+}
+
+// The columns of level 1 that level 2's texel x reduces (clamped at an odd or single border).
+std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) {
+  return {std::min(2 * x, width1 - 1), std::min(2 * x + 1, width1 - 1)};
+}
+
+// The levels below 0 of a box-filtered texture: each level's channels as the source holds them
+// (a missing alpha is 1 everywhere), the box mean of the level above, rounded once when stored.
+void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
                     std::span<std::byte> out) {
-  Level level = firstMip(pixels, 0, std::min(enc.fi.channels, pixels.channels), enc.srgb);
-  for (std::size_t m = 1; m < layout.regions.size(); ++m) {
-    if (m > 1) level = downsample(level);
-    const auto n = std::size_t(level.channels);
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels, bytes = enc.channelBytes();
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  Level level{std::max(1u, w1 / 2), std::max(1u, h1 / 2), n, {}};
+  if (level2) level.texels.resize(std::size_t(level.width) * level.height * n);
+  const Rows rows1 = rowsOf(layout, 1, out);
+  withSourceValues(src, enc.srgb, false, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, float* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (std::size_t i : block) sum += value(i, c);
+          row[x * n + c] = sum * 0.25f;
+        }
+      }
+    };
+    const auto store = [&](std::uint32_t y, const float* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes) enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
+    };
+    const auto reduce = [&](std::uint32_t y, const float* a, const float* b) {
+      for (std::uint32_t x = 0; x < level.width; ++x) {
+        const auto xs = pairColumns(x, w1);
+        float* to = &level.texels[(std::size_t(y) * level.width + x) * n];
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (const float* row : {a, b})
+            for (std::uint32_t sx : xs) sum += row[sx * n + c];
+          to[c] = sum * 0.25f;
+        }
+      }
+    };
+    firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
+  });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) level = downsample(level);
     encodeLevel(level.width, level.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
-      return std::size_t(c) < n ? level.texels[i * n + std::size_t(c)] : 1.0f;
+      return c < n ? level.texels[i * std::size_t(n) + std::size_t(c)] : 1.0f;
     });
   }
 }
 
+// A texel of a normal map's level 1: the renormalized mean vector and the box alpha.
+struct NormalTexel {
+  glm::vec3 n;
+  float alpha;
+};
+
+// Level 1's vector from the source: downsampleNormals() of the decoded level 0 (n = 2 rgb - 1;
+// two channels: x, y, and z >= 0 rebuilt, as the shader does), without it.
+template <class Value>
+glm::vec3 firstNormal(const Value& value, const std::array<std::size_t, 4>& block, int channels) {
+  glm::vec3 sum(0.0f);
+  for (std::size_t i : block) {
+    glm::vec3 n(value(i, 0), value(i, 1), 0.0f);
+    n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : value(i, 2);
+    sum += n;
+  }
+  return blockMeanNormal(sum);
+}
+
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
-// (downsampleNormals(); x, y for two channels), alpha its box average.
-void writeNormalLevels(const ImageData& pixels, const Encoder& enc, const MipChainLayout& layout,
+// (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has none).
+void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
                        std::span<std::byte> out) {
-  const int channels = enc.fi.channels;
-  Level alpha = firstMip(pixels, 3, channels == 4 && pixels.channels == 4 ? 1 : 0, enc.srgb);
-  NormalField normals = firstNormalMip(pixels, channels, enc.srgb);
-  for (std::size_t m = 1; m < layout.regions.size(); ++m) {
-    if (m > 1) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const int channels = enc.fi.channels, bytes = enc.channelBytes();
+  const bool alphaHeld = channels == 4 && src.channels == 4;
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  NormalField normals{int(std::max(1u, w1 / 2)), int(std::max(1u, h1 / 2)), {}};
+  Level alpha{std::uint32_t(normals.width), std::uint32_t(normals.height), alphaHeld ? 1 : 0, {}};
+  if (level2) {
+    reserveHuge(normals.normals, std::size_t(normals.width) * normals.height);
+    normals.normals.resize(std::size_t(normals.width) * normals.height);
+    alpha.texels.resize(alphaHeld ? normals.normals.size() : 0);
+  }
+  const Rows rows1 = rowsOf(layout, 1, out);
+  withSourceValues(src, enc.srgb, true, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, NormalTexel* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        float sum = 0;
+        if (alphaHeld)
+          for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
+        row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
+      }
+    };
+    const auto store = [&](std::uint32_t y, const NormalTexel* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes) enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
+    };
+    const auto reduce = [&](std::uint32_t y, const NormalTexel* a, const NormalTexel* b) {
+      for (std::uint32_t x = 0; x < alpha.width; ++x) {
+        const auto xs = pairColumns(x, w1);
+        glm::vec3 sum(0.0f);
+        float alphaSum = 0;
+        for (const NormalTexel* row : {a, b})
+          for (std::uint32_t sx : xs) sum += row[sx].n, alphaSum += row[sx].alpha;
+        const std::size_t i = std::size_t(y) * alpha.width + x;
+        normals.normals[i] = blockMeanNormal(sum);
+        if (alphaHeld) alpha.texels[i] = alphaSum * 0.25f;
+      }
+    };
+    firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
+  });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) {
       alpha = downsample(alpha);
       normals = downsampleNormals(normals);
     }
-    const bool alphaHeld = alpha.channels > 0;
     encodeLevel(alpha.width, alpha.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
       if (c < 3) return 0.5f * normals.normals[i][c] + 0.5f;
       return alphaHeld ? alpha.texels[i] : 1.0f;
