@@ -35,7 +35,9 @@ void forRowBands(std::uint32_t rows, std::size_t texels, const Fn& fn) {
   for (std::thread& t : threads) t.join();
 }
 
-float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+float srgbToLinear(float s) {
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
 
 // 8-bit values both ways without a pow or a division per texel (2048^2 colour maps have 12M
 // channels): the 256 decoded values (and 2 v - 1, a normal's component), and the linear values
@@ -43,7 +45,7 @@ float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 
 // those at or below l, searched from where the bucket of l's float bits starts.
 struct ByteTables {
   float decode[256];
-  float unorm[256];  // b / 255, the UNORM value
+  float unorm[256];                           // b / 255, the UNORM value
   float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
   float threshold[255];
   std::uint32_t firstKey = 0;
@@ -59,7 +61,8 @@ struct ByteTables {
     const std::uint32_t lastKey = std::bit_cast<std::uint32_t>(threshold[254]) >> 16;
     for (std::uint32_t key = firstKey; key <= lastKey; ++key) {
       const float lowest = std::bit_cast<float>(key << 16);
-      start.push_back(std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
+      start.push_back(
+          std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
     }
   }
   // The first threshold above `linear`: 0 below the first, 255 from the last on (and for NaN).
@@ -67,8 +70,11 @@ struct ByteTables {
     if (linear < threshold[0]) return 0;
     if (!(linear < threshold[254])) return 255;
     std::uint32_t code = start[(std::bit_cast<std::uint32_t>(linear) >> 16) - firstKey];
-    code += threshold[code] <= linear ? 1u : 0u;  // a bucket spans less than a code (0.44 at most, near 1)
-    while (threshold[code] <= linear) ++code;     // so never taken; stops by threshold[254] at the latest
+    code += threshold[code] <= linear
+                ? 1u
+                : 0u;  // a bucket spans less than a code (0.44 at most, near 1)
+    while (threshold[code] <= linear)
+      ++code;  // so never taken; stops by threshold[254] at the latest
     return std::uint8_t(code);
   }
 };
@@ -121,7 +127,8 @@ Rows rowsOf(const MipChainLayout& layout, std::size_t m, std::span<std::byte> ou
 // Level 0's texel bytes for `count` texels from texel `first` of `src`, written to `out`: widens
 // RGB to RGBA (alpha = 1), converts float to half where the format holds half floats. Same
 // channel count and an integer type: one copy.
-void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first, std::size_t count, std::byte* out) {
+void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first, std::size_t count,
+                  std::byte* out) {
   if (src.channels == fi.channels && fi.type != PixelType::F32) {
     std::memcpy(out, src.pixels.data() + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
     return;
@@ -159,7 +166,8 @@ void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first,
 void writeLevel0(const ImageData& src, const FormatInfo& fi, const Rows& rows) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   forRowBands(h, std::size_t(w) * h, [&](std::uint32_t y0, std::uint32_t y1) {
-    for (std::uint32_t y = y0; y < y1; ++y) writeTexels0(src, fi, std::size_t(y) * w, w, rows.row(y));
+    for (std::uint32_t y = y0; y < y1; ++y)
+      writeTexels0(src, fi, std::size_t(y) * w, w, rows.row(y));
   });
 }
 
@@ -179,20 +187,24 @@ Level downsample(const Level& src) {
   const int n = src.channels;
   Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), n, {}};
   dst.texels.resize(std::size_t(dst.width) * dst.height * n);
-  forRowBands(dst.height, dst.texels.size() / std::max(n, 1), [&](std::uint32_t y0, std::uint32_t y1) {
-    for (std::uint32_t y = y0; y < y1; ++y)
-      for (std::uint32_t x = 0; x < dst.width; ++x) {
-        const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1), std::min(2 * x + 1, src.width - 1)};
-        const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1), std::min(2 * y + 1, src.height - 1)};
-        float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
-        for (int c = 0; c < n; ++c) {
-          float sum = 0;
-          for (auto sy : ys)
-            for (auto sx : xs) sum += src.texels[(std::size_t(sy) * src.width + sx) * n + c];
-          out[c] = sum * 0.25f;
-        }
-      }
-  });
+  forRowBands(dst.height, dst.texels.size() / std::max(n, 1),
+              [&](std::uint32_t y0, std::uint32_t y1) {
+                for (std::uint32_t y = y0; y < y1; ++y)
+                  for (std::uint32_t x = 0; x < dst.width; ++x) {
+                    const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1),
+                                                 std::min(2 * x + 1, src.width - 1)};
+                    const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1),
+                                                 std::min(2 * y + 1, src.height - 1)};
+                    float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
+                    for (int c = 0; c < n; ++c) {
+                      float sum = 0;
+                      for (auto sy : ys)
+                        for (auto sx : xs)
+                          sum += src.texels[(std::size_t(sy) * src.width + sx) * n + c];
+                      out[c] = sum * 0.25f;
+                    }
+                  }
+              });
   return dst;
 }
 
@@ -224,16 +236,20 @@ void withSourceValues(const ImageData& src, bool srgb, bool normal, const Fn& fn
   std::array<const float*, 4> table{};
   for (int c = 0; c < src.channels; ++c) {
     const bool decode = srgb && c != 3;
-    table[std::size_t(c)] = normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
+    table[std::size_t(c)] =
+        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
   }
   const std::uint8_t* p = src.data<std::uint8_t>();
   const std::size_t sc = std::size_t(src.channels);
-  fn([&, p, sc](std::size_t i, int c) { return table[std::size_t(c)][p[i * sc + std::size_t(c)]]; });
+  fn([&, p, sc](std::size_t i, int c) {
+    return table[std::size_t(c)][p[i * sc + std::size_t(c)]];
+  });
 }
 
 // The 2 x 2 block of level 1's texel (x, y) in a w x h level 0: source texel indices in the
 // order downsample() adds them (rows, then columns; clamped at an odd or single border).
-std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::uint32_t w, std::uint32_t h) {
+std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::uint32_t w,
+                                       std::uint32_t h) {
   const std::size_t x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
   const std::size_t y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
   return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
@@ -241,13 +257,15 @@ std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::ui
 
 // Level m's texel bytes from value(i, c), the linear value of channel c of texel i.
 template <class Value>
-void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, const Rows& rows, const Value& value) {
+void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, const Rows& rows,
+                 const Value& value) {
   const int channels = enc.fi.channels, bytes = enc.channelBytes();
   forRowBands(height, std::size_t(width) * height, [&](std::uint32_t y0, std::uint32_t y1) {
     for (std::uint32_t y = y0; y < y1; ++y) {
       std::byte* out = rows.row(y);
       for (std::uint32_t x = 0; x < width; ++x)
-        for (int c = 0; c < channels; ++c, out += bytes) enc.store(value(std::size_t(y) * width + x, c), c, out);
+        for (int c = 0; c < channels; ++c, out += bytes)
+          enc.store(value(std::size_t(y) * width + x, c), c, out);
     }
   });
 }
@@ -292,7 +310,8 @@ std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) 
 void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
                     std::span<std::byte> out) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
-  const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels, bytes = enc.channelBytes();
+  const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels,
+            bytes = enc.channelBytes();
   const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
   const bool level2 = layout.regions.size() > 2;
   Level level{std::max(1u, w1 / 2), std::max(1u, h1 / 2), n, {}};
@@ -312,7 +331,8 @@ void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayo
     const auto store = [&](std::uint32_t y, const float* row) {
       std::byte* to = rows1.row(y);
       for (std::uint32_t x = 0; x < w1; ++x)
-        for (int c = 0; c < channels; ++c, to += bytes) enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
     };
     const auto reduce = [&](std::uint32_t y, const float* a, const float* b) {
       for (std::uint32_t x = 0; x < level.width; ++x) {
@@ -356,7 +376,8 @@ glm::vec3 firstNormal(const Value& value, const std::array<std::size_t, 4>& bloc
 }
 
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
-// (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has none).
+// (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has
+// none).
 void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
                        std::span<std::byte> out) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
@@ -385,7 +406,8 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
     const auto store = [&](std::uint32_t y, const NormalTexel* row) {
       std::byte* to = rows1.row(y);
       for (std::uint32_t x = 0; x < w1; ++x)
-        for (int c = 0; c < channels; ++c, to += bytes) enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
     };
     const auto reduce = [&](std::uint32_t y, const NormalTexel* a, const NormalTexel* b) {
       for (std::uint32_t x = 0; x < alpha.width; ++x) {
@@ -415,7 +437,8 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
 
 }  // namespace
 
-MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps) {
+MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format,
+                              bool mipmaps) {
   FormatInfo fi{};
   formatInfo(format, fi);
   const std::uint32_t mips = mipmaps ? std::bit_width(std::max(width, height)) : 1;

@@ -31,7 +31,8 @@ class TextureUpload : public GpuTest {
   static void TearDownTestSuite() { staged_.reset(); }
   static Context& staged() { return *staged_; }
   void TearDown() override {
-    EXPECT_EQ(staged_->validationMessages().size(), 0u) << "validation messages on the staged device";
+    EXPECT_EQ(staged_->validationMessages().size(), 0u)
+        << "validation messages on the staged device";
     staged_->resetValidationMessages();
     GpuTest::TearDown();
   }
@@ -57,12 +58,13 @@ ImageData noise(int width, int height, int channels, PixelType type, std::uint32
 // Every level of `tex` copied into a buffer at `layout`'s tight offsets (vkCmdCopyImageToBuffer:
 // the driver reads its own layout of the image, whichever tiling).
 std::vector<std::byte> readLevels(Context& ctx, const Texture& tex, const MipChainLayout& layout) {
-  Buffer out(ctx, layout.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback, "test.levels");
+  Buffer out(ctx, layout.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback,
+             "test.levels");
   const VkImage image = tex.image().handle();
   Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
     transitionImage(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                    VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                    VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
     std::vector<VkBufferImageCopy> copies;
     for (const UploadBatch::ImageRegion& r : layout.regions)
       copies.push_back({.bufferOffset = r.offset,
@@ -75,11 +77,14 @@ std::vector<std::byte> readLevels(Context& ctx, const Texture& tex, const MipCha
                             .srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT,
                             .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
                             .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
-    VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1, .pMemoryBarriers = &toHost};
+    VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                         .memoryBarrierCount = 1,
+                         .pMemoryBarriers = &toHost};
     vkCmdPipelineBarrier2(cmd, &dep);
     transitionImage(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   });
   EXPECT_TRUE(s) << s.error().message;
   out.invalidate();
@@ -88,13 +93,16 @@ std::vector<std::byte> readLevels(Context& ctx, const Texture& tex, const MipCha
   return bytes;
 }
 
-bool isCpuDevice(const Context& ctx) { return ctx.deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+bool isCpuDevice(const Context& ctx) {
+  return ctx.deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+}
 
 // On lavapipe the common texture formats are written in place; a staged context never is.
 TEST_F(TextureUpload, CpuDeviceWritesInPlaceAndStagedContextCopies) {
   EXPECT_EQ(gpu().capabilities().hostWrittenTextures, isCpuDevice(gpu()));
   EXPECT_FALSE(staged().capabilities().hostWrittenTextures);
-  for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8_UNORM}) {
+  for (VkFormat format :
+       {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8_UNORM}) {
     const int channels = format == VK_FORMAT_R8G8_UNORM ? 2 : 3;
     const ImageData pixels = noise(64, 32, channels, PixelType::U8, 5);
     const TextureDesc desc{.format = format, .name = "test.inPlace"};
@@ -133,10 +141,12 @@ TEST_F(TextureUpload, EveryLevelReadsBackTheSameInPlaceAndStaged) {
   };
   int inPlace = 0;
   for (const Case& c : cases) {
-    const std::string what = "format " + std::to_string(c.format) + ", " + std::to_string(c.width) + "x" +
-                             std::to_string(c.height);
-    const ImageData pixels = noise(c.width, c.height, c.channels, c.type, std::uint32_t(c.format + c.width));
-    const TextureDesc desc{.format = c.format, .mipmaps = c.mipmaps, .mipFilter = c.filter, .name = "test.levels"};
+    const std::string what = "format " + std::to_string(c.format) + ", " + std::to_string(c.width) +
+                             "x" + std::to_string(c.height);
+    const ImageData pixels =
+        noise(c.width, c.height, c.channels, c.type, std::uint32_t(c.format + c.width));
+    const TextureDesc desc{
+        .format = c.format, .mipmaps = c.mipmaps, .mipFilter = c.filter, .name = "test.levels"};
     const MipChainLayout layout =
         mipChainLayout(std::uint32_t(c.width), std::uint32_t(c.height), c.format, c.mipmaps);
     std::vector<std::byte> expected(layout.size);
@@ -146,14 +156,18 @@ TEST_F(TextureUpload, EveryLevelReadsBackTheSameInPlaceAndStaged) {
     ASSERT_TRUE(a && b) << what;
     inPlace += a->hostWritten();
     // Bytes between levels (alignment) are not part of any level: compare level by level.
-    const std::vector<std::byte> readA = readLevels(gpu(), *a, layout), readB = readLevels(staged(), *b, layout);
+    const std::vector<std::byte> readA = readLevels(gpu(), *a, layout),
+                                 readB = readLevels(staged(), *b, layout);
     for (std::size_t m = 0; m < layout.regions.size(); ++m) {
       const auto& r = layout.regions[m];
-      const std::size_t from = std::size_t(r.offset), size = std::size_t(layout.rowPitches[m]) * r.height;
+      const std::size_t from = std::size_t(r.offset),
+                        size = std::size_t(layout.rowPitches[m]) * r.height;
       const auto level = [&](const std::vector<std::byte>& v) {
-        return std::vector<std::byte>(v.begin() + std::ptrdiff_t(from), v.begin() + std::ptrdiff_t(from + size));
+        return std::vector<std::byte>(v.begin() + std::ptrdiff_t(from),
+                                      v.begin() + std::ptrdiff_t(from + size));
       };
-      EXPECT_EQ(level(readA), level(expected)) << what << ", level " << m << (a->hostWritten() ? " (in place)" : "");
+      EXPECT_EQ(level(readA), level(expected))
+          << what << ", level " << m << (a->hostWritten() ? " (in place)" : "");
       EXPECT_EQ(level(readB), level(expected)) << what << ", level " << m << " (staged)";
     }
   }
@@ -163,7 +177,8 @@ TEST_F(TextureUpload, EveryLevelReadsBackTheSameInPlaceAndStaged) {
 }
 
 RenderResult renderOn(Context& ctx, const Scene& scene, std::uint32_t size) {
-  auto r = renderOffscreen(ctx, compiler(), scene, {.width = size, .height = size, .normalAov = true});
+  auto r =
+      renderOffscreen(ctx, compiler(), scene, {.width = size, .height = size, .normalAov = true});
   EXPECT_TRUE(r) << r.error().message;
   return r ? std::move(*r) : RenderResult{};
 }
@@ -175,12 +190,14 @@ TEST_F(TextureUpload, RendersAreIdenticalInPlaceAndStaged) {
   auto gltf = loadGltf(WRINKLE_ASSETS_DIR "/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf");
   ASSERT_TRUE(gltf) << gltf.error().message;
   scenes.push_back(std::move(*gltf));
-  auto sphere = makeProceduralScene({.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap, .normalMapSize = 256});
+  auto sphere = makeProceduralScene(
+      {.shape = ShapeKind::Sphere, .method = BumpMethod::NormalMap, .normalMapSize = 256});
   ASSERT_TRUE(sphere) << sphere.error().message;
   scenes.push_back(std::move(*sphere));
   for (std::size_t i = 0; i < scenes.size(); ++i)
     for (std::uint32_t size : {256u, 40u}) {
-      const RenderResult a = renderOn(gpu(), scenes[i], size), b = renderOn(staged(), scenes[i], size);
+      const RenderResult a = renderOn(gpu(), scenes[i], size),
+                         b = renderOn(staged(), scenes[i], size);
       ASSERT_FALSE(a.color.pixels.empty());
       EXPECT_EQ(a.color.pixels, b.color.pixels) << "scene " << i << " at " << size << ": colour";
       EXPECT_EQ(a.normals.pixels, b.normals.pixels) << "scene " << i << " at " << size << ": AOV";
