@@ -116,8 +116,8 @@ TEST_F(TextureUpload, CpuDeviceWritesInPlaceAndStagedContextCopies) {
   }
 }
 
-// Odd sizes (rows that lavapipe pads: 37 texels of 4 bytes in a 192-byte pitch below 16 texels a
-// row, 64 bytes), every supported format, box and normal-map levels, with and without a chain.
+// Odd sizes, whose small levels have rows that lavapipe pads (a row narrower than 64 bytes takes
+// 64), every supported format, box and normal-map levels, with and without a chain.
 TEST_F(TextureUpload, EveryLevelReadsBackTheSameInPlaceAndStaged) {
   struct Case {
     VkFormat format;
