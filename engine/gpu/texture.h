@@ -25,6 +25,9 @@ struct ImageDesc {
   VkImageUsageFlags usage = 0;
   std::uint32_t mipLevels = 1;
   std::string name;
+  // LINEAR tiling in host-visible, coherent memory, mapped, PREINITIALIZED: the host writes its
+  // texels (Image::mapped(), at vkGetImageSubresourceLayout's offsets and row pitches).
+  bool hostWritten = false;
 };
 
 class Image {
@@ -43,6 +46,10 @@ class Image {
   std::uint32_t height() const { return height_; }
   std::uint32_t mipLevels() const { return mipLevels_; }
   VkImageAspectFlags aspect() const;
+  /// A hostWritten image's memory from the image's first byte (offset 0 of its subresource
+  /// layouts), `mappedSize()` bytes; nullptr otherwise.
+  std::byte* mapped() const { return mapped_; }
+  VkDeviceSize mappedSize() const { return mappedSize_; }
 
  private:
   VkDevice device_ = VK_NULL_HANDLE;
@@ -52,6 +59,8 @@ class Image {
   UniqueImageView view_;
   VkFormat format_ = VK_FORMAT_UNDEFINED;
   std::uint32_t width_ = 0, height_ = 0, mipLevels_ = 1;
+  std::byte* mapped_ = nullptr;  // unmapped when the memory is freed
+  VkDeviceSize mappedSize_ = 0;
 };
 
 /// One image layout transition with synchronization2 (all mips and layers).
@@ -87,10 +96,13 @@ struct TextureDesc {
 /// R16, RGBA16 (UNORM) and RGBA16F.
 bool textureFormatSupported(VkFormat format);
 
-/// Where Texture::create puts each mip level in its staging memory: level m at regions[m].offset
-/// (aligned to 8 bytes, as Vulkan wants a multiple of the texel size and of 4), `size` in all.
+/// Where Texture::create puts each mip level in its staging memory, or in a linear image's own
+/// (Texture::create): level m at regions[m].offset, rowPitches[m] bytes from one row to the next,
+/// `size` in all. mipChainLayout()'s rows are tight and each level aligned to 8 bytes (Vulkan
+/// wants a buffer offset that is a multiple of the texel size and of 4).
 struct MipChainLayout {
   std::vector<UploadBatch::ImageRegion> regions;
+  std::vector<VkDeviceSize> rowPitches;
   VkDeviceSize size = 0;
 };
 
@@ -98,7 +110,8 @@ struct MipChainLayout {
 /// The format must be textureFormatSupported().
 MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkFormat format, bool mipmaps);
 
-/// The texel bytes Texture::create uploads, written into `out` (layout.size bytes): level 0 as
+/// The texel bytes Texture::create uploads, written into `out` (layout.size bytes; each row once,
+/// the bytes between rows are not touched): level 0 as
 /// stored (bit-exact; 3 channels widened with alpha = 1, float as half), each level below the
 /// 2 x 2 box mean of the one above in float (in linear light for sRGB; for MipFilter::NormalMap
 /// the renormalized mean of the decoded vectors, downsampleNormals()), rounded once. `pixels` must
@@ -116,8 +129,10 @@ class Texture {
   /// Uploads `pixels` (channels and type must fit the format: U8 for 8-bit formats, U16 for
   /// R16/RGBA16, F32 for RGBA16F; 3 channels are widened to 4 with alpha = 1) with its mip chain,
   /// built on the CPU (exact level 0, rounded box or renormalized levels below). An unsupported
-  /// combination is an Error naming both. The texel copies are recorded into `batch`: the texture
-  /// is ready once batch.submit() has returned.
+  /// combination is an Error naming both. On a CPU device the chain is written straight into a
+  /// mapped LINEAR image where the format allows (hostWritten()), else into staging memory whose
+  /// copy is recorded into `batch`; either way the texture is ready once batch.submit() has
+  /// returned (which moves a host-written image to SHADER_READ_ONLY_OPTIMAL).
   static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
                                 const TextureDesc& desc);
   /// The same, submitted and waited on at once.
@@ -125,8 +140,14 @@ class Texture {
 
   const Image& image() const { return image_; }
   VkSampler sampler() const { return sampler_; }
+  /// Whether the texels were written in place into a LINEAR image (Capabilities::
+  /// hostWrittenTextures and a format that allows it), not copied from a staging buffer.
+  bool hostWritten() const { return image_.mapped() != nullptr; }
 
  private:
+  // The image and its texels: in place where writable (hostWritten()), else through staging.
+  void writeTexels(UploadBatch& batch, const Context& ctx, const ImageData& pixels, const TextureDesc& desc,
+                   std::uint32_t mips);
   void destroySampler();
   Image image_;
   VkDevice device_ = VK_NULL_HANDLE;
