@@ -8,6 +8,7 @@ add_library(wrinkle_engine STATIC
   core/memory_budget.cpp
   core/temporaries.cpp
   image/image_data.cpp
+  image/image_compare.cpp
   image/image_header.cpp
   image/jpeg_io.cpp
   image/png_io.cpp
@@ -18,6 +19,7 @@ add_library(wrinkle_engine STATIC
   gpu/descriptors.cpp
   gpu/huge_page_memory.cpp
   gpu/live_objects.cpp
+  gpu/mip_chain.cpp
   gpu/offscreen.cpp
   gpu/pipeline.cpp
   gpu/shader_compiler.cpp
