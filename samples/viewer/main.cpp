@@ -24,12 +24,18 @@ namespace {
 struct Args {
   SceneOptionValues scene;
   bool noVsync = false;
+  std::string present = "auto";
   int frames = 0;
   std::string screenshot;
   std::string script;
   bool hideUi = false;
   int stats = 0;
 };
+
+PresentPath presentPath(const std::string& name) {  // one of --present's words
+  if (name == "swapchain") return PresentPath::Swapchain;
+  return name == "x11-shm" ? PresentPath::X11Shm : PresentPath::Auto;
+}
 
 // The scene options the viewer honours: all of `wrinkle render`'s but --ortho (the orbit camera
 // is a perspective one).
@@ -115,8 +121,8 @@ int runViewer(const Args& a) {
           v && *v && count > 0)
         (*v)->onDrop(paths[0]);
     });
-    auto presenter =
-        Presenter::create((*window)->context(), w, (*window)->surface(), {.vsync = !a.noVsync});
+    auto presenter = Presenter::create((*window)->context(), w, (*window)->surface(),
+                                       {.vsync = !a.noVsync, .path = presentPath(a.present)});
     if (!presenter) {
       glfwTerminate();
       return fail(presenter.error().message, kExitFailure);
@@ -142,7 +148,15 @@ int main(int argc, char** argv) {
   app.add_option("gltf", a.scene.scene,
                  "glTF scene file to show (or drop one on the window; as --scene)");
   addSceneOptions(app, a.scene, kViewerSceneOptions, "Initial window size WIDTHxHEIGHT");
-  app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
+  app.add_flag("--no-vsync", a.noVsync,
+               "Present without vsync: MAILBOX or IMMEDIATE, or for a CPU device X11 shared "
+               "memory (see --present)");
+  app.add_option("--present", a.present,
+                 "How frames reach the window: swapchain (Vulkan's), x11-shm (X11 shared memory "
+                 "images, MIT-SHM, not paced by vsync), or auto: x11-shm for a CPU device (lavapipe) "
+                 "with --no-vsync where the X server has MIT-SHM, else swapchain")
+      ->check(CLI::IsMember({"auto", "swapchain", "x11-shm"}))
+      ->capture_default_str();
   app.add_option("--frames", a.frames, "Render this many frames, then exit (0: until closed)");
   app.add_option("--screenshot", a.screenshot,
                  "With --frames: save the last frame (no panel) as PNG");
