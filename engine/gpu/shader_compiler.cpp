@@ -405,6 +405,28 @@ std::filesystem::path defaultShaderDir() {
 ShaderCompiler::ShaderCompiler(ShaderCompilerOptions options) : options_(std::move(options)) {}
 ShaderCompiler::~ShaderCompiler() = default;
 
+const std::vector<std::uint32_t>* ShaderCompiler::recall(std::uint64_t key) {
+  auto it = memoryCache_.find(key);
+  if (it == memoryCache_.end()) return nullptr;
+  uses_.splice(uses_.begin(), uses_, it->second.use);
+  return &it->second.spirv;
+}
+
+void ShaderCompiler::remember(std::uint64_t key, const std::vector<std::uint32_t>& spirv) {
+  const std::size_t bytes = spirv.size() * sizeof(std::uint32_t);
+  if (bytes > options_.memoryCacheBytes || memoryCache_.count(key) != 0) return;
+  while (memoryBytes_ + bytes > options_.memoryCacheBytes) {
+    auto oldest = memoryCache_.find(uses_.back());
+    memoryBytes_ -= oldest->second.spirv.size() * sizeof(std::uint32_t);
+    memoryCache_.erase(oldest);
+    uses_.pop_back();
+    ++stats_.memoryEvictions;
+  }
+  uses_.push_front(key);
+  memoryCache_.emplace(key, MemoryEntry{spirv, uses_.begin()});
+  memoryBytes_ += bytes;
+}
+
 Result<CompiledShader> ShaderCompiler::compileFile(const std::filesystem::path& path,
                                                    ShaderStage stage,
                                                    const std::vector<ShaderDefine>& defines,
@@ -441,16 +463,16 @@ Result<CompiledShader> ShaderCompiler::compileSource(std::string_view source,
   hashExpanded(h, source, fileName, search, visited);
   const std::uint64_t key = h.value();
 
-  if (auto it = memoryCache_.find(key); it != memoryCache_.end()) {
+  if (const std::vector<std::uint32_t>* spirv = recall(key)) {
     ++stats_.memoryHits;
-    return CompiledShader{.spirv = it->second, .key = key, .fromCache = true};
+    return CompiledShader{.spirv = *spirv, .key = key, .fromCache = true};
   }
   const fs::path cacheFile =
       options_.diskCacheDir.empty() ? fs::path() : options_.diskCacheDir / (hex16(key) + ".spv");
   if (!cacheFile.empty()) {
     if (std::optional<std::vector<std::uint32_t>> words = readCacheFile(cacheFile)) {
       ++stats_.diskHits;
-      memoryCache_.emplace(key, *words);
+      remember(key, *words);
       return CompiledShader{.spirv = std::move(*words), .key = key, .fromCache = true};
     }
   }
@@ -459,7 +481,7 @@ Result<CompiledShader> ShaderCompiler::compileSource(std::string_view source,
   Result<std::vector<std::uint32_t>> spirv =
       runGlslang(source, fileName, stage, defines, search, options_.debugInfo);
   if (!spirv) return spirv.error();  // errors are not cached: the fix is usually seconds away
-  memoryCache_.emplace(key, spirv.value());
+  remember(key, spirv.value());
   if (!cacheFile.empty()) writeCacheFile(options_.diskCacheDir, cacheFile, spirv.value());
   return CompiledShader{.spirv = std::move(spirv).value(), .key = key, .fromCache = false};
 }

@@ -7,11 +7,14 @@
 //   file name of the original (included) file and its line, never an abort.
 // - SPIR-V is cached by a hash of the include-expanded source text, the defines, the stage and the
 //   options, in memory and (when a folder is given) on disk. The key is computed without glslang,
-//   so a warm cache never starts glslang at all.
+//   so a warm cache never starts glslang at all. The memory cache holds at most
+//   ShaderCompilerOptions::memoryCacheBytes of SPIR-V and forgets the least recently used first
+//   (a long session that edits its shaders makes a new key per edit).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <list>
 #include <map>
 #include <string>
 #include <string_view>
@@ -47,12 +50,16 @@ struct ShaderCompilerOptions {
   std::vector<std::filesystem::path> includeDirs;  // searched in order after the including file's folder
   std::filesystem::path diskCacheDir;              // empty: memory cache only
   bool debugInfo = false;                          // emit OpLine/OpSource for debuggers
+  // SPIR-V kept in memory, least recently used forgotten first (a forgotten entry is read from
+  // disk again, or recompiled). The default is far above every variant of a batch.
+  std::size_t memoryCacheBytes = std::size_t(64) << 20;
 };
 
 struct ShaderCompilerStats {
   int glslangCompiles = 0;  // times glslang was actually run
   int memoryHits = 0;
   int diskHits = 0;
+  int memoryEvictions = 0;  // entries forgotten to stay within memoryCacheBytes
 };
 
 class ShaderCompiler {
@@ -76,11 +83,22 @@ class ShaderCompiler {
 
   const ShaderCompilerStats& stats() const { return stats_; }
   const ShaderCompilerOptions& options() const { return options_; }
+  /// Bytes of SPIR-V in the memory cache now (at most options().memoryCacheBytes).
+  std::size_t memoryCacheBytes() const { return memoryBytes_; }
 
  private:
+  struct MemoryEntry {
+    std::vector<std::uint32_t> spirv;
+    std::list<std::uint64_t>::iterator use;  // its place in uses_
+  };
+  const std::vector<std::uint32_t>* recall(std::uint64_t key);
+  void remember(std::uint64_t key, const std::vector<std::uint32_t>& spirv);
+
   ShaderCompilerOptions options_;
   ShaderCompilerStats stats_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> memoryCache_;
+  std::unordered_map<std::uint64_t, MemoryEntry> memoryCache_;
+  std::list<std::uint64_t> uses_;  // keys of memoryCache_, most recently used first
+  std::size_t memoryBytes_ = 0;
 };
 
 /// The folder holding the project's GLSL sources: $WRINKLE_SHADER_DIR if set, else an installed

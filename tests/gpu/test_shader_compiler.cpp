@@ -253,6 +253,49 @@ TEST(ShaderCompiler, SecondCompileIsServedFromMemory) {
   EXPECT_EQ(compiler.stats().memoryHits, 1);
 }
 
+// A fragment shader whose SPIR-V differs by the constant only.
+std::string constantShader(const char* value) {
+  return std::string("#version 460\nlayout(location = 0) out vec4 o;\nvoid main() { o = vec4(") +
+         value + "); }\n";
+}
+
+TEST(ShaderCompiler, MemoryCacheForgetsTheLeastRecentlyUsedBeyondItsBound) {
+  const char* values[] = {"0.25", "0.5", "0.75"};
+  std::size_t bytes[3] = {};
+  for (int i = 0; i < 3; ++i) {
+    Result<CompiledShader> c =
+        ShaderCompiler({}).compileSource(constantShader(values[i]), "c.frag", ShaderStage::Fragment);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    bytes[i] = c->spirv.size() * sizeof(std::uint32_t);
+  }
+  // Room for any two of the three, not for all three.
+  ShaderCompiler compiler({.memoryCacheBytes = bytes[0] + bytes[1] + bytes[2] - 1});
+  auto compile = [&](int i) {
+    return compiler.compileSource(constantShader(values[i]), "c.frag", ShaderStage::Fragment).ok();
+  };
+  ASSERT_TRUE(compile(0) && compile(1) && compile(0));  // 0 is now the most recently used
+  EXPECT_EQ(compiler.stats().memoryHits, 1);
+  ASSERT_TRUE(compile(2));  // forgets 1, the least recently used
+  EXPECT_EQ(compiler.stats().memoryEvictions, 1);
+  EXPECT_EQ(compiler.memoryCacheBytes(), bytes[0] + bytes[2]);
+  ASSERT_TRUE(compile(0));
+  EXPECT_EQ(compiler.stats().memoryHits, 2);
+  EXPECT_EQ(compiler.stats().glslangCompiles, 3);
+  ASSERT_TRUE(compile(1));  // forgotten: glslang again, and 2 goes
+  EXPECT_EQ(compiler.stats().glslangCompiles, 4);
+  EXPECT_EQ(compiler.stats().memoryEvictions, 2);
+  EXPECT_EQ(compiler.memoryCacheBytes(), bytes[0] + bytes[1]);
+}
+
+TEST(ShaderCompiler, ShaderLargerThanTheMemoryBoundIsNotKept) {
+  ShaderCompiler compiler({.memoryCacheBytes = 16});
+  for (int i = 0; i < 2; ++i)
+    ASSERT_TRUE(compiler.compileSource(constantShader("1.0"), "c.frag", ShaderStage::Fragment).ok());
+  EXPECT_EQ(compiler.stats().glslangCompiles, 2);
+  EXPECT_EQ(compiler.stats().memoryHits, 0);
+  EXPECT_EQ(compiler.memoryCacheBytes(), 0u);
+}
+
 TEST(ShaderCompiler, ErrorsAreNotCached) {
   ShaderCompiler compiler({});
   EXPECT_FALSE(compiler.compileFile(shaderData("broken.frag"), ShaderStage::Fragment).ok());
