@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <iterator>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -40,6 +41,12 @@ constexpr BumpMethod kLadder[] = {BumpMethod::Flat,          BumpMethod::BlinnHe
                                   BumpMethod::BlinnAnalytic, BumpMethod::NormalMap,
                                   BumpMethod::NormalMapCotangent, BumpMethod::SurfaceGradient,
                                   BumpMethod::Displaced,     BumpMethod::Exact};
+
+/// The SPIR-V the window's and the worker's compilers keep in memory. Every edit of the user's
+/// file makes new keys, so an unbounded cache grew by each version's shaders for as long as the
+/// playground ran; one version's whole ladder is 12 shaders of about 150 KB (ripples.glsl), so
+/// this keeps the last several versions and forgets older ones (read from disk if they come back).
+constexpr std::size_t kSpirvMemoryCacheBytes = std::size_t(1) << 20;
 
 /// The heat map's colour where no geometry is.
 constexpr glm::u8vec3 kHeatBackground{20, 20, 26};

@@ -45,7 +45,8 @@ std::string explainMissing(const std::string& line, const std::string& userFile)
 
 ShaderBuilder::ShaderBuilder(fs::path userFile)
     : userFile_(std::move(userFile)),
-      compiler_(ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir()}) {}
+      compiler_(ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir(),
+                                      .memoryCacheBytes = kSpirvMemoryCacheBytes}) {}
 
 std::string ShaderBuilder::absoluteFile() const {
   return fs::absolute(userFile_).lexically_normal().generic_string();

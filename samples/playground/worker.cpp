@@ -72,7 +72,8 @@ struct Measured {
 // The worker's engine objects, kept between requests.
 struct Engine {
   Context& ctx;
-  ShaderCompiler compiler{ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir()}};
+  ShaderCompiler compiler{ShaderCompilerOptions{.diskCacheDir = samples::defaultCacheDir(),
+                                               .memoryCacheBytes = kSpirvMemoryCacheBytes}};
   // Pipelines and textures shared by the requests on one version of the file; a new version
   // starts a new cache, so that a long session does not keep every version's pipelines.
   std::unique_ptr<RenderCache> cache = std::make_unique<RenderCache>();
