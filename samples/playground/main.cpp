@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", a.frames, "Window: exit after this many frames (0: until closed)");
   app.add_flag("--no-vsync", a.noVsync, "Present with MAILBOX or IMMEDIATE instead of FIFO");
   app.add_flag("--stats", a.stats,
-               "Window: after each render, print the live Vulkan objects of the worker and the window");
+               "Window: after each render, print the live Vulkan objects and the heap in use of the "
+               "worker and the window");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;

@@ -130,11 +130,13 @@ class Renders {
         report("failed: " + outcome.message);
         break;
     }
-    if (a_.stats)
-      report("stats: live Vulkan objects: worker " +
-             (outcome.workerLiveObjects < 0 ? std::string("restarted")
-                                            : std::to_string(outcome.workerLiveObjects)) +
-             ", window " + liveVulkanObjectsSummary());
+    if (a_.stats) {
+      auto worker = [](std::int64_t n) { return n < 0 ? std::string("restarted") : std::to_string(n); };
+      report("stats: live Vulkan objects: worker " + worker(outcome.workerLiveObjects) + ", window " +
+             liveVulkanObjectsSummary() + "; heap in use: worker " +
+             worker(outcome.workerHeapKiB) + " KiB, window " + std::to_string(heapInUseKiB()) +
+             " KiB");
+    }
   }
   void showRendered(RenderOutcome& outcome) {
     shaded_ = std::move(outcome.pixels);

@@ -1,5 +1,6 @@
 #include "worker.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -46,13 +47,19 @@ bool writeAll(int fd, const void* data, std::size_t size) {
   return true;
 }
 
+std::uint32_t heapInUseKiB() {
+  const struct mallinfo2 m = mallinfo2();
+  return std::uint32_t((m.uordblks + m.hblkhd) / 1024);
+}
+
 namespace {
 
 bool sendError(int out, const std::string& message, std::uint32_t validation) {
   RenderReply reply{.ok = 0,
                     .messageBytes = std::uint32_t(message.size()),
                     .validationMessages = validation,
-                    .liveObjects = std::uint32_t(liveVulkanObjects())};
+                    .liveObjects = std::uint32_t(liveVulkanObjects()),
+                    .heapKiB = heapInUseKiB()};
   return writeAll(out, &reply, sizeof(reply)) && writeAll(out, message.data(), message.size());
 }
 
@@ -148,7 +155,8 @@ bool sendMeasured(int out, const Engine& e, const RenderRequest& req, Measured& 
                           .errorP95 = float(stats.p95),
                           .errorMax = float(stats.max),
                           .hasNormals = req.wantNormals,
-                          .liveObjects = std::uint32_t(liveVulkanObjects())};
+                          .liveObjects = std::uint32_t(liveVulkanObjects()),
+                          .heapKiB = heapInUseKiB()};
   if (!writeAll(out, &reply, sizeof(reply)) ||
       !writeAll(out, m.method.color.pixels.data(), m.method.color.byteSize()) ||
       !writeAll(out, heat.pixels.data(), heat.byteSize()))

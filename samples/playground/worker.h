@@ -54,11 +54,16 @@ struct RenderReply {
   float errorMean = 0, errorP95 = 0, errorMax = 0;
   std::uint32_t hasNormals = 0;
   std::uint32_t liveObjects = 0;  // the worker's live Vulkan objects after the render (live_objects.h)
+  std::uint32_t heapKiB = 0;      // the worker's malloc heap in use then (heapInUseKiB)
 };
 
 /// The worker's main loop on file descriptors `in` (requests) and `out` (replies); returns the
 /// process exit code when the parent closes the request pipe.
 int runWorker(int in, int out, bool validation, const std::string& device);
+
+/// This process's malloc heap in use, in KiB (glibc's mallinfo2: every arena and mmapped block).
+/// Unlike resident memory it counts a leak at once: freed pages a leak can reuse stay resident.
+std::uint32_t heapInUseKiB();
 
 /// Reads or writes exactly `size` bytes (retrying on EINTR and short transfers); false on EOF
 /// or error.

@@ -166,7 +166,8 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
     return RenderOutcome{.kind = RenderOutcome::Kind::Failed,
                          .message = message,
                          .validationMessages = reply.validationMessages,
-                         .workerLiveObjects = reply.liveObjects};
+                         .workerLiveObjects = reply.liveObjects,
+                         .workerHeapKiB = reply.heapKiB};
   }
   return readRendered(reply);
 }
@@ -177,7 +178,8 @@ RenderOutcome WorkerClient::readRendered(const RenderReply& reply) {
                     .gpuMs = reply.gpuMs,
                     .renderMs = reply.renderMs,
                     .validationMessages = reply.validationMessages,
-                    .workerLiveObjects = reply.liveObjects};
+                    .workerLiveObjects = reply.liveObjects,
+                    .workerHeapKiB = reply.heapKiB};
   const int w = int(reply.width), h = int(reply.height);
   out.pixels = ImageData::make(w, h, 4, PixelType::U8);
   out.heat = ImageData::make(w, h, 4, PixelType::U8);

@@ -39,6 +39,7 @@ struct RenderOutcome {
   double renderMs = 0;  // as the worker measured it
   std::uint32_t validationMessages = 0;
   std::int64_t workerLiveObjects = -1;  // Rendered, Failed: as the worker counted them
+  std::int64_t workerHeapKiB = -1;       // Rendered, Failed: the worker's heap in use after it
 };
 
 class WorkerClient {
