@@ -28,6 +28,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_shapes.cpp
   scene/test_height.cpp
   image/test_image_data.cpp
+  image/test_image_compare.cpp
   gltf/test_gltf_import.cpp
   gltf/test_gltf_extensions.cpp
   gltf/test_gltf_images.cpp
@@ -51,6 +52,7 @@ add_executable(wrinkle-gpu-tests
   gpu/test_readback.cpp
   gpu/test_ownership.cpp
   gpu/test_sync_validation.cpp
+  gpu/test_texture_upload.cpp
   render/test_oracle.cpp
   render/test_normal_map.cpp
   render/test_requirements.cpp
