@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
                "Present without vsync: MAILBOX or IMMEDIATE, or for a CPU device X11 shared "
                "memory (MIT-SHM) where the X server has it");
   app.add_flag("--stats", a.stats,
-               "Window: after each render, print the live Vulkan objects of the worker and the window");
+               "Window: after each render, print the live Vulkan objects and the heap in use of the "
+               "worker and the window");
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
