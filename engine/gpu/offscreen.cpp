@@ -189,15 +189,7 @@ void OffscreenTarget::copyToReadback(VkCommandBuffer cmd) const {
   copyOut(color_, colorReadback_);
   if (desc_.normalAov) copyOut(normal_, normalReadback_);
   // Make the copies visible to the host once the fence signals.
-  VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
-                          .srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT,
-                          .srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
-                          .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
-  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
-                       .memoryBarrierCount = 1,
-                       .pMemoryBarriers = &toHost};
-  vkCmdPipelineBarrier2(cmd, &dep);
+  barrierToHost(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }
 
 ImageData OffscreenTarget::readColor() const {

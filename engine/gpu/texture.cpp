@@ -103,6 +103,18 @@ void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspe
   vkCmdPipelineBarrier2(cmd, &dep);
 }
 
+void barrierToHost(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess) {
+  VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                          .srcStageMask = srcStage,
+                          .srcAccessMask = srcAccess,
+                          .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
+                          .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                       .memoryBarrierCount = 1,
+                       .pMemoryBarriers = &toHost};
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
 bool textureFormatSupported(VkFormat format) {
   FormatInfo fi;
   return formatInfo(format, fi);

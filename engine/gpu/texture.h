@@ -70,6 +70,10 @@ void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspe
                      VkAccessFlags2 dstAccess, std::uint32_t baseMip = 0,
                      std::uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
 
+/// One memory barrier making the writes of `srcStage`/`srcAccess` visible to the host's reads
+/// once the submission's fence signals (a readback, a mapped image the host presents).
+void barrierToHost(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess);
+
 struct SamplerDesc {
   VkFilter magFilter = VK_FILTER_LINEAR;
   VkFilter minFilter = VK_FILTER_LINEAR;

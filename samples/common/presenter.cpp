@@ -424,15 +424,7 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
   vkCmdEndRenderPass(cmd);
   if (!shm_) return;
   // The pass left the image in GENERAL; its writes are made visible to the host's reads.
-  VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
-                          .srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                          .srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                          .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
-                          .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
-  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
-                       .memoryBarrierCount = 1,
-                       .pMemoryBarriers = &toHost};
-  vkCmdPipelineBarrier2(cmd, &dep);
+  barrierToHost(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 }
 
 }  // namespace wrinkle::samples

@@ -202,14 +202,7 @@ TEST_F(Readback, LargeHostBuffersStartOnAHugePageBoundaryAndCopyThroughIt) {
   ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
     const VkBufferCopy region{0, 0, size};
     vkCmdCopyBuffer(cmd, src.handle(), dst.handle(), 1, &region);
-    VkMemoryBarrier2 toHost{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
-                            .srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT,
-                            .srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                            .dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT,
-                            .dstAccessMask = VK_ACCESS_2_HOST_READ_BIT};
-    VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1,
-                         .pMemoryBarriers = &toHost};
-    vkCmdPipelineBarrier2(cmd, &dep);
+    barrierToHost(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
   }));
   dst.invalidate();
   const auto* out = static_cast<const std::uint32_t*>(dst.mapped());
