@@ -2,6 +2,7 @@
 #include "scene/height.h"
 
 #include "core/enum_names.h"
+#include "image/huge_image.h"
 
 #include <algorithm>
 #include <array>
@@ -207,7 +208,7 @@ ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSi
   constexpr int kBandRows = 16;
   ImageData image = encodeNormals(NormalField{width, 0, {}}, format, NormalConvention::OpenGl,
                                   NormalMapAlpha::Opaque);  // the layout, no rows yet
-  image = ImageData::make(width, height, image.channels, image.type);
+  image = makeImageOnHugePages(width, height, image.channels, image.type);  // 1 MB at 512^2 RGBA8
   for (int y0 = 0; y0 < height; y0 += kBandRows) {
     const int y1 = std::min(height, y0 + kBandRows);
     ImageData band = encodeNormals(sampleNormalRows(desc, width, height, y0, y1, uSize, vSize), format,

@@ -1,9 +1,12 @@
 // The offscreen target: what is cleared reads back exactly; a known triangle covers exactly the
 // pixels whose centres the rasterization rules put inside it.
+#include <malloc.h>
+
 #include <array>
 #include <cmath>
 
 #include "gpu_test.h"
+#include "huge_pages.h"
 #include "gpu/buffer.h"
 #include "gpu/offscreen.h"
 #include "oracle.h"
@@ -93,6 +96,29 @@ TEST_F(Readback, ClearedTargetReadsBackTheClearColourExactly) {
 
 // The window's format (the viewer renders in it to copy frames to its swapchain): the same sRGB
 // codes come back, in RGBA order.
+// A 1024^2 readback (4 MB, copied out of the mapped buffer) lies on huge pages from its first
+// byte (core/huge_pages.h): two faults where it took 512 on the 4 KiB pages of its first 2 MiB.
+TEST_F(Readback, LargeReadbackLiesOnHugePagesFromItsFirstByte) {
+  if (!transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);  // glibc's default, which earlier tests' frees have raised
+  const std::array<std::uint8_t, 3> codes = {10, 128, 201};
+  const glm::vec4 clear(srgbDecode(codes[0]), srgbDecode(codes[1]), srgbDecode(codes[2]), 1.0f);
+  OffscreenTarget target(gpu(), {.width = 1024, .height = 1024});
+  ASSERT_TRUE(gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    target.beginRendering(cmd, clear);
+    target.endRenderingAndCopy(cmd);
+  }));
+  const ImageData color = target.readColor();
+  ASSERT_EQ(color.pixels.size(), std::size_t{4} << 20);
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < color.pixels.size(); i += 4) {
+    const auto* p = color.data<std::uint8_t>() + i;
+    wrong += p[0] != codes[0] || p[1] != codes[1] || p[2] != codes[2] || p[3] != 255;
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GE(hugePageBytesAround(color.pixels.data(), color.pixels.size()), std::size_t{4} << 20);
+}
+
 TEST_F(Readback, BgraTargetReadsBackAsRgba) {
   const std::array<std::uint8_t, 3> codes = {10, 128, 201};
   const glm::vec4 clear(srgbDecode(codes[0]), srgbDecode(codes[1]), srgbDecode(codes[2]), 1.0f);

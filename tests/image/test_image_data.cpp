@@ -14,10 +14,13 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <gtest/gtest.h>
 #include <png.h>
 
 #include "image/image_data.h"
+#include "huge_pages.h"
 
 // OpenImageIO's leaked error string (a truncated PNG read through it) is suppressed for
 // LeakSanitizer by the engine's one __lsan_default_suppressions (gpu/context.cpp).
@@ -161,6 +164,25 @@ TEST_F(ImageFileTest, RoundTripsRgba8Png) {
   const Result<ImageData> read = readImage(path);
   ASSERT_TRUE(read.ok()) << read.error().message;
   expectSameImage(*read, image);
+}
+
+// A decoded 1024^2 RGBA8 image (4 MB) lies on huge pages from its first byte: two faults, where
+// a block that glibc starts 16 bytes into a mapping had its first 2 MiB on 4 KiB pages (512 faults,
+// ~10 ms here). Its pixels are the file's.
+TEST_F(ImageFileTest, LargeDecodedImageLiesOnHugePagesFromItsFirstByte) {
+  if (!test::transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  // glibc serves 4 MB with an mmap of its own below its threshold, which grows as large blocks are
+  // freed (earlier tests in this process): pinned at its default, as in a fresh process.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  const ImageData image = pattern<std::uint8_t>(1024, 1024, 4, PixelType::U8, [](int i) {
+    return static_cast<std::uint8_t>(i % 4 == 3 ? 255 : (i / 4) % 251);
+  });
+  const fs::path path = dir_ / "large.png";
+  ASSERT_TRUE(writeImage(path, image).ok());
+  const Result<ImageData> read = readImage(path);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  expectSameImage(*read, image);
+  EXPECT_GE(test::hugePageBytesAround(read->pixels.data(), read->pixels.size()), std::size_t{4} << 20);
 }
 
 TEST_F(ImageFileTest, UnassociatedAlphaReadsBackAsWritten) {

@@ -6,6 +6,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -24,13 +25,46 @@ inline void adviseHugePages(const void* p, std::size_t bytes) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+/// Where a block of `bytes` from malloc() should start its huge pages: glibc serves a block of
+/// 128 KiB or more from an mmap of its own, of the block and a 16-byte header rounded up to whole
+/// pages, and Linux (6.7 on) places an anonymous mapping whose length is a whole number of huge
+/// pages on a huge-page boundary. So asking for that length less the header puts the block's
+/// first huge page at the mapping's start. Smaller blocks, and sizes from 1 MiB up, only.
+inline std::size_t hugeReservationBytes(std::size_t bytes) {
+  constexpr std::size_t kHeader = 32;  // glibc's 16 bytes and its rounding, with room to spare
+  if (bytes < (kHugePageBytes >> 1)) return bytes;
+  return (bytes + kHeader + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes - kHeader;
+}
+
+/// Huge pages for a block [p, p + bytes) that malloc() has just returned, before it is filled:
+/// every 2 MiB-aligned region from the block's first page that the block covers at least half of.
+/// The first page was written already (malloc's header), so a region that holds it has a page table
+/// of 4 KiB pages, which later faults keep using: that region is collapsed into a huge page now
+/// (MADV_COLLAPSE, Linux 6.1), one copy of a page instead of 511 faults (~20 us each on a VM).
+/// A hint only: where THP is off or a call fails, the block is an ordinary one.
+inline void adviseHugeBlock(const void* p, std::size_t bytes) {
+  constexpr std::uintptr_t kPage = 4096, kHuge = kHugePageBytes;
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t first = at & ~(kPage - 1);
+  const std::uintptr_t begin = (first + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (at + bytes + kHuge / 2) & ~(kHuge - 1);
+  if (end <= begin) return;
+  if (::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return;
+#ifndef MADV_COLLAPSE
+  constexpr int MADV_COLLAPSE = 25;  // <linux/mman.h>; glibc 2.36's headers lack it
+#endif
+  if (begin == first) ::madvise(reinterpret_cast<void*>(begin), kHuge, MADV_COLLAPSE);
+}
+
 /// reserve() whose fresh pages come as huge pages (for vectors with std::allocator, which glibc
-/// serves from a fresh mmap above its threshold). Call on an empty vector, before filling it.
+/// serves from a fresh mmap above its threshold), the first one included: the capacity is
+/// rounded up so that the block starts a huge page (hugeReservationBytes). Call on an empty
+/// vector, before filling it.
 template <class T, class A>
 void reserveHuge(std::vector<T, A>& v, std::size_t n) {
   if (n <= v.capacity()) return;
-  v.reserve(n);
-  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+  v.reserve(std::max(n, hugeReservationBytes(n * sizeof(T)) / sizeof(T)));
+  adviseHugeBlock(v.data(), n * sizeof(T));
 }
 
 /// An allocator for scratch arrays: 2 MiB-aligned mmap with MADV_HUGEPAGE from 2 MiB up, and
