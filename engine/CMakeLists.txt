@@ -4,6 +4,7 @@
 #   -> render (the forward pass and its variants) -> cli (what the front ends share: their options,
 #   exit codes and messages; a library of its own, wrinkle::cli, as it needs CLI11)
 add_library(wrinkle_engine STATIC
+  core/heap.cpp
   core/install_dirs.cpp
   core/memory_budget.cpp
   core/temporaries.cpp

@@ -36,6 +36,7 @@ add_executable(wrinkle-cpu-tests
   geometry/test_bake.cpp
   scene/test_scene.cpp
   core/test_temporaries.cpp
+  core/test_heap.cpp
 )
 target_include_directories(wrinkle-cpu-tests PRIVATE support)
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)

@@ -21,6 +21,7 @@
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
+#include "core/heap.h"
 #include "gpu/context.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
@@ -157,6 +158,7 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
 
 int runRender(const RenderArgs& a) {
   CommandTimes times{.start = Clock::now(), .startupMs = msSinceProcessStart()};
+  preferHugePageHeap();  // before any thread: see core/heap.h
   auto options = checkArgs(a);
   if (!options) return fail(options.error().message);
   const SceneOptions& o = *options;

@@ -1,0 +1,88 @@
+// The huge-page heap (core/heap.h): after it, a thread's fresh blocks come from the main heap on
+// huge pages, one fault per 2 MiB instead of one per 4 KiB page of a fresh mapping.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/heap.h"
+#include "huge_pages.h"
+
+namespace wrinkle {
+namespace {
+
+// What a new thread sees: the minor page faults of writing 3.6 MB in fresh blocks of 900 KiB (above
+// glibc's usual 128 KiB mmap threshold, below the heap's 1 MiB), and whether a small block of its
+// own lies in the main heap (below the program break), not in an arena of its own (a mapping
+// far above). Fresh: at or above `oldBreak`, the heap's end before; a free block that the process
+// left lower down is reused first, as it should be, and is kept out of the count.
+struct ThreadAllocation {
+  long faults = -1;
+  bool smallBlockInMainHeap = false;
+};
+
+ThreadAllocation allocateOnAThread(std::uintptr_t oldBreak) {
+  ThreadAllocation out;
+  std::thread worker([&] {
+    void* small = std::malloc(64);
+    out.smallBlockInMainHeap = reinterpret_cast<std::uintptr_t>(small) < reinterpret_cast<std::uintptr_t>(sbrk(0));
+    std::free(small);
+    constexpr std::size_t kBlock = std::size_t{900} << 10;
+    std::vector<void*> blocks, fresh;
+    while (fresh.size() < 4 && blocks.size() < 64) {
+      blocks.push_back(std::malloc(kBlock));
+      if (reinterpret_cast<std::uintptr_t>(blocks.back()) >= oldBreak) fresh.push_back(blocks.back());
+    }
+    rusage before{}, after{};
+    getrusage(RUSAGE_THREAD, &before);
+    for (void* b : fresh) std::memset(b, 1, kBlock);
+    getrusage(RUSAGE_THREAD, &after);
+    if (fresh.size() == 4) out.faults = after.ru_minflt - before.ru_minflt;
+    for (void* b : blocks) std::free(b);
+  });
+  worker.join();
+  return out;
+}
+
+// In a child process, whose malloc settings are its own; faults -2 where the heap was not advised.
+ThreadAllocation allocateInAChild(bool hugeHeap) {
+  ThreadAllocation out;
+  int pipeEnds[2];
+  if (pipe(pipeEnds) != 0) return out;
+  const pid_t child = fork();
+  if (child == 0) {
+    ThreadAllocation seen{.faults = -2};
+    const auto oldBreak = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    if (!hugeHeap || preferHugePageHeap()) seen = allocateOnAThread(oldBreak);
+    (void)!write(pipeEnds[1], &seen, sizeof seen);
+    _exit(0);
+  }
+  close(pipeEnds[1]);
+  if (read(pipeEnds[0], &out, sizeof out) != sizeof out) out = {};
+  close(pipeEnds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return out;
+}
+
+TEST(HugePageHeap, AThreadsFreshBlocksComeFromTheMainHeapOnHugePages) {
+  if (!test::transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  const ThreadAllocation plain = allocateInAChild(false), huge = allocateInAChild(true);
+  ASSERT_GE(plain.faults, 0);
+  ASSERT_NE(huge.faults, -2) << "preferHugePageHeap() found no heap to advise";
+  ASSERT_GE(huge.faults, 0);
+  EXPECT_FALSE(plain.smallBlockInMainHeap) << "glibc gives a new thread an arena of its own";
+  EXPECT_TRUE(huge.smallBlockInMainHeap);
+  EXPECT_GE(plain.faults, 800) << "3.6 MB of fresh 4 KiB pages: one fault each";
+  EXPECT_LE(huge.faults, 16) << "3.6 MB on 2 MiB pages: a few faults";
+}
+
+}  // namespace
+}  // namespace wrinkle
