@@ -73,7 +73,7 @@ ThreadAllocation allocateInAChild(bool hugeHeap) {
 }
 
 TEST(HugePageHeap, AThreadsFreshBlocksComeFromTheMainHeapOnHugePages) {
-  if (!test::transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
   const ThreadAllocation plain = allocateInAChild(false), huge = allocateInAChild(true);
   ASSERT_GE(plain.faults, 0);
   ASSERT_NE(huge.faults, -2) << "preferHugePageHeap() found no heap to advise";

@@ -99,7 +99,7 @@ TEST_F(Readback, ClearedTargetReadsBackTheClearColourExactly) {
 // A 1024^2 readback (4 MB, copied out of the mapped buffer) lies on huge pages from its first
 // byte (core/huge_pages.h): two faults where it took 512 on the 4 KiB pages of its first 2 MiB.
 TEST_F(Readback, LargeReadbackLiesOnHugePagesFromItsFirstByte) {
-  if (!transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  if (!hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);  // glibc's default, which earlier tests' frees have raised
   const std::array<std::uint8_t, 3> codes = {10, 128, 201};
   const glm::vec4 clear(srgbDecode(codes[0]), srgbDecode(codes[1]), srgbDecode(codes[2]), 1.0f);

@@ -170,7 +170,7 @@ TEST_F(ImageFileTest, RoundTripsRgba8Png) {
 // a block that glibc starts 16 bytes into a mapping had its first 2 MiB on 4 KiB pages (512 faults,
 // ~10 ms here). Its pixels are the file's.
 TEST_F(ImageFileTest, LargeDecodedImageLiesOnHugePagesFromItsFirstByte) {
-  if (!test::transparentHugePagesOn()) GTEST_SKIP() << "transparent huge pages are off on this machine";
+  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
   // glibc serves 4 MB with an mmap of its own below its threshold, which grows as large blocks are
   // freed (earlier tests in this process): pinned at its default, as in a fresh process.
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);

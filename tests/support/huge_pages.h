@@ -11,9 +11,21 @@
 
 namespace wrinkle::test {
 
+#if defined(__SANITIZE_ADDRESS__)
+#define WRINKLE_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WRINKLE_TEST_ASAN 1
+#endif
+#endif
+
 /// Whether this machine hands out transparent huge pages where a program asks (madvise or
-/// always mode); "never" turns the placement into a no-op, which tests then cannot see.
-inline bool transparentHugePagesOn() {
+/// always mode); "never" turns the placement into a no-op, which tests then cannot see. Nor can
+/// they under AddressSanitizer, whose allocator replaces glibc's (whose layout the placement uses).
+inline bool hugePagePlacementTestable() {
+#if defined(WRINKLE_TEST_ASAN)
+  return false;
+#endif
   std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string modes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return !modes.empty() && modes.find("[never]") == std::string::npos;
