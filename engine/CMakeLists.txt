@@ -13,6 +13,7 @@ add_library(wrinkle_engine STATIC
   image/image_header.cpp
   image/jpeg_io.cpp
   image/png_io.cpp
+  image/png_write.cpp
   image/normal_map.cpp
   image/normal_error.cpp
   gpu/buffer.cpp

@@ -28,7 +28,6 @@ struct Io {
   const std::byte* data = nullptr;  // reading: the encoded bytes
   std::size_t size = 0;
   std::size_t at = 0;
-  std::FILE* file = nullptr;  // writing
   char message[256] = {};     // the first error
   char pending[128] = {};     // an error our own callbacks raise, until onError copies it
 };
@@ -58,16 +57,6 @@ void readBytes(png_structp png, png_bytep out, png_size_t n) {
   io.at += n;
 }
 
-void writeBytes(png_structp png, png_bytep in, png_size_t n) {
-  Io& io = ioOf(png, false);
-  if (std::fwrite(in, 1, n, io.file) != n) {
-    std::snprintf(io.pending, sizeof io.pending, "cannot write: %s", std::strerror(errno));
-    png_error(png, io.pending);
-  }
-}
-
-void flushBytes(png_structp png) { std::fflush(ioOf(png, false).file); }
-
 struct Layout {
   png_uint_32 width = 0, height = 0;
   int channels = 0, bits = 0;
@@ -95,29 +84,6 @@ bool readRows(png_structp png, png_infop info, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_read_image(png, rows);
   png_read_end(png, info);  // the rest of the file: a cut-off end is an error, not a success
-  return true;
-}
-
-bool writeRows(png_structp png, png_infop info, const ImageData& image, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
-                                        PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
-  png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height),
-               image.type == PixelType::U16 ? 16 : 8, kColorTypes[image.channels - 1],
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // One filter (Average) and zlib's run-length strategy instead of libpng's default (every filter
-  // tried on every row, zlib level 6): measured on a 1024^2 render, 36 ms for 328 kB with Paeth
-  // against 95 ms for 372 kB with all filters at level 3 (what OpenImageIO was told). Average
-  // costs 24% less CPU than Paeth (17.4 against 22.9 ms of thread time, the same render, 7 runs'
-  // best) for 6% more bytes (349 kB): libpng 1.6 has no SIMD Paeth for writing. Renders are
-  // written far more often than they are archived.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_AVG);
-  png_set_compression_strategy(png, Z_RLE);
-  png_set_compression_level(png, 1);
-  png_write_info(png, info);
-  if (image.type == PixelType::U16) png_set_swap(png);
-  png_write_image(png, rows);
-  png_write_end(png, info);
   return true;
 }
 
@@ -182,27 +148,6 @@ Result<ImageData> decode(std::span<const std::byte> bytes) {
   std::vector<png_bytep> rows = rowPointers(image);
   if (!readRows(h.png(), h.info(), rows.data())) return Error{io.message};
   return image;
-}
-
-Status writeFile(const fs::path& path, const ImageData& image) {
-  Io io;
-  io.file = std::fopen(path.c_str(), "wb");
-  if (!io.file) return Error{"cannot create file: " + std::string(std::strerror(errno))};
-  bool written = false;
-  {
-    PngHandle h(false, &io);
-    if (h.ok()) {
-      png_set_write_fn(h.png(), &io, writeBytes, flushBytes);
-      const std::vector<png_bytep> rows = rowPointers(image);
-      written = writeRows(h.png(), h.info(), image, const_cast<png_bytepp>(rows.data()));
-    } else {
-      std::snprintf(io.message, sizeof io.message, "out of memory for the PNG encoder");
-    }
-  }
-  const bool closed = std::fclose(io.file) == 0;
-  if (!written) return Error{io.message};
-  if (!closed) return Error{"cannot write: " + std::string(std::strerror(errno))};
-  return {};
 }
 
 }  // namespace wrinkle::png

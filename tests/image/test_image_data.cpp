@@ -430,6 +430,30 @@ TEST_F(ImageFileTest, PaletteTransparencyBecomesAlpha) {
   EXPECT_EQ(std::vector<int>(p, p + 8), (std::vector<int>{200, 10, 20, 0, 30, 40, 50, 128}));
 }
 
+// From 1 MiB of pixels the writer deflates two bands of rows on two threads and joins them into one
+// zlib stream (image/png_write.cpp): every channel count and bit depth reads back exactly, with an
+// odd number of rows (the bands differ by one) and a pattern whose filtered bytes vary.
+TEST_F(ImageFileTest, LargeImagesRoundTripThroughTheBandedWriter) {
+  for (PixelType type : {PixelType::U8, PixelType::U16})
+    for (int channels = 1; channels <= 4; ++channels) {
+      const int width = 1024, rowBytes = width * channels * int(pixelTypeSize(type));
+      const int rows = ((1 << 20) + rowBytes - 1) / rowBytes + 1, height = rows + (rows % 2 == 0);
+      ImageData image = ImageData::make(width, height, channels, type);
+      ASSERT_GE(image.byteSize(), std::size_t{1} << 20);
+      std::uint32_t state = 12345u + std::uint32_t(channels);
+      for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        state = state * 1664525u + 1013904223u;  // runs of equal bytes, and noise, by halves
+        image.pixels[i] = std::byte((i / 4096) % 2 ? (state >> 24) : std::uint32_t(i / 8192));
+      }
+      const fs::path path = dir_ / ("large" + std::to_string(channels) + ".png");
+      ASSERT_TRUE(writeImage(path, image).ok());
+      const Result<ImageData> read = readImage(path);
+      ASSERT_TRUE(read.ok()) << read.error().message;
+      EXPECT_EQ(height % 2, 1) << "an odd number of rows";
+      EXPECT_TRUE(read->pixels == image.pixels) << channels << " channels, " << pixelTypeSize(type) * 8 << " bits";
+    }
+}
+
 // What the writer puts in the file, chunk by chunk: IHDR with the bit depth and colour type of
 // the channels (grey, grey + alpha, RGB, RGBA), image data, end; no colour chunk (sRGB, gAMA,
 // iCCP, cHRM), as OpenImageIO wrote none either, so viewers treat the bytes as they did.
