@@ -1,5 +1,7 @@
 #include "core/heap.h"
 
+#include "core/huge_pages.h"
+
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -19,7 +21,7 @@ void* heapFiller = nullptr;  // kept for the process (reachable: no leak report)
 
 bool preferHugePageHeap(std::size_t padBytes) {
 #if defined(__GLIBC__)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  constexpr std::uintptr_t kHuge = kHugePageBytes;
   constexpr std::size_t kFromHeapBelow = std::size_t{1} << 20;
   if (padBytes < kHuge || padBytes > (std::size_t{1} << 30)) return false;
   mallopt(M_ARENA_MAX, 1);  // no per-thread arenas: one heap, which freed blocks go back to
@@ -51,11 +53,8 @@ bool preferHugePageHeap(std::size_t padBytes) {
   if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return false;
   // The probe's end header was written in a huge page of the pad, which is collapsed now (Linux 6.1)
   // so that it is one huge page like the rest: one copy of a page, not 511 faults later.
-#ifndef MADV_COLLAPSE
-  constexpr int MADV_COLLAPSE = 25;  // <linux/mman.h>; glibc 2.36's headers lack it
-#endif
   const std::uintptr_t written = (top + kProbe) & ~(kHuge - 1);
-  if (written >= begin && written + kHuge <= end) madvise(reinterpret_cast<void*>(written), kHuge, MADV_COLLAPSE);
+  if (written >= begin && written + kHuge <= end) madvise(reinterpret_cast<void*>(written), kHuge, kMadvCollapse);
   return true;
 #else
   (void)padBytes;

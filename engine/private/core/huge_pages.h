@@ -16,6 +16,14 @@ namespace wrinkle {
 
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 
+/// madvise(MADV_COLLAPSE) (Linux 6.1, <linux/mman.h>): makes a huge page of a 2 MiB region that
+/// has 4 KiB pages already. glibc 2.36's headers lack it.
+#ifdef MADV_COLLAPSE
+inline constexpr int kMadvCollapse = MADV_COLLAPSE;
+#else
+inline constexpr int kMadvCollapse = 25;
+#endif
+
 /// Asks for huge pages on the whole pages inside [p, p + bytes); call before touching them.
 inline void adviseHugePages(const void* p, std::size_t bytes) {
   if (bytes < kHugePageBytes) return;
@@ -50,10 +58,7 @@ inline void adviseHugeBlock(const void* p, std::size_t bytes) {
   const std::uintptr_t end = (at + bytes + kHuge / 2) & ~(kHuge - 1);
   if (end <= begin) return;
   if (::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return;
-#ifndef MADV_COLLAPSE
-  constexpr int MADV_COLLAPSE = 25;  // <linux/mman.h>; glibc 2.36's headers lack it
-#endif
-  if (begin == first) ::madvise(reinterpret_cast<void*>(begin), kHuge, MADV_COLLAPSE);
+  if (begin == first) ::madvise(reinterpret_cast<void*>(begin), kHuge, kMadvCollapse);
 }
 
 /// reserve() whose fresh pages come as huge pages (for vectors with std::allocator, which glibc
