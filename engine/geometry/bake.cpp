@@ -82,13 +82,11 @@ Result<HeightField> sampleHeightField(const HeightDesc& desc, int size) {
   }
   HeightField field{size, size, {}};
   field.values.resize(std::size_t(size) * std::size_t(size));
-  const float n = static_cast<float>(size);
+  const HeightGrid grid(desc, texelCentres(size));
+  std::vector<HeightSample> row(static_cast<std::size_t>(size));
   for (int y = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x) {
-      const glm::vec2 uv((static_cast<float>(x) + 0.5f) / n, (static_cast<float>(y) + 0.5f) / n);
-      field.values[std::size_t(y) * std::size_t(size) + std::size_t(x)] =
-          evaluateHeight(desc, uv).h;
-    }
+    grid.row((static_cast<float>(y) + 0.5f) / static_cast<float>(size), row);
+    for (int x = 0; x < size; ++x) field.values[std::size_t(y) * std::size_t(size) + std::size_t(x)] = row[std::size_t(x)].h;
   }
   return field;
 }

@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <span>
 #include <utility>
+#include <vector>
 
 namespace wrinkle {
 namespace {
@@ -38,25 +40,31 @@ double fract(double x) { return x - std::floor(x); }
 double sinTurns(double x) { return std::sin(kTwoPi * fract(x)); }
 double cosTurns(double x) { return std::cos(kTwoPi * fract(x)); }
 
-HeightSample evaluateSines(double a, double f, double u, double v) {
-  // h = a/3 (sin 2pi f u + sin 2pi f v + sin 2pi f (u + v)): three directions, |h| <= a, tiles over
-  // [0,1]^2 for whole f. The same function is in the analytic-bump shader; keep them in step.
+// h = a/3 (sin 2pi f u + sin 2pi f v + sin 2pi f (u + v)): three directions, |h| <= a, tiles over
+// [0,1]^2 for whole f. The same function is in the analytic-bump shader; keep them in step. From
+// the sines and cosines of the three turns (su = sinTurns(f u), ...), so that a grid (HeightGrid)
+// can take those of a column or a row once and get the same numbers.
+HeightSample sinesFromTurns(double a, double f, double su, double cu, double sv, double cv, double suv,
+                            double cuv) {
   const double k = a / 3.0;
   const double w = kTwoPi * f;
-  const double cu = cosTurns(f * u);
-  const double cv = cosTurns(f * v);
-  const double cuv = cosTurns(f * (u + v));
   HeightSample s;
-  s.h = static_cast<float>(k * (sinTurns(f * u) + sinTurns(f * v) + sinTurns(f * (u + v))));
+  s.h = static_cast<float>(k * (su + sv + suv));
   s.dhdu = static_cast<float>(k * w * (cu + cuv));
   s.dhdv = static_cast<float>(k * w * (cv + cuv));
   return s;
 }
 
-HeightSample evaluateBumps(double a, double f, double u, double v) {
-  // One Gaussian per cell of size 1/f, centred in the cell; x, y in cells from that centre.
-  const double x = fract(f * u) - 0.5;
-  const double y = fract(f * v) - 0.5;
+HeightSample evaluateSines(double a, double f, double u, double v) {
+  return sinesFromTurns(a, f, sinTurns(f * u), cosTurns(f * u), sinTurns(f * v), cosTurns(f * v),
+                        sinTurns(f * (u + v)), cosTurns(f * (u + v)));
+}
+
+// One Gaussian per cell of size 1/f, centred in the cell; x, y in cells from that centre
+// (bumpOffset of f u and of f v).
+double bumpOffset(double fu) { return fract(fu) - 0.5; }
+
+HeightSample bumpsAt(double a, double f, double x, double y) {
   const double s2 = kBumpSigma * kBumpSigma;
   const double h = a * std::exp(-(x * x + y * y) / (2.0 * s2));
   HeightSample s;
@@ -64,6 +72,10 @@ HeightSample evaluateBumps(double a, double f, double u, double v) {
   s.dhdu = static_cast<float>(-h * x / s2 * f);  // chain rule: dx/du = f
   s.dhdv = static_cast<float>(-h * y / s2 * f);
   return s;
+}
+
+HeightSample evaluateBumps(double a, double f, double u, double v) {
+  return bumpsAt(a, f, bumpOffset(f * u), bumpOffset(f * v));
 }
 
 // Quintic smootherstep 6t^5 - 15t^4 + 10t^3 on [0, 1], clamped, and its derivative: S' and S''
@@ -138,6 +150,37 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
   return {};
 }
 
+HeightGrid::HeightGrid(const HeightDesc& desc, std::vector<float> us) : desc_(desc), us_(std::move(us)) {
+  const double f = desc.frequency;
+  if (desc.function == HeightFunction::Sines) {
+    for (float u : us_) columns_.push_back({sinTurns(f * u), cosTurns(f * u)});
+  } else if (desc.function == HeightFunction::Bumps) {
+    for (float u : us_) columns_.push_back({bumpOffset(f * u), 0.0});
+  }
+}
+
+void HeightGrid::row(float v, std::span<HeightSample> out) const {
+  const double a = desc_.amplitude, f = desc_.frequency, dv = v;
+  if (desc_.function == HeightFunction::Sines) {
+    const double sv = sinTurns(f * dv), cv = cosTurns(f * dv);
+    for (std::size_t i = 0; i < us_.size(); ++i) {
+      const double uv = f * (double(us_[i]) + dv);
+      out[i] = sinesFromTurns(a, f, columns_[i][0], columns_[i][1], sv, cv, sinTurns(uv), cosTurns(uv));
+    }
+  } else if (desc_.function == HeightFunction::Bumps) {
+    const double y = bumpOffset(f * dv);
+    for (std::size_t i = 0; i < us_.size(); ++i) out[i] = bumpsAt(a, f, columns_[i][0], y);
+  } else {
+    for (std::size_t i = 0; i < us_.size(); ++i) out[i] = evaluateHeight(desc_, {us_[i], v});
+  }
+}
+
+std::vector<float> texelCentres(int n) {
+  std::vector<float> c(std::size_t(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) c[std::size_t(i)] = (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
+  return c;
+}
+
 VkFormat normalMapVkFormat(NormalMapFormat format) {
   switch (format) {
     case NormalMapFormat::Rgb8: return VK_FORMAT_R8G8B8A8_UNORM;
@@ -178,16 +221,13 @@ glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
 namespace {
 
 // Rows [y0, y1) of sampleNormals(desc, width, height, ...), as a field of y1 - y0 rows.
-NormalField sampleNormalRows(const HeightDesc& desc, int width, int height, int y0, int y1, float uSize,
-                             float vSize) {
+NormalField sampleNormalRows(const HeightGrid& grid, int width, int height, int y0, int y1, float uSize, float vSize) {
   NormalField field{width, y1 - y0, {}};
   field.normals.reserve(std::size_t(width) * std::size_t(y1 - y0));
+  std::vector<HeightSample> row(static_cast<std::size_t>(width));
   for (int y = y0; y < y1; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(width),
-                         (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
-      field.normals.push_back(tangentSpaceNormal(evaluateHeight(desc, uv), uSize, vSize));
-    }
+    grid.row((static_cast<float>(y) + 0.5f) / static_cast<float>(height), row);
+    for (const HeightSample& s : row) field.normals.push_back(tangentSpaceNormal(s, uSize, vSize));
   }
   return field;
 }
@@ -195,7 +235,7 @@ NormalField sampleNormalRows(const HeightDesc& desc, int width, int height, int 
 }  // namespace
 
 NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize) {
-  return sampleNormalRows(desc, width, height, 0, height, uSize, vSize);
+  return sampleNormalRows(HeightGrid(desc, texelCentres(width)), width, height, 0, height, uSize, vSize);
 }
 
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
@@ -205,12 +245,13 @@ ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSi
   // cost ~10 ms per MB here (core/huge_pages.h). The same normals and codes as
   // encodeNormals(sampleNormals(...)).
   constexpr int kBandRows = 16;
+  const HeightGrid grid(desc, texelCentres(width));
   ImageData image = encodeNormals(NormalField{width, 0, {}}, format, NormalConvention::OpenGl,
                                   NormalMapAlpha::Opaque);  // the layout, no rows yet
   image = ImageData::make(width, height, image.channels, image.type);
   for (int y0 = 0; y0 < height; y0 += kBandRows) {
     const int y1 = std::min(height, y0 + kBandRows);
-    ImageData band = encodeNormals(sampleNormalRows(desc, width, height, y0, y1, uSize, vSize), format,
+    ImageData band = encodeNormals(sampleNormalRows(grid, width, height, y0, y1, uSize, vSize), format,
                                    NormalConvention::OpenGl, NormalMapAlpha::Opaque);
     std::memcpy(image.pixels.data() + std::size_t(y0) * image.rowBytes(), band.pixels.data(), band.byteSize());
   }

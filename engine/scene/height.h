@@ -2,8 +2,11 @@
 // tangent-space normal map from a height (the lecture's rgb = 0.5 n + 0.5).
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
@@ -54,6 +57,25 @@ const char* heightFunctionName(HeightFunction function);
 /// phi and its exact derivatives at uv (uv in texture units; the functions tile over [0,1]^2
 /// when frequency is a whole number).
 HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv);
+
+/// evaluateHeight on a grid, a row at a time: the same samples, bit for bit, with what depends on
+/// u alone evaluated once per column and what depends on v alone once per row (sines: one sine
+/// and cosine a point instead of three). For the bakes and the grid meshes.
+class HeightGrid {
+ public:
+  HeightGrid(const HeightDesc& desc, std::vector<float> us);
+  /// out[i] = evaluateHeight(desc, {us[i], v}) for every column i; out holds us.size() samples.
+  void row(float v, std::span<HeightSample> out) const;
+  const std::vector<float>& us() const { return us_; }
+
+ private:
+  HeightDesc desc_;
+  std::vector<float> us_;
+  std::vector<std::array<double, 2>> columns_;  // sines: sin, cos of f u turns; bumps: the offset
+};
+
+/// The texel centres (i + 0.5) / n of n texels, as the bakes sample them.
+std::vector<float> texelCentres(int n);
 
 /// The tangent-space normal of a flat patch displaced by phi, when one unit of u spans `uSize`
 /// surface units and one unit of v spans `vSize`:

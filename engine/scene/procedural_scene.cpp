@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,10 +61,12 @@ namespace {
 // blinn-height and surface-gradient. Returns the scale and offset that map t back to phi.
 ImageData bakeHeightMap(const HeightDesc& height, int size, float& scale, float& offset) {
   std::vector<float> phi(std::size_t(size) * size);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x)
-      phi[std::size_t(y) * size + x] =
-          evaluateHeight(height, {(float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size)}).h;
+  const HeightGrid grid(height, texelCentres(size));
+  std::vector<HeightSample> row(static_cast<std::size_t>(size));
+  for (int y = 0; y < size; ++y) {
+    grid.row((float(y) + 0.5f) / float(size), row);
+    for (int x = 0; x < size; ++x) phi[std::size_t(y) * size + x] = row[std::size_t(x)].h;
+  }
   const auto [lo, hi] = std::minmax_element(phi.begin(), phi.end());
   offset = *lo;
   scale = std::max(*hi - *lo, 1e-12f);
@@ -73,14 +77,31 @@ ImageData bakeHeightMap(const HeightDesc& height, int size, float& scale, float&
 }
 
 // The dense mesh of the displaced method: every vertex moved by phi n, with the exact normal of the
-// displaced surface (where that degenerates, at a pole, the undisplaced one).
+// displaced surface (where that degenerates, at a pole, the undisplaced one). The shapes lay their
+// vertices out in rows of one v, most rows with the same us: the heights come a row at a time
+// from a HeightGrid of those us (the same numbers as evaluateHeight's, in a third of the time).
 void displace(MeshData& mesh, const HeightDesc& height, const std::function<SurfacePoint(glm::vec2)>& surface) {
-  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
-    const SurfacePoint sp = surface(mesh.uvs[i]);
-    const HeightSample h = evaluateHeight(height, mesh.uvs[i]);
-    mesh.positions[i] = sp.position + h.h * sp.normal;
-    const glm::vec3 n = displacedNormal(sp, h);
-    mesh.normals[i] = std::isfinite(n.x) && glm::length(n) > 0.5f ? n : sp.normal;
+  std::optional<HeightGrid> grid;
+  std::vector<float> us;
+  std::vector<HeightSample> heights;
+  const auto sameBits = [](const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  };
+  for (std::size_t begin = 0, end = 0; begin < mesh.vertexCount(); begin = end) {
+    const float v = mesh.uvs[begin].y;
+    for (end = begin; end < mesh.vertexCount() && mesh.uvs[end].y == v;) ++end;
+    us.clear();
+    for (std::size_t i = begin; i < end; ++i) us.push_back(mesh.uvs[i].x);
+    if (!grid || !sameBits(grid->us(), us)) grid.emplace(height, us);
+    heights.resize(end - begin);
+    grid->row(v, heights);
+    for (std::size_t i = begin; i < end; ++i) {
+      const SurfacePoint sp = surface(mesh.uvs[i]);
+      const HeightSample& h = heights[i - begin];
+      mesh.positions[i] = sp.position + h.h * sp.normal;
+      const glm::vec3 n = displacedNormal(sp, h);
+      mesh.normals[i] = std::isfinite(n.x) && glm::length(n) > 0.5f ? n : sp.normal;
+    }
   }
 }
 

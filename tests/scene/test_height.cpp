@@ -1,10 +1,12 @@
 // Height functions, the tangent-space normal and the normal-map bake.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
@@ -222,6 +224,43 @@ glm::vec3 expectedNormal(const HeightDesc& desc, const ImageData& image, int x, 
 // The bake encodes in bands of rows (so that the whole float field is never held): the same bytes
 // as encoding the whole field at once, in every format, for a height that is not a whole number
 // of bands and a map of one row.
+// Bit for bit: h, dh/du and dh/dv as float bits.
+bool sameBits(const HeightSample& a, const HeightSample& b) {
+  return std::bit_cast<std::uint32_t>(a.h) == std::bit_cast<std::uint32_t>(b.h) &&
+         std::bit_cast<std::uint32_t>(a.dhdu) == std::bit_cast<std::uint32_t>(b.dhdu) &&
+         std::bit_cast<std::uint32_t>(a.dhdv) == std::bit_cast<std::uint32_t>(b.dhdv);
+}
+
+TEST(HeightGridTest, RowsAreEvaluateHeightBitForBit) {
+  // Texel centres of odd and even sizes, a mesh row's 0 .. 1, and values outside [0, 1) (negative,
+  // large: fract's reduction) where u + v is not exact in float.
+  std::vector<float> us = texelCentres(37);
+  for (int i = 0; i <= 24; ++i) us.push_back(static_cast<float>(double(i) / 24));
+  for (float u : {-0.3f, -1.0f / 3.0f, 1.7f, 123.456f, 1e-7f, 0.999999f}) us.push_back(u);
+  std::vector<float> vs = texelCentres(29);
+  for (float v : {0.0f, 1.0f, -2.25f, 77.77f, 1.0f / 3.0f}) vs.push_back(v);
+  for (HeightFunction f : kFunctions) {
+    for (auto [amplitude, frequency] : {std::pair{0.05f, 3.0f}, std::pair{0.02f, 12.0f}, std::pair{0.3f, 2.5f}}) {
+      const HeightDesc desc{.function = f, .amplitude = amplitude, .frequency = frequency};
+      const HeightGrid grid(desc, us);
+      std::vector<HeightSample> row(us.size());
+      int differ = 0;
+      for (float v : vs) {
+        grid.row(v, row);
+        for (std::size_t i = 0; i < us.size(); ++i) differ += sameBits(row[i], evaluateHeight(desc, {us[i], v})) ? 0 : 1;
+      }
+      EXPECT_EQ(differ, 0) << heightFunctionName(f) << " amplitude " << amplitude << " frequency " << frequency;
+    }
+  }
+}
+
+TEST(HeightGridTest, TexelCentresAreTheBakesSamplePoints) {
+  const std::vector<float> c = texelCentres(5);
+  ASSERT_EQ(c.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(c[std::size_t(i)], (static_cast<float>(i) + 0.5f) / 5.0f);
+  EXPECT_TRUE(texelCentres(0).empty());
+}
+
 TEST(BakeNormalMapTest, BandsGiveTheBytesOfTheWholeField) {
   const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = 0.03f, .frequency = 5.0f};
   for (NormalMapFormat format : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8, NormalMapFormat::Rgb16}) {

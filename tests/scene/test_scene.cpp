@@ -2,14 +2,72 @@
 // bump texture's options only where the material has a bump texture.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 
 #include <glm/gtc/matrix_access.hpp>
 
+#include "scene/height.h"
+#include "scene/procedural_scene.h"
 #include "scene/scene.h"
+#include "scene/shapes.h"
 
 namespace wrinkle {
 namespace {
+
+bool sameBits(glm::vec3 a, glm::vec3 b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::bit_cast<std::uint32_t>(a[k]) != std::bit_cast<std::uint32_t>(b[k])) return false;
+  return true;
+}
+
+// The displaced method's dense mesh, point by point: each vertex of the undisplaced shape moved by
+// its own evaluateHeight along the normal, with displacedNormal (the definition the row-wise
+// evaluation of makeProceduralScene must give bit for bit).
+TEST(ProceduralSceneTest, DisplacedVerticesAreTheirOwnHeightsBitForBit) {
+  constexpr int kDense = 20;  // not a power of two: uv sums that float does not hold exactly
+  for (ShapeKind shape : {ShapeKind::Plane, ShapeKind::Sphere, ShapeKind::Torus, ShapeKind::Cone}) {
+    for (HeightFunction function : {HeightFunction::Sines, HeightFunction::Bumps, HeightFunction::Bricks}) {
+      ProceduralSceneDesc desc{.shape = shape, .method = BumpMethod::Displaced, .displacedSegments = kDense};
+      desc.height = {.function = function, .amplitude = 0.05f, .frequency = 3.0f};
+      auto scene = makeProceduralScene(desc);
+      ASSERT_TRUE(scene) << scene.error().message;
+      const MeshData& got = scene->objects.at(0).mesh;
+      MeshData want;
+      std::function<SurfacePoint(glm::vec2)> surface;
+      if (shape == ShapeKind::Plane) {
+        PlaneDesc d = desc.plane;
+        d.segmentsU = d.segmentsV = kDense;
+        want = makePlane(d, false), surface = [d](glm::vec2 uv) { return evaluatePlane(d, uv); };
+      } else if (shape == ShapeKind::Sphere) {
+        SphereDesc d = desc.sphere;
+        d.segmentsU = 2 * kDense, d.segmentsV = kDense;
+        want = makeSphere(d, false), surface = [d](glm::vec2 uv) { return evaluateSphere(d, uv); };
+      } else if (shape == ShapeKind::Torus) {
+        TorusDesc d = desc.torus;
+        d.segmentsU = 2 * kDense, d.segmentsV = kDense;
+        want = makeTorus(d, false), surface = [d](glm::vec2 uv) { return evaluateTorus(d, uv); };
+      } else {
+        ConeDesc d = desc.cone;
+        d.segmentsU = 2 * kDense, d.segmentsV = kDense;
+        want = makeCone(d, false), surface = [d](glm::vec2 uv) { return evaluateCone(d, uv); };
+      }
+      ASSERT_EQ(got.vertexCount(), want.vertexCount());
+      int differ = 0;
+      for (std::size_t i = 0; i < want.vertexCount(); ++i) {
+        const SurfacePoint sp = surface(want.uvs[i]);
+        const HeightSample h = evaluateHeight(desc.height, want.uvs[i]);
+        const glm::vec3 n = displacedNormal(sp, h);
+        const glm::vec3 normal = std::isfinite(n.x) && glm::length(n) > 0.5f ? n : sp.normal;
+        differ += sameBits(got.positions[i], sp.position + h.h * sp.normal) && sameBits(got.normals[i], normal) ? 0 : 1;
+      }
+      EXPECT_EQ(differ, 0) << shapeName(shape) << " " << heightFunctionName(function);
+      EXPECT_TRUE(got.indices == want.indices);
+    }
+  }
+}
 
 TEST(SceneNamesTest, OptionNamesRoundTrip) {
   for (HeightFilter f : {HeightFilter::Forward, HeightFilter::Central, HeightFilter::Sobel, HeightFilter::Gather}) {
