@@ -282,17 +282,27 @@ ImageData constantNormalMap(int width, int height, glm::u16vec3 rgb, NormalMapFo
 ImageData heightGradientImage(const ImageData& heights, bool wrapU, bool wrapV) {
   const int w = heights.width, h = heights.height;
   ImageData out = ImageData::make(w, h, 4, PixelType::F32);
-  const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
-  float* o = out.data<float>();
+  // Channel 0 as at() gives it, read once; and each column's and row's neighbours (wrapped or
+  // clamped), found once: a 512^2 map's 1.3M reads and divisions were most of this.
+  std::vector<float> t(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x, o += 4) {
-      const int xl = neighbour(x - 1, w, wrapU), xr = neighbour(x + 1, w, wrapU);
-      const int yu = neighbour(y - 1, h, wrapV), yd = neighbour(y + 1, h, wrapV);
-      o[0] = 0.5f * (heights.at(xr, y, 0) - heights.at(xl, y, 0));
-      o[1] = 0.5f * (heights.at(x, yd, 0) - heights.at(x, yu, 0));
-      o[2] = heights.at(x, y, 0);
+    for (int x = 0; x < w; ++x) t[std::size_t(y) * std::size_t(w) + std::size_t(x)] = heights.at(x, y, 0);
+  const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
+  std::vector<std::size_t> left(static_cast<std::size_t>(w)), right(static_cast<std::size_t>(w));
+  for (int x = 0; x < w; ++x)
+    left[std::size_t(x)] = std::size_t(neighbour(x - 1, w, wrapU)), right[std::size_t(x)] = std::size_t(neighbour(x + 1, w, wrapU));
+  float* o = out.data<float>();
+  for (int y = 0; y < h; ++y) {
+    const float* row = t.data() + std::size_t(y) * std::size_t(w);
+    const float* up = t.data() + std::size_t(neighbour(y - 1, h, wrapV)) * std::size_t(w);
+    const float* down = t.data() + std::size_t(neighbour(y + 1, h, wrapV)) * std::size_t(w);
+    for (std::size_t x = 0; x < std::size_t(w); ++x, o += 4) {
+      o[0] = 0.5f * (row[right[x]] - row[left[x]]);
+      o[1] = 0.5f * (down[x] - up[x]);
+      o[2] = row[x];
       o[3] = 1.0f;
     }
+  }
   return out;
 }
 

@@ -172,6 +172,42 @@ TEST(HeightGradientImageTest, HalfTheNeighboursDifferenceWrappedOrClamped) {
   EXPECT_NEAR(at(clamped, 0, 2, 1), 0.5f * (0.04f - 0.01f), code);
 }
 
+// The definition point by point, through ImageData::at: what the row-wise version must give bit for bit.
+ImageData heightGradientByTexel(const ImageData& heights, bool wrapU, bool wrapV) {
+  const int w = heights.width, h = heights.height;
+  ImageData out = ImageData::make(w, h, 4, PixelType::F32);
+  const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
+  float* o = out.data<float>();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x, o += 4) {
+      const int xl = neighbour(x - 1, w, wrapU), xr = neighbour(x + 1, w, wrapU);
+      const int yu = neighbour(y - 1, h, wrapV), yd = neighbour(y + 1, h, wrapV);
+      o[0] = 0.5f * (heights.at(xr, y, 0) - heights.at(xl, y, 0));
+      o[1] = 0.5f * (heights.at(x, yd, 0) - heights.at(x, yu, 0));
+      o[2] = heights.at(x, y, 0);
+      o[3] = 1.0f;
+    }
+  return out;
+}
+
+TEST(HeightGradientImageTest, EqualsTheTexelByTexelDefinitionBitForBit) {
+  std::mt19937 rng(12);
+  for (PixelType type : {PixelType::U8, PixelType::U16, PixelType::F32}) {
+    for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{1, 9}, std::pair{8, 1}, std::pair{64, 64}}) {
+      for (int channels : {1, 2}) {
+        ImageData img = ImageData::make(w, h, channels, type);
+        for (std::byte& b : img.pixels) b = std::byte(rng() & 0xff);
+        if (type == PixelType::F32)  // finite floats
+          for (std::size_t i = 0; i < std::size_t(w) * h * channels; ++i) img.data<float>()[i] = float(rng() % 100000) / 997.0f - 50.0f;
+        for (bool wrapU : {false, true})
+          for (bool wrapV : {false, true})
+            EXPECT_TRUE(heightGradientImage(img, wrapU, wrapV).pixels == heightGradientByTexel(img, wrapU, wrapV).pixels)
+                << pixelTypeName(type) << " " << w << "x" << h << "x" << channels << " wrap " << wrapU << wrapV;
+      }
+    }
+  }
+}
+
 TEST(TangentSpaceNormalTest, ZeroSlopeIsUp) {
   EXPECT_EQ(tangentSpaceNormal({.h = 0.7f}, 1.0f, 1.0f), glm::vec3(0, 0, 1));
   EXPECT_EQ(tangentSpaceNormal({.h = -2.0f}, 3.0f, 0.5f), glm::vec3(0, 0, 1));
