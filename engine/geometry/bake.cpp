@@ -86,7 +86,8 @@ Result<HeightField> sampleHeightField(const HeightDesc& desc, int size) {
   std::vector<HeightSample> row(static_cast<std::size_t>(size));
   for (int y = 0; y < size; ++y) {
     grid.row((static_cast<float>(y) + 0.5f) / static_cast<float>(size), row);
-    for (int x = 0; x < size; ++x) field.values[std::size_t(y) * std::size_t(size) + std::size_t(x)] = row[std::size_t(x)].h;
+    for (int x = 0; x < size; ++x)
+      field.values[std::size_t(y) * std::size_t(size) + std::size_t(x)] = row[std::size_t(x)].h;
   }
   return field;
 }

@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
-#include <string>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -44,8 +44,8 @@ double cosTurns(double x) { return std::cos(kTwoPi * fract(x)); }
 // [0,1]^2 for whole f. The same function is in the analytic-bump shader; keep them in step. From
 // the sines and cosines of the three turns (su = sinTurns(f u), ...), so that a grid (HeightGrid)
 // can take those of a column or a row once and get the same numbers.
-HeightSample sinesFromTurns(double a, double f, double su, double cu, double sv, double cv, double suv,
-                            double cuv) {
+HeightSample sinesFromTurns(double a, double f, double su, double cu, double sv, double cv,
+                            double suv, double cuv) {
   const double k = a / 3.0;
   const double w = kTwoPi * f;
   HeightSample s;
@@ -150,7 +150,8 @@ HeightSample evaluateHeight(const HeightDesc& desc, glm::vec2 uv) {
   return {};
 }
 
-HeightGrid::HeightGrid(const HeightDesc& desc, std::vector<float> us) : desc_(desc), us_(std::move(us)) {
+HeightGrid::HeightGrid(const HeightDesc& desc, std::vector<float> us)
+    : desc_(desc), us_(std::move(us)) {
   const double f = desc.frequency;
   if (desc.function == HeightFunction::Sines) {
     for (float u : us_) columns_.push_back({sinTurns(f * u), cosTurns(f * u)});
@@ -165,7 +166,8 @@ void HeightGrid::row(float v, std::span<HeightSample> out) const {
     const double sv = sinTurns(f * dv), cv = cosTurns(f * dv);
     for (std::size_t i = 0; i < us_.size(); ++i) {
       const double uv = f * (double(us_[i]) + dv);
-      out[i] = sinesFromTurns(a, f, columns_[i][0], columns_[i][1], sv, cv, sinTurns(uv), cosTurns(uv));
+      out[i] =
+          sinesFromTurns(a, f, columns_[i][0], columns_[i][1], sv, cv, sinTurns(uv), cosTurns(uv));
     }
   } else if (desc_.function == HeightFunction::Bumps) {
     const double y = bumpOffset(f * dv);
@@ -177,7 +179,8 @@ void HeightGrid::row(float v, std::span<HeightSample> out) const {
 
 std::vector<float> texelCentres(int n) {
   std::vector<float> c(std::size_t(std::max(n, 0)));
-  for (int i = 0; i < n; ++i) c[std::size_t(i)] = (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
+  for (int i = 0; i < n; ++i)
+    c[std::size_t(i)] = (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
   return c;
 }
 
@@ -221,7 +224,8 @@ glm::vec3 blinnNormal(const SurfacePoint& s, const HeightSample& h) {
 namespace {
 
 // Rows [y0, y1) of sampleNormals(desc, width, height, ...), as a field of y1 - y0 rows.
-NormalField sampleNormalRows(const HeightGrid& grid, int width, int height, int y0, int y1, float uSize, float vSize) {
+NormalField sampleNormalRows(const HeightGrid& grid, int width, int height, int y0, int y1,
+                             float uSize, float vSize) {
   NormalField field{width, y1 - y0, {}};
   field.normals.reserve(std::size_t(width) * std::size_t(y1 - y0));
   std::vector<HeightSample> row(static_cast<std::size_t>(width));
@@ -235,7 +239,8 @@ NormalField sampleNormalRows(const HeightGrid& grid, int width, int height, int 
 }  // namespace
 
 NormalField sampleNormals(const HeightDesc& desc, int width, int height, float uSize, float vSize) {
-  return sampleNormalRows(HeightGrid(desc, texelCentres(width)), width, height, 0, height, uSize, vSize);
+  return sampleNormalRows(HeightGrid(desc, texelCentres(width)), width, height, 0, height, uSize,
+                          vSize);
 }
 
 ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSize, float vSize,
@@ -251,8 +256,8 @@ ImageData bakeNormalMap(const HeightDesc& desc, int width, int height, float uSi
   image = ImageData::make(width, height, image.channels, image.type);
   for (int y0 = 0; y0 < height; y0 += kBandRows) {
     const int y1 = std::min(height, y0 + kBandRows);
-    ImageData band = encodeNormals(sampleNormalRows(grid, width, height, y0, y1, uSize, vSize), format,
-                                   NormalConvention::OpenGl, NormalMapAlpha::Opaque);
+    ImageData band = encodeNormals(sampleNormalRows(grid, width, height, y0, y1, uSize, vSize),
+                                   format, NormalConvention::OpenGl, NormalMapAlpha::Opaque);
     std::memcpy(image.pixels.data() + std::size_t(y0) * image.rowBytes(), band.pixels.data(), band.byteSize());
   }
   return image;
@@ -286,11 +291,13 @@ ImageData heightGradientImage(const ImageData& heights, bool wrapU, bool wrapV) 
   // clamped), found once: a 512^2 map's 1.3M reads and divisions were most of this.
   std::vector<float> t(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) t[std::size_t(y) * std::size_t(w) + std::size_t(x)] = heights.at(x, y, 0);
+    for (int x = 0; x < w; ++x)
+      t[std::size_t(y) * std::size_t(w) + std::size_t(x)] = heights.at(x, y, 0);
   const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
   std::vector<std::size_t> left(static_cast<std::size_t>(w)), right(static_cast<std::size_t>(w));
   for (int x = 0; x < w; ++x)
-    left[std::size_t(x)] = std::size_t(neighbour(x - 1, w, wrapU)), right[std::size_t(x)] = std::size_t(neighbour(x + 1, w, wrapU));
+    left[std::size_t(x)] = std::size_t(neighbour(x - 1, w, wrapU)),
+    right[std::size_t(x)] = std::size_t(neighbour(x + 1, w, wrapU));
   float* o = out.data<float>();
   for (int y = 0; y < h; ++y) {
     const float* row = t.data() + std::size_t(y) * std::size_t(w);

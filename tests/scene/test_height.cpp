@@ -172,11 +172,14 @@ TEST(HeightGradientImageTest, HalfTheNeighboursDifferenceWrappedOrClamped) {
   EXPECT_NEAR(at(clamped, 0, 2, 1), 0.5f * (0.04f - 0.01f), code);
 }
 
-// The definition point by point, through ImageData::at: what the row-wise version must give bit for bit.
+// The definition point by point, through ImageData::at: what the row-wise version must give bit for
+// bit.
 ImageData heightGradientByTexel(const ImageData& heights, bool wrapU, bool wrapV) {
   const int w = heights.width, h = heights.height;
   ImageData out = ImageData::make(w, h, 4, PixelType::F32);
-  const auto neighbour = [](int i, int n, bool wrap) { return wrap ? (i + n) % n : std::clamp(i, 0, n - 1); };
+  const auto neighbour = [](int i, int n, bool wrap) {
+    return wrap ? (i + n) % n : std::clamp(i, 0, n - 1);
+  };
   float* o = out.data<float>();
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x, o += 4) {
@@ -193,16 +196,20 @@ ImageData heightGradientByTexel(const ImageData& heights, bool wrapU, bool wrapV
 TEST(HeightGradientImageTest, EqualsTheTexelByTexelDefinitionBitForBit) {
   std::mt19937 rng(12);
   for (PixelType type : {PixelType::U8, PixelType::U16, PixelType::F32}) {
-    for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{1, 9}, std::pair{8, 1}, std::pair{64, 64}}) {
+    for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{1, 9}, std::pair{8, 1},
+                        std::pair{64, 64}}) {
       for (int channels : {1, 2}) {
         ImageData img = ImageData::make(w, h, channels, type);
         for (std::byte& b : img.pixels) b = std::byte(rng() & 0xff);
         if (type == PixelType::F32)  // finite floats
-          for (std::size_t i = 0; i < std::size_t(w) * h * channels; ++i) img.data<float>()[i] = float(rng() % 100000) / 997.0f - 50.0f;
+          for (std::size_t i = 0; i < std::size_t(w) * h * channels; ++i)
+            img.data<float>()[i] = float(rng() % 100000) / 997.0f - 50.0f;
         for (bool wrapU : {false, true})
           for (bool wrapV : {false, true})
-            EXPECT_TRUE(heightGradientImage(img, wrapU, wrapV).pixels == heightGradientByTexel(img, wrapU, wrapV).pixels)
-                << pixelTypeName(type) << " " << w << "x" << h << "x" << channels << " wrap " << wrapU << wrapV;
+            EXPECT_TRUE(heightGradientImage(img, wrapU, wrapV).pixels ==
+                        heightGradientByTexel(img, wrapU, wrapV).pixels)
+                << pixelTypeName(type) << " " << w << "x" << h << "x" << channels << " wrap "
+                << wrapU << wrapV;
       }
     }
   }
@@ -276,16 +283,19 @@ TEST(HeightGridTest, RowsAreEvaluateHeightBitForBit) {
   std::vector<float> vs = texelCentres(29);
   for (float v : {0.0f, 1.0f, -2.25f, 77.77f, 1.0f / 3.0f}) vs.push_back(v);
   for (HeightFunction f : kFunctions) {
-    for (auto [amplitude, frequency] : {std::pair{0.05f, 3.0f}, std::pair{0.02f, 12.0f}, std::pair{0.3f, 2.5f}}) {
+    for (auto [amplitude, frequency] :
+         {std::pair{0.05f, 3.0f}, std::pair{0.02f, 12.0f}, std::pair{0.3f, 2.5f}}) {
       const HeightDesc desc{.function = f, .amplitude = amplitude, .frequency = frequency};
       const HeightGrid grid(desc, us);
       std::vector<HeightSample> row(us.size());
       int differ = 0;
       for (float v : vs) {
         grid.row(v, row);
-        for (std::size_t i = 0; i < us.size(); ++i) differ += sameBits(row[i], evaluateHeight(desc, {us[i], v})) ? 0 : 1;
+        for (std::size_t i = 0; i < us.size(); ++i)
+          differ += sameBits(row[i], evaluateHeight(desc, {us[i], v})) ? 0 : 1;
       }
-      EXPECT_EQ(differ, 0) << heightFunctionName(f) << " amplitude " << amplitude << " frequency " << frequency;
+      EXPECT_EQ(differ, 0) << heightFunctionName(f) << " amplitude " << amplitude << " frequency "
+                           << frequency;
     }
   }
 }

@@ -29,8 +29,10 @@ bool sameBits(glm::vec3 a, glm::vec3 b) {
 TEST(ProceduralSceneTest, DisplacedVerticesAreTheirOwnHeightsBitForBit) {
   constexpr int kDense = 20;  // not a power of two: uv sums that float does not hold exactly
   for (ShapeKind shape : {ShapeKind::Plane, ShapeKind::Sphere, ShapeKind::Torus, ShapeKind::Cone}) {
-    for (HeightFunction function : {HeightFunction::Sines, HeightFunction::Bumps, HeightFunction::Bricks}) {
-      ProceduralSceneDesc desc{.shape = shape, .method = BumpMethod::Displaced, .displacedSegments = kDense};
+    for (HeightFunction function :
+         {HeightFunction::Sines, HeightFunction::Bumps, HeightFunction::Bricks}) {
+      ProceduralSceneDesc desc{
+          .shape = shape, .method = BumpMethod::Displaced, .displacedSegments = kDense};
       desc.height = {.function = function, .amplitude = 0.05f, .frequency = 3.0f};
       auto scene = makeProceduralScene(desc);
       ASSERT_TRUE(scene) << scene.error().message;
@@ -61,7 +63,10 @@ TEST(ProceduralSceneTest, DisplacedVerticesAreTheirOwnHeightsBitForBit) {
         const HeightSample h = evaluateHeight(desc.height, want.uvs[i]);
         const glm::vec3 n = displacedNormal(sp, h);
         const glm::vec3 normal = std::isfinite(n.x) && glm::length(n) > 0.5f ? n : sp.normal;
-        differ += sameBits(got.positions[i], sp.position + h.h * sp.normal) && sameBits(got.normals[i], normal) ? 0 : 1;
+        differ += sameBits(got.positions[i], sp.position + h.h * sp.normal) &&
+                          sameBits(got.normals[i], normal)
+                      ? 0
+                      : 1;
       }
       EXPECT_EQ(differ, 0) << shapeName(shape) << " " << heightFunctionName(function);
       EXPECT_TRUE(got.indices == want.indices);

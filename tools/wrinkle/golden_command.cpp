@@ -491,7 +491,8 @@ void prepareBatchMemory(std::size_t bytes) {
     const auto at = reinterpret_cast<std::uintptr_t>(p);
     lowest = std::min(lowest, at), highest = std::max(highest, at + kBlock);
     const std::uintptr_t page = (at + kPage - 1) & ~(kPage - 1);
-    if (!huge) ::madvise(reinterpret_cast<void*>(page), kBlock - kPage, MADV_POPULATE_WRITE);  // best effort
+    if (!huge)
+      ::madvise(reinterpret_cast<void*>(page), kBlock - kPage, MADV_POPULATE_WRITE);  // best effort
     blocks.push_back(p);
   }
   // One range over the blocks, which the heap lays end to end: no page between them left out.
