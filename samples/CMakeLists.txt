@@ -20,6 +20,7 @@ target_link_libraries(wrinkle_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan
 add_library(wrinkle_window_common STATIC
   common/options.cpp
   common/panel.cpp
+  common/panel_layer.cpp
   common/swapchain.cpp
   common/presenter.cpp
   common/window.cpp

@@ -93,6 +93,9 @@ using UniqueShaderModule = DeviceHandle<VkShaderModule, vkDestroyShaderModule, V
 using UniquePipelineLayout =
     DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout, VK_OBJECT_TYPE_PIPELINE_LAYOUT>;
 using UniquePipeline = DeviceHandle<VkPipeline, vkDestroyPipeline, VK_OBJECT_TYPE_PIPELINE>;
+using UniqueRenderPass = DeviceHandle<VkRenderPass, vkDestroyRenderPass, VK_OBJECT_TYPE_RENDER_PASS>;
+using UniqueFramebuffer =
+    DeviceHandle<VkFramebuffer, vkDestroyFramebuffer, VK_OBJECT_TYPE_FRAMEBUFFER>;
 using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool, VK_OBJECT_TYPE_QUERY_POOL>;
 
 }  // namespace wrinkle

@@ -115,9 +115,17 @@ Pipeline::Pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) : devic
       .depthTestEnable = desc.depthTest ? VK_TRUE : VK_FALSE,
       .depthWriteEnable = desc.depthWrite ? VK_TRUE : VK_FALSE,
       .depthCompareOp = VK_COMPARE_OP_LESS};
+  const VkBlendFactor over = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
   std::vector<VkPipelineColorBlendAttachmentState> blend(
       desc.colorFormats.size(),
-      {.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+      {.blendEnable = desc.premultipliedOver ? VK_TRUE : VK_FALSE,
+       .srcColorBlendFactor = VK_BLEND_FACTOR_ONE,
+       .dstColorBlendFactor = over,
+       .colorBlendOp = VK_BLEND_OP_ADD,
+       .srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE,
+       .dstAlphaBlendFactor = over,
+       .alphaBlendOp = VK_BLEND_OP_ADD,
+       .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                          VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT});
   VkPipelineColorBlendStateCreateInfo colorBlend{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,

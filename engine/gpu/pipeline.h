@@ -39,6 +39,9 @@ struct GraphicsPipelineDesc {
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   bool depthTest = true;
   bool depthWrite = true;
+  // Every colour attachment blended as a premultiplied layer over what it holds (colour and
+  // alpha: source ONE, destination ONE_MINUS_SRC_ALPHA); off: the fragment replaces it.
+  bool premultipliedOver = false;
   std::vector<VkDescriptorSetLayout> setLayouts;
   std::uint32_t pushConstantSize = 0;  // bytes, visible to every stage of the pipeline (pushStages())
   std::string name;

@@ -20,42 +20,6 @@ void checkImguiVk(VkResult result) {
 
 constexpr VkPipelineStageFlags2 kTransfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
 
-// The UI pass loads what the blit left and leaves the image ready to present (PRESENT_SRC_KHR
-// for the swapchain, GENERAL for MIT-SHM, where the X server reads the memory).
-VkRenderPass makeUiPass(VkDevice device, VkFormat format, VkImageLayout finalLayout) {
-  VkAttachmentDescription color{.format = format,
-                                .samples = VK_SAMPLE_COUNT_1_BIT,
-                                .loadOp = VK_ATTACHMENT_LOAD_OP_LOAD,
-                                .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
-                                .stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE,
-                                .stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
-                                .initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                .finalLayout = finalLayout};
-  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription subpass{.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS,
-                               .colorAttachmentCount = 1,
-                               .pColorAttachments = &ref};
-  // The barrier before the pass already orders the blit's writes; this makes the pass's own
-  // attachment access wait for it too, as the spec's implicit external dependency does not.
-  VkSubpassDependency dep{
-      .srcSubpass = VK_SUBPASS_EXTERNAL,
-      .dstSubpass = 0,
-      .srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-      .dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-      .srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
-      .dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT};
-  VkRenderPassCreateInfo info{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO,
-                              .attachmentCount = 1,
-                              .pAttachments = &color,
-                              .subpassCount = 1,
-                              .pSubpasses = &subpass,
-                              .dependencyCount = 1,
-                              .pDependencies = &dep};
-  VkRenderPass pass = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateRenderPass(device, &info, nullptr, &pass));
-  return pass;
-}
-
 // Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a window image
 // (optimal for the swapchain's, linear for MIT-SHM's).
 Status checkBlitFormats(const Context& ctx, VkFormat swapchainFormat, bool linear) {
@@ -111,10 +75,9 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   }
   if (Status s = p->recreateSwapchain(); !s) return s.error();
   if (Status s = checkBlitFormats(ctx, p->format(), p->shm_ != nullptr); !s) return s.error();
-  p->uiPass_ = makeUiPass(device, p->format(),
-                          p->shm_ ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
-  ctx.setName(p->uiPass_, VK_OBJECT_TYPE_RENDER_PASS, "window.uiPass");
-  if (Status s = p->recreateSwapchain(); !s) return s.error();  // now with framebuffers
+  auto panel = PanelLayer::create(ctx, p->format());
+  if (!panel) return panel.error();
+  p->panel_ = std::move(*panel);
 
   // The backend allocates one combined image sampler (its font atlas).
   VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
@@ -141,7 +104,7 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   init.ImageCount = p->imageCount();
   init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
   init.CheckVkResultFn = checkImguiVk;
-  p->imguiVulkan_ = ImGui_ImplVulkan_Init(&init, p->uiPass_);
+  p->imguiVulkan_ = ImGui_ImplVulkan_Init(&init, p->panel_.renderPass());
   if (!p->imguiGlfw_ || !p->imguiVulkan_) return Error{"Dear ImGui could not start its backends"};
   if (Status s =
           ctx.submitAndWait([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
@@ -164,7 +127,6 @@ Presenter::~Presenter() {
   }
   vkDestroyCommandPool(device, commandPool_, nullptr);
   vkDestroyDescriptorPool(device, imguiPool_, nullptr);
-  vkDestroyRenderPass(device, uiPass_, nullptr);
 }
 
 VkExtent2D Presenter::framebufferSize() const { return samples::framebufferSize(window_); }
@@ -180,9 +142,7 @@ std::uint32_t Presenter::imageCount() const {
 }
 
 void Presenter::destroySwapchainResources() {
-  for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(ctx_.device(), fb, nullptr);
   for (VkSemaphore s : renderFinished_) vkDestroySemaphore(ctx_.device(), s, nullptr);
-  framebuffers_.clear();
   renderFinished_.clear();
 }
 
@@ -201,19 +161,6 @@ Status Presenter::recreateSwapchain() {
     VK_CHECK(vkCreateSemaphore(ctx_.device(), &sem, nullptr, &s));
     ctx_.setName(s, VK_OBJECT_TYPE_SEMAPHORE, "window.renderFinished" + std::to_string(i));
     renderFinished_.push_back(s);
-  }
-  for (std::uint32_t i = 0; uiPass_ != VK_NULL_HANDLE && i < imageCount(); ++i) {
-    VkImageView view = shm_ ? shm_->view(i) : swapchain_.views()[i];
-    VkFramebufferCreateInfo fb{.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
-                               .renderPass = uiPass_,
-                               .attachmentCount = 1,
-                               .pAttachments = &view,
-                               .width = extent().width,
-                               .height = extent().height,
-                               .layers = 1};
-    VkFramebuffer handle = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateFramebuffer(ctx_.device(), &fb, nullptr, &handle));
-    framebuffers_.push_back(handle);
   }
   if (imguiVulkan_)
     ImGui_ImplVulkan_SetMinImageCount(shm_ ? X11ShmOutput::kImageCount
@@ -262,7 +209,8 @@ Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawDat
                              .stageMask = kTransfer};
   VkSemaphoreSubmitInfo signal{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                                .semaphore = renderFinished_[imageIndex],
-                               .stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT};
+                               // the frame's last layout transition included
+                               .stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT};
   VkCommandBufferSubmitInfo cmdInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                     .commandBuffer = f.cmd};
   VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
@@ -399,32 +347,26 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
   } else {
     recordBlit(cmd, source, target);
   }
-  if (!ui) {  // no panel: straight to the presentation engine (or the X server's reads)
-    if (shm_)
-      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                      VK_IMAGE_LAYOUT_GENERAL, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    else
-      transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                      VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
-    return;
+  VkImageLayout last = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  VkPipelineStageFlags2 lastStage = kTransfer;
+  VkAccessFlags2 lastAccess = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+  if (ui) {
+    constexpr VkAccessFlags2 kAttachment =
+        VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+    last = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    lastStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    lastAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+    transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, last, kTransfer,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, lastStage, kAttachment);
+    panel_.record(cmd, ui, windowView(imageIndex), ext);
   }
-  transitionImage(cmd, target, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kTransfer,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-
-  VkRenderPassBeginInfo rp{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
-                           .renderPass = uiPass_,
-                           .framebuffer = framebuffers_[imageIndex],
-                           .renderArea = {{0, 0}, ext}};
-  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
-  ImGui_ImplVulkan_RenderDrawData(ui, cmd);
-  vkCmdEndRenderPass(cmd);
-  if (!shm_) return;
-  // The pass left the image in GENERAL; its writes are made visible to the host's reads.
-  barrierToHost(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  // To the presentation engine, or (MIT-SHM) made visible to the host, whose reads the X server's are.
+  if (shm_)
+    transitionImage(cmd, target, kColor, last, VK_IMAGE_LAYOUT_GENERAL, lastStage, lastAccess,
+                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  else
+    transitionImage(cmd, target, kColor, last, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, lastStage,
+                    lastAccess, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
 }
 
 }  // namespace wrinkle::samples

@@ -1,6 +1,6 @@
 // Shows frames in the window: each frame blits a source image onto the swapchain image (nearest,
-// 1:1 when the sizes match), draws the Dear ImGui panel over it in a small render pass (the ImGui
-// 1.86 Vulkan backend has no dynamic rendering) and presents. The source is either an image the
+// 1:1 when the sizes match), lays the Dear ImGui panel over it (panel_layer.h: drawn only when it
+// changes) and presents. The source is either an image the
 // caller rendered on the GPU (the viewer's offscreen target: no trip through host memory), or CPU
 // pixels (the playground worker's), first copied into a staging buffer and a source image.
 //
@@ -26,6 +26,7 @@
 #include "gpu/buffer.h"
 #include "gpu/texture.h"
 #include "image/image_data.h"
+#include "panel_layer.h"
 #include "swapchain.h"
 #include "x11_shm.h"
 
@@ -86,6 +87,9 @@ class Presenter {
   std::string presentPathName() const;
   /// Swapchain (or MIT-SHM image) creations, the first included.
   int recreations() const { return recreations_; }
+  /// Frames with the panel, and how many of them drew it anew (the others reused the last).
+  int panelFrames() const { return panel_.composites(); }
+  int panelRedraws() const { return panel_.redraws(); }
 
  private:
   static constexpr std::size_t kFramesInFlight = 2;
@@ -100,11 +104,13 @@ class Presenter {
   Presenter(Context& ctx, GLFWwindow* window, VkSurfaceKHR surface, bool vsync)
       : ctx_(ctx), window_(window), swapchain_(ctx, surface, vsync) {}
   Status recreateSwapchain();
-  Status makeFramebuffers();
   VkExtent2D extent() const { return shm_ ? shm_->extent() : swapchain_.extent(); }
   std::uint32_t imageCount() const;
   VkImage windowImage(std::uint32_t i) const {
     return shm_ ? shm_->image(i) : swapchain_.images()[i];
+  }
+  VkImageView windowView(std::uint32_t i) const {
+    return shm_ ? shm_->view(i) : swapchain_.views()[i];
   }
   void destroySwapchainResources();
   /// Acquires an image, records `upload` (which returns the image to blit from, in
@@ -125,11 +131,10 @@ class Presenter {
   GLFWwindow* window_;
   Swapchain swapchain_;  // not made when shm_ shows the frames
   std::unique_ptr<X11ShmOutput> shm_;
-  VkRenderPass uiPass_ = VK_NULL_HANDLE;
+  PanelLayer panel_;  // the ImGui panel, drawn when it changes and laid over every frame
   VkDescriptorPool imguiPool_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
   std::array<FrameResources, kFramesInFlight> frames_;
-  std::vector<VkFramebuffer> framebuffers_;  // per swapchain image
   std::vector<VkSemaphore> renderFinished_;  // per swapchain image
   std::size_t frameIndex_ = 0;
   bool imguiVulkan_ = false, imguiGlfw_ = false;

@@ -566,8 +566,11 @@ int Viewer::run() {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     if (uiVisible_) {
-      info_.renderMs = mean(renderTimes_);
-      info_.frameMs = mean(frameTimes_);
+      if (renderStart - timesShown_ >= std::chrono::milliseconds(250)) {
+        info_.renderMs = mean(renderTimes_);
+        info_.frameMs = mean(frameTimes_);
+        timesShown_ = renderStart;
+      }
       info_.validationMessages = window_.context().validationMessageCount();
       info_.command = commandLine("frame.png");
       info_.rightCommand = right_ ? commandLine("right.png", true) : std::string();
@@ -626,6 +629,8 @@ int Viewer::run() {
       frame_, size.width, size.height, info_.deviceName.c_str(), info_.presentMode.c_str(),
       median(allFrameTimes_), median(allRenderTimes_), presenter_.recreations());
   std::printf("wrinkle-viewer: the last frame offscreen: %s\n", commandLine("frame.png").c_str());
+  std::printf("wrinkle-viewer: the panel was shown on %d frames and drawn anew on %d of them\n",
+              presenter_.panelFrames(), presenter_.panelRedraws());
   if (right_) {
     // The split view: the left side is the frame above, the right one this (columns from the divider).
     std::printf("wrinkle-viewer: the right side offscreen: %s\n", commandLine("right.png", true).c_str());

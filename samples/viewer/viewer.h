@@ -193,6 +193,9 @@ class Viewer {
   double lastX_ = 0, lastY_ = 0;      // the cursor when the last frame handled it
   double cursorX_ = 0, cursorY_ = 0;  // the cursor as its callback last reported it
   std::deque<double> frameTimes_, renderTimes_;
+  // When the panel's times last changed: they change 4 times a second, not every frame, so
+  // they can be read and the panel is not drawn anew for every frame (panel_layer.h).
+  std::chrono::steady_clock::time_point timesShown_{};
   std::vector<double> allFrameTimes_, allRenderTimes_;
 };
 

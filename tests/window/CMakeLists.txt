@@ -66,3 +66,17 @@ target_link_libraries(wrinkle-panel-tests PRIVATE wrinkle_window_common GTest::g
 set_tests_properties(window.viewer_debug_views PROPERTIES TIMEOUT 600)
 
 gtest_discover_tests(wrinkle-panel-tests TEST_PREFIX "window." DISCOVERY_TIMEOUT 60)
+
+# The panel's cached layer against ImGui's own drawing, on lavapipe with validation on (one
+# process, one device: window.panel_layer).
+add_executable(wrinkle-panel-layer-tests test_panel_layer.cpp
+               ${PROJECT_SOURCE_DIR}/tests/support/gpu_test_main.cpp
+               ${PROJECT_SOURCE_DIR}/samples/viewer/ui.cpp)
+target_include_directories(wrinkle-panel-layer-tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer
+                                                             ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(wrinkle-panel-layer-tests PRIVATE wrinkle_window_common GTest::gtest)
+target_compile_definitions(wrinkle-panel-layer-tests PRIVATE
+  WRINKLE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+add_test(NAME window.panel_layer COMMAND wrinkle-panel-layer-tests)
+set_tests_properties(window.panel_layer PROPERTIES
+                     ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};LD_PRELOAD=${WRINKLE_GPU_PRELOAD}")
