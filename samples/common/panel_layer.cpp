@@ -81,8 +81,8 @@ void appendBytes(std::vector<std::byte>& out, const T* data, std::size_t count) 
 
 std::vector<std::byte> drawDataBytes(const ImDrawData& ui) {
   std::vector<std::byte> out;
-  const float frame[6] = {ui.DisplayPos.x,       ui.DisplayPos.y,       ui.DisplaySize.x,
-                          ui.DisplaySize.y,      ui.FramebufferScale.x, ui.FramebufferScale.y};
+  const float frame[6] = {ui.DisplayPos.x,  ui.DisplayPos.y,       ui.DisplaySize.x,
+                          ui.DisplaySize.y, ui.FramebufferScale.x, ui.FramebufferScale.y};
   appendBytes(out, frame, 6);
   for (int i = 0; i < ui.CmdListsCount; ++i) {
     const ImDrawList& list = *ui.CmdLists[i];
@@ -112,7 +112,8 @@ VkRect2D drawDataBounds(const ImDrawData& ui, VkExtent2D extent) {
       // whole display).
       ImVec2 lo(c.ClipRect.z, c.ClipRect.w), hi(c.ClipRect.x, c.ClipRect.y);
       for (unsigned k = 0; k < c.ElemCount; ++k) {
-        const ImVec2 p = list.VtxBuffer[int(c.VtxOffset + list.IdxBuffer[int(c.IdxOffset + k)])].pos;
+        const ImVec2 p =
+            list.VtxBuffer[int(c.VtxOffset + list.IdxBuffer[int(c.IdxOffset + k)])].pos;
         lo = ImVec2(std::min(lo.x, p.x), std::min(lo.y, p.y));
         hi = ImVec2(std::max(hi.x, p.x), std::max(hi.y, p.y));
       }
@@ -154,8 +155,8 @@ Result<PanelLayer> PanelLayer::create(Context& ctx, VkFormat windowFormat) {
                                   .addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                                   .addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                                   .addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE};
-  VK_CHECK(vkCreateSampler(ctx.device(), &samplerInfo, nullptr,
-                           layer.sampler_.receive(ctx.device())));
+  VK_CHECK(
+      vkCreateSampler(ctx.device(), &samplerInfo, nullptr, layer.sampler_.receive(ctx.device())));
   layer.setLayout_ = DescriptorSetLayout(
       ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}},
       "window.panel.setLayout");
@@ -237,8 +238,8 @@ void PanelLayer::record(VkCommandBuffer cmd, ImDrawData* ui, VkImageView target,
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &bounds);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.layout(), 0, 1, &set_,
-                          0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.layout(), 0, 1, &set_, 0,
+                          nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
   ++composites_;

@@ -75,8 +75,8 @@ class PanelLayer {
   DescriptorPool pool_;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
   Pipeline pipeline_;
-  Image image_;                      // the panel, premultiplied, linear
-  std::vector<std::byte> drawn_;     // the draw data it holds (drawDataBytes)
+  Image image_;                   // the panel, premultiplied, linear
+  std::vector<std::byte> drawn_;  // the draw data it holds (drawDataBytes)
   int redraws_ = 0, composites_ = 0;
 };
 

@@ -360,7 +360,8 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
                     VK_ACCESS_2_TRANSFER_WRITE_BIT, lastStage, kAttachment);
     panel_.record(cmd, ui, windowView(imageIndex), ext);
   }
-  // To the presentation engine, or (MIT-SHM) made visible to the host, whose reads the X server's are.
+  // To the presentation engine, or (MIT-SHM) made visible to the host, whose reads the X server's
+  // are.
   if (shm_)
     transitionImage(cmd, target, kColor, last, VK_IMAGE_LAYOUT_GENERAL, lastStage, lastAccess,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);

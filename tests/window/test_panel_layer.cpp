@@ -59,8 +59,8 @@ ImDrawData* panel(double frameMs) {
   samples::SceneSettings settings;
   glm::vec3 light(1.0f, 2.0f, 3.0f);
   float splitAt = 0.5f;
-  samples::PanelInfo info{.deviceName = "llvmpipe", .presentMode = "x11-shm",
-                          .methods = {"flat", "normal-map"}};
+  samples::PanelInfo info{
+      .deviceName = "llvmpipe", .presentMode = "x11-shm", .methods = {"flat", "normal-map"}};
   info.frameMs = frameMs;
   info.renderMs = 12.5;
   // A few frames: a window that appears is laid out unseen first, then sized to fit.
@@ -89,13 +89,13 @@ class PanelLayerTest : public test::GpuTest {
                                     .poolSizeCount = 1,
                                     .pPoolSizes = &size};
     VK_CHECK(vkCreateDescriptorPool(test::gpu().device(), &info, nullptr, &imguiPool_));
-    target_ = Image(test::gpu(), {.width = kWidth,
-                            .height = kHeight,
-                            .format = kWindowFormat,
-                            .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
-                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                                     VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                            .name = "test.window"});
+    target_ = Image(test::gpu(),
+                    {.width = kWidth,
+                     .height = kHeight,
+                     .format = kWindowFormat,
+                     .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                              VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                     .name = "test.window"});
     staging_ = Buffer(test::gpu(), kWidth * kHeight * 4,
                       VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       MemoryUsage::Readback, "test.staging");
@@ -123,7 +123,8 @@ class PanelLayerTest : public test::GpuTest {
     init.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
     ASSERT_TRUE(ImGui_ImplVulkan_Init(&init, pass));
     backend_ = true;
-    ASSERT_TRUE(test::gpu().submitAndWait([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); }));
+    ASSERT_TRUE(test::gpu().submitAndWait(
+        [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); }));
     ImGui_ImplVulkan_DestroyFontUploadObjects();
   }
   void endBackend() {
@@ -140,10 +141,10 @@ class PanelLayerTest : public test::GpuTest {
     Status done = test::gpu().submitAndWait([&](VkCommandBuffer cmd) {
       VkImage image = target_.handle();
       transitionImage(cmd, image, kColor, VK_IMAGE_LAYOUT_UNDEFINED,
-                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE,
-                      kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-      vkCmdCopyBufferToImage(cmd, staging_.handle(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             1, &region);
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kTransfer, VK_ACCESS_2_NONE, kTransfer,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      vkCmdCopyBufferToImage(cmd, staging_.handle(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                             &region);
       transitionImage(cmd, image, kColor, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kTransfer,
                       VK_ACCESS_2_TRANSFER_WRITE_BIT, kAttachmentStage, kAttachment);
@@ -152,8 +153,8 @@ class PanelLayerTest : public test::GpuTest {
                       VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAttachmentStage,
                       VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kTransfer,
                       VK_ACCESS_2_TRANSFER_READ_BIT);
-      vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging_.handle(),
-                             1, &region);
+      vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging_.handle(), 1,
+                             &region);
       barrierToHost(cmd, kTransfer, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     });
     EXPECT_TRUE(done);
@@ -182,7 +183,8 @@ class PanelLayerTest : public test::GpuTest {
                                 .subpassCount = 1,
                                 .pSubpasses = &subpass};
     UniqueRenderPass pass;
-    VK_CHECK(vkCreateRenderPass(test::gpu().device(), &info, nullptr, pass.receive(test::gpu().device())));
+    VK_CHECK(vkCreateRenderPass(test::gpu().device(), &info, nullptr,
+                                pass.receive(test::gpu().device())));
     VkImageView view = target_.view();
     VkFramebufferCreateInfo fbInfo{.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
                                    .renderPass = pass.get(),
@@ -192,7 +194,8 @@ class PanelLayerTest : public test::GpuTest {
                                    .height = kHeight,
                                    .layers = 1};
     UniqueFramebuffer fb;
-    VK_CHECK(vkCreateFramebuffer(test::gpu().device(), &fbInfo, nullptr, fb.receive(test::gpu().device())));
+    VK_CHECK(vkCreateFramebuffer(test::gpu().device(), &fbInfo, nullptr,
+                                 fb.receive(test::gpu().device())));
     startBackend(pass.get());
     return drawOver(background, [&](VkCommandBuffer cmd) {
       VkRenderPassBeginInfo rp{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
