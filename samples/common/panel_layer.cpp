@@ -80,6 +80,7 @@ void appendBytes(std::vector<std::byte>& out, const T* data, std::size_t count) 
 }  // namespace
 
 std::vector<std::byte> drawDataBytes(const ImDrawData& ui) {
+  static unsigned callbackDraws = 0;
   std::vector<std::byte> out;
   const float frame[6] = {ui.DisplayPos.x,  ui.DisplayPos.y,       ui.DisplaySize.x,
                           ui.DisplaySize.y, ui.FramebufferScale.x, ui.FramebufferScale.y};
@@ -97,6 +98,8 @@ std::vector<std::byte> drawDataBytes(const ImDrawData& ui) {
       appendBytes(out, clip, 4);
       appendBytes(out, &c.TextureId, 1);
       appendBytes(out, ranges, 3);
+      // A callback draws what these bytes cannot say: such a panel is never the one drawn last.
+      if (c.UserCallback) out.push_back(std::byte(++callbackDraws));
     }
   }
   return out;
@@ -129,11 +132,13 @@ VkRect2D drawDataBounds(const ImDrawData& ui, VkExtent2D extent) {
   auto clamp = [](float v, std::uint32_t hi) {
     return std::uint32_t(std::clamp(v, 0.0f, float(hi)));
   };
-  // Outwards to whole pixels: every pixel whose centre a triangle covers is inside.
-  const std::uint32_t left = clamp(std::floor(x0), extent.width);
-  const std::uint32_t top = clamp(std::floor(y0), extent.height);
-  const std::uint32_t right = clamp(std::ceil(x1), extent.width);
-  const std::uint32_t bottom = clamp(std::ceil(y1), extent.height);
+  // Outwards to whole pixels, and one more: ImGui's backend maps the display onto a viewport of
+  // int(DisplaySize * scale) pixels, a fraction of a pixel short of DisplaySize * scale where the
+  // scale is not 1.
+  const std::uint32_t left = clamp(std::floor(x0) - 1, extent.width);
+  const std::uint32_t top = clamp(std::floor(y0) - 1, extent.height);
+  const std::uint32_t right = clamp(std::ceil(x1) + 1, extent.width);
+  const std::uint32_t bottom = clamp(std::ceil(y1) + 1, extent.height);
   if (right <= left || bottom <= top) return {};
   return {{int(left), int(top)}, {right - left, bottom - top}};
 }
@@ -199,12 +204,13 @@ void PanelLayer::makeImage(VkExtent2D extent) {
   drawn_.clear();  // a new image holds no panel
 }
 
-void PanelLayer::redraw(VkCommandBuffer cmd, ImDrawData* ui) {
+void PanelLayer::redraw(VkCommandBuffer cmd, ImDrawData* ui, VkRect2D bounds) {
   VkClearValue clear{};  // (0, 0, 0, 0): nothing drawn lets the frame through
+  // Cleared and drawn within the panel's rectangle only: the composite reads no other texel.
   VkRenderPassBeginInfo rp{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
                            .renderPass = pass_.get(),
                            .framebuffer = framebuffer_.get(),
-                           .renderArea = {{0, 0}, {image_.width(), image_.height()}},
+                           .renderArea = bounds,
                            .clearValueCount = 1,
                            .pClearValues = &clear};
   vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
@@ -216,13 +222,13 @@ void PanelLayer::redraw(VkCommandBuffer cmd, ImDrawData* ui) {
 void PanelLayer::record(VkCommandBuffer cmd, ImDrawData* ui, VkImageView target,
                         VkExtent2D extent) {
   if (image_.width() != extent.width || image_.height() != extent.height) makeImage(extent);
+  const VkRect2D bounds = drawDataBounds(*ui, extent);
+  if (bounds.extent.width == 0) return;  // nothing drawn
   std::vector<std::byte> now = drawDataBytes(*ui);
   if (now != drawn_) {
-    redraw(cmd, ui);
+    redraw(cmd, ui, bounds);
     drawn_ = std::move(now);
   }
-  const VkRect2D bounds = drawDataBounds(*ui, extent);
-  if (bounds.extent.width == 0) return;
   VkRenderingAttachmentInfo color{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
                                   .imageView = target,
                                   .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,

@@ -12,7 +12,8 @@
 // layer is therefore a premultiplied image, laid over F with (ONE, ONE_MINUS_SRC_ALPHA). Both
 // blend in linear light: the window's sRGB image decodes and encodes, and the layer is
 // R16G16B16A16_SFLOAT, linear. The results differ only in rounding: the direct draws round to
-// 8-bit sRGB after every draw, the layer once at the end (window.PanelLayer.* measures it).
+// 8-bit sRGB after every draw, the layer to half floats, far more finely (window.panel_layer
+// measures it).
 #pragma once
 
 #include <cstddef>
@@ -65,7 +66,7 @@ class PanelLayer {
 
  private:
   void makeImage(VkExtent2D extent);
-  void redraw(VkCommandBuffer cmd, ImDrawData* ui);
+  void redraw(VkCommandBuffer cmd, ImDrawData* ui, VkRect2D bounds);
 
   Context* ctx_ = nullptr;
   UniqueRenderPass pass_;
@@ -82,7 +83,8 @@ class PanelLayer {
 
 /// Everything in `ui` that decides the pixels the panel draws (display rectangle and scale,
 /// every list's vertices and indices, every command's clip rectangle, texture and ranges), as
-/// bytes: equal bytes draw equal panels. Callbacks are not supported (the panels use none).
+/// bytes: equal bytes draw equal panels. A command with a callback (the panels have none) makes
+/// the bytes differ from every earlier call's.
 std::vector<std::byte> drawDataBytes(const ImDrawData& ui);
 
 /// The rectangle of `extent` that `ui`'s commands may draw into (the union of their

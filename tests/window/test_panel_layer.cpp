@@ -250,8 +250,8 @@ TEST_F(PanelLayerTest, LooksLikeTheDirectDrawOverEveryFrameAndRedrawsOnlyWhatCha
   for (int i = 0; i < 2; ++i) {
     const Pixels got = layered(*layer, backgrounds[i], ui);
     const Difference d = compare(got, expected[i]);
-    // Rounding only: the direct draws round to 8-bit sRGB after each draw, the layer once (in
-    // this panel, a fifth of its pixels differ by one code, none by more).
+    // Rounding only: the direct draws round to 8-bit sRGB after each draw, the layer to half floats
+    // (in this panel, a fifth of its pixels differ by one code, none by more).
     EXPECT_LE(d.max, 1) << "frame " << i;
     EXPECT_LT(d.pixels, shown.pixels / 2) << "frame " << i;
     // Outside the panel the frame is untouched.
