@@ -1,10 +1,12 @@
 // Height functions, the tangent-space normal and the normal-map bake.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
@@ -170,6 +172,49 @@ TEST(HeightGradientImageTest, HalfTheNeighboursDifferenceWrappedOrClamped) {
   EXPECT_NEAR(at(clamped, 0, 2, 1), 0.5f * (0.04f - 0.01f), code);
 }
 
+// The definition point by point, through ImageData::at: what the row-wise version must give bit for
+// bit.
+ImageData heightGradientByTexel(const ImageData& heights, bool wrapU, bool wrapV) {
+  const int w = heights.width, h = heights.height;
+  ImageData out = ImageData::make(w, h, 4, PixelType::F32);
+  const auto neighbour = [](int i, int n, bool wrap) {
+    return wrap ? (i + n) % n : std::clamp(i, 0, n - 1);
+  };
+  float* o = out.data<float>();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x, o += 4) {
+      const int xl = neighbour(x - 1, w, wrapU), xr = neighbour(x + 1, w, wrapU);
+      const int yu = neighbour(y - 1, h, wrapV), yd = neighbour(y + 1, h, wrapV);
+      o[0] = 0.5f * (heights.at(xr, y, 0) - heights.at(xl, y, 0));
+      o[1] = 0.5f * (heights.at(x, yd, 0) - heights.at(x, yu, 0));
+      o[2] = heights.at(x, y, 0);
+      o[3] = 1.0f;
+    }
+  return out;
+}
+
+TEST(HeightGradientImageTest, EqualsTheTexelByTexelDefinitionBitForBit) {
+  std::mt19937 rng(12);
+  for (PixelType type : {PixelType::U8, PixelType::U16, PixelType::F32}) {
+    for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{1, 9}, std::pair{8, 1},
+                        std::pair{64, 64}}) {
+      for (int channels : {1, 2}) {
+        ImageData img = ImageData::make(w, h, channels, type);
+        for (std::byte& b : img.pixels) b = std::byte(rng() & 0xff);
+        if (type == PixelType::F32)  // finite floats
+          for (std::size_t i = 0; i < std::size_t(w) * h * channels; ++i)
+            img.data<float>()[i] = float(rng() % 100000) / 997.0f - 50.0f;
+        for (bool wrapU : {false, true})
+          for (bool wrapV : {false, true})
+            EXPECT_TRUE(heightGradientImage(img, wrapU, wrapV).pixels ==
+                        heightGradientByTexel(img, wrapU, wrapV).pixels)
+                << pixelTypeName(type) << " " << w << "x" << h << "x" << channels << " wrap "
+                << wrapU << wrapV;
+      }
+    }
+  }
+}
+
 TEST(TangentSpaceNormalTest, ZeroSlopeIsUp) {
   EXPECT_EQ(tangentSpaceNormal({.h = 0.7f}, 1.0f, 1.0f), glm::vec3(0, 0, 1));
   EXPECT_EQ(tangentSpaceNormal({.h = -2.0f}, 3.0f, 0.5f), glm::vec3(0, 0, 1));
@@ -222,6 +267,46 @@ glm::vec3 expectedNormal(const HeightDesc& desc, const ImageData& image, int x, 
 // The bake encodes in bands of rows (so that the whole float field is never held): the same bytes
 // as encoding the whole field at once, in every format, for a height that is not a whole number
 // of bands and a map of one row.
+// Bit for bit: h, dh/du and dh/dv as float bits.
+bool sameBits(const HeightSample& a, const HeightSample& b) {
+  return std::bit_cast<std::uint32_t>(a.h) == std::bit_cast<std::uint32_t>(b.h) &&
+         std::bit_cast<std::uint32_t>(a.dhdu) == std::bit_cast<std::uint32_t>(b.dhdu) &&
+         std::bit_cast<std::uint32_t>(a.dhdv) == std::bit_cast<std::uint32_t>(b.dhdv);
+}
+
+TEST(HeightGridTest, RowsAreEvaluateHeightBitForBit) {
+  // Texel centres of odd and even sizes, a mesh row's 0 .. 1, and values outside [0, 1) (negative,
+  // large: fract's reduction) where u + v is not exact in float.
+  std::vector<float> us = texelCentres(37);
+  for (int i = 0; i <= 24; ++i) us.push_back(static_cast<float>(double(i) / 24));
+  for (float u : {-0.3f, -1.0f / 3.0f, 1.7f, 123.456f, 1e-7f, 0.999999f}) us.push_back(u);
+  std::vector<float> vs = texelCentres(29);
+  for (float v : {0.0f, 1.0f, -2.25f, 77.77f, 1.0f / 3.0f}) vs.push_back(v);
+  for (HeightFunction f : kFunctions) {
+    for (auto [amplitude, frequency] :
+         {std::pair{0.05f, 3.0f}, std::pair{0.02f, 12.0f}, std::pair{0.3f, 2.5f}}) {
+      const HeightDesc desc{.function = f, .amplitude = amplitude, .frequency = frequency};
+      const HeightGrid grid(desc, us);
+      std::vector<HeightSample> row(us.size());
+      int differ = 0;
+      for (float v : vs) {
+        grid.row(v, row);
+        for (std::size_t i = 0; i < us.size(); ++i)
+          differ += sameBits(row[i], evaluateHeight(desc, {us[i], v})) ? 0 : 1;
+      }
+      EXPECT_EQ(differ, 0) << heightFunctionName(f) << " amplitude " << amplitude << " frequency "
+                           << frequency;
+    }
+  }
+}
+
+TEST(HeightGridTest, TexelCentresAreTheBakesSamplePoints) {
+  const std::vector<float> c = texelCentres(5);
+  ASSERT_EQ(c.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(c[std::size_t(i)], (static_cast<float>(i) + 0.5f) / 5.0f);
+  EXPECT_TRUE(texelCentres(0).empty());
+}
+
 TEST(BakeNormalMapTest, BandsGiveTheBytesOfTheWholeField) {
   const HeightDesc desc{.function = HeightFunction::Bricks, .amplitude = 0.03f, .frequency = 5.0f};
   for (NormalMapFormat format : {NormalMapFormat::Rgb8, NormalMapFormat::Rg8, NormalMapFormat::Rgb16}) {
