@@ -14,10 +14,13 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <gtest/gtest.h>
 #include <png.h>
 
 #include "image/image_data.h"
+#include "huge_pages.h"
 
 // OpenImageIO's leaked error string (a truncated PNG read through it) is suppressed for
 // LeakSanitizer by the engine's one __lsan_default_suppressions (gpu/context.cpp).
@@ -161,6 +164,25 @@ TEST_F(ImageFileTest, RoundTripsRgba8Png) {
   const Result<ImageData> read = readImage(path);
   ASSERT_TRUE(read.ok()) << read.error().message;
   expectSameImage(*read, image);
+}
+
+// A decoded 1024^2 RGBA8 image (4 MB) lies on huge pages from its first byte: two faults, where
+// a block that glibc starts 16 bytes into a mapping had its first 2 MiB on 4 KiB pages (512 faults,
+// ~10 ms here). Its pixels are the file's.
+TEST_F(ImageFileTest, LargeDecodedImageLiesOnHugePagesFromItsFirstByte) {
+  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
+  // glibc serves 4 MB with an mmap of its own below its threshold, which grows as large blocks are
+  // freed (earlier tests in this process): pinned at its default, as in a fresh process.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  const ImageData image = pattern<std::uint8_t>(1024, 1024, 4, PixelType::U8, [](int i) {
+    return static_cast<std::uint8_t>(i % 4 == 3 ? 255 : (i / 4) % 251);
+  });
+  const fs::path path = dir_ / "large.png";
+  ASSERT_TRUE(writeImage(path, image).ok());
+  const Result<ImageData> read = readImage(path);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  expectSameImage(*read, image);
+  EXPECT_GE(test::hugePageBytesAround(read->pixels.data(), read->pixels.size()), std::size_t{4} << 20);
 }
 
 TEST_F(ImageFileTest, UnassociatedAlphaReadsBackAsWritten) {
@@ -406,6 +428,30 @@ TEST_F(ImageFileTest, PaletteTransparencyBecomesAlpha) {
   ASSERT_EQ(read->channels, 4);
   const std::uint8_t* p = read->data<std::uint8_t>();
   EXPECT_EQ(std::vector<int>(p, p + 8), (std::vector<int>{200, 10, 20, 0, 30, 40, 50, 128}));
+}
+
+// From 1 MiB of pixels the writer deflates two bands of rows on two threads and joins them into one
+// zlib stream (image/png_write.cpp): every channel count and bit depth reads back exactly, with an
+// odd number of rows (the bands differ by one) and a pattern whose filtered bytes vary.
+TEST_F(ImageFileTest, LargeImagesRoundTripThroughTheBandedWriter) {
+  for (PixelType type : {PixelType::U8, PixelType::U16})
+    for (int channels = 1; channels <= 4; ++channels) {
+      const int width = 1024, rowBytes = width * channels * int(pixelTypeSize(type));
+      const int rows = ((1 << 20) + rowBytes - 1) / rowBytes + 1, height = rows + (rows % 2 == 0);
+      ImageData image = ImageData::make(width, height, channels, type);
+      ASSERT_GE(image.byteSize(), std::size_t{1} << 20);
+      std::uint32_t state = 12345u + std::uint32_t(channels);
+      for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        state = state * 1664525u + 1013904223u;  // runs of equal bytes, and noise, by halves
+        image.pixels[i] = std::byte((i / 4096) % 2 ? (state >> 24) : std::uint32_t(i / 8192));
+      }
+      const fs::path path = dir_ / ("large" + std::to_string(channels) + ".png");
+      ASSERT_TRUE(writeImage(path, image).ok());
+      const Result<ImageData> read = readImage(path);
+      ASSERT_TRUE(read.ok()) << read.error().message;
+      EXPECT_EQ(height % 2, 1) << "an odd number of rows";
+      EXPECT_TRUE(read->pixels == image.pixels) << channels << " channels, " << pixelTypeSize(type) * 8 << " bits";
+    }
 }
 
 // What the writer puts in the file, chunk by chunk: IHDR with the bit depth and colour type of
