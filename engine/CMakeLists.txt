@@ -23,6 +23,7 @@ add_library(wrinkle_engine STATIC
   gpu/offscreen.cpp
   gpu/pipeline.cpp
   gpu/shader_compiler.cpp
+  gpu/spirv_disk_cache.cpp
   gpu/texture.cpp
   gpu/vk_check.cpp
   scene/height.cpp

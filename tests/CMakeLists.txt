@@ -24,6 +24,7 @@ add_test(NAME assets.sha256 COMMAND sha256sum --quiet -c SHA256SUMS WORKING_DIRE
 # test) and the GPU tests (one process, one lavapipe device for all of them).
 add_executable(wrinkle-cpu-tests
   gpu/test_shader_compiler.cpp
+  gpu/test_spirv_disk_cache.cpp
   gpu/test_mip_chain.cpp
   scene/test_shapes.cpp
   scene/test_height.cpp

@@ -2,6 +2,7 @@
 
 #include "core/enum_names.h"
 #include "core/install_dirs.h"
+#include "gpu/spirv_disk_cache.h"
 
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
@@ -402,7 +403,16 @@ std::filesystem::path defaultShaderDir() {
   return WRINKLE_SOURCE_SHADER_DIR;
 }
 
-ShaderCompiler::ShaderCompiler(ShaderCompilerOptions options) : options_(std::move(options)) {}
+ShaderCompiler::ShaderCompiler(ShaderCompilerOptions options) : options_(std::move(options)) {
+  if (!options_.diskCacheDir.empty()) pruneDiskCache();
+}
+
+void ShaderCompiler::pruneDiskCache() {
+  // Down to 3/4 of the bound, and again after each quarter of it written: never above it.
+  const std::uint64_t keep = options_.diskCacheBytes / 4 * 3;
+  stats_.diskEvictions += pruneSpirvCache(options_.diskCacheDir, keep).filesRemoved;
+  diskWrittenSincePrune_ = 0;
+}
 ShaderCompiler::~ShaderCompiler() = default;
 
 const std::vector<std::uint32_t>* ShaderCompiler::recall(std::uint64_t key) {
@@ -472,6 +482,7 @@ Result<CompiledShader> ShaderCompiler::compileSource(std::string_view source,
   if (!cacheFile.empty()) {
     if (std::optional<std::vector<std::uint32_t>> words = readCacheFile(cacheFile)) {
       ++stats_.diskHits;
+      touchSpirvCacheFile(cacheFile);  // recently used: pruned last
       remember(key, *words);
       return CompiledShader{.spirv = std::move(*words), .key = key, .fromCache = true};
     }
@@ -482,7 +493,11 @@ Result<CompiledShader> ShaderCompiler::compileSource(std::string_view source,
       runGlslang(source, fileName, stage, defines, search, options_.debugInfo);
   if (!spirv) return spirv.error();  // errors are not cached: the fix is usually seconds away
   remember(key, spirv.value());
-  if (!cacheFile.empty()) writeCacheFile(options_.diskCacheDir, cacheFile, spirv.value());
+  if (!cacheFile.empty()) {
+    writeCacheFile(options_.diskCacheDir, cacheFile, spirv.value());
+    diskWrittenSincePrune_ += spirv->size() * sizeof(std::uint32_t);
+    if (diskWrittenSincePrune_ >= options_.diskCacheBytes / 4) pruneDiskCache();
+  }
   return CompiledShader{.spirv = std::move(spirv).value(), .key = key, .fromCache = false};
 }
 

@@ -9,7 +9,9 @@
 //   options, in memory and (when a folder is given) on disk. The key is computed without glslang,
 //   so a warm cache never starts glslang at all. The memory cache holds at most
 //   ShaderCompilerOptions::memoryCacheBytes of SPIR-V and forgets the least recently used first
-//   (a long session that edits its shaders makes a new key per edit).
+//   (a long session that edits its shaders makes a new key per edit). The disk cache is kept within
+//   ShaderCompilerOptions::diskCacheBytes the same way (gpu/spirv_disk_cache.h): pruned when the
+//   compiler is made and after every quarter of that written, least recently used first.
 #pragma once
 
 #include <cstdint>
@@ -53,6 +55,10 @@ struct ShaderCompilerOptions {
   // SPIR-V kept in memory, least recently used forgotten first (a forgotten entry is read from
   // disk again, or recompiled). The default is far above every variant of a batch.
   std::size_t memoryCacheBytes = std::size_t(64) << 20;
+  // SPIR-V kept in diskCacheDir, by every process that uses it; the least recently used files
+  // go first. One version of the playground's whole ladder takes ~100 KB, all the engine's
+  // variants together far less than this.
+  std::uint64_t diskCacheBytes = std::uint64_t(128) << 20;
 };
 
 struct ShaderCompilerStats {
@@ -60,6 +66,7 @@ struct ShaderCompilerStats {
   int memoryHits = 0;
   int diskHits = 0;
   int memoryEvictions = 0;  // entries forgotten to stay within memoryCacheBytes
+  int diskEvictions = 0;    // files this compiler removed to keep diskCacheDir within diskCacheBytes
 };
 
 class ShaderCompiler {
@@ -93,12 +100,14 @@ class ShaderCompiler {
   };
   const std::vector<std::uint32_t>* recall(std::uint64_t key);
   void remember(std::uint64_t key, const std::vector<std::uint32_t>& spirv);
+  void pruneDiskCache();
 
   ShaderCompilerOptions options_;
   ShaderCompilerStats stats_;
   std::unordered_map<std::uint64_t, MemoryEntry> memoryCache_;
   std::list<std::uint64_t> uses_;  // keys of memoryCache_, most recently used first
   std::size_t memoryBytes_ = 0;
+  std::uint64_t diskWrittenSincePrune_ = 0;  // bytes written to diskCacheDir since the last prune
 };
 
 /// The folder holding the project's GLSL sources: $WRINKLE_SHADER_DIR if set, else an installed
