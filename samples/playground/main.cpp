@@ -143,6 +143,11 @@ int main(int argc, char** argv) {
   app.add_flag("--stats", a.stats,
                "Window: after each render, print the live Vulkan objects and the heap in use of the "
                "worker and the window");
+  app.add_option("--worker-heap-budget-mib", a.workerHeapBudgetMiB,
+                 "Window: restart the render worker, while it is idle, once its heap in use passes "
+                 "this (lavapipe's grows with every edit); 0: an eighth above its heap after the "
+                 "first 8 renders")
+      ->capture_default_str();
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");
   if (std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
@@ -150,6 +155,9 @@ int main(int argc, char** argv) {
     if (a.worker) return runWorker(3, 4, a.scene.validation, a.scene.device);
     installInterruptHandler();  // SIGINT, SIGTERM: an image being written goes, the old file stays
     if (a.file.empty()) return fail("give the GLSL file to watch");
+    if (a.workerHeapBudgetMiB < 0)
+      return fail("--worker-heap-budget-mib " + std::to_string(a.workerHeapBudgetMiB) +
+                  ": expected a budget in MiB, or 0 for one set by the warm-up");
     if (Status s = checkInputFile("FILE", a.file, /*allowEmpty=*/true); !s) return fail(s.error().message);
     auto request = makeRequest(a);
     if (!request) return fail(request.error().message);

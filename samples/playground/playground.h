@@ -76,6 +76,7 @@ struct Args {
   bool noVsync = false;
   bool worker = false;
   bool stats = false;  // window: a "stats:" line after each render (a soak's figure)
+  int workerHeapBudgetMiB = 0;  // window: restart the idle worker past it; 0: from the warm-up
 };
 
 /// Compiles, in this process, every shader the worker will draw the user's height with: the

@@ -58,7 +58,8 @@ class Renders {
       : a_(a), request_(request), panel_(panel), builder_(a.file),
         worker_({.deadline = std::chrono::milliseconds(a.deadlineMs),
                  .validation = a.scene.validation,
-                 .device = a.scene.device}),
+                 .device = a.scene.device,
+                 .heapBudgetKiB = std::int64_t(a.workerHeapBudgetMiB) * 1024}),
         shaded_(blankImage(request.width, request.height)), heat_(shaded_) {}
 
   void fileChanged() {
@@ -72,7 +73,9 @@ class Renders {
     for (std::size_t i = 0; i < std::size(kLadder); ++i)
       if (int(i) != panel_.method && !panel_.numbers[i].measured) queue_.push_back(int(i));
   }
-  // Submits what is due when the worker is free, and takes in what it finished.
+  // Submits what is due when the worker is free, and takes in what it finished. With nothing left
+  // to do, a worker whose heap passed its budget is restarted (before the stats line, so that a
+  // soak reading it finds the restart done).
   void step() {
     if (!worker_.busy() && pending_) {
       pending_ = false;
@@ -82,7 +85,10 @@ class Renders {
       queue_.erase(queue_.begin());
       submit(next, false);
     }
-    if (auto outcome = worker_.poll(std::chrono::milliseconds(0))) take(*outcome);
+    std::optional<RenderOutcome> outcome = worker_.poll(std::chrono::milliseconds(0));
+    if (outcome) take(*outcome);
+    if (!worker_.busy() && !pending_ && queue_.empty()) restartIfOverBudget();
+    if (outcome && a_.stats) reportStats(*outcome);
   }
   const ImageData& shown() const { return panel_.errorView ? heat_ : shaded_; }
   bool busy() const { return worker_.busy(); }
@@ -130,13 +136,22 @@ class Renders {
         report("failed: " + outcome.message);
         break;
     }
-    if (a_.stats) {
-      auto worker = [](std::int64_t n) { return n < 0 ? std::string("restarted") : std::to_string(n); };
-      report("stats: live Vulkan objects: worker " + worker(outcome.workerLiveObjects) + ", window " +
-             liveVulkanObjectsSummary() + "; heap in use: worker " +
-             worker(outcome.workerHeapKiB) + " KiB, window " + std::to_string(heapInUseKiB()) +
-             " KiB");
-    }
+  }
+  void restartIfOverBudget() {
+    const std::optional<WorkerRestart> r = worker_.restartIfOverBudget();
+    if (!r) return;
+    report("worker restarted while idle: its heap in use, " + std::to_string(r->heapKiB) +
+           " KiB, passed the budget of " + std::to_string(r->budgetKiB) + " KiB (pid " +
+           std::to_string(r->oldPid) + ", now " + std::to_string(r->newPid) + ")");
+  }
+  // The worker's figures as it sent them with its reply; "restarted" after a timeout.
+  static void reportStats(const RenderOutcome& outcome) {
+    auto worker = [](std::int64_t n) { return n < 0 ? std::string("restarted") : std::to_string(n); };
+    report("stats: live Vulkan objects: worker " + worker(outcome.workerLiveObjects) + ", window " +
+           liveVulkanObjectsSummary() + "; heap in use: worker " + worker(outcome.workerHeapKiB) +
+           " KiB, window " + std::to_string(heapInUseKiB()) + " KiB; worker pid " +
+           std::to_string(outcome.workerPid) + ", resident " + worker(outcome.workerResidentKiB) +
+           " KiB, fds " + worker(outcome.workerFds));
   }
   void showRendered(RenderOutcome& outcome) {
     shaded_ = std::move(outcome.pixels);

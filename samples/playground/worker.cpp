@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -52,6 +53,22 @@ std::uint32_t heapInUseKiB() {
   return std::uint32_t((m.uordblks + m.hblkhd) / 1024);
 }
 
+std::uint32_t residentKiB() {
+  std::ifstream statm("/proc/self/statm");
+  std::uint64_t pages = 0, resident = 0;
+  if (!(statm >> pages >> resident)) return 0;
+  return std::uint32_t(resident * std::uint64_t(::sysconf(_SC_PAGESIZE)) / 1024);
+}
+
+std::uint32_t openFds() {
+  std::error_code ec;
+  std::uint32_t n = 0;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/fd", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+    ++n;
+  return n > 0 ? n - 1 : 0;  // the iterator's own
+}
+
 namespace {
 
 bool sendError(int out, const std::string& message, std::uint32_t validation) {
@@ -59,7 +76,9 @@ bool sendError(int out, const std::string& message, std::uint32_t validation) {
                     .messageBytes = std::uint32_t(message.size()),
                     .validationMessages = validation,
                     .liveObjects = std::uint32_t(liveVulkanObjects()),
-                    .heapKiB = heapInUseKiB()};
+                    .heapKiB = heapInUseKiB(),
+                    .residentKiB = residentKiB(),
+                    .openFds = openFds()};
   return writeAll(out, &reply, sizeof(reply)) && writeAll(out, message.data(), message.size());
 }
 
@@ -156,7 +175,9 @@ bool sendMeasured(int out, const Engine& e, const RenderRequest& req, Measured& 
                           .errorMax = float(stats.max),
                           .hasNormals = req.wantNormals,
                           .liveObjects = std::uint32_t(liveVulkanObjects()),
-                          .heapKiB = heapInUseKiB()};
+                          .heapKiB = heapInUseKiB(),
+                          .residentKiB = residentKiB(),
+                          .openFds = openFds()};
   if (!writeAll(out, &reply, sizeof(reply)) ||
       !writeAll(out, m.method.color.pixels.data(), m.method.color.byteSize()) ||
       !writeAll(out, heat.pixels.data(), heat.byteSize()))

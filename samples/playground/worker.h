@@ -55,6 +55,8 @@ struct RenderReply {
   std::uint32_t hasNormals = 0;
   std::uint32_t liveObjects = 0;  // the worker's live Vulkan objects after the render (live_objects.h)
   std::uint32_t heapKiB = 0;      // the worker's malloc heap in use then (heapInUseKiB)
+  std::uint32_t residentKiB = 0;  // and its resident memory and open file descriptors then
+  std::uint32_t openFds = 0;
 };
 
 /// The worker's main loop on file descriptors `in` (requests) and `out` (replies); returns the
@@ -64,6 +66,10 @@ int runWorker(int in, int out, bool validation, const std::string& device);
 /// This process's malloc heap in use, in KiB (glibc's mallinfo2: every arena and mmapped block).
 /// Unlike resident memory it counts a leak at once: freed pages a leak can reuse stay resident.
 std::uint32_t heapInUseKiB();
+/// This process's resident memory in KiB (/proc/self/statm) and its open file descriptors
+/// (/proc/self/fd, not counting the one that lists them); 0 where /proc cannot be read.
+std::uint32_t residentKiB();
+std::uint32_t openFds();
 
 /// Reads or writes exactly `size` bytes (retrying on EINTR and short transfers); false on EOF
 /// or error.

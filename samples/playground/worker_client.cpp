@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace wrinkle::playground {
@@ -55,7 +56,8 @@ void WorkerClient::kill() {
   if (fromWorker_ >= 0) ::close(fromWorker_);
   toWorker_ = fromWorker_ = -1;
   pid_ = 0;
-  busy_ = false;
+  busy_ = ready_ = false;
+  lastHeapKiB_ = -1;
   pastValidation_ += lastValidation_;
   lastValidation_ = 0;
 }
@@ -66,7 +68,12 @@ RenderOutcome WorkerClient::fail(const std::string& message) {
 }
 
 Status WorkerClient::ensureStarted() {
-  if (pid_ > 0) return {};
+  if (pid_ <= 0)
+    if (Status s = spawn(); !s) return s;
+  return ready_ ? Status{} : awaitReady();
+}
+
+Status WorkerClient::spawn() {
   int request[2], reply[2];
   if (::pipe2(request, O_CLOEXEC) != 0) return Error{std::string("pipe: ") + std::strerror(errno)};
   if (::pipe2(reply, O_CLOEXEC) != 0) {
@@ -82,7 +89,10 @@ Status WorkerClient::ensureStarted() {
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) return Error{std::string("fork: ") + std::strerror(errno)};
+  if (pid < 0) {
+    for (int fd : {request[0], request[1], reply[0], reply[1]}) ::close(fd);
+    return Error{std::string("fork: ") + std::strerror(errno)};
+  }
   if (pid == 0) {
     // In the child only async-signal-safe calls until exec. The worker dies with its parent, so
     // a killed playground never leaves a shader spinning.
@@ -98,11 +108,16 @@ Status WorkerClient::ensureStarted() {
   ::close(request[0]);
   ::close(reply[1]);
   pid_ = pid;
+  ready_ = false;
+  lastHeapKiB_ = -1;
   toWorker_ = request[1];
   fromWorker_ = reply[0];
   // A worker that exits must not kill the parent with SIGPIPE on the next write.
   ::signal(SIGPIPE, SIG_IGN);
+  return {};
+}
 
+Status WorkerClient::awaitReady() {
   std::uint32_t ready = 0;
   if (!waitReadable(fromWorker_, Clock::now() + options_.startTimeout)) {
     kill();
@@ -122,7 +137,34 @@ Status WorkerClient::ensureStarted() {
     kill();
     return Error{why};
   }
+  ready_ = true;
   return {};
+}
+
+std::int64_t WorkerClient::heapBudgetKiB() const {
+  if (options_.heapBudgetKiB > 0) return options_.heapBudgetKiB;
+  return warmupRenders_ < kWarmupRenders ? 0 : warmupHeapBudgetKiB(warmupHeapKiB_);
+}
+
+std::optional<WorkerRestart> WorkerClient::restartIfOverBudget() {
+  const std::int64_t budget = heapBudgetKiB();
+  if (busy_ || pid_ <= 0 || budget <= 0 || lastHeapKiB_ <= budget) return std::nullopt;
+  WorkerRestart restart{.oldPid = pid_, .heapKiB = lastHeapKiB_, .budgetKiB = budget};
+  kill();
+  if (spawn()) restart.newPid = pid_;
+  return restart;
+}
+
+void WorkerClient::noteReply(const RenderReply& reply, RenderOutcome& outcome) {
+  outcome.workerLiveObjects = reply.liveObjects;
+  outcome.workerHeapKiB = lastHeapKiB_ = reply.heapKiB;
+  outcome.workerResidentKiB = reply.residentKiB;
+  outcome.workerFds = reply.openFds;
+  outcome.workerPid = pid_;
+  if (reply.ok && warmupRenders_ < kWarmupRenders) {
+    ++warmupRenders_;
+    warmupHeapKiB_ = std::max<std::int64_t>(warmupHeapKiB_, reply.heapKiB);
+  }
 }
 
 Status WorkerClient::submit(const RenderRequest& request, const std::string& file) {
@@ -163,13 +205,15 @@ std::optional<RenderOutcome> WorkerClient::poll(std::chrono::milliseconds wait) 
     std::string message(std::min<std::uint32_t>(reply.messageBytes, 65536), '\0');
     if (!readAll(fromWorker_, message.data(), message.size()))
       return fail("the render worker died");
-    return RenderOutcome{.kind = RenderOutcome::Kind::Failed,
+    RenderOutcome failed{.kind = RenderOutcome::Kind::Failed,
                          .message = message,
-                         .validationMessages = reply.validationMessages,
-                         .workerLiveObjects = reply.liveObjects,
-                         .workerHeapKiB = reply.heapKiB};
+                         .validationMessages = reply.validationMessages};
+    noteReply(reply, failed);
+    return failed;
   }
-  return readRendered(reply);
+  RenderOutcome rendered = readRendered(reply);
+  if (rendered.kind == RenderOutcome::Kind::Rendered) noteReply(reply, rendered);
+  return rendered;
 }
 
 RenderOutcome WorkerClient::readRendered(const RenderReply& reply) {
@@ -177,9 +221,7 @@ RenderOutcome WorkerClient::readRendered(const RenderReply& reply) {
                     .error = {reply.errorPixels, reply.errorMean, reply.errorP95, reply.errorMax},
                     .gpuMs = reply.gpuMs,
                     .renderMs = reply.renderMs,
-                    .validationMessages = reply.validationMessages,
-                    .workerLiveObjects = reply.liveObjects,
-                    .workerHeapKiB = reply.heapKiB};
+                    .validationMessages = reply.validationMessages};
   const int w = int(reply.width), h = int(reply.height);
   out.pixels = ImageData::make(w, h, 4, PixelType::U8);
   out.heat = ImageData::make(w, h, 4, PixelType::U8);

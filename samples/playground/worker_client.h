@@ -2,6 +2,11 @@
 // two pipes, sends a request, and waits for the reply against a deadline. On the deadline the
 // worker is sent SIGKILL (no Vulkan teardown: a stuck lavapipe device would block it), reaped,
 // and a fresh one is started for the next render.
+//
+// A worker's heap grows with every new version of the user's file (lavapipe's, ~80 KiB a reload:
+// docs/platform.md), so once the heap in use it reports passes a budget the worker is restarted,
+// but only while it is idle: between requests it holds nothing but caches, so the next render is
+// the same from a fresh one (it compiles its pipelines again, as after every edit).
 #pragma once
 
 #include <sys/types.h>
@@ -24,7 +29,20 @@ struct WorkerOptions {
   std::chrono::milliseconds startTimeout{20000};  // instance + device, with validation
   bool validation = false;
   std::string device;
+  // Restart the worker, while idle, once the heap in use it reported passes this (KiB); 0: the
+  // budget the warm-up sets (warmupHeapBudgetKiB).
+  std::int64_t heapBudgetKiB = 0;
 };
+
+/// The renders a warm-up takes: the ladder's eight methods (playground.h, kLadder), each with its
+/// pipelines, textures and targets made once.
+constexpr int kWarmupRenders = 8;
+/// The budget a warm-up sets: an eighth above the most heap the workers reported over their
+/// first kWarmupRenders renders (at 64x64 that is ~8 MiB above 62.5 MiB, a restart every ~100
+/// reloads; at 512x512 ~13 MiB above 101 MiB).
+constexpr std::int64_t warmupHeapBudgetKiB(std::int64_t warmupHeapKiB) {
+  return warmupHeapKiB + warmupHeapKiB / 8;
+}
 
 /// How one render ended.
 struct RenderOutcome {
@@ -40,6 +58,15 @@ struct RenderOutcome {
   std::uint32_t validationMessages = 0;
   std::int64_t workerLiveObjects = -1;  // Rendered, Failed: as the worker counted them
   std::int64_t workerHeapKiB = -1;       // Rendered, Failed: the worker's heap in use after it
+  std::int64_t workerResidentKiB = -1;   // Rendered, Failed: its resident memory then
+  std::int64_t workerFds = -1;           // Rendered, Failed: its open file descriptors then
+  pid_t workerPid = 0;                   // Rendered, Failed: the worker that replied
+};
+
+/// What restartIfOverBudget did.
+struct WorkerRestart {
+  pid_t oldPid = 0, newPid = 0;  // newPid 0: the new one failed to start (the next submit retries)
+  std::int64_t heapKiB = 0, budgetKiB = 0;
 };
 
 class WorkerClient {
@@ -51,6 +78,12 @@ class WorkerClient {
 
   /// Starts the worker if none runs and waits for its device; an Error if it cannot start.
   Status ensureStarted();
+  /// When no render is in flight and the heap the worker last reported is above the budget: ends
+  /// it (SIGKILL: it only waits for a request) and starts a fresh one without waiting for its
+  /// device (the next submit does). The caller calls it only when it has nothing to submit.
+  std::optional<WorkerRestart> restartIfOverBudget();
+  /// The heap budget in KiB: the option's, else the warm-up's; 0 during the warm-up.
+  std::int64_t heapBudgetKiB() const;
   /// Sends a render; poll() then reports its end. One render at a time.
   Status submit(const RenderRequest& request, const std::string& file);
   bool busy() const { return busy_; }
@@ -65,14 +98,20 @@ class WorkerClient {
 
  private:
   void kill();  // SIGKILL, reap, forget the pipes
+  Status spawn();       // fork and exec a worker; ready_ false until awaitReady
+  Status awaitReady();  // its ready word, or its start-up error
   RenderOutcome fail(const std::string& message);
   RenderOutcome readRendered(const RenderReply& reply);  // the payload of an ok reply
+  void noteReply(const RenderReply& reply, RenderOutcome& outcome);  // its memory figures
 
   WorkerOptions options_;
   pid_t pid_ = 0;
   int toWorker_ = -1, fromWorker_ = -1;
-  bool busy_ = false;
+  bool busy_ = false, ready_ = false;
   std::chrono::steady_clock::time_point deadline_;
+  std::int64_t lastHeapKiB_ = -1;           // as the running worker last reported it
+  int warmupRenders_ = 0;                   // renders counted into warmupHeapKiB_ so far
+  std::int64_t warmupHeapKiB_ = 0;
   std::uint32_t pastValidation_ = 0, lastValidation_ = 0;
 };
 

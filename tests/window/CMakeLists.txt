@@ -34,6 +34,8 @@ add_test(NAME window.playground_error_view
          COMMAND bash ${_here}/playground_error_view.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.playground_watch
          COMMAND bash ${_here}/playground_watch.sh $<TARGET_FILE:wrinkle-playground>)
+add_test(NAME window.playground_worker_restart
+         COMMAND bash ${_here}/playground_worker_restart.sh $<TARGET_FILE:wrinkle-playground>)
 add_test(NAME window.viewer_scripted_failures
          COMMAND bash ${_here}/viewer_scripted_failures.sh $<TARGET_FILE:wrinkle-viewer>)
 add_test(NAME window.playground_messages
@@ -44,6 +46,7 @@ set_tests_properties(window.no_display window.viewer_matches_offscreen window.vi
                      window.viewer_resize
                      window.viewer_outside_screenshot window.viewer_present_paths window.playground_once window.playground_error
                      window.playground_error_view window.playground_watch
+                     window.playground_worker_restart
                      window.viewer_scripted_failures window.playground_messages
                      PROPERTIES ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)
 
