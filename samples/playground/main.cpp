@@ -145,8 +145,8 @@ int main(int argc, char** argv) {
                "worker and the window");
   app.add_option("--worker-heap-budget-mib", a.workerHeapBudgetMiB,
                  "Window: restart the render worker, while it is idle, once its heap in use passes "
-                 "this (lavapipe's grows with every edit); 0: an eighth above its heap after the "
-                 "first 8 renders")
+                 "this (lavapipe's grows with every edit); 0: for each worker, an eighth above its "
+                 "heap once it has measured one version of the file with every method")
       ->capture_default_str();
   app.add_flag("--worker", a.worker, "(internal) run as the render worker on fds 3 and 4")
       ->group("");

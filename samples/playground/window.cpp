@@ -120,6 +120,7 @@ class Renders {
         if (inFlightVersion_ == version_) panel_.numbers[inFlight_] = {true, outcome.error, outcome.gpuMs};
         if (inFlightShown_) showRendered(outcome);
         report(errorLine(kLadder[inFlight_], outcome));
+        if (a_.workerHeapBudgetMiB == 0) warmUp(outcome);
         break;
       case RenderOutcome::Kind::TimedOut:
         queue_.clear();
@@ -136,6 +137,25 @@ class Renders {
         report("failed: " + outcome.message);
         break;
     }
+  }
+  // Without --worker-heap-budget-mib each worker gets its own budget: an eighth above its heap
+  // once it has measured one version of the file with every method (its pipelines, textures and
+  // targets made; how much depends on the file, so a budget from another worker could be short).
+  void warmUp(const RenderOutcome& outcome) {
+    if (outcome.workerPid != warmupPid_) {  // a fresh worker (a restart, a timeout)
+      warmupPid_ = outcome.workerPid;
+      warmupMethods_ = 0;
+      worker_.setHeapBudgetKiB(0);
+    }
+    if (worker_.heapBudgetKiB() > 0 || inFlightVersion_ != version_) return;
+    if (warmupVersion_ != version_) warmupMethods_ = 0;
+    warmupVersion_ = version_;
+    warmupMethods_ |= 1u << inFlight_;
+    if (warmupMethods_ != (1u << std::size(kLadder)) - 1) return;
+    worker_.setHeapBudgetKiB(warmupHeapBudgetKiB(outcome.workerHeapKiB));
+    report("worker heap budget: " + std::to_string(worker_.heapBudgetKiB()) +
+           " KiB, an eighth above its heap after its first whole ladder (" +
+           std::to_string(outcome.workerHeapKiB) + " KiB; pid " + std::to_string(warmupPid_) + ")");
   }
   void restartIfOverBudget() {
     const std::optional<WorkerRestart> r = worker_.restartIfOverBudget();
@@ -176,6 +196,9 @@ class Renders {
   int version_ = 0;  // of the file: a change makes every number stale
   int inFlight_ = 0, inFlightVersion_ = 0;
   bool inFlightShown_ = false;
+  pid_t warmupPid_ = 0;           // the worker warming up, or warmed up (its budget set)
+  int warmupVersion_ = -1;        // the version of the file it is measuring
+  std::uint32_t warmupMethods_ = 0;  // bits of kLadder: the methods it measured on that version
 };
 
 }  // namespace

@@ -141,11 +141,6 @@ Status WorkerClient::awaitReady() {
   return {};
 }
 
-std::int64_t WorkerClient::heapBudgetKiB() const {
-  if (options_.heapBudgetKiB > 0) return options_.heapBudgetKiB;
-  return warmupRenders_ < kWarmupRenders ? 0 : warmupHeapBudgetKiB(warmupHeapKiB_);
-}
-
 std::optional<WorkerRestart> WorkerClient::restartIfOverBudget() {
   const std::int64_t budget = heapBudgetKiB();
   if (busy_ || pid_ <= 0 || budget <= 0 || lastHeapKiB_ <= budget) return std::nullopt;
@@ -161,10 +156,6 @@ void WorkerClient::noteReply(const RenderReply& reply, RenderOutcome& outcome) {
   outcome.workerResidentKiB = reply.residentKiB;
   outcome.workerFds = reply.openFds;
   outcome.workerPid = pid_;
-  if (reply.ok && warmupRenders_ < kWarmupRenders) {
-    ++warmupRenders_;
-    warmupHeapKiB_ = std::max<std::int64_t>(warmupHeapKiB_, reply.heapKiB);
-  }
 }
 
 Status WorkerClient::submit(const RenderRequest& request, const std::string& file) {

@@ -29,17 +29,15 @@ struct WorkerOptions {
   std::chrono::milliseconds startTimeout{20000};  // instance + device, with validation
   bool validation = false;
   std::string device;
-  // Restart the worker, while idle, once the heap in use it reported passes this (KiB); 0: the
-  // budget the warm-up sets (warmupHeapBudgetKiB).
+  // Restart the worker, while idle, once the heap in use it reported passes this (KiB); 0: none
+  // until setHeapBudgetKiB.
   std::int64_t heapBudgetKiB = 0;
 };
 
-/// The renders a warm-up takes: the ladder's eight methods (playground.h, kLadder), each with its
-/// pipelines, textures and targets made once.
-constexpr int kWarmupRenders = 8;
-/// The budget a warm-up sets: an eighth above the most heap the workers reported over their
-/// first kWarmupRenders renders (at 64x64 that is ~8 MiB above 62.5 MiB, a restart every ~100
-/// reloads; at 512x512 ~13 MiB above 101 MiB).
+/// The budget a warm-up sets: an eighth above the worker's heap once it has measured one version
+/// of the file with every method (each method's pipelines, textures and targets made). At 64x64
+/// that is ~8 MiB above ~64 MiB (ripples.glsl; bricks.glsl takes 13 MiB more); at 512x512 ~13 MiB
+/// above ~101 MiB.
 constexpr std::int64_t warmupHeapBudgetKiB(std::int64_t warmupHeapKiB) {
   return warmupHeapKiB + warmupHeapKiB / 8;
 }
@@ -82,8 +80,9 @@ class WorkerClient {
   /// it (SIGKILL: it only waits for a request) and starts a fresh one without waiting for its
   /// device (the next submit does). The caller calls it only when it has nothing to submit.
   std::optional<WorkerRestart> restartIfOverBudget();
-  /// The heap budget in KiB: the option's, else the warm-up's; 0 during the warm-up.
-  std::int64_t heapBudgetKiB() const;
+  /// The heap budget in KiB; 0: none (yet).
+  std::int64_t heapBudgetKiB() const { return options_.heapBudgetKiB; }
+  void setHeapBudgetKiB(std::int64_t kib) { options_.heapBudgetKiB = kib; }
   /// Sends a render; poll() then reports its end. One render at a time.
   Status submit(const RenderRequest& request, const std::string& file);
   bool busy() const { return busy_; }
@@ -109,9 +108,7 @@ class WorkerClient {
   int toWorker_ = -1, fromWorker_ = -1;
   bool busy_ = false, ready_ = false;
   std::chrono::steady_clock::time_point deadline_;
-  std::int64_t lastHeapKiB_ = -1;           // as the running worker last reported it
-  int warmupRenders_ = 0;                   // renders counted into warmupHeapKiB_ so far
-  std::int64_t warmupHeapKiB_ = 0;
+  std::int64_t lastHeapKiB_ = -1;  // as the running worker last reported it
   std::uint32_t pastValidation_ = 0, lastValidation_ = 0;
 };
 
