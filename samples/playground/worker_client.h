@@ -36,8 +36,8 @@ struct WorkerOptions {
 
 /// The budget a warm-up sets: an eighth above the worker's heap once it has measured one version
 /// of the file with every method (each method's pipelines, textures and targets made). At 64x64
-/// that is ~8 MiB above ~64 MiB (ripples.glsl; bricks.glsl takes 13 MiB more); at 512x512 ~13 MiB
-/// above ~101 MiB.
+/// that is ~8 MiB above ~62.7 MiB (ripples.glsl; bricks.glsl holds 13 MiB more); at 512x512 ~12
+/// MiB above ~99 MiB.
 constexpr std::int64_t warmupHeapBudgetKiB(std::int64_t warmupHeapKiB) {
   return warmupHeapKiB + warmupHeapKiB / 8;
 }
