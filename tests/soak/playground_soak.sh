@@ -16,7 +16,7 @@
 #
 # The worker is restarted while idle once its heap passes its budget (the default of
 # --worker-heap-budget-mib: for each worker, an eighth above its heap after its first whole
-# ladder; lavapipe's heap grows by ~80 KiB per reload, docs/platform.md), so a restart may come
+# ladder; lavapipe's heap grows by ~70-140 KiB per reload, docs/platform.md), so a restart may come
 # at any idle point; the playground prints it before the stats line of the reply that made the
 # worker idle, so the samples never see a worker half started.
 #
@@ -27,13 +27,14 @@
 #   heap in use (`--stats`; a leak that reuses freed pages shows there at once, in RSS only once
 #   those are used up: 8 KiB per reload leaked in the window left its RSS flat over 500 reloads):
 #   the window's, 4 MiB RSS and 1 MiB heap (4 KiB per reload over the 250 compared);
-# - the worker not flat: its largest RSS or heap over the second half of the run more than 8 MiB
-#   RSS or 4 MiB heap above their largest over reloads a tenth to half the run (50-250 of 500; its
-#   restarts bound it: without them the heap grew by ~20 MiB over 250 reloads). The margin is for
-#   a jump of ~13 MiB of heap that a worker takes at some point of its life, at no fixed reload
-#   (lavapipe's too; a whole ladder of bricks.glsl always holds that much more than ripples'): it
-#   sets off most restarts, so a worker's largest sample is its first ladder's heap, what it grew
-#   by before the jump (under an eighth) and the jump;
+# - the worker not flat: its largest RSS or heap over the second half of the run more than 12 MiB
+#   RSS or 8 MiB heap above their largest over reloads a tenth to half the run (50-250 of 500; its
+#   restarts bound it: without them the heap grew by ~20 MiB over 250 reloads, 45 MiB over 500).
+#   The margin is for a jump of ~13 MiB of heap that a worker takes once, at no fixed reload
+#   (lavapipe's too, docs/platform.md). It sets off most restarts, so a worker's largest sample is
+#   its first ladder's heap (~62.5 MiB), what it grew by before the jump (0 to an eighth) and the
+#   jump: 75.5 to 84 MiB, and the largest of each half is the largest of a few of those (two runs:
+#   79.0 and 82.8, 84.6 and 80.9 MiB);
 # - fresh workers starting higher: the smallest RSS or heap of the workers' first samples (each
 #   after its first whole ladder) over the second half of the run more than 4 MiB RSS or 1 MiB heap
 #   above the smallest over the first half (a worker that took the jump above before its first
@@ -41,7 +42,7 @@
 # Usage: tests/soak/playground_soak.sh build/bin/wrinkle-playground [RELOADS]
 PG=$(realpath "$1")
 RELOADS=${2:-500}
-RSS_BOUND=4096 HEAP_BOUND=1024 WORKER_RSS_MARGIN=8192 WORKER_HEAP_MARGIN=4096  # KiB
+RSS_BOUND=4096 HEAP_BOUND=1024 WORKER_RSS_MARGIN=12288 WORKER_HEAP_MARGIN=8192  # KiB
 LADDER=8  # kLadder's methods (samples/playground/playground.h)
 source "$(dirname "$0")/../window/lib.sh"
 set +e
