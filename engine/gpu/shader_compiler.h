@@ -56,7 +56,7 @@ struct ShaderCompilerOptions {
   // disk again, or recompiled). The default is far above every variant of a batch.
   std::size_t memoryCacheBytes = std::size_t(64) << 20;
   // SPIR-V kept in diskCacheDir, by every process that uses it; the least recently used files
-  // go first. One version of the playground's whole ladder takes ~100 KB, all the engine's
+  // go first. One version of the playground's whole ladder takes ~150 KB, all the engine's
   // variants together far less than this.
   std::uint64_t diskCacheBytes = std::uint64_t(128) << 20;
 };
