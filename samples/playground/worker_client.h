@@ -3,10 +3,10 @@
 // worker is sent SIGKILL (no Vulkan teardown: a stuck lavapipe device would block it), reaped,
 // and a fresh one is started for the next render.
 //
-// A worker's heap grows with every new version of the user's file (lavapipe's, ~70-140 KiB a reload:
-// docs/platform.md), so once the heap in use it reports passes a budget the worker is restarted,
-// but only while it is idle: between requests it holds nothing but caches, so the next render is
-// the same from a fresh one (it compiles its pipelines again, as after every edit).
+// A worker's heap grows with every new version of the user's file (lavapipe's, ~70-140 KiB a
+// reload: docs/platform.md), so once the heap in use it reports passes a budget the worker is
+// restarted, but only while it is idle: between requests it holds nothing but caches, so the next
+// render is the same from a fresh one (it compiles its pipelines again, as after every edit).
 #pragma once
 
 #include <sys/types.h>

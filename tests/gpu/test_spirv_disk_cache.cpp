@@ -27,6 +27,13 @@ void makeFile(const fs::path& path, std::size_t bytes, std::chrono::seconds age)
   fs::last_write_time(path, Clock::now() - age);
 }
 
+// PREFIX + N + ".spv", appended piece by piece (GCC 12 warns, wrongly, on "literal" + string).
+std::string spvName(std::string prefix, int n) {
+  prefix += std::to_string(n);
+  prefix += ".spv";
+  return prefix;
+}
+
 std::set<std::string> namesIn(const fs::path& dir) {
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
@@ -48,7 +55,7 @@ std::string constantShader(int i) {
 TEST(SpirvDiskCache, PruneRemovesTheLeastRecentlyUsedFirst) {
   TempDir dir;
   for (int i = 0; i < 10; ++i)  // f0 the most recently used, f9 the least
-    makeFile(dir.path() / ("f" + std::to_string(i) + ".spv"), 1000, std::chrono::seconds(10 + i));
+    makeFile(dir.path() / spvName("f", i), 1000, std::chrono::seconds(10 + i));
   makeFile(dir.path() / "notes.txt", 50000, std::chrono::hours(100));  // not the cache's
 
   SpirvCachePrune within = pruneSpirvCache(dir.path(), 10000);
@@ -66,8 +73,10 @@ TEST(SpirvDiskCache, PruneRemovesTheLeastRecentlyUsedFirst) {
 
 TEST(SpirvDiskCache, StaleTemporariesGoAndYoungOnesStay) {
   TempDir dir;
-  makeFile(dir.path() / "a.spv.tmp-0123456789abcdef", 100, std::chrono::hours(2));  // a dead writer's
-  makeFile(dir.path() / "b.spv.tmp-fedcba9876543210", 100, std::chrono::seconds(1));  // being written
+  makeFile(dir.path() / "a.spv.tmp-0123456789abcdef", 100,
+           std::chrono::hours(2));  // a dead writer's
+  makeFile(dir.path() / "b.spv.tmp-fedcba9876543210", 100,
+           std::chrono::seconds(1));  // being written
   pruneSpirvCache(dir.path(), 1 << 20);
   EXPECT_EQ(namesIn(dir.path()), (std::set<std::string>{"b.spv.tmp-fedcba9876543210"}));
 }
@@ -83,7 +92,7 @@ TEST(SpirvDiskCache, MissingFolderIsNoError) {
 TEST(SpirvDiskCache, CompilerPrunesTheFolderWhenItStarts) {
   TempDir dir;
   for (int i = 0; i < 20; ++i)
-    makeFile(dir.path() / ("old" + std::to_string(i) + ".spv"), 1000, std::chrono::seconds(60 + i));
+    makeFile(dir.path() / spvName("old", i), 1000, std::chrono::seconds(60 + i));
   ShaderCompilerOptions options;
   options.diskCacheDir = dir.path();
   options.diskCacheBytes = 8000;  // pruned to 3/4 of it
@@ -126,14 +135,13 @@ TEST(SpirvDiskCache, FilesVanishingUnderItAreSkippedOrMissed) {
   TempDir dir;
   for (int round = 0; round < 5; ++round) {
     for (int i = 0; i < 400; ++i)
-      makeFile(dir.path() / (std::to_string(round) + "-" + std::to_string(i) + ".spv"), 100,
-               std::chrono::seconds(i));
+      makeFile(dir.path() / spvName(std::to_string(round) + "-", i), 100, std::chrono::seconds(i));
     std::vector<std::thread> others;
     for (int t = 0; t < 3; ++t)
       others.emplace_back([&, t] { pruneSpirvCache(dir.path(), 4000 - 1000 * t); });
     others.emplace_back([&] {
       for (int i = 0; i < 400; i += 2)
-        fs::remove(dir.path() / (std::to_string(round) + "-" + std::to_string(i) + ".spv"));
+        fs::remove(dir.path() / spvName(std::to_string(round) + "-", i));
     });
     for (std::thread& t : others) t.join();
     EXPECT_LE(spvBytesIn(dir.path()), 2000u) << "round " << round;
