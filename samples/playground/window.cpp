@@ -58,7 +58,8 @@ class Renders {
       : a_(a), request_(request), panel_(panel), builder_(a.file),
         worker_({.deadline = std::chrono::milliseconds(a.deadlineMs),
                  .validation = a.scene.validation,
-                 .device = a.scene.device}),
+                 .device = a.scene.device,
+                 .heapBudgetKiB = std::int64_t(a.workerHeapBudgetMiB) * 1024}),
         shaded_(blankImage(request.width, request.height)), heat_(shaded_) {}
 
   void fileChanged() {
@@ -72,7 +73,9 @@ class Renders {
     for (std::size_t i = 0; i < std::size(kLadder); ++i)
       if (int(i) != panel_.method && !panel_.numbers[i].measured) queue_.push_back(int(i));
   }
-  // Submits what is due when the worker is free, and takes in what it finished.
+  // Submits what is due when the worker is free, and takes in what it finished. With nothing left
+  // to do, a worker whose heap passed its budget is restarted (before the stats line, so that a
+  // soak reading it finds the restart done).
   void step() {
     if (!worker_.busy() && pending_) {
       pending_ = false;
@@ -82,7 +85,10 @@ class Renders {
       queue_.erase(queue_.begin());
       submit(next, false);
     }
-    if (auto outcome = worker_.poll(std::chrono::milliseconds(0))) take(*outcome);
+    std::optional<RenderOutcome> outcome = worker_.poll(std::chrono::milliseconds(0));
+    if (outcome) take(*outcome);
+    if (!worker_.busy() && !pending_ && queue_.empty()) restartIfOverBudget();
+    if (outcome && a_.stats) reportStats(*outcome);
   }
   const ImageData& shown() const { return panel_.errorView ? heat_ : shaded_; }
   bool busy() const { return worker_.busy(); }
@@ -114,6 +120,7 @@ class Renders {
         if (inFlightVersion_ == version_) panel_.numbers[inFlight_] = {true, outcome.error, outcome.gpuMs};
         if (inFlightShown_) showRendered(outcome);
         report(errorLine(kLadder[inFlight_], outcome));
+        if (a_.workerHeapBudgetMiB == 0) warmUp(outcome);
         break;
       case RenderOutcome::Kind::TimedOut:
         queue_.clear();
@@ -130,13 +137,41 @@ class Renders {
         report("failed: " + outcome.message);
         break;
     }
-    if (a_.stats) {
-      auto worker = [](std::int64_t n) { return n < 0 ? std::string("restarted") : std::to_string(n); };
-      report("stats: live Vulkan objects: worker " + worker(outcome.workerLiveObjects) + ", window " +
-             liveVulkanObjectsSummary() + "; heap in use: worker " +
-             worker(outcome.workerHeapKiB) + " KiB, window " + std::to_string(heapInUseKiB()) +
-             " KiB");
+  }
+  // Without --worker-heap-budget-mib each worker gets its own budget: an eighth above its heap
+  // once it has measured one version of the file with every method (its pipelines, textures and
+  // targets made; how much depends on the file, so a budget from another worker could be short).
+  void warmUp(const RenderOutcome& outcome) {
+    if (outcome.workerPid != warmupPid_) {  // a fresh worker (a restart, a timeout)
+      warmupPid_ = outcome.workerPid;
+      warmupMethods_ = 0;
+      worker_.setHeapBudgetKiB(0);
     }
+    if (worker_.heapBudgetKiB() > 0 || inFlightVersion_ != version_) return;
+    if (warmupVersion_ != version_) warmupMethods_ = 0;
+    warmupVersion_ = version_;
+    warmupMethods_ |= 1u << inFlight_;
+    if (warmupMethods_ != (1u << std::size(kLadder)) - 1) return;
+    worker_.setHeapBudgetKiB(warmupHeapBudgetKiB(outcome.workerHeapKiB));
+    report("worker heap budget: " + std::to_string(worker_.heapBudgetKiB()) +
+           " KiB, an eighth above its heap after its first whole ladder (" +
+           std::to_string(outcome.workerHeapKiB) + " KiB; pid " + std::to_string(warmupPid_) + ")");
+  }
+  void restartIfOverBudget() {
+    const std::optional<WorkerRestart> r = worker_.restartIfOverBudget();
+    if (!r) return;
+    report("worker restarted while idle: its heap in use, " + std::to_string(r->heapKiB) +
+           " KiB, passed the budget of " + std::to_string(r->budgetKiB) + " KiB (pid " +
+           std::to_string(r->oldPid) + ", now " + std::to_string(r->newPid) + ")");
+  }
+  // The worker's figures as it sent them with its reply; "restarted" after a timeout.
+  static void reportStats(const RenderOutcome& outcome) {
+    auto worker = [](std::int64_t n) { return n < 0 ? std::string("restarted") : std::to_string(n); };
+    report("stats: live Vulkan objects: worker " + worker(outcome.workerLiveObjects) + ", window " +
+           liveVulkanObjectsSummary() + "; heap in use: worker " + worker(outcome.workerHeapKiB) +
+           " KiB, window " + std::to_string(heapInUseKiB()) + " KiB; worker pid " +
+           std::to_string(outcome.workerPid) + ", resident " + worker(outcome.workerResidentKiB) +
+           " KiB, fds " + worker(outcome.workerFds));
   }
   void showRendered(RenderOutcome& outcome) {
     shaded_ = std::move(outcome.pixels);
@@ -161,6 +196,9 @@ class Renders {
   int version_ = 0;  // of the file: a change makes every number stale
   int inFlight_ = 0, inFlightVersion_ = 0;
   bool inFlightShown_ = false;
+  pid_t warmupPid_ = 0;           // the worker warming up, or warmed up (its budget set)
+  int warmupVersion_ = -1;        // the version of the file it is measuring
+  std::uint32_t warmupMethods_ = 0;  // bits of kLadder: the methods it measured on that version
 };
 
 }  // namespace
