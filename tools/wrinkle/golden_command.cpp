@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bench_report.h"
+#include "core/heap.h"
 #include "cli/command_line.h"
 #include "cli/outputs.h"
 #include "cli/scene_options.h"
@@ -454,63 +455,18 @@ void printProgress(bool terminal, bool quiet, std::size_t i, std::size_t n, cons
   }
 }
 
-// Whether the kernel hands out transparent huge pages where asked (THP "always" or "madvise").
-bool hugePagesOnRequest() {
-  std::FILE* f = std::fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
-  if (!f) return false;
-  char text[128] = {};
-  const std::size_t n = std::fread(text, 1, sizeof text - 1, f);
-  std::fclose(f);
-  const std::string mode(text, n);
-  return mode.find("[always]") != std::string::npos || mode.find("[madvise]") != std::string::npos;
-}
-
-// A batch touches much more fresh memory than one render (the 20-case bench: 175 MB peak resident
-// against 83 MB for one case, 19k page faults against 6.4k), and on this project's VM each fault
-// of a fresh 4 KiB page costs ~25 us, mostly the trap itself. So for the batch glibc keeps what is
-// freed (no mmap for blocks up to 32 MiB, no trimming: the next case reuses pages already there),
-// every thread allocates from the main heap (lavapipe's queue and raster threads too, which would
-// otherwise each grow a heap of their own), and that heap is grown once at the start by `bytes`
-// and freed for the cases to carve from. The grown part is on transparent huge pages
-// (MADV_HUGEPAGE): one fault per 2 MiB, only where a case touches it, and fewer TLB misses for
-// the bakes, the mip chains and lavapipe's buffers. Without THP its pages are populated instead,
-// one madvise(MADV_POPULATE_WRITE) per block rather than one trap per page. Measured on the bench
-// (task-clock, 4 runs each): populated, 547-587 ms, 3.8k faults, 188 MB peak; on huge pages,
-// 447-481 ms, 6.5k faults (most of them the driver's start, as for one render), 162 MB.
-void prepareBatchMemory(std::size_t bytes) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks up to it come from the heap
-  mallopt(M_TRIM_THRESHOLD, INT_MAX);
-  mallopt(M_ARENA_MAX, 1);
-  constexpr std::size_t kBlock = std::size_t{16} << 20, kPage = 4096;
-  const bool huge = hugePagesOnRequest();
-  std::vector<void*> blocks;
-  std::uintptr_t lowest = UINTPTR_MAX, highest = 0;
-  for (std::size_t grown = 0; grown < bytes; grown += kBlock) {
-    void* p = std::malloc(kBlock);
-    if (!p) break;
-    const auto at = reinterpret_cast<std::uintptr_t>(p);
-    lowest = std::min(lowest, at), highest = std::max(highest, at + kBlock);
-    const std::uintptr_t page = (at + kPage - 1) & ~(kPage - 1);
-    if (!huge)
-      ::madvise(reinterpret_cast<void*>(page), kBlock - kPage, MADV_POPULATE_WRITE);  // best effort
-    blocks.push_back(p);
-  }
-  // One range over the blocks, which the heap lays end to end: no page between them left out.
-  if (huge && !blocks.empty()) {
-    const std::uintptr_t begin = (lowest + kPage - 1) & ~(kPage - 1), end = highest & ~(kPage - 1);
-    ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // best effort
-  }
-  for (void* p : blocks) std::free(p);
-}
-
 int runGolden(const GoldenArgs& a) {
   const auto commandStart = Clock::now();
   auto manifest = readGoldenManifest(a.manifest);
   if (!manifest) return fail(manifest.error().message);
   auto cases = prepare(a, *manifest);
   if (!cases) return fail(cases.error().message);
-  // 32 MB and 4 MB per case, up to 128 MB: the bench's 20 cases touch ~90 MB more than one.
-  prepareBatchMemory(std::min<std::size_t>(32 + 4 * cases->size(), 128) << 20);
+  // A batch touches much more fresh memory than one render (the 20-case bench: 175 MB peak
+  // resident against 83 MB for one case), each fresh 4 KiB page a fault (~20-25 us on this
+  // project's VM): one heap for every thread, grown on huge pages, as `wrinkle render` has it
+  // (core/heap.h), by 32 MB and 4 MB per case, up to 128 MB (the bench's 20 cases touch ~90 MB
+  // more than one). Before any thread starts.
+  preferHugePageHeap(std::min<std::size_t>(32 + 4 * cases->size(), 128) << 20);
   if (Status s = checkOutputs(a, *cases); !s) return fail(s.error().message);
   auto device = checkSceneOptions(a.device);
   if (!device) return fail(device.error().message);
