@@ -87,29 +87,21 @@ bool readRows(png_structp png, png_infop info, png_bytepp rows) {
   return true;
 }
 
-// Owns the libpng structures of one read or write.
+// Owns the libpng structures of one read (PNGs are written by png_write.cpp, without libpng).
 class PngHandle {
  public:
-  PngHandle(bool reading, Io* io) : reading_(reading) {
-    png_ = reading ? png_create_read_struct(PNG_LIBPNG_VER_STRING, io, onError, onWarning)
-                   : png_create_write_struct(PNG_LIBPNG_VER_STRING, io, onError, onWarning);
+  explicit PngHandle(Io* io) {
+    png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, io, onError, onWarning);
     if (png_) info_ = png_create_info_struct(png_);
   }
   PngHandle(const PngHandle&) = delete;
   PngHandle& operator=(const PngHandle&) = delete;
-  ~PngHandle() {
-    if (reading_) {
-      png_destroy_read_struct(&png_, info_ ? &info_ : nullptr, nullptr);
-    } else {
-      png_destroy_write_struct(&png_, info_ ? &info_ : nullptr);
-    }
-  }
+  ~PngHandle() { png_destroy_read_struct(&png_, info_ ? &info_ : nullptr, nullptr); }
   bool ok() const { return png_ && info_; }
   png_structp png() const { return png_; }
   png_infop info() const { return info_; }
 
  private:
-  bool reading_;
   png_structp png_ = nullptr;
   png_infop info_ = nullptr;
 };
@@ -132,7 +124,7 @@ Result<ImageData> decode(std::span<const std::byte> bytes) {
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
     return Error{"not a PNG file (no PNG signature)"};
   Io io{.data = bytes.data(), .size = bytes.size()};
-  PngHandle h(true, &io);
+  PngHandle h(&io);
   if (!h.ok()) return Error{"out of memory for the PNG decoder"};
   png_set_read_fn(h.png(), &io, readBytes);
   Layout layout;

@@ -433,7 +433,7 @@ struct GpuScene::Builder {
 Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler& compiler,
                                                    const Scene& scene, const TargetFormats& formats,
                                                    RenderCache* cache) {
-  std::unique_ptr<GpuScene> gs(new GpuScene(ctx));
+  std::unique_ptr<GpuScene> gs(new GpuScene());
   const auto pool = static_cast<std::uint32_t>(std::max<std::size_t>(scene.objects.size(), 1));
   gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
   RenderCache own;  // this scene's alone: equal textures of its objects uploaded once

@@ -81,8 +81,7 @@ class GpuScene {
 
   struct Builder;  // create()'s steps (renderer.cpp)
 
-  explicit GpuScene(Context& ctx) : ctx_(ctx) {}
-  Context& ctx_;
+  GpuScene() = default;
   DescriptorPool pool_;
   std::vector<GpuDraw> draws_;
   std::vector<DrawInfo> info_;
