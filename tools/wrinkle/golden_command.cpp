@@ -1,13 +1,10 @@
 // wrinkle golden MANIFEST.json: render every case of a manifest in one process (one instance,
 // device and shader compiler) and compare each with its goldens; or, with --bless, write them.
 // Exit codes: 0 all pass, 1 any fails (or a render fails), 2 the manifest or a case is bad.
-#include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
