@@ -34,6 +34,7 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
       required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
       preferred = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
       break;
+    case MemoryUsage::HostWritten: required = kHostWrittenMemory; break;
   }
   std::uint32_t type = ctx.findMemoryType(req.memoryTypeBits, required, preferred);
   VkPhysicalDeviceMemoryProperties props;
@@ -80,8 +81,15 @@ Buffer& UploadBatch::stage(VkDeviceSize size, const std::string& name) {
 
 Buffer UploadBatch::buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage,
                            const std::string& name) {
+  const VkDeviceSize size = std::max<VkDeviceSize>(bytes.size(), 4);
+  if (ctx_.capabilities().hostWrittenBuffers) {
+    // The host's writes before the submit that reads them are visible to it (coherent memory).
+    Buffer written(ctx_, size, usage, MemoryUsage::HostWritten, name);
+    if (!bytes.empty()) std::memcpy(written.mapped(), bytes.data(), bytes.size());
+    return written;
+  }
   std::memcpy(stage(bytes.size(), name).mapped(), bytes.data(), bytes.size());
-  Buffer buffer(ctx_, std::max<VkDeviceSize>(bytes.size(), 4), usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+  Buffer buffer(ctx_, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                 MemoryUsage::DeviceLocal, name);
   buffers_.push_back({buffer.handle(), staging_.size() - 1, bytes.size()});
   return buffer;

@@ -21,6 +21,7 @@ enum class MemoryUsage {
   DeviceLocal,  // written by transfers only
   Upload,       // host-visible, coherent, persistently mapped: staging and uniforms
   Readback,     // host-visible, cached where available, persistently mapped
+  HostWritten,  // device-local and host-visible, coherent, persistently mapped (a CPU device's)
 };
 
 class Buffer {
@@ -52,13 +53,16 @@ class Buffer {
 
 /// Collects uploads into device-local buffers and images and submits them together: one staging
 /// buffer per upload, one submit for all (a submit and fence wait per buffer costs more than the
-/// copies on lavapipe).
+/// copies on lavapipe). Where the device allows it (Capabilities::hostWrittenBuffers), a buffer's
+/// bytes are written into the buffer itself instead, at once.
 class UploadBatch {
  public:
   explicit UploadBatch(Context& ctx) : ctx_(ctx) {}
 
   /// A device-local buffer that holds `bytes` once submit() has returned.
   Buffer buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage, const std::string& name);
+  /// How many buffers wait for submit()'s copy from their staging buffer (none where written in place).
+  std::size_t stagedBuffers() const { return buffers_.size(); }
 
   struct ImageRegion {
     VkDeviceSize offset;  // into `bytes`

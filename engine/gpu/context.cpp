@@ -170,6 +170,15 @@ std::string lavapipeManifests() {
   return files;
 }
 
+// Whether a memory type has every one of `flags`.
+bool hasMemoryType(VkPhysicalDevice device, VkMemoryPropertyFlags flags) {
+  VkPhysicalDeviceMemoryProperties mem;
+  vkGetPhysicalDeviceMemoryProperties(device, &mem);
+  for (std::uint32_t i = 0; i < mem.memoryTypeCount; ++i)
+    if ((mem.memoryTypes[i].propertyFlags & flags) == flags) return true;
+  return false;
+}
+
 }  // namespace
 
 bool limitLoaderToDefaultDriver(const ContextOptions& options) {
@@ -299,6 +308,8 @@ Status Context::choosePhysicalDevice(const ContextOptions& options) {
   caps.timestamps = family->timestampValidBits > 0;
   caps.timestampPeriodNs = properties_.limits.timestampPeriod;
   caps.hostWrittenTextures = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !options.stagedTextures;
+  caps.hostWrittenBuffers = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !options.stagedBuffers &&
+                            hasMemoryType(physicalDevice_, kHostWrittenMemory);
   VkPhysicalDeviceMaintenance4Properties m4{
       .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
   VkPhysicalDeviceMaintenance3Properties m3{

@@ -32,11 +32,19 @@ struct ContextOptions {
   // Every texture through a staging buffer, also on a CPU device where Texture::create writes
   // them in place (Capabilities::hostWrittenTextures): the fallback path, for tests comparing both.
   bool stagedTextures = false;
+  // Every buffer through a staging buffer and a copy, also on a CPU device where UploadBatch
+  // writes them in place (Capabilities::hostWrittenBuffers): the fallback path, for tests.
+  bool stagedBuffers = false;
   // With validation: also called with every message, including those printed while the context is
   // destroyed (the object tracker's list of objects never destroyed, at vkDestroyDevice), which
   // validationMessages() can no longer be asked for. From the thread that made the Vulkan call.
   std::function<void(const std::string&)> onValidationMessage;
 };
+
+/// The memory properties of a buffer the host writes and the device reads in place
+/// (Capabilities::hostWrittenBuffers, MemoryUsage::HostWritten).
+inline constexpr VkMemoryPropertyFlags kHostWrittenMemory =
+    VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
 
 /// Optional features, enabled when the device has them; code that needs one checks here.
 struct Capabilities {
@@ -51,6 +59,10 @@ struct Capabilities {
   // texture's texels straight into a mapped LINEAR image where the format allows it with the
   // texture's mip count (gpu/texture.h). On a GPU, optimal tiling samples faster.
   bool hostWrittenTextures = false;
+  // A CPU device with a device-local, host-visible and coherent memory type (lavapipe's only
+  // one), unless ContextOptions::stagedBuffers: UploadBatch::buffer writes the bytes straight into
+  // the buffer's mapped memory. No staging buffer, no copy: on lavapipe both are fresh memory.
+  bool hostWrittenBuffers = false;
   // Size limits, for checking a render's allocations before any is made.
   VkDeviceSize maxMemoryAllocationSize = 0;  // one vkAllocateMemory (Vulkan 1.1)
   VkDeviceSize maxBufferSize = 0;            // one buffer (Vulkan 1.3)

@@ -2,6 +2,8 @@
 // LINEAR image on a CPU device (lavapipe), or through a staging buffer and a copy (any device;
 // ContextOptions::stagedTextures forces it). Every level of every format must read back as the
 // same texels either way, at the driver's own row pitches, and a render must not change by a bit.
+// Buffers likewise (UploadBatch::buffer): written in place on a CPU device, or staged
+// (ContextOptions::stagedBuffers), the same bytes either way.
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -18,11 +20,11 @@
 namespace wrinkle::test {
 namespace {
 
-// A second device on the suite's, with every texture staged.
+// A second device on the suite's, with every texture and buffer staged.
 class TextureUpload : public GpuTest {
  protected:
   static void SetUpTestSuite() {
-    ContextOptions options{.validation = true, .stagedTextures = true};
+    ContextOptions options{.validation = true, .stagedTextures = true, .stagedBuffers = true};
     if (const char* d = std::getenv("WRINKLE_TEST_DEVICE")) options.device = d;
     auto created = Context::create(options);
     ASSERT_TRUE(created) << created.error().message;
@@ -168,6 +170,42 @@ TEST_F(TextureUpload, EveryLevelReadsBackTheSameInPlaceAndStaged) {
   }
 }
 
+// The bytes a device buffer holds, copied out by the device.
+std::vector<std::byte> readBuffer(Context& ctx, const Buffer& buffer, std::size_t size) {
+  Buffer out(ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback, "test.bufferOut");
+  Status s = ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    const VkBufferCopy region{.size = size};
+    vkCmdCopyBuffer(cmd, buffer.handle(), out.handle(), 1, &region);
+    barrierToHost(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  });
+  EXPECT_TRUE(s) << s.error().message;
+  out.invalidate();
+  std::vector<std::byte> bytes(size);
+  std::memcpy(bytes.data(), out.mapped(), size);
+  return bytes;
+}
+
+// On lavapipe a buffer's bytes go straight into it, with nothing left for submit() to copy; a
+// staged context copies. The device reads the same bytes either way.
+TEST_F(TextureUpload, CpuDeviceWritesBuffersInPlaceAndStagedContextCopies) {
+  EXPECT_EQ(gpu().capabilities().hostWrittenBuffers, isCpuDevice(gpu()));
+  EXPECT_FALSE(staged().capabilities().hostWrittenBuffers);
+  const ImageData bytes = noise(3 << 18, 1, 1, PixelType::U8, 11);  // 768 KiB, and a small one
+  for (std::size_t size : {bytes.pixels.size(), std::size_t{20}}) {
+    const std::span<const std::byte> data(bytes.pixels.data(), size);
+    for (Context* ctx : {&gpu(), &staged()}) {
+      UploadBatch batch(*ctx);
+      const Buffer buffer = batch.buffer(
+          data, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, "test.buffer");
+      const bool inPlace = ctx->capabilities().hostWrittenBuffers;
+      EXPECT_EQ(batch.stagedBuffers(), inPlace ? 0u : 1u) << size << " bytes";
+      ASSERT_TRUE(batch.submit());
+      EXPECT_TRUE(readBuffer(*ctx, buffer, size) == std::vector<std::byte>(data.begin(), data.end()))
+          << size << " bytes" << (inPlace ? " (in place)" : " (staged)");
+    }
+  }
+}
+
 RenderResult renderOn(Context& ctx, const Scene& scene, std::uint32_t size) {
   auto r =
       renderOffscreen(ctx, compiler(), scene, {.width = size, .height = size, .normalAov = true});
@@ -176,7 +214,8 @@ RenderResult renderOn(Context& ctx, const Scene& scene, std::uint32_t size) {
 }
 
 // A glTF with a base colour and a normal map (1024^2 PNGs), and a procedural normal-mapped sphere,
-// at sizes that sample from level 0 down to the small levels: the same pixels, colour and AOV.
+// at sizes that sample from level 0 down to the small levels: the same pixels, colour and AOV,
+// with textures and vertex and index buffers written in place and staged.
 TEST_F(TextureUpload, RendersAreIdenticalInPlaceAndStaged) {
   std::vector<Scene> scenes;
   auto gltf = loadGltf(WRINKLE_ASSETS_DIR "/gltf/NormalTangentTest/glTF/NormalTangentTest.gltf");
