@@ -66,6 +66,7 @@ add_executable(wrinkle-gpu-tests
   render/test_debug_views.cpp
   render/test_shader_height.cpp
   render/test_render_cache.cpp
+  render/test_render_passes.cpp
 )
 target_include_directories(wrinkle-gpu-tests PRIVATE support)
 target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)

@@ -111,7 +111,7 @@ std::vector<VkFormat> OffscreenTarget::colorFormats() const {
   return {desc_.colorFormat};
 }
 
-void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const {
+void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear, bool keepDepth) const {
   const auto colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
   const auto colorWrite = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
   // The previous contents are discarded (UNDEFINED): every frame clears. The source scope covers a
@@ -129,25 +129,53 @@ void OffscreenTarget::beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  beginPass(cmd, &clear, keepDepth);
+}
 
+void OffscreenTarget::nextPass(VkCommandBuffer cmd) const {
+  vkCmdEndRendering(cmd);
+  // The attachments stay in their layouts; the next pass's loads (colour output, depth's early
+  // tests), tests and writes come after the last pass's stores.
+  constexpr VkPipelineStageFlags2 kAttachments = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                                 VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  VkMemoryBarrier2 barrier{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                           .srcStageMask = kAttachments,
+                           .srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                           .dstStageMask = kAttachments,
+                           .dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT |
+                                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT};
+  VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                       .memoryBarrierCount = 1,
+                       .pMemoryBarriers = &barrier};
+  vkCmdPipelineBarrier2(cmd, &dep);
+  beginPass(cmd, nullptr, /*keepDepth=*/true);
+}
+
+void OffscreenTarget::beginPass(VkCommandBuffer cmd, const glm::vec4* clear, bool keepDepth) const {
+  const VkAttachmentLoadOp load = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+  const glm::vec4 background = clear ? *clear : glm::vec4(0.0f);
   VkRenderingAttachmentInfo colors[2] = {
       {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
        .imageView = color_.view(),
        .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+       .loadOp = load,
        .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
-       .clearValue = {.color = {{clear.r, clear.g, clear.b, clear.a}}}},
+       .clearValue = {.color = {{background.r, background.g, background.b, background.a}}}},
       {.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
        .imageView = normal_.view(),
        .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+       .loadOp = load,
        .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
        .clearValue = {.color = {{0.0f, 0.0f, 0.0f, 0.0f}}}}};
   VkRenderingAttachmentInfo depth{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
                                   .imageView = depth_.view(),
                                   .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                  .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-                                  .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                  .loadOp = load,
+                                  .storeOp = keepDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
                                   .clearValue = {.depthStencil = {1.0f, 0}}};
   VkRenderingInfo info{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
                        .renderArea = {{0, 0}, {desc_.width, desc_.height}},

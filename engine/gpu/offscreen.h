@@ -52,7 +52,13 @@ class OffscreenTarget {
   /// Transitions the attachments and begins dynamic rendering, clearing colour to `clear`
   /// (linear; stored sRGB-encoded), normals to 0 and depth to 1. Sets viewport (negative height,
   /// so +Y is up in clip space as in OpenGL/glTF and row 0 is the top) and scissor.
-  void beginRendering(VkCommandBuffer cmd, glm::vec4 clear) const;
+  /// With `keepDepth`, depth is stored at the pass's end (for nextPass), not discarded.
+  void beginRendering(VkCommandBuffer cmd, glm::vec4 clear, bool keepDepth = false) const;
+  /// Inside rendering begun with keepDepth: ends it and begins a pass that loads every attachment
+  /// as the last stored it (depth included, and stored again), after a barrier that orders the
+  /// last pass's attachment writes before the next pass's loads, tests and writes. Viewport and
+  /// scissor as beginRendering sets them.
+  void nextPass(VkCommandBuffer cmd) const;
   /// Ends rendering and copies the attachments into the readback buffers.
   void endRenderingAndCopy(VkCommandBuffer cmd) const;
   /// Ends rendering and leaves the attachments in TRANSFER_SRC_OPTIMAL, their writes available to
@@ -69,6 +75,9 @@ class OffscreenTarget {
   ImageData readNormals() const;  // 4 x F32; empty image when the AOV is off
 
  private:
+  // Begins dynamic rendering, clearing to `*clear` (and normals to 0, depth to 1) or, with null,
+  // loading every attachment; sets viewport and scissor.
+  void beginPass(VkCommandBuffer cmd, const glm::vec4* clear, bool keepDepth) const;
   OffscreenDesc desc_;
   Image color_, normal_, depth_;
   Buffer colorReadback_, normalReadback_;

@@ -493,7 +493,12 @@ void GpuScene::updateUniforms(const Camera& camera, const Light& light) {
   }
 }
 
-void GpuScene::record(VkCommandBuffer cmd) const {
+int GpuScene::record(VkCommandBuffer cmd, std::uint32_t maxTrianglesPerPass,
+                     const std::function<void()>& nextPass) const {
+  // In indices: three a triangle (a tessellated draw's patches have three control points too).
+  const std::uint32_t limit = 3 * maxTrianglesPerPass;
+  std::uint32_t inPass = 0;
+  int passes = 1;
   for (const GpuDraw& d : draws_) {
     // Composed in double: far from the origin (1e6) view and model translations cancel, and a float
     // product would add its own rounding of 1e6-sized terms (docs/extremes.md).
@@ -516,8 +521,21 @@ void GpuScene::record(VkCommandBuffer cmd) const {
     for (const Buffer& b : d.streams) buffers.push_back(b.handle());
     vkCmdBindVertexBuffers(cmd, 0, static_cast<std::uint32_t>(buffers.size()), buffers.data(), offsets.data());
     vkCmdBindIndexBuffer(cmd, d.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, d.indexCount, 1, 0, 0, 0);
+    // Bindings, push constants and dynamic state are the command buffer's: they hold in the next
+    // pass.
+    for (std::uint32_t first = 0; first < d.indexCount;) {
+      if (limit > 0 && inPass == limit) {
+        nextPass();
+        ++passes;
+        inPass = 0;
+      }
+      const std::uint32_t count = limit > 0 ? std::min(limit - inPass, d.indexCount - first) : d.indexCount;
+      vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
+      first += count;
+      inPass += count;
+    }
   }
+  return passes;
 }
 
 Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, const Scene& scene,
@@ -527,6 +545,8 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
     return s.error();
   // Shared, so that a frame that times out can hand them to the context (see below).
   const OffscreenDesc desc{options.width, options.height, options.normalAov};
+  const std::uint32_t trianglesPerPass =
+      ctx.deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? options.maxTrianglesPerPass : 0;
   std::shared_ptr<OffscreenTarget> target =
       options.cache ? options.cache->target(ctx, desc) : std::make_shared<OffscreenTarget>(ctx, desc);
   auto created = GpuScene::create(ctx, compiler, scene, {target->colorFormats(), kDepthFormat}, options.cache);
@@ -557,8 +577,8 @@ Result<RenderResult> renderOffscreen(Context& ctx, ShaderCompiler& compiler, con
             vkCmdResetQueryPool(cmd, queries.get(), 0, 2);
             vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries.get(), 0);
           }
-          target->beginRendering(cmd, scene.background);
-          gs.record(cmd);
+          target->beginRendering(cmd, scene.background, /*keepDepth=*/trianglesPerPass > 0);
+          result.passes = gs.record(cmd, trianglesPerPass, [&] { target->nextPass(cmd); });
           target->endRenderingAndCopy(cmd);
           if (timed && timestamps)
             vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries.get(), 1);

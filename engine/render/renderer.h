@@ -4,6 +4,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -60,7 +62,13 @@ class GpuScene {
   /// Writes camera, light and material uniforms for the next recorded frame.
   void updateUniforms(const Camera& camera, const Light& light);
   /// Binds and draws every object; call inside dynamic rendering with viewport and scissor set.
-  void record(VkCommandBuffer cmd) const;
+  void record(VkCommandBuffer cmd) const { record(cmd, 0, {}); }
+  /// The same, in render passes of at most `maxTrianglesPerPass` triangles each (0: no limit): the
+  /// draws in order, a draw split where a pass is full, and `nextPass` called between two passes:
+  /// it ends the render pass and begins one that loads what the last stored
+  /// (OffscreenTarget::nextPass). Returns how many passes there were. The pixels are the same:
+  /// every fragment passes or fails the same depth test, in the same order, as in one pass.
+  int record(VkCommandBuffer cmd, std::uint32_t maxTrianglesPerPass, const std::function<void()>& nextPass) const;
 
   const std::vector<DrawInfo>& draws() const { return info_; }
   const StageTimes& buildTimes() const { return times_; }
@@ -102,6 +110,12 @@ struct RenderOptions {
   // Shared with the other renders of a batch: pipelines, textures and the target (render_cache.h).
   // The image is the same with or without it.
   RenderCache* cache = nullptr;
+  // On a CPU device, the most triangles one render pass draws (GpuScene::record; 0: no limit).
+  // lavapipe bins every triangle of a pass in memory before it rasterizes any (up to 36 MB, then
+  // in parts): a dense mesh's pass (the displaced method's 131k triangles at 256 segments) took
+  // ~40 MB of fresh memory, ~20 ms to fault in on this project's VM. Passes of at most this many
+  // reuse one part's memory for the next. On a GPU a draw is never split.
+  std::uint32_t maxTrianglesPerPass = 16384;
 };
 
 struct RenderResult {
@@ -115,6 +129,7 @@ struct RenderResult {
   // raster threads run in this process) it is the work itself, and does not grow when other
   // processes take the cores away; on a GPU it is only the driver's overhead.
   std::vector<double> cpuMs;
+  int passes = 1;  // render passes the (last) frame's objects took (RenderOptions::maxTrianglesPerPass)
 };
 
 /// The matrix that carries a normal of an object through `modelView`: the cofactor matrix
