@@ -16,6 +16,7 @@ namespace wrinkle {
 namespace {
 
 void* heapFiller = nullptr;  // kept for the process (reachable: no leak report)
+std::uintptr_t advisedBegin = 0, advisedEnd = 0;  // what preferHugePageHeap advised (about)
 
 }  // namespace
 
@@ -51,6 +52,10 @@ bool preferHugePageHeap(std::size_t padBytes) {
   // Not contiguous (the heap moved to mmap when brk failed): the pad is elsewhere; left as it is.
   if (end <= begin || end - begin > padBytes + kHuge) return false;
   if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return false;
+  // The first block after the filler starts a header before `begin`: its bytes from there on are
+  // on huge pages, its first 16 on the filler's last 4 KiB page.
+  advisedBegin = begin - 2 * kHeader;
+  advisedEnd = end;
   // The probe's end header was written in a huge page of the pad, which is collapsed now (Linux 6.1)
   // so that it is one huge page like the rest: one copy of a page, not 511 faults later.
   const std::uintptr_t written = (top + kProbe) & ~(kHuge - 1);
@@ -60,6 +65,13 @@ bool preferHugePageHeap(std::size_t padBytes) {
   (void)padBytes;
   return false;
 #endif
+}
+
+bool hugePageHeapAdvised() { return advisedEnd > advisedBegin; }
+
+bool onHugePageHeap(const void* p, std::size_t bytes) {
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  return advisedEnd > advisedBegin && at >= advisedBegin && at <= advisedEnd && bytes <= advisedEnd - at;
 }
 
 }  // namespace wrinkle

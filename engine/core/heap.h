@@ -16,4 +16,11 @@ namespace wrinkle {
 /// where blocks come from. Returns whether the heap's new part was advised.
 bool preferHugePageHeap(std::size_t padBytes = std::size_t{64} << 20);
 
+/// Whether [p, p + bytes) lies in the part of the heap that preferHugePageHeap advised: memory on
+/// huge pages already, which needs no placing of its own (gpu/huge_page_memory.h). False before
+/// it, or where it returned false.
+bool onHugePageHeap(const void* p, std::size_t bytes);
+/// Whether preferHugePageHeap advised a part of the heap in this process.
+bool hugePageHeapAdvised();
+
 }  // namespace wrinkle

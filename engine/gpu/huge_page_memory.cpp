@@ -2,6 +2,7 @@
 
 #include <cstdint>
 
+#include "core/heap.h"
 #include "core/huge_pages.h"
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
@@ -19,6 +20,20 @@ bool hostVisible(const Context& ctx, std::uint32_t type) {
   return (props.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) != 0;
 }
 
+// Memory of `size` as asked, kept where the driver took it from the process's heap on huge pages
+// (core/heap.h: wrinkle render and golden put it there): padding would only spread the heap, whose
+// every touched 2 MiB is fresh memory. Elsewhere (a mapping of its own) it is given back.
+bool allocatedOnHugePageHeap(VkDevice device, VkDeviceSize size, std::uint32_t type, UniqueMemory& memory) {
+  VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, .allocationSize = size, .memoryTypeIndex = type};
+  if (vkAllocateMemory(device, &alloc, nullptr, memory.receive(device)) != VK_SUCCESS) return false;
+  void* p = nullptr;
+  VK_CHECK(vkMapMemory(device, memory.get(), 0, VK_WHOLE_SIZE, 0, &p));
+  const bool onHeap = onHugePageHeap(p, std::size_t(size));
+  vkUnmapMemory(device, memory.get());
+  if (!onHeap) memory.reset();
+  return onHeap;
+}
+
 }  // namespace
 
 VkDeviceSize allocateOnHugePages(const Context& ctx, const VkMemoryRequirements& req, std::uint32_t type,
@@ -31,6 +46,7 @@ VkDeviceSize allocateOnHugePages(const Context& ctx, const VkMemoryRequirements&
                              .allocationSize = padded,
                              .memoryTypeIndex = type};
   const bool place = req.size >= kPlaceFrom && (limit == 0 || padded <= limit) && hostVisible(ctx, type);
+  if (place && hugePageHeapAdvised() && allocatedOnHugePageHeap(device, req.size, type, memory)) return 0;
   if (place && vkAllocateMemory(device, &alloc, nullptr, memory.receive(device)) == VK_SUCCESS) {
     void* p = nullptr;
     VK_CHECK(vkMapMemory(device, memory.get(), 0, VK_WHOLE_SIZE, 0, &p));

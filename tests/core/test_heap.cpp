@@ -1,5 +1,6 @@
 // The huge-page heap (core/heap.h): after it, a thread's fresh blocks come from the main heap on
 // huge pages, one fault per 2 MiB instead of one per 4 KiB page of a fresh mapping.
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -82,6 +83,54 @@ TEST(HugePageHeap, AThreadsFreshBlocksComeFromTheMainHeapOnHugePages) {
   EXPECT_TRUE(huge.smallBlockInMainHeap);
   EXPECT_GE(plain.faults, 800) << "3.6 MB of fresh 4 KiB pages: one fault each";
   EXPECT_LE(huge.faults, 16) << "3.6 MB on 2 MiB pages: a few faults";
+}
+
+// What onHugePageHeap says in a child before and after preferHugePageHeap, as bits: 1 advised
+// before, 2 a block then in the advised part, 4 a block of its own mapping in it, 8 advised after.
+int heapPlacesInAChild() {
+  int pipeEnds[2];
+  if (pipe(pipeEnds) != 0) return -1;
+  const pid_t child = fork();
+  if (child == 0) {
+    int seen = hugePageHeapAdvised() ? 1 : 0;
+    void* early = std::malloc(64);
+    if (preferHugePageHeap()) {
+      constexpr std::size_t kBlock = std::size_t{3} << 20;  // above the 1 MiB threshold: from the top
+      void* block = std::malloc(kBlock);
+      seen |= onHugePageHeap(block, kBlock) ? 2 : 0;
+      seen |= onHugePageHeap(block, std::size_t{1} << 30) ? 32 : 0;  // reaching past its end
+      seen |= onHugePageHeap(early, 64) ? 64 : 0;                    // below it, from before
+      void* own = mmap(nullptr, kBlock, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      seen |= own != MAP_FAILED && onHugePageHeap(own, kBlock) ? 4 : 0;
+      seen |= hugePageHeapAdvised() ? 8 : 0;
+    } else {
+      seen = -2;
+    }
+    (void)!write(pipeEnds[1], &seen, sizeof seen);
+    _exit(0);
+  }
+  close(pipeEnds[1]);
+  int out = -1;
+  if (read(pipeEnds[0], &out, sizeof out) != sizeof out) out = -1;
+  close(pipeEnds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return out;
+}
+
+// gpu/huge_page_memory.cpp keeps a driver's block as it is where this says it is on the heap's
+// huge pages, and places it on huge pages itself elsewhere.
+TEST(HugePageHeap, SaysWhichBlocksLieInItsAdvisedPart) {
+  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
+  const int seen = heapPlacesInAChild();
+  ASSERT_NE(seen, -2) << "preferHugePageHeap() found no heap to advise";
+  ASSERT_GE(seen, 0);
+  EXPECT_FALSE(seen & 1) << "advised before preferHugePageHeap()";
+  EXPECT_TRUE(seen & 2) << "a block from the heap's top is not in the advised part";
+  EXPECT_FALSE(seen & 4) << "a mapping of its own counted as the heap";
+  EXPECT_TRUE(seen & 8);
+  EXPECT_FALSE(seen & 32) << "a range past the advised part counted as in it";
+  EXPECT_FALSE(seen & 64) << "a block from before the advised part counted as in it";
 }
 
 }  // namespace

@@ -9,6 +9,10 @@
 // object is bound at the offset where its host address is 2 MiB-aligned: its pages are then all
 // huge. The padding is address space that nothing touches. Memory that is not host-visible (a
 // GPU's), a block under 1 MiB, or padding past the device's limits: allocated as asked, at 0.
+// So is a block that the driver took from the process's heap on huge pages (core/heap.h, in
+// wrinkle render and golden): it is on huge pages already, and padding there would only spread
+// the heap, each of whose touched 2 MiB is fresh memory (a batch of 20 renders at 256^2 touched
+// 90 MB of heap with the padding, 55 MB without).
 #pragma once
 
 #include <cstdint>
