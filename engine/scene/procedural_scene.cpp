@@ -76,17 +76,38 @@ ImageData bakeHeightMap(const HeightDesc& height, int size, float& scale, float&
   return img;
 }
 
+bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// The surface's points along a row of one v at the given us.
+using SurfaceRow = std::function<void(float v, const std::vector<float>& us, SurfacePoint* out)>;
+
+SurfaceRow pointByPoint(std::function<SurfacePoint(glm::vec2)> surface) {
+  return [surface = std::move(surface)](float v, const std::vector<float>& us, SurfacePoint* out) {
+    for (std::size_t i = 0; i < us.size(); ++i) out[i] = surface({us[i], v});
+  };
+}
+
+// The sphere's rows through SphereRows, whose longitudes are kept while the us stay the same.
+SurfaceRow sphereByRows(const SphereDesc& sphere) {
+  auto rows = std::make_shared<std::optional<SphereRows>>();
+  return [sphere, rows](float v, const std::vector<float>& us, SurfacePoint* out) {
+    if (!*rows || !sameBits((*rows)->us(), us)) rows->emplace(sphere, us);
+    (*rows)->row(v, out);
+  };
+}
+
 // The dense mesh of the displaced method: every vertex moved by phi n, with the exact normal of the
 // displaced surface (where that degenerates, at a pole, the undisplaced one). The shapes lay their
 // vertices out in rows of one v, most rows with the same us: the heights come a row at a time
-// from a HeightGrid of those us (the same numbers as evaluateHeight's, in a third of the time).
-void displace(MeshData& mesh, const HeightDesc& height, const std::function<SurfacePoint(glm::vec2)>& surface) {
+// from a HeightGrid of those us (the same numbers as evaluateHeight's, in a third of the time),
+// and the surface's points a row at a time too.
+void displace(MeshData& mesh, const HeightDesc& height, const SurfaceRow& surface) {
   std::optional<HeightGrid> grid;
   std::vector<float> us;
   std::vector<HeightSample> heights;
-  const auto sameBits = [](const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-  };
+  std::vector<SurfacePoint> points;
   for (std::size_t begin = 0, end = 0; begin < mesh.vertexCount(); begin = end) {
     const float v = mesh.uvs[begin].y;
     for (end = begin; end < mesh.vertexCount() && mesh.uvs[end].y == v;) ++end;
@@ -95,8 +116,10 @@ void displace(MeshData& mesh, const HeightDesc& height, const std::function<Surf
     if (!grid || !sameBits(grid->us(), us)) grid.emplace(height, us);
     heights.resize(end - begin);
     grid->row(v, heights);
+    points.resize(end - begin);
+    surface(v, us, points.data());
     for (std::size_t i = begin; i < end; ++i) {
-      const SurfacePoint sp = surface(mesh.uvs[i]);
+      const SurfacePoint& sp = points[i - begin];
       const HeightSample& h = heights[i - begin];
       mesh.positions[i] = sp.position + h.h * sp.normal;
       const glm::vec3 n = displacedNormal(sp, h);
@@ -196,30 +219,30 @@ Result<Scene> makeProceduralScene(const ProceduralSceneDesc& desc, ProceduralBak
   const bool displaced = displacedGeometry && !tessellated;
   if (Status s = checkShaderHeight(desc, req, displaced); !s) return s.error();
   const int dense = tessellated ? tessellationBaseFor(desc.displacedSegments) : desc.displacedSegments;
-  std::function<SurfacePoint(glm::vec2)> surface;
+  SurfaceRow surface;
   if (desc.shape == ShapeKind::Plane) {
     PlaneDesc plane = desc.plane;
     if (displacedGeometry) plane.segmentsU = plane.segmentsV = dense;
     obj.mesh = makePlane(plane, req.tangents);
-    surface = [plane](glm::vec2 uv) { return evaluatePlane(plane, uv); };
+    surface = pointByPoint([plane](glm::vec2 uv) { return evaluatePlane(plane, uv); });
     obj.material.surface = {AnalyticSurface::Plane, {desc.plane.width, desc.plane.height}};
   } else if (desc.shape == ShapeKind::Sphere) {
     SphereDesc sphere = desc.sphere;
     if (displacedGeometry) sphere.segmentsU = 2 * dense, sphere.segmentsV = dense;
     obj.mesh = makeSphere(sphere, req.tangents);
-    surface = [sphere](glm::vec2 uv) { return evaluateSphere(sphere, uv); };
+    surface = sphereByRows(sphere);
     obj.material.surface = {AnalyticSurface::Sphere, {desc.sphere.radius, 0.0f}};
   } else if (desc.shape == ShapeKind::Cone) {
     ConeDesc cone = desc.cone;
     if (displacedGeometry) cone.segmentsU = 2 * dense, cone.segmentsV = dense;
     obj.mesh = makeCone(cone, req.tangents);
-    surface = [cone](glm::vec2 uv) { return evaluateCone(cone, uv); };
+    surface = pointByPoint([cone](glm::vec2 uv) { return evaluateCone(cone, uv); });
     obj.material.surface = {AnalyticSurface::Cone, {desc.cone.radius, desc.cone.height}};
   } else {
     TorusDesc torus = desc.torus;
     if (displacedGeometry) torus.segmentsU = 2 * dense, torus.segmentsV = dense;
     obj.mesh = makeTorus(torus, req.tangents);
-    surface = [torus](glm::vec2 uv) { return evaluateTorus(torus, uv); };
+    surface = pointByPoint([torus](glm::vec2 uv) { return evaluateTorus(torus, uv); });
     obj.material.surface = {AnalyticSurface::Torus, {desc.torus.majorRadius, desc.torus.minorRadius}};
   }
   obj.material.height = desc.height;

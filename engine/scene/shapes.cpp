@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace wrinkle {
 namespace {
@@ -53,26 +55,30 @@ SurfacePoint evaluatePlane(const PlaneDesc& desc, glm::vec2 uv) {
   return p;
 }
 
-SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
-  const double r = desc.radius;
-  // Longitude, 0 on +Z (towards the default camera) at u = 0.5, growing towards +X: the seam
-  // (u = 0 and 1) is on -Z, out of the default view.
-  const double phi = 2.0 * kPi * (double(uv.x) - 0.5);
-  const double theta = kPi * uv.y;      // polar angle from +Y
-  const double sinPhi = std::sin(phi);
-  const double cosPhi = std::cos(phi);
-  double sinTheta = std::sin(theta);
-  double cosTheta = std::cos(theta);
+namespace {
+
+// Longitude, 0 on +Z (towards the default camera) at u = 0.5, growing towards +X: the seam (u = 0
+// and 1) is on -Z, out of the default view.
+double sphereLongitude(float u) { return 2.0 * kPi * (double(u) - 0.5); }
+
+struct SinCos {
+  double sin, cos;
+};
+
+// The sine and cosine of the polar angle pi v from +Y.
+SinCos sphereLatitude(float v) {
   // sin(pi) in floating point is 1.2e-16, not 0: pin the poles so that their normals are exactly
   // +-Y and f_u is exactly zero there.
-  if (uv.y == 0.0f) {
-    sinTheta = 0.0;
-    cosTheta = 1.0;
-  } else if (uv.y == 1.0f) {
-    sinTheta = 0.0;
-    cosTheta = -1.0;
-  }
+  if (v == 0.0f) return {0.0, 1.0};
+  if (v == 1.0f) return {0.0, -1.0};
+  const double theta = kPi * v;
+  return {std::sin(theta), std::cos(theta)};
+}
 
+// The point at a latitude and a longitude, from their sines and cosines.
+SurfacePoint spherePoint(const SphereDesc& desc, SinCos latitude, double sinPhi, double cosPhi) {
+  const double r = desc.radius;
+  const double sinTheta = latitude.sin, cosTheta = latitude.cos;
   SurfacePoint p;
   p.normal = toVec3(sinTheta * sinPhi, cosTheta, sinTheta * cosPhi);
   p.position = toVec3(r * sinTheta * sinPhi, r * cosTheta, r * sinTheta * cosPhi);
@@ -86,6 +92,28 @@ SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
   p.dNdu = p.dPdu / desc.radius;
   p.dNdv = p.dPdv / desc.radius;
   return p;
+}
+
+}  // namespace
+
+SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
+  const double phi = sphereLongitude(uv.x);
+  return spherePoint(desc, sphereLatitude(uv.y), std::sin(phi), std::cos(phi));
+}
+
+SphereRows::SphereRows(const SphereDesc& desc, std::vector<float> us) : desc_(desc), us_(std::move(us)) {
+  sinPhi_.reserve(us_.size());
+  cosPhi_.reserve(us_.size());
+  for (float u : us_) {
+    const double phi = sphereLongitude(u);
+    sinPhi_.push_back(std::sin(phi));
+    cosPhi_.push_back(std::cos(phi));
+  }
+}
+
+void SphereRows::row(float v, SurfacePoint* out) const {
+  const SinCos latitude = sphereLatitude(v);
+  for (std::size_t i = 0; i < us_.size(); ++i) out[i] = spherePoint(desc_, latitude, sinPhi_[i], cosPhi_[i]);
 }
 
 SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv) {
@@ -184,22 +212,23 @@ MeshData makeSphere(const SphereDesc& desc, bool withTangents) {
   if (withTangents) mesh.tangents.reserve(vertexCount);
   mesh.indices.reserve(std::size_t(nu) * std::size_t(nv - 1) * 6);
 
-  const auto add = [&](glm::vec2 uv) {
-    appendVertex(mesh, evaluateSphere(desc, uv), uv, withTangents);
+  std::vector<SurfacePoint> points(std::size_t(nu) + 1);
+  const auto addRow = [&](const SphereRows& rows, float v) {
+    rows.row(v, points.data());
+    for (std::size_t i = 0; i < rows.us().size(); ++i) appendVertex(mesh, points[i], {rows.us()[i], v}, withTangents);
   };
   // A pole row has one vertex per segment, at the segment's centre u: the cap triangles then have
   // distinct uvs (no zero-area triangle in texture space, so tangent generation stays defined), and
   // each pole vertex carries the tangent of its own segment.
-  const auto addPoleRow = [&](float v) {
-    for (int i = 0; i < nu; ++i) add({static_cast<float>((i + 0.5) / nu), v});
-  };
+  std::vector<float> centres, us;
+  for (int i = 0; i < nu; ++i) centres.push_back(static_cast<float>((i + 0.5) / nu));
   // Interior rings duplicate the seam vertex (u = 0 and u = 1) so that u does not wrap back to 0
   // inside a triangle.
-  addPoleRow(0.0f);
-  for (int j = 1; j < nv; ++j) {
-    for (int i = 0; i <= nu; ++i) add({toFloat(i, nu), toFloat(j, nv)});
-  }
-  addPoleRow(1.0f);
+  for (int i = 0; i <= nu; ++i) us.push_back(toFloat(i, nu));
+  const SphereRows poleRows(desc, std::move(centres)), rings(desc, std::move(us));
+  addRow(poleRows, 0.0f);
+  for (int j = 1; j < nv; ++j) addRow(rings, toFloat(j, nv));
+  addRow(poleRows, 1.0f);
 
   const auto ring = [nu](int i, int j) {
     return static_cast<std::uint32_t>(nu + (j - 1) * (nu + 1) + i);

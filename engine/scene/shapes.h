@@ -4,6 +4,8 @@
 // the bump-method study); make*() tessellates it.
 #pragma once
 
+#include <vector>
+
 #include <glm/glm.hpp>
 
 #include "scene/mesh_data.h"
@@ -69,6 +71,23 @@ struct ConeDesc {
 
 SurfacePoint evaluatePlane(const PlaneDesc& desc, glm::vec2 uv);
 SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv);
+
+/// evaluateSphere along rows of one v at a fixed list of us, bit for bit: the sine and cosine of
+/// each u's longitude are taken once, and those of a row's latitude once a row (a mesh's vertices
+/// lie in such rows: two of the four sines and cosines of every vertex were the same as the last
+/// row's).
+class SphereRows {
+ public:
+  SphereRows(const SphereDesc& desc, std::vector<float> us);
+  const std::vector<float>& us() const { return us_; }
+  /// out[i] = evaluateSphere(desc, {us()[i], v}); `out` holds us().size() points.
+  void row(float v, SurfacePoint* out) const;
+
+ private:
+  SphereDesc desc_;
+  std::vector<float> us_;
+  std::vector<double> sinPhi_, cosPhi_;
+};
 SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv);
 SurfacePoint evaluateCone(const ConeDesc& desc, glm::vec2 uv);
 

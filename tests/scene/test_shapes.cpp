@@ -1,6 +1,7 @@
 // Procedural shapes: the tessellation agrees with the exact surface, and the frame follows the glTF
 // conventions of mesh_data.h (checked geometrically, not against stored numbers).
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <numbers>
 #include <random>
@@ -152,6 +153,40 @@ TEST(SphereTest, MeshMatchesExactSurface) {
   for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
     EXPECT_NEAR(glm::length(mesh.positions[i]), 1.5f, 1e-6f) << "vertex " << i;
   }
+}
+
+bool sameBits(const SurfacePoint& a, const SurfacePoint& b) {
+  const glm::vec3 fa[] = {a.position, a.dPdu, a.dPdv, a.normal, glm::vec3(a.tangent), a.dNdu, a.dNdv};
+  const glm::vec3 fb[] = {b.position, b.dPdu, b.dPdv, b.normal, glm::vec3(b.tangent), b.dNdu, b.dNdv};
+  return std::memcmp(fa, fb, sizeof fa) == 0 && std::memcmp(&a.tangent.w, &b.tangent.w, sizeof(float)) == 0;
+}
+
+// SphereRows (a mesh's rows) gives evaluateSphere's numbers bit for bit, poles and seam included.
+TEST(SphereTest, RowsAreTheExactSurfaceBitForBit) {
+  const SphereDesc desc{.radius = 1.3f};
+  std::vector<float> us = {0.0f, 1.0f, 0.5f, 0.25f, 1.0f / 3.0f, 0.999f};
+  for (int i = 0; i < 50; ++i) us.push_back(static_cast<float>((i + 0.5) / 50));
+  const SphereRows rows(desc, us);
+  std::vector<SurfacePoint> out(us.size());
+  int differ = 0;
+  for (float v : {0.0f, 1.0f, 0.5f, 1.0f / 7.0f, 0.01f, 0.99f, 0.7f}) {
+    rows.row(v, out.data());
+    for (std::size_t i = 0; i < us.size(); ++i) differ += sameBits(out[i], evaluateSphere(desc, {us[i], v})) ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0);
+  // And the mesh, whose vertices come from it.
+  const SphereDesc meshDesc{.radius = 0.8f, .segmentsU = 40, .segmentsV = 20};
+  const MeshData mesh = makeSphere(meshDesc, true);
+  differ = 0;
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    const SurfacePoint p = evaluateSphere(meshDesc, mesh.uvs[i]);
+    differ += std::memcmp(&mesh.positions[i], &p.position, sizeof(glm::vec3)) == 0 &&
+                      std::memcmp(&mesh.normals[i], &p.normal, sizeof(glm::vec3)) == 0 &&
+                      std::memcmp(&mesh.tangents[i], &p.tangent, sizeof(glm::vec4)) == 0
+                  ? 0
+                  : 1;
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(SphereTest, WindingIsCounterClockwiseFromOutside) {
