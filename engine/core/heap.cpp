@@ -71,7 +71,8 @@ bool hugePageHeapAdvised() { return advisedEnd > advisedBegin; }
 
 bool onHugePageHeap(const void* p, std::size_t bytes) {
   const auto at = reinterpret_cast<std::uintptr_t>(p);
-  return advisedEnd > advisedBegin && at >= advisedBegin && at <= advisedEnd && bytes <= advisedEnd - at;
+  return advisedEnd > advisedBegin && at >= advisedBegin && at <= advisedEnd &&
+         bytes <= advisedEnd - at;
 }
 
 }  // namespace wrinkle

@@ -34,7 +34,9 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
       required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
       preferred = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
       break;
-    case MemoryUsage::HostWritten: required = kHostWrittenMemory; break;
+    case MemoryUsage::HostWritten:
+      required = kHostWrittenMemory;
+      break;
   }
   std::uint32_t type = ctx.findMemoryType(req.memoryTypeBits, required, preferred);
   VkPhysicalDeviceMemoryProperties props;
@@ -89,8 +91,8 @@ Buffer UploadBatch::buffer(std::span<const std::byte> bytes, VkBufferUsageFlags 
     return written;
   }
   std::memcpy(stage(bytes.size(), name).mapped(), bytes.data(), bytes.size());
-  Buffer buffer(ctx_, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                MemoryUsage::DeviceLocal, name);
+  Buffer buffer(ctx_, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::DeviceLocal,
+                name);
   buffers_.push_back({buffer.handle(), staging_.size() - 1, bytes.size()});
   return buffer;
 }

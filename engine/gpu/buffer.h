@@ -61,7 +61,8 @@ class UploadBatch {
 
   /// A device-local buffer that holds `bytes` once submit() has returned.
   Buffer buffer(std::span<const std::byte> bytes, VkBufferUsageFlags usage, const std::string& name);
-  /// How many buffers wait for submit()'s copy from their staging buffer (none where written in place).
+  /// How many buffers wait for submit()'s copy from their staging buffer (none where written in
+  /// place).
   std::size_t stagedBuffers() const { return buffers_.size(); }
 
   struct ImageRegion {

@@ -308,7 +308,8 @@ Status Context::choosePhysicalDevice(const ContextOptions& options) {
   caps.timestamps = family->timestampValidBits > 0;
   caps.timestampPeriodNs = properties_.limits.timestampPeriod;
   caps.hostWrittenTextures = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !options.stagedTextures;
-  caps.hostWrittenBuffers = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !options.stagedBuffers &&
+  caps.hostWrittenBuffers = summary_.type == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+                            !options.stagedBuffers &&
                             hasMemoryType(physicalDevice_, kHostWrittenMemory);
   VkPhysicalDeviceMaintenance4Properties m4{
       .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};

@@ -43,8 +43,9 @@ struct ContextOptions {
 
 /// The memory properties of a buffer the host writes and the device reads in place
 /// (Capabilities::hostWrittenBuffers, MemoryUsage::HostWritten).
-inline constexpr VkMemoryPropertyFlags kHostWrittenMemory =
-    VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+inline constexpr VkMemoryPropertyFlags kHostWrittenMemory = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT |
+                                                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                                            VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
 
 /// Optional features, enabled when the device has them; code that needs one checks here.
 struct Capabilities {

@@ -23,8 +23,11 @@ bool hostVisible(const Context& ctx, std::uint32_t type) {
 // Memory of `size` as asked, kept where the driver took it from the process's heap on huge pages
 // (core/heap.h: wrinkle render and golden put it there): padding would only spread the heap, whose
 // every touched 2 MiB is fresh memory. Elsewhere (a mapping of its own) it is given back.
-bool allocatedOnHugePageHeap(VkDevice device, VkDeviceSize size, std::uint32_t type, UniqueMemory& memory) {
-  VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, .allocationSize = size, .memoryTypeIndex = type};
+bool allocatedOnHugePageHeap(VkDevice device, VkDeviceSize size, std::uint32_t type,
+                             UniqueMemory& memory) {
+  VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
+                             .allocationSize = size,
+                             .memoryTypeIndex = type};
   if (vkAllocateMemory(device, &alloc, nullptr, memory.receive(device)) != VK_SUCCESS) return false;
   void* p = nullptr;
   VK_CHECK(vkMapMemory(device, memory.get(), 0, VK_WHOLE_SIZE, 0, &p));
@@ -46,7 +49,8 @@ VkDeviceSize allocateOnHugePages(const Context& ctx, const VkMemoryRequirements&
                              .allocationSize = padded,
                              .memoryTypeIndex = type};
   const bool place = req.size >= kPlaceFrom && (limit == 0 || padded <= limit) && hostVisible(ctx, type);
-  if (place && hugePageHeapAdvised() && allocatedOnHugePageHeap(device, req.size, type, memory)) return 0;
+  if (place && hugePageHeapAdvised() && allocatedOnHugePageHeap(device, req.size, type, memory))
+    return 0;
   if (place && vkAllocateMemory(device, &alloc, nullptr, memory.receive(device)) == VK_SUCCESS) {
     void* p = nullptr;
     VK_CHECK(vkMapMemory(device, memory.get(), 0, VK_WHOLE_SIZE, 0, &p));

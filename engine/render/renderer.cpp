@@ -529,7 +529,8 @@ int GpuScene::record(VkCommandBuffer cmd, std::uint32_t maxTrianglesPerPass,
         ++passes;
         inPass = 0;
       }
-      const std::uint32_t count = limit > 0 ? std::min(limit - inPass, d.indexCount - first) : d.indexCount;
+      const std::uint32_t count =
+          limit > 0 ? std::min(limit - inPass, d.indexCount - first) : d.indexCount;
       vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
       first += count;
       inPass += count;

@@ -68,7 +68,8 @@ class GpuScene {
   /// it ends the render pass and begins one that loads what the last stored
   /// (OffscreenTarget::nextPass). Returns how many passes there were. The pixels are the same:
   /// every fragment passes or fails the same depth test, in the same order, as in one pass.
-  int record(VkCommandBuffer cmd, std::uint32_t maxTrianglesPerPass, const std::function<void()>& nextPass) const;
+  int record(VkCommandBuffer cmd, std::uint32_t maxTrianglesPerPass,
+             const std::function<void()>& nextPass) const;
 
   const std::vector<DrawInfo>& draws() const { return info_; }
   const StageTimes& buildTimes() const { return times_; }
@@ -129,7 +130,8 @@ struct RenderResult {
   // raster threads run in this process) it is the work itself, and does not grow when other
   // processes take the cores away; on a GPU it is only the driver's overhead.
   std::vector<double> cpuMs;
-  int passes = 1;  // render passes the (last) frame's objects took (RenderOptions::maxTrianglesPerPass)
+  int passes =
+      1;  // render passes the (last) frame's objects took (RenderOptions::maxTrianglesPerPass)
 };
 
 /// The matrix that carries a normal of an object through `modelView`: the cofactor matrix

@@ -101,7 +101,8 @@ SurfacePoint evaluateSphere(const SphereDesc& desc, glm::vec2 uv) {
   return spherePoint(desc, sphereLatitude(uv.y), std::sin(phi), std::cos(phi));
 }
 
-SphereRows::SphereRows(const SphereDesc& desc, std::vector<float> us) : desc_(desc), us_(std::move(us)) {
+SphereRows::SphereRows(const SphereDesc& desc, std::vector<float> us)
+    : desc_(desc), us_(std::move(us)) {
   sinPhi_.reserve(us_.size());
   cosPhi_.reserve(us_.size());
   for (float u : us_) {
@@ -113,7 +114,8 @@ SphereRows::SphereRows(const SphereDesc& desc, std::vector<float> us) : desc_(de
 
 void SphereRows::row(float v, SurfacePoint* out) const {
   const SinCos latitude = sphereLatitude(v);
-  for (std::size_t i = 0; i < us_.size(); ++i) out[i] = spherePoint(desc_, latitude, sinPhi_[i], cosPhi_[i]);
+  for (std::size_t i = 0; i < us_.size(); ++i)
+    out[i] = spherePoint(desc_, latitude, sinPhi_[i], cosPhi_[i]);
 }
 
 SurfacePoint evaluateTorus(const TorusDesc& desc, glm::vec2 uv) {
@@ -215,7 +217,8 @@ MeshData makeSphere(const SphereDesc& desc, bool withTangents) {
   std::vector<SurfacePoint> points(std::size_t(nu) + 1);
   const auto addRow = [&](const SphereRows& rows, float v) {
     rows.row(v, points.data());
-    for (std::size_t i = 0; i < rows.us().size(); ++i) appendVertex(mesh, points[i], {rows.us()[i], v}, withTangents);
+    for (std::size_t i = 0; i < rows.us().size(); ++i)
+      appendVertex(mesh, points[i], {rows.us()[i], v}, withTangents);
   };
   // A pole row has one vertex per segment, at the segment's centre u: the cap triangles then have
   // distinct uvs (no zero-area triangle in texture space, so tangent generation stays defined), and

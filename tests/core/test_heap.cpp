@@ -95,7 +95,8 @@ int heapPlacesInAChild() {
     int seen = hugePageHeapAdvised() ? 1 : 0;
     void* early = std::malloc(64);
     if (preferHugePageHeap()) {
-      constexpr std::size_t kBlock = std::size_t{3} << 20;  // above the 1 MiB threshold: from the top
+      constexpr std::size_t kBlock = std::size_t{3}
+                                     << 20;  // above the 1 MiB threshold: from the top
       void* block = std::malloc(kBlock);
       seen |= onHugePageHeap(block, kBlock) ? 2 : 0;
       seen |= onHugePageHeap(block, std::size_t{1} << 30) ? 32 : 0;  // reaching past its end
@@ -121,7 +122,9 @@ int heapPlacesInAChild() {
 // gpu/huge_page_memory.cpp keeps a driver's block as it is where this says it is on the heap's
 // huge pages, and places it on huge pages itself elsewhere.
 TEST(HugePageHeap, SaysWhichBlocksLieInItsAdvisedPart) {
-  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
+  if (!test::hugePagePlacementTestable())
+    GTEST_SKIP()
+        << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
   const int seen = heapPlacesInAChild();
   ASSERT_NE(seen, -2) << "preferHugePageHeap() found no heap to advise";
   ASSERT_GE(seen, 0);

@@ -195,12 +195,14 @@ TEST_F(TextureUpload, CpuDeviceWritesBuffersInPlaceAndStagedContextCopies) {
     const std::span<const std::byte> data(bytes.pixels.data(), size);
     for (Context* ctx : {&gpu(), &staged()}) {
       UploadBatch batch(*ctx);
-      const Buffer buffer = batch.buffer(
-          data, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, "test.buffer");
+      const Buffer buffer =
+          batch.buffer(data, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                       "test.buffer");
       const bool inPlace = ctx->capabilities().hostWrittenBuffers;
       EXPECT_EQ(batch.stagedBuffers(), inPlace ? 0u : 1u) << size << " bytes";
       ASSERT_TRUE(batch.submit());
-      EXPECT_TRUE(readBuffer(*ctx, buffer, size) == std::vector<std::byte>(data.begin(), data.end()))
+      EXPECT_TRUE(readBuffer(*ctx, buffer, size) ==
+                  std::vector<std::byte>(data.begin(), data.end()))
           << size << " bytes" << (inPlace ? " (in place)" : " (staged)");
     }
   }

@@ -20,27 +20,31 @@ bool cpuDevice() { return gpu().deviceSummary().type == VK_PHYSICAL_DEVICE_TYPE_
 // The displaced plane at 128 segments (32,768 triangles), and a displaced sphere (128 x 64
 // segments, 16,128 triangles) drawn after it, through it: the plane hides parts of the sphere.
 Scene overlapping() {
-  auto plane = makeProceduralScene({.shape = ShapeKind::Plane,
-                                    .method = BumpMethod::Displaced,
-                                    .height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 3.0f},
-                                    .displacedSegments = 128});
-  auto sphere = makeProceduralScene({.shape = ShapeKind::Sphere,
-                                     .method = BumpMethod::Displaced,
-                                     .height = {.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 6.0f},
-                                     .displacedSegments = 64});
+  auto plane = makeProceduralScene(
+      {.shape = ShapeKind::Plane,
+       .method = BumpMethod::Displaced,
+       .height = {.function = HeightFunction::Sines, .amplitude = 0.05f, .frequency = 3.0f},
+       .displacedSegments = 128});
+  auto sphere = makeProceduralScene(
+      {.shape = ShapeKind::Sphere,
+       .method = BumpMethod::Displaced,
+       .height = {.function = HeightFunction::Bumps, .amplitude = 0.02f, .frequency = 6.0f},
+       .displacedSegments = 64});
   EXPECT_TRUE(plane && sphere);
   Scene scene = std::move(*plane);
   SceneObject ball = std::move(sphere->objects.front());
   // Its centre behind the plane: the cap in front of the plane shows, the rest of its front half
   // is hidden by the plane, which was drawn first, in earlier passes.
-  ball.model = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -0.3f)), glm::vec3(0.6f));
+  ball.model =
+      glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -0.3f)), glm::vec3(0.6f));
   scene.objects.push_back(std::move(ball));
   return scene;
 }
 
 RenderResult render(const Scene& scene, std::uint32_t maxTrianglesPerPass) {
-  auto r = renderOffscreen(gpu(), compiler(), scene,
-                           {.width = 96, .height = 96, .normalAov = true, .maxTrianglesPerPass = maxTrianglesPerPass});
+  auto r = renderOffscreen(
+      gpu(), compiler(), scene,
+      {.width = 96, .height = 96, .normalAov = true, .maxTrianglesPerPass = maxTrianglesPerPass});
   EXPECT_TRUE(r) << r.error().message;
   return r ? std::move(*r) : RenderResult{};
 }
@@ -79,7 +83,8 @@ TEST_F(RenderPassesTest, ThePlaneHidesPartOfTheSphere) {
   for (std::size_t i = 0; i < std::size_t(a.normals.width) * a.normals.height; ++i) {
     if (ns[4 * i + 3] < 0.5f) continue;
     ++sphereCovers;
-    planeInFront += np[4 * i + 3] > 0.5f && std::memcmp(na + 4 * i, np + 4 * i, 3 * sizeof(float)) == 0;
+    planeInFront +=
+        np[4 * i + 3] > 0.5f && std::memcmp(na + 4 * i, np + 4 * i, 3 * sizeof(float)) == 0;
   }
   EXPECT_GT(sphereCovers, 500u);
   EXPECT_GT(planeInFront, 100u) << "of " << sphereCovers << " pixels the sphere covers";

@@ -156,9 +156,12 @@ TEST(SphereTest, MeshMatchesExactSurface) {
 }
 
 bool sameBits(const SurfacePoint& a, const SurfacePoint& b) {
-  const glm::vec3 fa[] = {a.position, a.dPdu, a.dPdv, a.normal, glm::vec3(a.tangent), a.dNdu, a.dNdv};
-  const glm::vec3 fb[] = {b.position, b.dPdu, b.dPdv, b.normal, glm::vec3(b.tangent), b.dNdu, b.dNdv};
-  return std::memcmp(fa, fb, sizeof fa) == 0 && std::memcmp(&a.tangent.w, &b.tangent.w, sizeof(float)) == 0;
+  const glm::vec3 fa[] = {a.position,           a.dPdu, a.dPdv, a.normal,
+                          glm::vec3(a.tangent), a.dNdu, a.dNdv};
+  const glm::vec3 fb[] = {b.position,           b.dPdu, b.dPdv, b.normal,
+                          glm::vec3(b.tangent), b.dNdu, b.dNdv};
+  return std::memcmp(fa, fb, sizeof fa) == 0 &&
+         std::memcmp(&a.tangent.w, &b.tangent.w, sizeof(float)) == 0;
 }
 
 // SphereRows (a mesh's rows) gives evaluateSphere's numbers bit for bit, poles and seam included.
@@ -171,7 +174,8 @@ TEST(SphereTest, RowsAreTheExactSurfaceBitForBit) {
   int differ = 0;
   for (float v : {0.0f, 1.0f, 0.5f, 1.0f / 7.0f, 0.01f, 0.99f, 0.7f}) {
     rows.row(v, out.data());
-    for (std::size_t i = 0; i < us.size(); ++i) differ += sameBits(out[i], evaluateSphere(desc, {us[i], v})) ? 0 : 1;
+    for (std::size_t i = 0; i < us.size(); ++i)
+      differ += sameBits(out[i], evaluateSphere(desc, {us[i], v})) ? 0 : 1;
   }
   EXPECT_EQ(differ, 0);
   // And the mesh, whose vertices come from it.
