@@ -181,10 +181,8 @@ Result<PanelLayer> PanelLayer::create(Context& ctx, VkFormat windowFormat) {
 
 PanelLayer::~PanelLayer() = default;
 
-void PanelLayer::makeImage(VkExtent2D extent) {
-  // Frames in flight may still read the old image through the one descriptor set (rare: the
-  // window changed size, and the presenter has waited already).
-  VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+void PanelLayer::resize(VkExtent2D extent) {
+  if (image_.width() == extent.width && image_.height() == extent.height) return;
   framebuffer_.reset();
   image_ = Image(*ctx_, {.width = extent.width,
                          .height = extent.height,
@@ -221,7 +219,11 @@ void PanelLayer::redraw(VkCommandBuffer cmd, ImDrawData* ui, VkRect2D bounds) {
 
 void PanelLayer::record(VkCommandBuffer cmd, ImDrawData* ui, VkImageView target,
                         VkExtent2D extent) {
-  if (image_.width() != extent.width || image_.height() != extent.height) makeImage(extent);
+  if (image_.width() != extent.width || image_.height() != extent.height) {
+    // Frames in flight may still read the old image through the one descriptor set.
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    resize(extent);
+  }
   const VkRect2D bounds = drawDataBounds(*ui, extent);
   if (bounds.extent.width == 0) return;  // nothing drawn
   std::vector<std::byte> now = drawDataBytes(*ui);

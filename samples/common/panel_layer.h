@@ -43,7 +43,7 @@ class PanelLayer {
   static constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
   /// Makes the render pass, the layer's pipeline (drawn into `windowFormat` images by dynamic
-  /// rendering) and its descriptors. The layer's image is made by the first record().
+  /// rendering) and its descriptors. The layer's image is made by resize() (or the first record()).
   static Result<PanelLayer> create(Context& ctx, VkFormat windowFormat);
   PanelLayer() = default;
   PanelLayer(PanelLayer&&) noexcept = default;
@@ -53,11 +53,17 @@ class PanelLayer {
   /// The pass ImGui_ImplVulkan_Init() is given: the backend's pipeline is made for it.
   VkRenderPass renderPass() const { return pass_.get(); }
 
+  /// Makes the layer's image for window images of `extent`, if it has none of that size. Frames
+  /// in flight may read the image it replaces: the caller has waited for the device to be idle
+  /// (the presenter does it where it makes its window images anew).
+  void resize(VkExtent2D extent);
+
   /// Records the panel over `target` (a window image of `extent`, in COLOR_ATTACHMENT_OPTIMAL,
   /// whose earlier writes a barrier has made available to colour attachment reads and writes),
   /// first redrawing the layer if `ui` differs from the draw data it holds. `target` is left in
   /// COLOR_ATTACHMENT_OPTIMAL with the layer's writes done in the COLOR_ATTACHMENT_OUTPUT stage.
   /// Commands recorded earlier on the queue may still read the layer: the redraw waits for them.
+  /// Without resize() to `extent` first, it waits for the device to be idle and makes the image.
   void record(VkCommandBuffer cmd, ImDrawData* ui, VkImageView target, VkExtent2D extent);
 
   /// Times the layer was drawn (a new panel) and laid over a frame, since create().
@@ -65,7 +71,6 @@ class PanelLayer {
   int composites() const { return composites_; }
 
  private:
-  void makeImage(VkExtent2D extent);
   void redraw(VkCommandBuffer cmd, ImDrawData* ui, VkRect2D bounds);
 
   Context* ctx_ = nullptr;

@@ -78,6 +78,7 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   auto panel = PanelLayer::create(ctx, p->format());
   if (!panel) return panel.error();
   p->panel_ = std::move(*panel);
+  p->panel_.resize(p->extent());
 
   // The backend allocates one combined image sampler (its font atlas).
   VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
@@ -155,6 +156,10 @@ Status Presenter::recreateSwapchain() {
   if (Status s = shm_ ? shm_->resize(size) : swapchain_.recreate(size.width, size.height); !s)
     return s;
   ++recreations_;
+  // The layer's image too, while the device is idle. Else PanelLayer::record() waits for the
+  // device itself, in the middle of a frame, after its acquire: valid, but it stalls the frame
+  // before, and the validation layer 1.3.239 crashes there with its checks between submissions.
+  if (panel_.renderPass() != VK_NULL_HANDLE) panel_.resize(extent());
   VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   for (std::uint32_t i = 0; !shm_ && i < imageCount(); ++i) {  // MIT-SHM has no semaphores
     VkSemaphore s = VK_NULL_HANDLE;
