@@ -19,6 +19,10 @@ void checkImguiVk(VkResult result) {
 }
 
 constexpr VkPipelineStageFlags2 kTransfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+// The stage a swapchain frame's "render finished" semaphore is signalled at, and the second scope
+// of the frame's last barrier (the change to PRESENT_SRC_KHR): the two must meet, or the signal
+// is not ordered after that layout change and the present may read the image during it.
+constexpr VkPipelineStageFlags2 kFrameDone = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 
 // Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a window image
 // (optimal for the swapchain's, linear for MIT-SHM's).
@@ -214,8 +218,8 @@ Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawDat
                              .stageMask = kTransfer};
   VkSemaphoreSubmitInfo signal{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                                .semaphore = renderFinished_[imageIndex],
-                               // the frame's last layout transition included
-                               .stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT};
+                               // after the frame's last layout change (kFrameDone)
+                               .stageMask = kFrameDone};
   VkCommandBufferSubmitInfo cmdInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                     .commandBuffer = f.cmd};
   VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
@@ -372,7 +376,7 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   else
     transitionImage(cmd, target, kColor, last, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, lastStage,
-                    lastAccess, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+                    lastAccess, kFrameDone, VK_ACCESS_2_NONE);
 }
 
 }  // namespace wrinkle::samples
