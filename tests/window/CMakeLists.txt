@@ -83,3 +83,14 @@ target_compile_definitions(wrinkle-panel-layer-tests PRIVATE
 add_test(NAME window.panel_layer COMMAND wrinkle-panel-layer-tests)
 set_tests_properties(window.panel_layer PROPERTIES
                      ENVIRONMENT "${WRINKLE_GPU_TEST_ENV};LD_PRELOAD=${WRINKLE_GPU_PRELOAD}")
+
+# The presenter's frames back to back under synchronization validation (between submissions too),
+# on Xvfb (both paths; the panel layer redrawn in some frames and reused in others), then the
+# viewer in the same mode: window.presenter_sync.
+add_executable(wrinkle-presenter-sync-tests test_presenter_sync.cpp)
+target_link_libraries(wrinkle-presenter-sync-tests PRIVATE wrinkle_window_common GTest::gtest)
+add_test(NAME window.presenter_sync
+         COMMAND bash ${_here}/presenter_sync.sh $<TARGET_FILE:wrinkle-presenter-sync-tests>
+                 $<TARGET_FILE:wrinkle-viewer>)
+set_tests_properties(window.presenter_sync PROPERTIES
+                     ENVIRONMENT "${_window_env}" TIMEOUT 180 SKIP_RETURN_CODE 77)
