@@ -97,5 +97,7 @@ using UniqueRenderPass = DeviceHandle<VkRenderPass, vkDestroyRenderPass, VK_OBJE
 using UniqueFramebuffer =
     DeviceHandle<VkFramebuffer, vkDestroyFramebuffer, VK_OBJECT_TYPE_FRAMEBUFFER>;
 using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool, VK_OBJECT_TYPE_QUERY_POOL>;
+using UniqueCommandPool =
+    DeviceHandle<VkCommandPool, vkDestroyCommandPool, VK_OBJECT_TYPE_COMMAND_POOL>;
 
 }  // namespace wrinkle
