@@ -9,7 +9,8 @@
 // playground, whose renders happen in another process: its frames are in flight together), and
 // an image rendered on the GPU (the viewer; here not waited for either, which the viewer does).
 // The panel changes every third frame and is hidden on some, so the layer is redrawn in some
-// frames, reused in others, and some frames have no panel. Any validation message fails it,
+// frames, reused in others, and some frames have no panel; between the two sources the window is
+// resized, frames in flight (the swapchain or MIT-SHM images and the layer's image made anew). Any validation message fails it,
 // those printed while a device is destroyed included.
 //
 // What the layer (1.3.239) does not see here: a pipeline barrier's layout change that misses an
@@ -61,10 +62,10 @@ bool panelShown(int frame) { return frame % 6 != 4; }
 // The panel's text changes every third frame: 0, 3, 6, 9 draw it anew.
 int panelVersion(int frame) { return frame / 3; }
 
-// A panel at a fixed place and size (so its draw data depend on the text alone).
-ImDrawData* panel(int version) {
+// A panel at a fixed place and size (so its draw data depend on the text and the display alone).
+ImDrawData* panel(int version, VkExtent2D display) {
   ImGuiIO& io = ImGui::GetIO();
-  io.DisplaySize = ImVec2(float(kWidth), float(kHeight));
+  io.DisplaySize = ImVec2(float(display.width), float(display.height));
   io.DeltaTime = 1.0f / 60.0f;
   ImGui::NewFrame();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Always);
@@ -169,8 +170,58 @@ void render(Submissions& submissions, const OffscreenTarget& target, int i) {
   });
 }
 
-// Runs kFrames of CPU pixels, then kFrames of GPU-rendered images, through `path`, and checks
-// the layer said nothing and the panel was drawn anew exactly when it changed.
+// Resizes the window and waits (10 s at most) for the X server's answer to reach GLFW.
+bool resizeWindow(GLFWwindow* window, const Presenter& p, VkExtent2D extent) {
+  glfwSetWindowSize(window, int(extent.width), int(extent.height));
+  for (int i = 0; i < 200; ++i) {
+    glfwWaitEventsTimeout(0.05);
+    const VkExtent2D now = p.framebufferSize();
+    if (now.width == extent.width && now.height == extent.height) return true;
+  }
+  return false;
+}
+
+// What the frames are made of, and what they should have done to the panel layer.
+struct Frames {
+  Frames(Context& ctx, VkFormat windowFormat)
+      : pixels(ImageData::make(int(kWidth), int(kHeight), 4, PixelType::U8)),
+        target(ctx,
+               {.width = kResized.width, .height = kResized.height, .colorFormat = windowFormat}),
+        small(ctx, {.width = kResized.width / 2, .height = kResized.height / 2}),
+        renders(ctx) {}
+  static constexpr VkExtent2D kResized{256, 200};  // the window's size for the GPU frames
+  ImageData pixels;
+  OffscreenTarget target;  // the window's size and format: copied as it is
+  OffscreenTarget small;   // another size and format, one frame: the blit that scales it
+  Submissions renders;     // after the targets: gone first, waiting for the device
+  int shown = 0, redrawsWanted = 0, lastVersion = -1, presented = 0;
+};
+
+// Frame `i` (of 2 kFrames): CPU pixels for the first kFrames, then images rendered on the GPU.
+void presentFrame(Presenter& p, Frames& f, int i) {
+  const int frame = i % kFrames;
+  glfwPollEvents();
+  ImDrawData* ui = panelShown(frame) ? panel(panelVersion(i), p.framebufferSize()) : nullptr;
+  if (ui) {
+    ++f.shown;
+    f.redrawsWanted += panelVersion(i) != f.lastVersion;
+    f.lastVersion = panelVersion(i);
+  }
+  Result<Presenter::Frame> result = Presenter::Frame::Skipped;
+  if (i < kFrames) {
+    std::memset(f.pixels.pixels.data(), 40 + 10 * frame, f.pixels.byteSize());
+    result = p.present(f.pixels, ui);
+  } else {
+    const OffscreenTarget& t = frame == 5 ? f.small : f.target;
+    render(f.renders, t, i);
+    result = p.present({t.colorImage(), t.desc().colorFormat, t.desc().width, t.desc().height}, ui);
+  }
+  ASSERT_TRUE(result) << result.error().message;
+  f.presented += *result == Presenter::Frame::Presented;
+}
+
+// kFrames of CPU pixels, the window resized, then kFrames of GPU-rendered images, through `path`;
+// checks the layer said nothing and the panel was drawn anew exactly when it changed.
 void presentFramesBackToBack(PresentPath path, const std::string& wantPath) {
   auto window = Window::create(
       {.width = int(kWidth),
@@ -189,46 +240,24 @@ void presentFramesBackToBack(PresentPath path, const std::string& wantPath) {
   EXPECT_TRUE(std::regex_search(p.presentPathName(), std::regex("^(" + wantPath + ")$")))
       << p.presentPathName();
   glfwPollEvents();
-  const VkExtent2D size = p.framebufferSize();
-  ASSERT_EQ(size.width, kWidth);
-  ASSERT_EQ(size.height, kHeight);
+  ASSERT_EQ(p.framebufferSize().width, kWidth);
+  ASSERT_EQ(p.framebufferSize().height, kHeight);
 
-  ImageData pixels = ImageData::make(int(kWidth), int(kHeight), 4, PixelType::U8);
-  OffscreenTarget target(ctx, {.width = kWidth, .height = kHeight, .colorFormat = p.format()});
-  // One frame of the GPU source at another size: the blit that scales it, as during a resize.
-  OffscreenTarget small(ctx, {.width = kWidth / 2, .height = kHeight / 2});
-  Submissions renders(ctx);  // after the targets: gone first, waiting for the device
+  Frames f(ctx, p.format());
   // A window's first frames differ (ImGui focuses it on the next one): laid out before any is
   // shown.
-  for (int i = 0; i < 3; ++i) panel(0);
-  int shown = 0, redrawsWanted = 0, lastVersion = -1, presented = 0;
-  for (int i = 0; i < 2 * kFrames; ++i) {
-    const int frame = i % kFrames;
-    glfwPollEvents();
-    ImDrawData* ui = panelShown(frame) ? panel(panelVersion(i)) : nullptr;
-    if (ui) {
-      ++shown;
-      redrawsWanted += panelVersion(i) != lastVersion;
-      lastVersion = panelVersion(i);
-    }
-    Result<Presenter::Frame> result = Presenter::Frame::Skipped;
-    if (i < kFrames) {
-      std::memset(pixels.pixels.data(), 40 + 10 * frame, pixels.byteSize());
-      result = p.present(pixels, ui);
-    } else {
-      const OffscreenTarget& t = frame == 5 ? small : target;
-      render(renders, t, i);
-      result =
-          p.present({t.colorImage(), t.desc().colorFormat, t.desc().width, t.desc().height}, ui);
-    }
-    ASSERT_TRUE(result) << result.error().message;
-    presented += *result == Presenter::Frame::Presented;
-  }
+  for (int i = 0; i < 3; ++i) panel(0, p.framebufferSize());
+  for (int i = 0; i < kFrames; ++i) ASSERT_NO_FATAL_FAILURE(presentFrame(p, f, i));
+  // Frames still in flight; the next present makes the swapchain (or MIT-SHM images) and the
+  // layer's image anew, and draws the panel anew.
+  ASSERT_TRUE(resizeWindow((*window)->handle(), p, Frames::kResized));
+  f.lastVersion = -1;
+  for (int i = kFrames; i < 2 * kFrames; ++i) ASSERT_NO_FATAL_FAILURE(presentFrame(p, f, i));
   VK_CHECK(vkDeviceWaitIdle(ctx.device()));
-  EXPECT_EQ(presented, 2 * kFrames);
-  EXPECT_EQ(p.recreations(), 1);  // no frame skipped for a new swapchain: all back to back
-  EXPECT_EQ(p.panelFrames(), shown);
-  EXPECT_EQ(p.panelRedraws(), redrawsWanted);
+  EXPECT_EQ(f.presented, 2 * kFrames);
+  EXPECT_EQ(p.recreations(), 2);  // the first and the resize: no other frame skipped
+  EXPECT_EQ(p.panelFrames(), f.shown);
+  EXPECT_EQ(p.panelRedraws(), f.redrawsWanted);
   EXPECT_LT(p.panelRedraws(), p.panelFrames());
   EXPECT_EQ(ctx.validationMessageCount(), 0u) << joined(ctx.validationMessages());
 }
