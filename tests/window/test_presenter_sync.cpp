@@ -10,8 +10,8 @@
 // an image rendered on the GPU (the viewer; here not waited for either, which the viewer does).
 // The panel changes every third frame and is hidden on some, so the layer is redrawn in some
 // frames, reused in others, and some frames have no panel; between the two sources the window is
-// resized, frames in flight (the swapchain or MIT-SHM images and the layer's image made anew). Any validation message fails it,
-// those printed while a device is destroyed included.
+// resized, frames in flight (the swapchain or MIT-SHM images and the layer's image made anew). Any
+// validation message fails it, those printed while a device is destroyed included.
 //
 // What the layer (1.3.239) does not see here: a pipeline barrier's layout change that misses an
 // earlier submission's read (the offscreen target's, whose barrier waits for the window's copy
