@@ -13,11 +13,13 @@
 // resized, frames in flight (the swapchain or MIT-SHM images and the layer's image made anew). Any
 // validation message fails it, those printed while a device is destroyed included.
 //
-// What the layer (1.3.239) does not see here: a pipeline barrier's layout change that misses an
-// earlier submission's read (the offscreen target's, whose barrier waits for the window's copy
-// out of it: with that wait removed nothing is reported across submissions, though the same two
-// commands in one command buffer are); anything the host does (the staging buffer's writes, the
-// X server's reads of MIT-SHM images); and the presentation engine beyond the Vulkan model of it.
+// What the layer (1.3.239) does not see here: a layout change whose first scope misses a read of
+// an earlier submission when that read followed a write of a third one not waited for: the
+// offscreen target, rendered, copied to the window, rendered again, each in its own submission
+// (with the target's barrier made to wait for nothing, nothing is reported; the same barrier after
+// a read whose write the host had waited for is reported, and so is the whole in one command
+// buffer). Nor anything the host does (the staging buffer's writes, the X server's reads of the
+// MIT-SHM images), nor the presentation engine beyond Vulkan's model of it.
 #include <gtest/gtest.h>
 
 #include <array>
