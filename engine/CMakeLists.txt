@@ -8,6 +8,7 @@ add_library(wrinkle_engine STATIC
   core/install_dirs.cpp
   core/memory_budget.cpp
   core/temporaries.cpp
+  core/workers.cpp
   image/image_data.cpp
   image/image_compare.cpp
   image/image_header.cpp

@@ -38,6 +38,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_scene.cpp
   core/test_temporaries.cpp
   core/test_heap.cpp
+  core/test_workers.cpp
 )
 target_include_directories(wrinkle-cpu-tests PRIVATE support)
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)

@@ -24,6 +24,7 @@
 #include "geometry/tangents.h"
 
 #include "core/huge_pages.h"
+#include "core/workers.h"
 #include "geometry/tangents_internal.h"
 
 #include <algorithm>
@@ -31,11 +32,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 namespace wrinkle {
@@ -135,34 +133,18 @@ Triangle analyzeTriangle(const MeshData& mesh, const std::uint32_t* corner) {
   return tri;
 }
 
-// Runs `first` here and `second` on another thread (the machine has two cores; the halves are
-// independent, so the result does not depend on the timing), or both here if no thread starts.
-// An exception from either comes out of this call.
+// Runs `first` and `second` at once, on this thread and a worker (core/workers.h; the machine has
+// two cores; the halves are independent, so the result does not depend on the timing), or one
+// after the other here where no worker is free. An exception from either comes out of this call.
 template <class First, class Second>
 void inParallel(First&& first, Second&& second) {
-  std::exception_ptr error;
-  std::thread thread;
-  try {
-    thread = std::thread([&] {
-      try {
-        second();
-      } catch (...) {
-        error = std::current_exception();
-      }
-    });
-  } catch (const std::system_error&) {
-    first();
-    second();
-    return;
-  }
-  try {
-    first();
-  } catch (...) {
-    thread.join();
-    throw;
-  }
-  thread.join();
-  if (error) std::rethrow_exception(error);
+  forEachInParallel(2, [&](std::size_t half) {
+    if (half == 0) {
+      first();
+    } else {
+      second();
+    }
+  });
 }
 
 int cornerOf(const std::uint32_t* corners, std::uint32_t vertex) {

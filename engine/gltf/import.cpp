@@ -3,7 +3,6 @@
 #include "gltf/import.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -14,7 +13,6 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -22,6 +20,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "core/clock.h"
+#include "core/workers.h"
 #include "geometry/tangents.h"
 #include "gltf/internal.h"
 #include "image/image_header.h"
@@ -241,8 +240,8 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
 }
 
 // The images that the materials of the drawn primitives sample (base colour and normal
-// textures), decoded at once on up to one thread per core: decoding (PNG inflate, JPEG IDCT) is
-// most of a textured asset's load and each image is independent. Failures are kept and reported
+// textures), decoded at once on up to one thread per core (the process's workers): decoding (PNG
+// inflate, JPEG IDCT) is most of a textured asset's load and each image is independent. Failures are kept and reported
 // by decodeImage when a material asks for the image, as a sequential load would.
 void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
   const tinygltf::Model& model = s_.model;
@@ -274,20 +273,11 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
   const auto start = Clock::now();
   std::vector<Result<ImageData>> results(images.size(), Error{});
   std::vector<double> ms(images.size(), 0.0);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < images.size(); i = next++) {
-      const auto t0 = Clock::now();
-      results[i] = readImageData(images[i]);
-      ms[i] = msSince(t0);
-    }
-  };
-  const std::size_t threads =
-      std::min<std::size_t>(images.size(), std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  forEachInParallel(images.size(), [&](std::size_t i) {  // on the process's workers (core/workers.h)
+    const auto t0 = Clock::now();
+    results[i] = readImageData(images[i]);
+    ms[i] = msSince(t0);
+  });
   report_.imageDecodeWallMs = msSince(start);
   for (std::size_t i = 0; i < images.size(); ++i) {
     report_.imageDecodeSumMs += ms[i];

@@ -9,12 +9,12 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
-#include <thread>
 #include <vector>
 
 #include <glm/gtc/packing.hpp>
 
 #include "core/huge_pages.h"
+#include "core/workers.h"
 #include "gpu/texture.h"
 #include "gpu/texture_format.h"
 #include "image/normal_map.h"
@@ -22,17 +22,20 @@
 namespace wrinkle {
 namespace {
 
-// fn(y0, y1) over [0, rows) split into one band per core: the first mips of a 2048^2 map are
-// ~10^7 independent texel reductions. Small levels stay on this thread.
+// fn(y0, y1) over [0, rows) split into one band per core, run on the process's workers
+// (core/workers.h): the first mips of a 2048^2 map are ~10^7 independent texel reductions. Small
+// levels stay on this thread.
 template <class Fn>
 void forRowBands(std::uint32_t rows, std::size_t texels, const Fn& fn) {
-  const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const auto cores = std::uint32_t(parallelThreads());
   const std::uint32_t bands = texels < (std::size_t(1) << 18) ? 1u : std::min(cores, rows);
-  std::vector<std::thread> threads;
-  for (std::uint32_t b = 1; b < bands; ++b)
-    threads.emplace_back([&fn, rows, bands, b] { fn(rows * b / bands, rows * (b + 1) / bands); });
-  fn(0, rows / bands);
-  for (std::thread& t : threads) t.join();
+  if (bands == 1) {
+    fn(0, rows);
+    return;
+  }
+  forEachInParallel(bands, [&](std::size_t b) {
+    fn(std::uint32_t(rows * b / bands), std::uint32_t(rows * (b + 1) / bands));
+  });
 }
 
 float srgbToLinear(float s) {

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -72,8 +74,22 @@ ThreadAllocation allocateInAChild(bool hugeHeap) {
   return out;
 }
 
+// The threads of this process now (/proc/self/status): a forked child inherits their malloc
+// arenas, and glibc hands a child's new thread one of those, whatever preferHugePageHeap() says.
+int threadsOfThisProcess() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  return -1;
+}
+
 TEST(HugePageHeap, AThreadsFreshBlocksComeFromTheMainHeapOnHugePages) {
   if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
+  // ctest runs each test in a process of its own; a whole run of the binary has started the
+  // workers (core/workers.h) in an earlier test.
+  if (const int threads = threadsOfThisProcess(); threads != 1)
+    GTEST_SKIP() << "this process has " << threads << " threads, whose malloc arenas a forked child would reuse: "
+                 << "run this test alone (ctest does)";
   const ThreadAllocation plain = allocateInAChild(false), huge = allocateInAChild(true);
   ASSERT_GE(plain.faults, 0);
   ASSERT_NE(huge.faults, -2) << "preferHugePageHeap() found no heap to advise";

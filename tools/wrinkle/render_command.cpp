@@ -22,6 +22,7 @@
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "core/heap.h"
+#include "core/workers.h"
 #include "gpu/context.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
@@ -167,6 +168,9 @@ int runRender(const RenderArgs& a) {
   // The scene (meshes, bakes, texture decoding) is built on a second thread while this one starts
   // Vulkan (loader, driver, LLVM: mostly dynamic linking, one core): neither needs the other.
   limitLoaderToDefaultDriver(o.context);  // sets an environment variable: before the thread
+  // The scene's parallel loops run on workers started now: a thread started while this one is in
+  // the driver's dlopen would wait for its end (core/workers.h), ~30-60 ms here.
+  startWorkers();
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
   auto sceneJob = std::async(std::launch::async, [&] {
