@@ -45,21 +45,24 @@ Result<std::shared_ptr<const CachedPipeline>> RenderCache::pipeline(
 Result<std::shared_ptr<const Texture>> RenderCache::texture(
     const std::shared_ptr<const ImageData>& source, const std::string& recipe,
     const std::function<Result<Texture>()>& make) {
-  const std::string header =
-      recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) + "x" +
-      std::to_string(source->channels) + "/" + std::to_string(int(source->type));
-  std::uint64_t h = hashBytes(reinterpret_cast<const std::byte*>(header.data()), header.size(), 0);
-  h = hashBytes(source->pixels.data(), source->pixels.size(), h);
-  for (auto [it, end] = textures_.equal_range(h); it != end; ++it)
-    if (it->second.recipe == recipe && samePixels(*it->second.source, *source)) {
+  const std::string key = recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) +
+                          "x" + std::to_string(source->channels) + "/" + std::to_string(int(source->type));
+  const auto hashOf = [](const ImageData& image) { return hashBytes(image.pixels.data(), image.pixels.size(), 0); };
+  std::optional<std::uint64_t> h;
+  for (auto [it, end] = textures_.equal_range(key); it != end; ++it) {
+    TextureEntry& e = it->second;
+    if (!h) h = hashOf(*source);
+    if (!e.hash) e.hash = hashOf(*e.source);
+    if (*e.hash == *h && samePixels(*e.source, *source)) {
       ++stats_.texturesReused;
-      return it->second.texture;
+      return e.texture;
     }
+  }
   auto made = make();
   if (!made) return made.error();
   ++stats_.texturesCreated;
   auto texture = std::make_shared<const Texture>(std::move(*made));
-  pending_.push_back(textures_.emplace(h, TextureEntry{source, recipe, texture}));
+  pending_.push_back(textures_.emplace(key, TextureEntry{source, texture, h}));
   return texture;
 }
 

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,12 +72,15 @@ class RenderCache {
  private:
   struct TextureEntry {
     std::shared_ptr<const ImageData> source;  // kept to compare the pixels of a later request
-    std::string recipe;
     std::shared_ptr<const Texture> texture;
+    std::optional<std::uint64_t> hash;  // of the pixels, taken when a request first needs it
   };
+  using TextureMap = std::multimap<std::string, TextureEntry>;
   std::map<std::string, std::shared_ptr<const CachedPipeline>> pipelines_;
-  std::multimap<std::uint64_t, TextureEntry> textures_;  // by a hash of pixels and recipe
-  std::vector<std::multimap<std::uint64_t, TextureEntry>::iterator> pending_;
+  // By the recipe and the pixels' size, channels and type. The pixels are hashed only when a
+  // request meets an entry of the same key: a 2048^2 colour map's 12 MB cost ~4 ms to hash.
+  TextureMap textures_;
+  std::vector<TextureMap::iterator> pending_;
   std::map<std::string, std::shared_ptr<OffscreenTarget>> targets_;
   RenderCacheStats stats_;
 };
