@@ -272,15 +272,18 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
   }
   const auto start = Clock::now();
   std::vector<Result<ImageData>> results(images.size(), Error{});
-  std::vector<double> ms(images.size(), 0.0);
+  std::vector<double> ms(images.size(), 0.0), cpuMs(images.size(), 0.0);
   forEachInParallel(images.size(), [&](std::size_t i) {  // on the process's workers (core/workers.h)
     const auto t0 = Clock::now();
+    const double cpu0 = threadCpuMs();
     results[i] = readImageData(images[i]);
     ms[i] = msSince(t0);
+    cpuMs[i] = threadCpuMs() - cpu0;
   });
   report_.imageDecodeWallMs = msSince(start);
   for (std::size_t i = 0; i < images.size(); ++i) {
     report_.imageDecodeSumMs += ms[i];
+    report_.imageDecodeCpuMs += cpuMs[i];
     prefetched_.emplace(images[i], std::move(results[i]));
   }
   report_.imagesDecoded = int(images.size());

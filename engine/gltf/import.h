@@ -29,6 +29,7 @@ struct GltfLoadReport {
   int imagesDecoded = 0;               // images the drawn materials sample, decoded in parallel
   double imageDecodeWallMs = 0;        // the parallel decode, start to end
   double imageDecodeSumMs = 0;         // each image's decode time, summed (one core's worth)
+  double imageDecodeCpuMs = 0;         // the CPU time of those decodes (threadCpuMs), summed
   double imageIoLoadMs = 0;            // loading OpenImageIO before the decode (image_data.h)
 };
 

@@ -136,8 +136,11 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
     char oiio[64] = "";  // only when an image needed it (image_data.h)
     if (t.gltf.imageIoLoadMs > 0)
       std::snprintf(oiio, sizeof oiio, "; OpenImageIO load before it %.2f ms", t.gltf.imageIoLoadMs);
-    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another%s)\n", "    image decode",
-                t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs, oiio);
+    // The CPU time is each decode's work alone: the decodes overlap the device's creation on the
+    // same cores, which stretches their wall time.
+    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another, %.2f ms of CPU%s)\n",
+                "    image decode", t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs,
+                t.gltf.imageDecodeCpuMs, oiio);
   }
   std::printf("  %-22s %8.2f ms\n", "  instance + device", t.contextMs);
   std::printf("  %-22s %8.2f ms  (%d compiled, %d cached)\n", "shader compile", st.shaderCompileMs,
