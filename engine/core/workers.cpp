@@ -1,5 +1,7 @@
 #include "core/workers.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
@@ -54,7 +56,8 @@ class Pool {
     while (runOne(job, lock)) {
     }
     ended_.wait(lock, [&] { return job.running == 0; });
-    if (const auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end()) jobs_.erase(it);
+    if (const auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end())
+      jobs_.erase(it);
     if (job.error) std::rethrow_exception(job.error);
   }
 
@@ -65,7 +68,8 @@ class Pool {
     if (job.next >= job.count || job.error) return false;
     const std::size_t item = job.next++;
     if (job.next == job.count)
-      if (const auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end()) jobs_.erase(it);
+      if (const auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end())
+        jobs_.erase(it);
     ++job.running;
     lock.unlock();
     std::exception_ptr error;
@@ -81,6 +85,7 @@ class Pool {
   }
 
   void work() {
+    pthread_setname_np(pthread_self(), "wrinkle-worker");  // as `top -H` and gdb show it
     std::unique_lock lock(mutex_);
     for (;;) {
       wake_.wait(lock, [&] { return !jobs_.empty(); });
