@@ -48,6 +48,12 @@ target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/validator"
   WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
+# A library whose relocation waits for the test (core/test_workers.cpp): a dlopen in progress.
+add_library(wrinkle-test-slow-relocation MODULE support/slow_relocation.cpp)
+add_dependencies(wrinkle-cpu-tests wrinkle-test-slow-relocation)
+target_compile_definitions(wrinkle-cpu-tests PRIVATE
+  WRINKLE_TEST_SLOW_RELOCATION_LIBRARY="$<TARGET_FILE:wrinkle-test-slow-relocation>")
+target_link_libraries(wrinkle-cpu-tests PRIVATE ${CMAKE_DL_LIBS})
 gtest_discover_tests(wrinkle-cpu-tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60)
 
 add_executable(wrinkle-gpu-tests

@@ -1,6 +1,9 @@
 // The process's workers (core/workers.h): every item runs once, on two threads at once where the
-// machine has two cores, from several callers and from inside a task, and a task's exception
-// reaches the caller.
+// machine has two cores, also while another thread is in dlopen, from several callers and from
+// inside a task, and a task's exception reaches the caller.
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -43,6 +46,56 @@ TEST(Workers, TwoItemsRunAtOnce) {
   });
   EXPECT_EQ(met.load(), 2);
   EXPECT_NE(ids[0], ids[1]);
+}
+
+// Runs two items that each wait (20 s at most) for the other; how many met.
+int itemsThatMet(const std::function<bool()>& alsoTrue) {
+  std::mutex m;
+  std::condition_variable cv;
+  int arrived = 0;
+  std::atomic<int> met{0};
+  forEachInParallel(2, [&](std::size_t) {
+    std::unique_lock lock(m);
+    ++arrived;
+    cv.notify_all();
+    if (cv.wait_for(lock, std::chrono::seconds(20), [&] { return arrived == 2; }) && alsoTrue())
+      ++met;
+  });
+  return met.load();
+}
+
+// wrinkle render builds its scene while the main thread loads the driver. A thread started during
+// a dlopen waits for its relocation to end (glibc's pthread_create takes the loader's TLS lock), so
+// a loop that started its own threads ran on one core until then. The workers were started before:
+// both items run while the loader is still held in the library's relocation (tests/support/
+// slow_relocation.cpp, released only after the loop).
+TEST(Workers, TwoItemsRunAtOnceWhileAnotherThreadIsInDlopen) {
+  startWorkers();
+  ASSERT_GE(parallelThreads(), 2u);
+  int entered[2], release[2];
+  ASSERT_EQ(pipe(entered), 0);
+  ASSERT_EQ(pipe(release), 0);
+  ASSERT_EQ(dup2(entered[1], 1000), 1000);  // where the library's resolver looks
+  ASSERT_EQ(dup2(release[0], 1001), 1001);
+  std::atomic<bool> loading{true};
+  void* library = nullptr;
+  std::thread loader([&] {
+    library = dlopen(WRINKLE_TEST_SLOW_RELOCATION_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+    loading = false;
+    close(1000);  // the read below ends (with no byte) where the resolver never ran
+    close(entered[1]);
+  });
+  char byte = 0;
+  const bool inRelocation =
+      read(entered[0], &byte, 1) == 1;  // the resolver runs: the loader is held
+  const int met = inRelocation ? itemsThatMet([&] { return loading.load(); }) : -1;
+  (void)!write(release[1], &byte, 1);
+  loader.join();
+  for (int fd : {entered[0], release[0], release[1], 1001}) close(fd);
+  ASSERT_NE(library, nullptr) << dlerror();
+  dlclose(library);
+  ASSERT_TRUE(inRelocation);
+  EXPECT_EQ(met, 2) << "the loop's items did not both run during the other thread's dlopen";
 }
 
 TEST(Workers, SeveralCallersAndNestedLoops) {
