@@ -40,14 +40,6 @@ Result<NormalConvention> parseNormalConvention(std::string_view name) {
   return parseEnum<NormalConvention>(kConventions, "normal-map convention", name);
 }
 
-glm::vec3 blockMeanNormal(const glm::vec3& sum) {
-  // The mean of unit vectors is shorter than 1 where they disagree; the shader normalizes after
-  // decoding anyway, but a stored unit vector keeps the quantisation error bounded.
-  const glm::vec3 mean = 0.25f * sum;
-  const float length = glm::length(mean);
-  return length > kMinNormalLength ? mean / length : mean;
-}
-
 NormalField downsampleNormals(const NormalField& level) {
   NormalField out{std::max(level.width / 2, 1), std::max(level.height / 2, 1), {}};
   reserveHuge(out.normals, std::size_t(out.width) * std::size_t(out.height));

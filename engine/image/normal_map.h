@@ -57,7 +57,15 @@ NormalField downsampleNormals(const NormalField& level);
 /// One texel of downsampleNormals(): `sum` (the block's four normals added in row order) / 4,
 /// renormalized unless shorter than kMinNormalLength. For code that reduces a block it decodes
 /// on the fly (the texture upload's first mip), so that both give the same bits.
-glm::vec3 blockMeanNormal(const glm::vec3& sum);
+/// Inline: the mip chain calls it once per texel of a normal map's levels below 0 (~1.4M for a
+/// 2048^2 map).
+inline glm::vec3 blockMeanNormal(const glm::vec3& sum) {
+  // The mean of unit vectors is shorter than 1 where they disagree; the shader normalizes after
+  // decoding anyway, but a stored unit vector keeps the quantisation error bounded.
+  const glm::vec3 mean = 0.25f * sum;
+  const float length = glm::length(mean);
+  return length > kMinNormalLength ? mean / length : mean;
+}
 
 /// Number of levels below the base that downsampleNormals can make before reaching 1 x 1.
 int maxMipLevels(int width, int height);
