@@ -19,6 +19,10 @@ void checkImguiVk(VkResult result) {
 }
 
 constexpr VkPipelineStageFlags2 kTransfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+// The stage a swapchain frame's "render finished" semaphore is signalled at, and the second scope
+// of the frame's last barrier (the change to PRESENT_SRC_KHR): the two must meet, or the signal
+// is not ordered after that layout change and the present may read the image during it.
+constexpr VkPipelineStageFlags2 kFrameDone = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 
 // Every frame is a blit from an R8G8B8A8_SRGB image (optimal tiling) onto a window image
 // (optimal for the swapchain's, linear for MIT-SHM's).
@@ -78,6 +82,7 @@ Result<std::unique_ptr<Presenter>> Presenter::create(Context& ctx, GLFWwindow* w
   auto panel = PanelLayer::create(ctx, p->format());
   if (!panel) return panel.error();
   p->panel_ = std::move(*panel);
+  p->panel_.resize(p->extent());
 
   // The backend allocates one combined image sampler (its font atlas).
   VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
@@ -155,6 +160,10 @@ Status Presenter::recreateSwapchain() {
   if (Status s = shm_ ? shm_->resize(size) : swapchain_.recreate(size.width, size.height); !s)
     return s;
   ++recreations_;
+  // The layer's image too, while the device is idle. Else PanelLayer::record() waits for the
+  // device itself, in the middle of a frame, after its acquire: valid, but it stalls the frame
+  // before, and the validation layer 1.3.239 crashes there with its checks between submissions.
+  if (panel_.renderPass() != VK_NULL_HANDLE) panel_.resize(extent());
   VkSemaphoreCreateInfo sem{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   for (std::uint32_t i = 0; !shm_ && i < imageCount(); ++i) {  // MIT-SHM has no semaphores
     VkSemaphore s = VK_NULL_HANDLE;
@@ -209,8 +218,8 @@ Result<Presenter::Frame> Presenter::presentFrame(const Upload& upload, ImDrawDat
                              .stageMask = kTransfer};
   VkSemaphoreSubmitInfo signal{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO,
                                .semaphore = renderFinished_[imageIndex],
-                               // the frame's last layout transition included
-                               .stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT};
+                               // after the frame's last layout change (kFrameDone)
+                               .stageMask = kFrameDone};
   VkCommandBufferSubmitInfo cmdInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                     .commandBuffer = f.cmd};
   VkSubmitInfo2 submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
@@ -367,7 +376,7 @@ void Presenter::recordBlitAndUi(VkCommandBuffer cmd, const GpuImage& source,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   else
     transitionImage(cmd, target, kColor, last, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, lastStage,
-                    lastAccess, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+                    lastAccess, kFrameDone, VK_ACCESS_2_NONE);
 }
 
 }  // namespace wrinkle::samples
