@@ -22,6 +22,7 @@
 #include "cli/scene_options.h"
 #include "cli/text_values.h"
 #include "core/heap.h"
+#include "core/workers.h"
 #include "gpu/context.h"
 #include "gpu/offscreen.h"
 #include "gpu/shader_compiler.h"
@@ -135,8 +136,11 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
     char oiio[64] = "";  // only when an image needed it (image_data.h)
     if (t.gltf.imageIoLoadMs > 0)
       std::snprintf(oiio, sizeof oiio, "; OpenImageIO load before it %.2f ms", t.gltf.imageIoLoadMs);
-    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another%s)\n", "    image decode",
-                t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs, oiio);
+    // The CPU time is each decode's work alone: the decodes overlap the device's creation on the
+    // same cores, which stretches their wall time.
+    std::printf("  %-22s %8.2f ms  (%d images in parallel; %.2f ms one after another, %.2f ms of CPU%s)\n",
+                "    image decode", t.gltf.imageDecodeWallMs, t.gltf.imagesDecoded, t.gltf.imageDecodeSumMs,
+                t.gltf.imageDecodeCpuMs, oiio);
   }
   std::printf("  %-22s %8.2f ms\n", "  instance + device", t.contextMs);
   std::printf("  %-22s %8.2f ms  (%d compiled, %d cached)\n", "shader compile", st.shaderCompileMs,
@@ -167,6 +171,9 @@ int runRender(const RenderArgs& a) {
   // The scene (meshes, bakes, texture decoding) is built on a second thread while this one starts
   // Vulkan (loader, driver, LLVM: mostly dynamic linking, one core): neither needs the other.
   limitLoaderToDefaultDriver(o.context);  // sets an environment variable: before the thread
+  // The scene's parallel loops run on workers started now: a thread started while this one is in
+  // the driver's dlopen would wait for its end (core/workers.h), ~30-60 ms here.
+  startWorkers();
   auto t0 = Clock::now();
   std::vector<std::string> warnings;
   auto sceneJob = std::async(std::launch::async, [&] {
