@@ -70,6 +70,9 @@ int itemsThatMet(const std::function<bool()>& alsoTrue) {
 // both items run while the loader is still held in the library's relocation (tests/support/
 // slow_relocation.cpp, released only after the loop).
 TEST(Workers, TwoItemsRunAtOnceWhileAnotherThreadIsInDlopen) {
+#if !defined(__x86_64__)
+  GTEST_SKIP() << "the test library's resolver makes its system calls in x86-64 assembly";
+#endif
   startWorkers();
   ASSERT_GE(parallelThreads(), 2u);
   int entered[2], release[2];
