@@ -139,9 +139,15 @@ void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first,
   if (src.channels == 3 && fi.channels == 4 && fi.type == PixelType::U8) {  // most colour maps
     const std::uint8_t* from = src.data<std::uint8_t>() + first * 3;
     auto* to = reinterpret_cast<std::uint8_t*>(out);
-    for (std::size_t i = 0; i < count; ++i, from += 3, to += 4) {
-      to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 0xff;
+    // Four bytes at a time (the fourth, the next texel's red, replaced by alpha), but the last
+    // texel, whose fourth byte may lie past the source.
+    for (std::size_t i = 0; i + 1 < count; ++i, from += 3, to += 4) {
+      std::uint8_t texel[4];
+      std::memcpy(texel, from, 4);
+      texel[3] = 0xff;
+      std::memcpy(to, texel, 4);
     }
+    if (count > 0) to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 0xff;
     return;
   }
   const std::size_t size = pixelTypeSize(src.type);
@@ -308,6 +314,78 @@ std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) 
   return {std::min(2 * x, width1 - 1), std::min(2 * x + 1, width1 - 1)};
 }
 
+// The tables of an 8-bit source's channels: decoded (sRGB colour) or UNORM, as 2 v - 1 for a
+// normal map; alpha is never decoded.
+std::array<const float*, 4> byteTablesFor(int channels, bool srgb, bool normal) {
+  const ByteTables& t = byteTables();
+  std::array<const float*, 4> table{};
+  for (int c = 0; c < channels; ++c) {
+    const bool decode = srgb && c != 3;
+    table[std::size_t(c)] =
+        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
+  }
+  return table;
+}
+
+// Row y of level 1 from an 8-bit source of SC channels (w x h): each channel's box mean of the
+// decoded values, the four added in sourceBlock()'s order from 0 and times 0.25 as downsample()
+// does, so the same bits as the general path, without its per-channel indirection.
+template <int SC>
+void boxRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
+             std::uint32_t y, const std::array<const float*, 4>& table, float* row) {
+  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * SC;
+  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * SC;
+  for (std::uint32_t x = 0; x < w1; ++x) {
+    const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * SC;
+    const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * SC;
+    for (int c = 0; c < SC; ++c) {
+      const float* t = table[std::size_t(c)];
+      float sum = 0;
+      sum += t[r0[a + c]];
+      sum += t[r0[b + c]];
+      sum += t[r1[a + c]];
+      sum += t[r1[b + c]];
+      row[x * SC + c] = sum * 0.25f;
+    }
+  }
+}
+
+// `count` texels of SC linear channels stored as RGBA8 (sRGB colour or UNORM), as Encoder::store
+// rounds them; alpha 1 where SC is 3.
+template <int SC, bool Srgb>
+void storeRgba8(const float* from, std::uint32_t count, std::byte* to) {
+  const ByteTables& t = byteTables();
+  auto* out = reinterpret_cast<std::uint8_t*>(to);
+  for (std::uint32_t x = 0; x < count; ++x, from += SC, out += 4) {
+    for (int c = 0; c < 3; ++c)
+      out[c] = Srgb ? t.encodeSrgb(from[c]) : std::uint8_t(roundUnorm(from[c], 255.0f));
+    out[3] = SC == 4 ? std::uint8_t(roundUnorm(from[3], 255.0f)) : std::uint8_t(255);
+  }
+}
+
+// storeRgba8 for `channels` linear channels into RGBA8 (sRGB or UNORM), or null where the
+// target is not RGBA8 or the channels are not 3 or 4.
+using StoreRgba8 = void (*)(const float* from, std::uint32_t count, std::byte* to);
+StoreRgba8 storeRgba8For(int channels, const Encoder& enc) {
+  if (enc.fi.type != PixelType::U8 || enc.fi.channels != 4) return nullptr;
+  if (channels == 3) return enc.srgb ? storeRgba8<3, true> : storeRgba8<3, false>;
+  if (channels == 4) return enc.srgb ? storeRgba8<4, true> : storeRgba8<4, false>;
+  return nullptr;
+}
+
+// Levels 1 and 2 (firstTwoLevels) of an 8-bit source of SC channels into RGBA8.
+template <int SC, class Reduce>
+void firstTwoLevels8(const ImageData& src, bool srgb, std::uint32_t w1, std::uint32_t h1,
+                     bool level2, const Rows& rows1, StoreRgba8 store, const Reduce& reduce) {
+  const std::array<const float*, 4> table = byteTablesFor(SC, srgb, false);
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const std::uint8_t* p = src.data<std::uint8_t>();
+  firstTwoLevels<float>(
+      w1, h1, std::size_t(w1) * SC, level2,
+      [&](std::uint32_t y, float* row) { boxRow8<SC>(p, w, h, w1, y, table, row); },
+      [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); }, reduce);
+}
+
 // The levels below 0 of a box-filtered texture: each level's channels as the source holds them
 // (a missing alpha is 1 everywhere), the box mean of the level above, rounded once when stored.
 void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
@@ -320,7 +398,25 @@ void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayo
   Level level{std::max(1u, w1 / 2), std::max(1u, h1 / 2), n, {}};
   if (level2) level.texels.resize(std::size_t(level.width) * level.height * n);
   const Rows rows1 = rowsOf(layout, 1, out);
-  withSourceValues(src, enc.srgb, false, [&](const auto& value) {
+  const auto reduce = [&](std::uint32_t y, const float* a, const float* b) {
+    for (std::uint32_t x = 0; x < level.width; ++x) {
+      const auto xs = pairColumns(x, w1);
+      float* to = &level.texels[(std::size_t(y) * level.width + x) * n];
+      for (int c = 0; c < n; ++c) {
+        float sum = 0;
+        for (const float* row : {a, b})
+          for (std::uint32_t sx : xs) sum += row[sx * n + c];
+        to[c] = sum * 0.25f;
+      }
+    }
+  };
+  // The common colour maps (8-bit RGB or RGBA into RGBA8) by straight loops, the same bits.
+  const StoreRgba8 store8 = storeRgba8For(n, enc);
+  if (store8 && src.type == PixelType::U8 && n == 3) {
+    firstTwoLevels8<3>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
+  } else if (store8 && src.type == PixelType::U8 && n == 4) {
+    firstTwoLevels8<4>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
+  } else withSourceValues(src, enc.srgb, false, [&](const auto& value) {
     const auto make = [&](std::uint32_t y, float* row) {
       for (std::uint32_t x = 0; x < w1; ++x) {
         const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
@@ -337,23 +433,20 @@ void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayo
         for (int c = 0; c < channels; ++c, to += bytes)
           enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
     };
-    const auto reduce = [&](std::uint32_t y, const float* a, const float* b) {
-      for (std::uint32_t x = 0; x < level.width; ++x) {
-        const auto xs = pairColumns(x, w1);
-        float* to = &level.texels[(std::size_t(y) * level.width + x) * n];
-        for (int c = 0; c < n; ++c) {
-          float sum = 0;
-          for (const float* row : {a, b})
-            for (std::uint32_t sx : xs) sum += row[sx * n + c];
-          to[c] = sum * 0.25f;
-        }
-      }
-    };
     firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
   });
   for (std::size_t m = 2; m < layout.regions.size(); ++m) {
     if (m > 2) level = downsample(level);
-    encodeLevel(level.width, level.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
+    const Rows rows = rowsOf(layout, m, out);
+    if (store8) {
+      const std::size_t rowItems = std::size_t(level.width) * n;
+      forRowBands(level.height, level.texels.size() / n, [&](std::uint32_t y0, std::uint32_t y1) {
+        for (std::uint32_t y = y0; y < y1; ++y)
+          store8(&level.texels[y * rowItems], level.width, rows.row(y));
+      });
+      continue;
+    }
+    encodeLevel(level.width, level.height, enc, rows, [&](std::size_t i, int c) {
       return c < n ? level.texels[i * std::size_t(n) + std::size_t(c)] : 1.0f;
     });
   }

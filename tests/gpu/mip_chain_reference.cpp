@@ -1,0 +1,457 @@
+// A frozen copy of writeMipChain as it was before its 8-bit and normal-map fast paths (commit
+// 1646c82, engine/gpu/mip_chain.cpp), for test_mip_chain_identity.cpp: the optimised code must
+// write the same bytes as this for every input. Test-only; do not edit except to fix the copy.
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <vector>
+
+#include <glm/gtc/packing.hpp>
+
+#include "core/workers.h"
+#include "core/huge_pages.h"
+#include "gpu/texture.h"
+#include "gpu/texture_format.h"
+#include "image/normal_map.h"
+#include "mip_chain_reference.h"
+
+namespace wrinkle::reference {
+namespace {
+
+// fn(y0, y1) over [0, rows) split into one band per core, run on the process's workers
+// (core/workers.h): the first mips of a 2048^2 map are ~10^7 independent texel reductions. Small
+// levels stay on this thread.
+template <class Fn>
+void forRowBands(std::uint32_t rows, std::size_t texels, const Fn& fn) {
+  const auto cores = std::uint32_t(parallelThreads());
+  const std::uint32_t bands = texels < (std::size_t(1) << 18) ? 1u : std::min(cores, rows);
+  if (bands == 1) {
+    fn(0, rows);
+    return;
+  }
+  forEachInParallel(bands, [&](std::size_t b) {
+    fn(std::uint32_t(rows * b / bands), std::uint32_t(rows * (b + 1) / bands));
+  });
+}
+
+float srgbToLinear(float s) {
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+
+// 8-bit values both ways without a pow or a division per texel (2048^2 colour maps have 12M
+// channels): the 256 decoded values (and 2 v - 1, a normal's component), and the linear values
+// halfway between consecutive sRGB codes, so that encoding is round(255 * srgb(l)): the count of
+// those at or below l, searched from where the bucket of l's float bits starts.
+struct ByteTables {
+  float decode[256];
+  float unorm[256];                           // b / 255, the UNORM value
+  float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
+  float threshold[255];
+  std::uint32_t firstKey = 0;
+  std::vector<std::uint8_t> start;  // per key (float bits >> 16) from firstKey's
+
+  ByteTables() {
+    for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
+    for (int i = 0; i < 256; ++i) unorm[i] = float(i) / 255.0f;
+    for (int i = 0; i < 256; ++i) normalDecode[i] = 2 * decode[i] - 1;
+    for (int i = 0; i < 256; ++i) normalUnorm[i] = 2 * unorm[i] - 1;
+    for (int i = 0; i < 255; ++i) threshold[i] = srgbToLinear((float(i) + 0.5f) / 255.0f);
+    firstKey = std::bit_cast<std::uint32_t>(threshold[0]) >> 16;
+    const std::uint32_t lastKey = std::bit_cast<std::uint32_t>(threshold[254]) >> 16;
+    for (std::uint32_t key = firstKey; key <= lastKey; ++key) {
+      const float lowest = std::bit_cast<float>(key << 16);
+      start.push_back(
+          std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
+    }
+  }
+  // The first threshold above `linear`: 0 below the first, 255 from the last on (and for NaN).
+  std::uint8_t encodeSrgb(float linear) const {
+    if (linear < threshold[0]) return 0;
+    if (!(linear < threshold[254])) return 255;
+    std::uint32_t code = start[(std::bit_cast<std::uint32_t>(linear) >> 16) - firstKey];
+    code += threshold[code] <= linear
+                ? 1u
+                : 0u;  // a bucket spans less than a code (0.44 at most, near 1)
+    while (threshold[code] <= linear)
+      ++code;  // so never taken; stops by threshold[254] at the latest
+    return std::uint8_t(code);
+  }
+};
+const ByteTables& byteTables() {
+  static const ByteTables tables;
+  return tables;
+}
+
+// round(clamp(v, 0, 1) * maxValue), halves away from zero (std::lround) without its call: x - r
+// is exact for x below 2^23.
+std::uint32_t roundUnorm(float v, float maxValue) {
+  const float x = std::clamp(v, 0.0f, 1.0f) * maxValue;
+  const auto r = static_cast<std::uint32_t>(x);
+  return r + (x - float(r) >= 0.5f ? 1u : 0u);
+}
+
+// Stores linear values as the format holds them.
+struct Encoder {
+  FormatInfo fi;
+  bool srgb;
+  const ByteTables& tables = byteTables();
+  int channelBytes() const { return fi.bytesPerTexel / fi.channels; }
+  void store(float v, int c, std::byte* dst) const {
+    if (srgb && c != 3) {
+      *dst = std::byte(tables.encodeSrgb(v));
+    } else if (fi.type == PixelType::U8) {
+      *dst = std::byte(static_cast<std::uint8_t>(roundUnorm(v, 255.0f)));
+    } else if (fi.type == PixelType::U16) {
+      const auto u = static_cast<std::uint16_t>(roundUnorm(v, 65535.0f));
+      std::memcpy(dst, &u, 2);
+    } else if (channelBytes() == 4) {
+      std::memcpy(dst, &v, 4);
+    } else {
+      const std::uint16_t h = glm::packHalf1x16(v);
+      std::memcpy(dst, &h, 2);
+    }
+  }
+};
+
+// Where a level's rows go: row y at base + y * pitch.
+struct Rows {
+  std::byte* base;
+  std::size_t pitch;
+  std::byte* row(std::uint32_t y) const { return base + std::size_t(y) * pitch; }
+};
+Rows rowsOf(const MipChainLayout& layout, std::size_t m, std::span<std::byte> out) {
+  return {out.data() + layout.regions[m].offset, std::size_t(layout.rowPitches[m])};
+}
+
+// Level 0's texel bytes for `count` texels from texel `first` of `src`, written to `out`: widens
+// RGB to RGBA (alpha = 1), converts float to half where the format holds half floats. Same
+// channel count and an integer type: one copy.
+void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first, std::size_t count,
+                  std::byte* out) {
+  if (src.channels == fi.channels && fi.type != PixelType::F32) {
+    std::memcpy(out, src.pixels.data() + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
+    return;
+  }
+  if (src.channels == 3 && fi.channels == 4 && fi.type == PixelType::U8) {  // most colour maps
+    const std::uint8_t* from = src.data<std::uint8_t>() + first * 3;
+    auto* to = reinterpret_cast<std::uint8_t*>(out);
+    for (std::size_t i = 0; i < count; ++i, from += 3, to += 4) {
+      to[0] = from[0], to[1] = from[1], to[2] = from[2], to[3] = 0xff;
+    }
+    return;
+  }
+  const std::size_t size = pixelTypeSize(src.type);
+  const Encoder one{fi, false};  // 1.0 as each type holds it, for a missing alpha
+  for (std::size_t i = 0; i < count; ++i) {
+    for (int c = 0; c < fi.channels; ++c) {
+      std::byte* dst = out + (i * fi.channels + c) * one.channelBytes();
+      if (c >= src.channels) {
+        one.store(1.0f, c, dst);
+        continue;
+      }
+      const std::byte* s = src.pixels.data() + ((first + i) * src.channels + c) * size;
+      if (fi.type == PixelType::F32 && one.channelBytes() == 2) {
+        float f;
+        std::memcpy(&f, s, 4);
+        const std::uint16_t h = glm::packHalf1x16(f);
+        std::memcpy(dst, &h, 2);
+      } else {
+        std::memcpy(dst, s, size);
+      }
+    }
+  }
+}
+
+void writeLevel0(const ImageData& src, const FormatInfo& fi, const Rows& rows) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  forRowBands(h, std::size_t(w) * h, [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y)
+      writeTexels0(src, fi, std::size_t(y) * w, w, rows.row(y));
+  });
+}
+
+// Level `level` of the chain: halves each side (at least 1). Odd sides drop their last row or
+// column into the clamped neighbour, which is what a 2x2 box does at the border. Holds the
+// channels [0, channels) of the texture (or alpha alone for a normal map); the texture's channels
+// the source lacks are 1 at every level and not held.
+struct Level {
+  std::uint32_t width, height;
+  int channels;
+  // channels x width x height, linear values; on huge pages and not zero-filled first (every
+  // value is written): fresh 4 KiB pages cost ~5 ms per MB here (core/huge_pages.h).
+  HugeVector<float> texels;
+};
+
+Level downsample(const Level& src) {
+  const int n = src.channels;
+  Level dst{std::max(1u, src.width / 2), std::max(1u, src.height / 2), n, {}};
+  dst.texels.resize(std::size_t(dst.width) * dst.height * n);
+  forRowBands(dst.height, dst.texels.size() / std::max(n, 1),
+              [&](std::uint32_t y0, std::uint32_t y1) {
+                for (std::uint32_t y = y0; y < y1; ++y)
+                  for (std::uint32_t x = 0; x < dst.width; ++x) {
+                    const std::uint32_t xs[2] = {std::min(2 * x, src.width - 1),
+                                                 std::min(2 * x + 1, src.width - 1)};
+                    const std::uint32_t ys[2] = {std::min(2 * y, src.height - 1),
+                                                 std::min(2 * y + 1, src.height - 1)};
+                    float* out = &dst.texels[(std::size_t(y) * dst.width + x) * n];
+                    for (int c = 0; c < n; ++c) {
+                      float sum = 0;
+                      for (auto sy : ys)
+                        for (auto sx : xs)
+                          sum += src.texels[(std::size_t(sy) * src.width + sx) * n + c];
+                      out[c] = sum * 0.25f;
+                    }
+                  }
+              });
+  return dst;
+}
+
+// Channel c of source texel i as the float level 0 holds it: 8/16-bit normalized (8-bit sRGB
+// colour decoded to linear), float as is, a missing alpha 1.
+float sourceValue(const ImageData& src, std::size_t i, int c, bool srgb) {
+  if (c >= src.channels) return 1.0f;
+  const std::size_t k = i * std::size_t(src.channels) + std::size_t(c);
+  if (src.type == PixelType::U8) {
+    const std::uint8_t b = src.data<std::uint8_t>()[k];
+    return srgb && c != 3 ? byteTables().decode[b] : byteTables().unorm[b];
+  }
+  if (src.type == PixelType::U16) return float(src.data<std::uint16_t>()[k]) / 65535.0f;
+  return src.data<float>()[k];
+}
+
+// fn(value) with value(i, c) = sourceValue(src, i, c, srgb) (normal: 2 v - 1), for 8-bit
+// sources one table look-up per channel.
+template <class Fn>
+void withSourceValues(const ImageData& src, bool srgb, bool normal, const Fn& fn) {
+  if (src.type != PixelType::U8) {
+    fn([&](std::size_t i, int c) {
+      const float v = sourceValue(src, i, c, srgb);
+      return normal ? 2 * v - 1 : v;
+    });
+    return;
+  }
+  const ByteTables& t = byteTables();
+  std::array<const float*, 4> table{};
+  for (int c = 0; c < src.channels; ++c) {
+    const bool decode = srgb && c != 3;
+    table[std::size_t(c)] =
+        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
+  }
+  const std::uint8_t* p = src.data<std::uint8_t>();
+  const std::size_t sc = std::size_t(src.channels);
+  fn([&, p, sc](std::size_t i, int c) {
+    return table[std::size_t(c)][p[i * sc + std::size_t(c)]];
+  });
+}
+
+// The 2 x 2 block of level 1's texel (x, y) in a w x h level 0: source texel indices in the
+// order downsample() adds them (rows, then columns; clamped at an odd or single border).
+std::array<std::size_t, 4> sourceBlock(std::uint32_t x, std::uint32_t y, std::uint32_t w,
+                                       std::uint32_t h) {
+  const std::size_t x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+  const std::size_t y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
+  return {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
+}
+
+// Level m's texel bytes from value(i, c), the linear value of channel c of texel i.
+template <class Value>
+void encodeLevel(std::uint32_t width, std::uint32_t height, const Encoder& enc, const Rows& rows,
+                 const Value& value) {
+  const int channels = enc.fi.channels, bytes = enc.channelBytes();
+  forRowBands(height, std::size_t(width) * height, [&](std::uint32_t y0, std::uint32_t y1) {
+    for (std::uint32_t y = y0; y < y1; ++y) {
+      std::byte* out = rows.row(y);
+      for (std::uint32_t x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c, out += bytes)
+          enc.store(value(std::size_t(y) * width + x, c), c, out);
+    }
+  });
+}
+
+// Levels 1 and 2 in one pass over level 1, two of its rows at a time in each band: level 1 is
+// stored as its rows are made and never held whole (a 2048^2 map's would be 12 MB of fresh
+// memory), level 2 is kept for the levels below. make(y, row) makes level 1's row y (`rowItems`
+// values of T), store(y, row) stores it; reduce(y, a, b) makes level 2's row y from level 1's
+// rows 2y and 2y + 1 (the same row twice where level 1 has one, the clamped border of a 2x2 box).
+// Without a level 2 (a chain of two levels), level 1 alone.
+template <class T, class Make, class Store, class Reduce>
+void firstTwoLevels(std::uint32_t width1, std::uint32_t height1, std::size_t rowItems, bool level2,
+                    const Make& make, const Store& store, const Reduce& reduce) {
+  const std::uint32_t pairs = level2 ? std::max(1u, height1 / 2) : (height1 + 1) / 2;
+  forRowBands(pairs, std::size_t(width1) * height1, [&](std::uint32_t p0, std::uint32_t p1) {
+    std::vector<T> a(rowItems), b(rowItems);
+    for (std::uint32_t p = p0; p < p1; ++p) {
+      const std::uint32_t ya = 2 * p, yb = std::min(2 * p + 1, height1 - 1);
+      make(ya, a.data());
+      store(ya, a.data());
+      if (yb != ya) {
+        make(yb, b.data());
+        store(yb, b.data());
+      }
+      if (level2) reduce(p, a.data(), yb != ya ? b.data() : a.data());
+    }
+    // The last band: an odd level 1's last row, which level 2's box leaves out.
+    for (std::uint32_t y = 2 * pairs; p1 == pairs && y < height1; ++y) {
+      make(y, a.data());
+      store(y, a.data());
+    }
+  });
+}
+
+// The columns of level 1 that level 2's texel x reduces (clamped at an odd or single border).
+std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) {
+  return {std::min(2 * x, width1 - 1), std::min(2 * x + 1, width1 - 1)};
+}
+
+// The levels below 0 of a box-filtered texture: each level's channels as the source holds them
+// (a missing alpha is 1 everywhere), the box mean of the level above, rounded once when stored.
+void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
+                    std::span<std::byte> out) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels,
+            bytes = enc.channelBytes();
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  Level level{std::max(1u, w1 / 2), std::max(1u, h1 / 2), n, {}};
+  if (level2) level.texels.resize(std::size_t(level.width) * level.height * n);
+  const Rows rows1 = rowsOf(layout, 1, out);
+  withSourceValues(src, enc.srgb, false, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, float* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (std::size_t i : block) sum += value(i, c);
+          row[x * n + c] = sum * 0.25f;
+        }
+      }
+    };
+    const auto store = [&](std::uint32_t y, const float* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
+    };
+    const auto reduce = [&](std::uint32_t y, const float* a, const float* b) {
+      for (std::uint32_t x = 0; x < level.width; ++x) {
+        const auto xs = pairColumns(x, w1);
+        float* to = &level.texels[(std::size_t(y) * level.width + x) * n];
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (const float* row : {a, b})
+            for (std::uint32_t sx : xs) sum += row[sx * n + c];
+          to[c] = sum * 0.25f;
+        }
+      }
+    };
+    firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
+  });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) level = downsample(level);
+    encodeLevel(level.width, level.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
+      return c < n ? level.texels[i * std::size_t(n) + std::size_t(c)] : 1.0f;
+    });
+  }
+}
+
+// A texel of a normal map's level 1: the renormalized mean vector and the box alpha.
+struct NormalTexel {
+  glm::vec3 n;
+  float alpha;
+};
+
+// Level 1's vector from the source: downsampleNormals() of the decoded level 0 (n = 2 rgb - 1;
+// two channels: x, y, and z >= 0 rebuilt, as the shader does), without it.
+template <class Value>
+glm::vec3 firstNormal(const Value& value, const std::array<std::size_t, 4>& block, int channels) {
+  glm::vec3 sum(0.0f);
+  for (std::size_t i : block) {
+    glm::vec3 n(value(i, 0), value(i, 1), 0.0f);
+    n.z = channels == 2 ? std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y)) : value(i, 2);
+    sum += n;
+  }
+  return blockMeanNormal(sum);
+}
+
+// The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
+// (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has
+// none).
+void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
+                       std::span<std::byte> out) {
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const int channels = enc.fi.channels, bytes = enc.channelBytes();
+  const bool alphaHeld = channels == 4 && src.channels == 4;
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  NormalField normals{int(std::max(1u, w1 / 2)), int(std::max(1u, h1 / 2)), {}};
+  Level alpha{std::uint32_t(normals.width), std::uint32_t(normals.height), alphaHeld ? 1 : 0, {}};
+  if (level2) {
+    reserveHuge(normals.normals, std::size_t(normals.width) * normals.height);
+    normals.normals.resize(std::size_t(normals.width) * normals.height);
+    alpha.texels.resize(alphaHeld ? normals.normals.size() : 0);
+  }
+  const Rows rows1 = rowsOf(layout, 1, out);
+  withSourceValues(src, enc.srgb, true, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, NormalTexel* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        float sum = 0;
+        if (alphaHeld)
+          for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
+        row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
+      }
+    };
+    const auto store = [&](std::uint32_t y, const NormalTexel* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
+    };
+    const auto reduce = [&](std::uint32_t y, const NormalTexel* a, const NormalTexel* b) {
+      for (std::uint32_t x = 0; x < alpha.width; ++x) {
+        const auto xs = pairColumns(x, w1);
+        glm::vec3 sum(0.0f);
+        float alphaSum = 0;
+        for (const NormalTexel* row : {a, b})
+          for (std::uint32_t sx : xs) sum += row[sx].n, alphaSum += row[sx].alpha;
+        const std::size_t i = std::size_t(y) * alpha.width + x;
+        normals.normals[i] = blockMeanNormal(sum);
+        if (alphaHeld) alpha.texels[i] = alphaSum * 0.25f;
+      }
+    };
+    firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
+  });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) {
+      alpha = downsample(alpha);
+      normals = downsampleNormals(normals);
+    }
+    encodeLevel(alpha.width, alpha.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
+      if (c < 3) return 0.5f * normals.normals[i][c] + 0.5f;
+      return alphaHeld ? alpha.texels[i] : 1.0f;
+    });
+  }
+}
+
+}  // namespace
+
+void referenceWriteMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
+                   std::span<std::byte> out) {
+  FormatInfo fi{};
+  formatInfo(desc.format, fi);
+  writeLevel0(pixels, fi, rowsOf(layout, 0, out));  // as stored (bit-exact)
+  if (layout.regions.size() < 2) return;
+  const Encoder enc{fi, desc.format == VK_FORMAT_R8G8B8A8_SRGB};
+  if (desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2) {
+    writeNormalLevels(pixels, enc, layout, out);
+  } else {
+    writeBoxLevels(pixels, enc, layout, out);
+  }
+}
+
+}  // namespace wrinkle::reference

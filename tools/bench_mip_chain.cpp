@@ -1,0 +1,92 @@
+// Prints the CPU time (all threads) and wall time of writeMipChain for 2048^2 8-bit maps on warm
+// memory (the output buffer is written once before timing), alternating runs of the current code
+// and of the frozen pre-fast-path copy (tests/gpu/mip_chain_reference.cpp), and checks that both
+// write the same bytes. Usage: wrinkle-bench-mip-chain [runs] [side] [case]
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <vector>
+
+#include "gpu/texture.h"
+#include "mip_chain_reference.h"
+
+namespace {
+
+using namespace wrinkle;
+
+double now(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+ImageData makeMap(int side, int channels, bool normal) {
+  ImageData image = ImageData::make(side, side, channels, PixelType::U8);
+  std::uint8_t* p = image.data<std::uint8_t>();
+  std::uint32_t seed = 12345u;
+  for (std::size_t i = 0; i < std::size_t(side) * side; ++i) {
+    for (int c = 0; c < channels; ++c) {
+      seed = seed * 1664525u + 1013904223u;
+      p[i * channels + c] = std::uint8_t(seed >> 24);
+    }
+    if (normal) {  // a unit vector with z > 0
+      const double x = p[i * channels] / 255.0 - 0.5, y = p[i * channels + 1] / 255.0 - 0.5;
+      p[i * channels + 2] = std::uint8_t(std::lround(255 * (0.5 * std::sqrt(1 - x * x - y * y) + 0.5)));
+    }
+  }
+  return image;
+}
+
+struct Case {
+  const char* name;
+  ImageData image;
+  TextureDesc desc;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::atoi(argv[1]) : 10;
+  const int side = argc > 2 ? std::atoi(argv[2]) : 2048;
+  std::vector<Case> cases;
+  cases.push_back({"srgb-rgb8", makeMap(side, 3, false), {.format = VK_FORMAT_R8G8B8A8_SRGB}});
+  cases.push_back({"srgb-rgba8", makeMap(side, 4, false), {.format = VK_FORMAT_R8G8B8A8_SRGB}});
+  cases.push_back({"unorm-rgb8", makeMap(side, 3, false), {.format = VK_FORMAT_R8G8B8A8_UNORM}});
+  cases.push_back({"normal-rgb8",
+                   makeMap(side, 3, true),
+                   {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipFilter = MipFilter::NormalMap}});
+  for (Case& c : cases) {
+    if (argc > 3 && std::strcmp(argv[3], c.name) != 0) continue;
+    const MipChainLayout layout = mipChainLayout(side, side, c.desc.format, true);
+    std::vector<std::byte> before(layout.size), after(layout.size);
+    reference::referenceWriteMipChain(c.image, c.desc, layout, before);  // warms both buffers
+    writeMipChain(c.image, c.desc, layout, after);
+    const bool same = before == after;
+    std::vector<double> cpu[2], wall[2];
+    for (int r = 0; r < runs; ++r)
+      for (int which = 0; which < 2; ++which) {
+        const double c0 = now(CLOCK_PROCESS_CPUTIME_ID), w0 = now(CLOCK_MONOTONIC);
+        if (which == 0)
+          reference::referenceWriteMipChain(c.image, c.desc, layout, before);
+        else
+          writeMipChain(c.image, c.desc, layout, after);
+        cpu[which].push_back(now(CLOCK_PROCESS_CPUTIME_ID) - c0);
+        wall[which].push_back(now(CLOCK_MONOTONIC) - w0);
+      }
+    for (int which = 0; which < 2; ++which) {
+      std::sort(cpu[which].begin(), cpu[which].end());
+      std::sort(wall[which].begin(), wall[which].end());
+      std::printf("%-12s %-6s cpu ms min %.1f median %.1f max %.1f | wall ms min %.1f median %.1f%s\n",
+                  c.name, which == 0 ? "before" : "after", cpu[which].front(),
+                  cpu[which][cpu[which].size() / 2], cpu[which].back(), wall[which].front(),
+                  wall[which][wall[which].size() / 2],
+                  which == 1 ? (same ? "  (bytes identical)" : "  (BYTES DIFFER)") : "");
+    }
+    if (!same) return 1;
+  }
+  return 0;
+}
