@@ -26,6 +26,8 @@ add_executable(wrinkle-cpu-tests
   gpu/test_shader_compiler.cpp
   gpu/test_spirv_disk_cache.cpp
   gpu/test_mip_chain.cpp
+  gpu/test_mip_chain_identity.cpp
+  gpu/mip_chain_reference.cpp
   scene/test_shapes.cpp
   scene/test_height.cpp
   image/test_image_data.cpp
@@ -40,7 +42,8 @@ add_executable(wrinkle-cpu-tests
   core/test_heap.cpp
   core/test_workers.cpp
 )
-target_include_directories(wrinkle-cpu-tests PRIVATE support)
+# gpu/mip_chain_reference.cpp, a frozen copy of engine code, includes the engine's private headers.
+target_include_directories(wrinkle-cpu-tests PRIVATE support ${PROJECT_SOURCE_DIR}/engine/private)
 target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

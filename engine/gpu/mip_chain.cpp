@@ -471,6 +471,81 @@ glm::vec3 firstNormal(const Value& value, const std::array<std::size_t, 4>& bloc
   return blockMeanNormal(sum);
 }
 
+// blockMeanNormal() of `count` sums, x, y and z in separate arrays, in place: the same operations
+// (0.25 times the sum; the length as glm::length adds the squares, x then y then z; divided by
+// it unless not above kMinNormalLength, where dividing by 1 keeps the mean as it is), as a loop
+// the compiler vectorises.
+void blockMeanNormals(float* x, float* y, float* z, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const float mx = 0.25f * x[i], my = 0.25f * y[i], mz = 0.25f * z[i];
+    const float length = std::sqrt(mx * mx + my * my + mz * mz);
+    const float divisor = length > kMinNormalLength ? length : 1.0f;
+    x[i] = mx / divisor, y[i] = my / divisor, z[i] = mz / divisor;
+  }
+}
+
+// Row y of a normal map's level 1 from an 8-bit source of SC channels for a target of TC
+// channels: firstNormal() and the box alpha (alpha held where both have 4), the same operations
+// in the same order, the renormalizing a block of texels at a time (blockMeanNormals).
+template <int SC, int TC>
+void normalRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
+                std::uint32_t y, const std::array<const float*, 4>& table, NormalTexel* row) {
+  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * SC;
+  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * SC;
+  const float* unorm = byteTables().unorm;
+  constexpr std::uint32_t kBlock = 64;
+  float sx[kBlock], sy[kBlock], sz[kBlock];
+  for (std::uint32_t x0 = 0; x0 < w1; x0 += kBlock) {
+    const std::uint32_t count = std::min(kBlock, w1 - x0);
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t x = x0 + i;
+      const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * SC;
+      const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * SC;
+      glm::vec3 sum(0.0f);
+      float alphaSum = 0;
+      for (const std::uint8_t* t : {r0 + a, r0 + b, r1 + a, r1 + b}) {
+        glm::vec3 n(table[0][t[0]], table[1][t[1]], 0.0f);
+        if constexpr (TC == 2)
+          n.z = std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y));
+        else
+          n.z = table[2][t[2]];
+        sum += n;
+        if constexpr (SC == 4 && TC == 4) alphaSum += unorm[t[3]];
+      }
+      sx[i] = sum.x, sy[i] = sum.y, sz[i] = sum.z;
+      row[x].alpha = SC == 4 && TC == 4 ? alphaSum * 0.25f : 1.0f;
+    }
+    blockMeanNormals(sx, sy, sz, count);
+    for (std::uint32_t i = 0; i < count; ++i) row[x0 + i].n = glm::vec3(sx[i], sy[i], sz[i]);
+  }
+}
+
+// Level 1's row as TC-channel UNORM8 texels (Encoder::store's rounding of 0.5 n + 0.5, alpha).
+template <int TC>
+void storeNormals8(const NormalTexel* row, std::uint32_t count, std::byte* to) {
+  auto* out = reinterpret_cast<std::uint8_t*>(to);
+  for (std::uint32_t x = 0; x < count; ++x, out += TC) {
+    for (int c = 0; c < std::min(TC, 3); ++c)
+      out[c] = std::uint8_t(roundUnorm(0.5f * row[x].n[c] + 0.5f, 255.0f));
+    if constexpr (TC == 4) out[3] = std::uint8_t(roundUnorm(row[x].alpha, 255.0f));
+  }
+}
+
+// Levels 1 and 2 (firstTwoLevels) of a normal map from an 8-bit source of SC channels into
+// TC-channel UNORM8.
+template <int SC, int TC, class Reduce>
+void firstTwoNormalLevels8(const ImageData& src, std::uint32_t w1, std::uint32_t h1, bool level2,
+                           const Rows& rows1, const Reduce& reduce) {
+  const std::array<const float*, 4> table = byteTablesFor(SC, false, true);
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const std::uint8_t* p = src.data<std::uint8_t>();
+  firstTwoLevels<NormalTexel>(
+      w1, h1, w1, level2,
+      [&](std::uint32_t y, NormalTexel* row) { normalRow8<SC, TC>(p, w, h, w1, y, table, row); },
+      [&](std::uint32_t y, const NormalTexel* row) { storeNormals8<TC>(row, w1, rows1.row(y)); },
+      reduce);
+}
+
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
 // (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has
 // none).
@@ -489,7 +564,27 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
     alpha.texels.resize(alphaHeld ? normals.normals.size() : 0);
   }
   const Rows rows1 = rowsOf(layout, 1, out);
-  withSourceValues(src, enc.srgb, true, [&](const auto& value) {
+  const auto reduce = [&](std::uint32_t y, const NormalTexel* a, const NormalTexel* b) {
+    for (std::uint32_t x = 0; x < alpha.width; ++x) {
+      const auto xs = pairColumns(x, w1);
+      glm::vec3 sum(0.0f);
+      float alphaSum = 0;
+      for (const NormalTexel* row : {a, b})
+        for (std::uint32_t sx : xs) sum += row[sx].n, alphaSum += row[sx].alpha;
+      const std::size_t i = std::size_t(y) * alpha.width + x;
+      normals.normals[i] = blockMeanNormal(sum);
+      if (alphaHeld) alpha.texels[i] = alphaSum * 0.25f;
+    }
+  };
+  // 8-bit normal maps into UNORM8 (RGB or RGBA into RGBA8, RG into RG8) by straight loops.
+  const bool bytes8 = src.type == PixelType::U8 && enc.fi.type == PixelType::U8 && !enc.srgb;
+  if (bytes8 && channels == 4 && src.channels == 3) {
+    firstTwoNormalLevels8<3, 4>(src, w1, h1, level2, rows1, reduce);
+  } else if (bytes8 && channels == 4 && src.channels == 4) {
+    firstTwoNormalLevels8<4, 4>(src, w1, h1, level2, rows1, reduce);
+  } else if (bytes8 && channels == 2 && src.channels == 2) {
+    firstTwoNormalLevels8<2, 2>(src, w1, h1, level2, rows1, reduce);
+  } else withSourceValues(src, enc.srgb, true, [&](const auto& value) {
     const auto make = [&](std::uint32_t y, NormalTexel* row) {
       for (std::uint32_t x = 0; x < w1; ++x) {
         const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
@@ -504,18 +599,6 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
       for (std::uint32_t x = 0; x < w1; ++x)
         for (int c = 0; c < channels; ++c, to += bytes)
           enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
-    };
-    const auto reduce = [&](std::uint32_t y, const NormalTexel* a, const NormalTexel* b) {
-      for (std::uint32_t x = 0; x < alpha.width; ++x) {
-        const auto xs = pairColumns(x, w1);
-        glm::vec3 sum(0.0f);
-        float alphaSum = 0;
-        for (const NormalTexel* row : {a, b})
-          for (std::uint32_t sx : xs) sum += row[sx].n, alphaSum += row[sx].alpha;
-        const std::size_t i = std::size_t(y) * alpha.width + x;
-        normals.normals[i] = blockMeanNormal(sum);
-        if (alphaHeld) alpha.texels[i] = alphaSum * 0.25f;
-      }
     };
     firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
   });
