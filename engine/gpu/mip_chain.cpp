@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -50,9 +51,10 @@ struct ByteTables {
   float decode[256];
   float unorm[256];                           // b / 255, the UNORM value
   float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
-  float threshold[255];
+  float threshold[256];  // [255]: +infinity, which no value reaches
   std::uint32_t firstKey = 0;
   std::vector<std::uint8_t> start;  // per key (float bits >> 16) from firstKey's
+  std::vector<std::uint8_t> fromZero;  // the same per key from 0 (+0.0) to 1.0's
 
   ByteTables() {
     for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
@@ -67,6 +69,23 @@ struct ByteTables {
       start.push_back(
           std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
     }
+    threshold[255] = std::numeric_limits<float>::infinity();
+    for (std::uint32_t key = 0; key <= kOneBits >> 16; ++key) {
+      const float lowest = std::bit_cast<float>(key << 16);
+      fromZero.push_back(
+          std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
+    }
+  }
+  static constexpr std::uint32_t kOneBits = 0x3f800000;  // 1.0f
+  // encodeSrgb(linear) with fewer steps for linear in [+0, 1] (a box mean of decoded values):
+  // the count of thresholds at or below it, from its bucket's, where threshold[255] stops it.
+  std::uint8_t encodeSrgbUnit(float linear) const {
+    const auto bits = std::bit_cast<std::uint32_t>(linear);
+    if (bits > kOneBits) return encodeSrgb(linear);  // above 1, negative (-0 too) or NaN
+    std::uint32_t code = fromZero[bits >> 16];
+    code += threshold[code] <= linear ? 1u : 0u;
+    while (threshold[code] <= linear) ++code;  // as in encodeSrgb, never taken
+    return std::uint8_t(code);
   }
   // The first threshold above `linear`: 0 below the first, 255 from the last on (and for NaN).
   std::uint8_t encodeSrgb(float linear) const {
@@ -102,7 +121,7 @@ struct Encoder {
   int channelBytes() const { return fi.bytesPerTexel / fi.channels; }
   void store(float v, int c, std::byte* dst) const {
     if (srgb && c != 3) {
-      *dst = std::byte(tables.encodeSrgb(v));
+      *dst = std::byte(tables.encodeSrgbUnit(v));
     } else if (fi.type == PixelType::U8) {
       *dst = std::byte(static_cast<std::uint8_t>(roundUnorm(v, 255.0f)));
     } else if (fi.type == PixelType::U16) {
@@ -358,7 +377,7 @@ void storeRgba8(const float* from, std::uint32_t count, std::byte* to) {
   auto* out = reinterpret_cast<std::uint8_t*>(to);
   for (std::uint32_t x = 0; x < count; ++x, from += SC, out += 4) {
     for (int c = 0; c < 3; ++c)
-      out[c] = Srgb ? t.encodeSrgb(from[c]) : std::uint8_t(roundUnorm(from[c], 255.0f));
+      out[c] = Srgb ? t.encodeSrgbUnit(from[c]) : std::uint8_t(roundUnorm(from[c], 255.0f));
     out[3] = SC == 4 ? std::uint8_t(roundUnorm(from[3], 255.0f)) : std::uint8_t(255);
   }
 }
