@@ -35,7 +35,8 @@ ImageData makeMap(int side, int channels, bool normal) {
     }
     if (normal) {  // a unit vector with z > 0
       const double x = p[i * channels] / 255.0 - 0.5, y = p[i * channels + 1] / 255.0 - 0.5;
-      p[i * channels + 2] = std::uint8_t(std::lround(255 * (0.5 * std::sqrt(1 - x * x - y * y) + 0.5)));
+      p[i * channels + 2] =
+          std::uint8_t(std::lround(255 * (0.5 * std::sqrt(1 - x * x - y * y) + 0.5)));
     }
   }
   return image;
@@ -80,11 +81,12 @@ int main(int argc, char** argv) {
     for (int which = 0; which < 2; ++which) {
       std::sort(cpu[which].begin(), cpu[which].end());
       std::sort(wall[which].begin(), wall[which].end());
-      std::printf("%-12s %-6s cpu ms min %.1f median %.1f max %.1f | wall ms min %.1f median %.1f%s\n",
-                  c.name, which == 0 ? "before" : "after", cpu[which].front(),
-                  cpu[which][cpu[which].size() / 2], cpu[which].back(), wall[which].front(),
-                  wall[which][wall[which].size() / 2],
-                  which == 1 ? (same ? "  (bytes identical)" : "  (BYTES DIFFER)") : "");
+      std::printf(
+          "%-12s %-6s cpu ms min %.1f median %.1f max %.1f | wall ms min %.1f median %.1f%s\n",
+          c.name, which == 0 ? "before" : "after", cpu[which].front(),
+          cpu[which][cpu[which].size() / 2], cpu[which].back(), wall[which].front(),
+          wall[which][wall[which].size() / 2],
+          which == 1 ? (same ? "  (bytes identical)" : "  (BYTES DIFFER)") : "");
     }
     if (!same) return 1;
   }

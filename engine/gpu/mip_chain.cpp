@@ -1,7 +1,9 @@
 // The texels Texture::create uploads (texture.h: mipChainLayout, writeMipChain): level 0 as
 // stored, each level below from the one above in float, rounded once. Each level's rows are
 // written once, at the layout's row pitch (a staging buffer's tight rows or a linear image's
-// rowPitch), in one row band per core where the level is large.
+// rowPitch), in one row band per core where the level is large. The common maps (8-bit RGB or
+// RGBA colour into RGBA8, 8-bit normal maps into UNORM8) take straight loops that write the same
+// bytes as the general path (tests/gpu/test_mip_chain_identity.cpp).
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -51,9 +53,9 @@ struct ByteTables {
   float decode[256];
   float unorm[256];                           // b / 255, the UNORM value
   float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
-  float threshold[256];  // [255]: +infinity, which no value reaches
+  float threshold[256];                       // [255]: +infinity, which no value reaches
   std::uint32_t firstKey = 0;
-  std::vector<std::uint8_t> start;  // per key (float bits >> 16) from firstKey's
+  std::vector<std::uint8_t> start;     // per key (float bits >> 16) from firstKey's
   std::vector<std::uint8_t> fromZero;  // the same per key from 0 (+0.0) to 1.0's
 
   ByteTables() {
@@ -249,6 +251,19 @@ float sourceValue(const ImageData& src, std::size_t i, int c, bool srgb) {
   return src.data<float>()[k];
 }
 
+// The tables of an 8-bit source's channels: decoded (sRGB colour) or UNORM, as 2 v - 1 for a
+// normal map; alpha is never decoded.
+std::array<const float*, 4> byteTablesFor(int channels, bool srgb, bool normal) {
+  const ByteTables& t = byteTables();
+  std::array<const float*, 4> table{};
+  for (int c = 0; c < channels; ++c) {
+    const bool decode = srgb && c != 3;
+    table[std::size_t(c)] =
+        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
+  }
+  return table;
+}
+
 // fn(value) with value(i, c) = sourceValue(src, i, c, srgb) (normal: 2 v - 1), for 8-bit
 // sources one table look-up per channel.
 template <class Fn>
@@ -260,13 +275,7 @@ void withSourceValues(const ImageData& src, bool srgb, bool normal, const Fn& fn
     });
     return;
   }
-  const ByteTables& t = byteTables();
-  std::array<const float*, 4> table{};
-  for (int c = 0; c < src.channels; ++c) {
-    const bool decode = srgb && c != 3;
-    table[std::size_t(c)] =
-        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
-  }
+  const std::array<const float*, 4> table = byteTablesFor(src.channels, srgb, normal);
   const std::uint8_t* p = src.data<std::uint8_t>();
   const std::size_t sc = std::size_t(src.channels);
   fn([&, p, sc](std::size_t i, int c) {
@@ -331,19 +340,6 @@ void firstTwoLevels(std::uint32_t width1, std::uint32_t height1, std::size_t row
 // The columns of level 1 that level 2's texel x reduces (clamped at an odd or single border).
 std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) {
   return {std::min(2 * x, width1 - 1), std::min(2 * x + 1, width1 - 1)};
-}
-
-// The tables of an 8-bit source's channels: decoded (sRGB colour) or UNORM, as 2 v - 1 for a
-// normal map; alpha is never decoded.
-std::array<const float*, 4> byteTablesFor(int channels, bool srgb, bool normal) {
-  const ByteTables& t = byteTables();
-  std::array<const float*, 4> table{};
-  for (int c = 0; c < channels; ++c) {
-    const bool decode = srgb && c != 3;
-    table[std::size_t(c)] =
-        normal ? (decode ? t.normalDecode : t.normalUnorm) : (decode ? t.decode : t.unorm);
-  }
-  return table;
 }
 
 // Row y of level 1 from an 8-bit source of SC channels (w x h): each channel's box mean of the
@@ -435,25 +431,27 @@ void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayo
     firstTwoLevels8<3>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
   } else if (store8 && src.type == PixelType::U8 && n == 4) {
     firstTwoLevels8<4>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
-  } else withSourceValues(src, enc.srgb, false, [&](const auto& value) {
-    const auto make = [&](std::uint32_t y, float* row) {
-      for (std::uint32_t x = 0; x < w1; ++x) {
-        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-        for (int c = 0; c < n; ++c) {
-          float sum = 0;
-          for (std::size_t i : block) sum += value(i, c);
-          row[x * n + c] = sum * 0.25f;
+  } else {
+    withSourceValues(src, enc.srgb, false, [&](const auto& value) {
+      const auto make = [&](std::uint32_t y, float* row) {
+        for (std::uint32_t x = 0; x < w1; ++x) {
+          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+          for (int c = 0; c < n; ++c) {
+            float sum = 0;
+            for (std::size_t i : block) sum += value(i, c);
+            row[x * n + c] = sum * 0.25f;
+          }
         }
-      }
-    };
-    const auto store = [&](std::uint32_t y, const float* row) {
-      std::byte* to = rows1.row(y);
-      for (std::uint32_t x = 0; x < w1; ++x)
-        for (int c = 0; c < channels; ++c, to += bytes)
-          enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
-    };
-    firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
-  });
+      };
+      const auto store = [&](std::uint32_t y, const float* row) {
+        std::byte* to = rows1.row(y);
+        for (std::uint32_t x = 0; x < w1; ++x)
+          for (int c = 0; c < channels; ++c, to += bytes)
+            enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
+      };
+      firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
+    });
+  }
   for (std::size_t m = 2; m < layout.regions.size(); ++m) {
     if (m > 2) level = downsample(level);
     const Rows rows = rowsOf(layout, m, out);
@@ -603,24 +601,26 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
     firstTwoNormalLevels8<4, 4>(src, w1, h1, level2, rows1, reduce);
   } else if (bytes8 && channels == 2 && src.channels == 2) {
     firstTwoNormalLevels8<2, 2>(src, w1, h1, level2, rows1, reduce);
-  } else withSourceValues(src, enc.srgb, true, [&](const auto& value) {
-    const auto make = [&](std::uint32_t y, NormalTexel* row) {
-      for (std::uint32_t x = 0; x < w1; ++x) {
-        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-        float sum = 0;
-        if (alphaHeld)
-          for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
-        row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
-      }
-    };
-    const auto store = [&](std::uint32_t y, const NormalTexel* row) {
-      std::byte* to = rows1.row(y);
-      for (std::uint32_t x = 0; x < w1; ++x)
-        for (int c = 0; c < channels; ++c, to += bytes)
-          enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
-    };
-    firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
-  });
+  } else {
+    withSourceValues(src, enc.srgb, true, [&](const auto& value) {
+      const auto make = [&](std::uint32_t y, NormalTexel* row) {
+        for (std::uint32_t x = 0; x < w1; ++x) {
+          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+          float sum = 0;
+          if (alphaHeld)
+            for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
+          row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
+        }
+      };
+      const auto store = [&](std::uint32_t y, const NormalTexel* row) {
+        std::byte* to = rows1.row(y);
+        for (std::uint32_t x = 0; x < w1; ++x)
+          for (int c = 0; c < channels; ++c, to += bytes)
+            enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
+      };
+      firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
+    });
+  }
   for (std::size_t m = 2; m < layout.regions.size(); ++m) {
     if (m > 2) {
       alpha = downsample(alpha);

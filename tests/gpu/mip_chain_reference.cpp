@@ -12,8 +12,8 @@
 
 #include <glm/gtc/packing.hpp>
 
-#include "core/workers.h"
 #include "core/huge_pages.h"
+#include "core/workers.h"
 #include "gpu/texture.h"
 #include "gpu/texture_format.h"
 #include "image/normal_map.h"
@@ -440,8 +440,8 @@ void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainL
 
 }  // namespace
 
-void referenceWriteMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
-                   std::span<std::byte> out) {
+void referenceWriteMipChain(const ImageData& pixels, const TextureDesc& desc,
+                            const MipChainLayout& layout, std::span<std::byte> out) {
   FormatInfo fi{};
   formatInfo(desc.format, fi);
   writeLevel0(pixels, fi, rowsOf(layout, 0, out));  // as stored (bit-exact)

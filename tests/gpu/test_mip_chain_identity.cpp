@@ -39,7 +39,8 @@ ImageData normalImage(int width, int height, int channels, std::uint32_t seed) {
   for (std::size_t i = 0; i < std::size_t(width) * height; ++i) {
     std::uint8_t* t = p + i * channels;
     const double x = t[0] / 255.0 - 0.5, y = t[1] / 255.0 - 0.5;
-    if (channels >= 3) t[2] = std::uint8_t(std::lround(255 * (0.5 * std::sqrt(1 - x * x - y * y) + 0.5)));
+    if (channels >= 3)
+      t[2] = std::uint8_t(std::lround(255 * (0.5 * std::sqrt(1 - x * x - y * y) + 0.5)));
     if (i % 7 == 3) t[0] = 255 - t[-int(channels)], t[1] = 255 - t[1 - channels];  // opposite
   }
   return image;
@@ -47,14 +48,16 @@ ImageData normalImage(int width, int height, int channels, std::uint32_t seed) {
 
 // Compares writeMipChain's whole output with the reference's; names the first differing level.
 void expectSameChain(const ImageData& image, const TextureDesc& desc, const std::string& what) {
-  const MipChainLayout layout = mipChainLayout(std::uint32_t(image.width),
-                                               std::uint32_t(image.height), desc.format, true);
-  std::vector<std::byte> expected(layout.size, std::byte(0xcd)), actual(layout.size, std::byte(0xcd));
+  const MipChainLayout layout =
+      mipChainLayout(std::uint32_t(image.width), std::uint32_t(image.height), desc.format, true);
+  std::vector<std::byte> expected(layout.size, std::byte(0xcd)),
+      actual(layout.size, std::byte(0xcd));
   reference::referenceWriteMipChain(image, desc, layout, expected);
   writeMipChain(image, desc, layout, actual);
   for (std::size_t m = 0; m < layout.regions.size(); ++m) {
     const std::size_t begin = layout.regions[m].offset;
-    const std::size_t end = m + 1 < layout.regions.size() ? layout.regions[m + 1].offset : layout.size;
+    const std::size_t end =
+        m + 1 < layout.regions.size() ? layout.regions[m + 1].offset : layout.size;
     ASSERT_EQ(0, std::memcmp(expected.data() + begin, actual.data() + begin, end - begin))
         << what << ": level " << m << " (" << layout.regions[m].width << "x"
         << layout.regions[m].height << ") differs";
@@ -81,8 +84,8 @@ const std::vector<FormatCase>& formatCases() {
   return cases;
 }
 
-const int kSides[][2] = {{1, 1}, {1, 7}, {7, 1}, {2, 2}, {3, 5}, {5, 3}, {16, 16},
-                         {33, 17}, {257, 129}, {64, 255}};
+const int kSides[][2] = {{1, 1}, {1, 7},   {7, 1},   {2, 2},     {3, 5},
+                         {5, 3}, {16, 16}, {33, 17}, {257, 129}, {64, 255}};
 
 TEST(MipChainIdentityTest, BoxLevelsAreTheReferenceBytes) {
   std::uint32_t seed = 1;
