@@ -63,13 +63,13 @@ target_compile_definitions(wrinkle_engine
 # The installed layout, relative to the prefix (the prefix itself is found at run time).
 set_source_files_properties(core/install_dirs.cpp PROPERTIES COMPILE_DEFINITIONS
   "WRINKLE_INSTALL_DATADIR=\"${CMAKE_INSTALL_DATADIR}\";WRINKLE_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
-# Only the compiler needs the source tree's shader folder; keeping the path out of the other files'
-# flags lets a compiler cache share their objects between checkouts.
 # The mip chain's loops divide by square roots of sums of squares: without errno to set (never,
 # for those) and with no floating-point exception flags to keep (nothing reads them), the compiler
 # vectorises them. Neither option changes a value (tests/gpu/test_mip_chain_identity.cpp).
 set_source_files_properties(gpu/mip_chain.cpp PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-fno-trapping-math")
+# Only the compiler needs the source tree's shader folder; keeping the path out of the other files'
+# flags lets a compiler cache share their objects between checkouts.
 set_source_files_properties(gpu/shader_compiler.cpp PROPERTIES
   COMPILE_DEFINITIONS "WRINKLE_SOURCE_SHADER_DIR=\"${PROJECT_SOURCE_DIR}/shaders\"")
 target_link_libraries(wrinkle_engine
