@@ -537,6 +537,38 @@ TEST_F(ImageFileTest, JpegReadsMatchOpenImageIo) {
   }
 }
 
+// A JPEG with an APP13 segment (Photoshop's IPTC records) after stray bytes reaches OpenImageIO
+// without it (OIIO 2.4's IPTC parser overflows on a malformed record:
+// tests/fuzz/regressions/fuzz_image) and reads as the same picture, from a file and from memory.
+TEST_F(ImageFileTest, JpegWithIptcReadsThroughOpenImageIo) {
+  const fs::path plain = dir_ / "plain.jpg";
+  ASSERT_TRUE(writeImage(plain, pattern<std::uint8_t>(29, 17, 3, PixelType::U8, [](int i) {
+                return std::uint8_t((i * 40503u) >> 8);
+              })).ok());
+  std::vector<std::byte> bytes = fileBytes(plain);
+  // After the first segment (the file still starts FF D8 FF): two stray bytes (libjpeg skips them
+  // to the next marker), then APP13 holding an IPTC record whose length runs past the segment.
+  const unsigned char app13[] = {0x00, 0x00, 0xFF, 0xED, 0x00, 0x16, 'P', 'h', 'o', 't', 'o', 's', 'h', 'o',
+                                 'p', ' ', '3', '.', '0', 0x00, '8', 'B', 'I', 'M', 0x04, 0x04, 0x00, 0x00};
+  ASSERT_EQ(std::to_integer<int>(bytes[2]), 0xFF);
+  const auto first = std::ptrdiff_t(4 + (std::to_integer<int>(bytes[4]) << 8 | std::to_integer<int>(bytes[5])));
+  bytes.insert(bytes.begin() + first, reinterpret_cast<const std::byte*>(app13),
+               reinterpret_cast<const std::byte*>(app13) + sizeof app13);
+  const fs::path withIptc = dir_ / "iptc.jpg";
+  {
+    std::ofstream out(withIptc, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
+  const Result<ImageData> ours = readImage(plain);
+  ASSERT_TRUE(ours.ok()) << ours.error().message;
+  const Result<ImageData> fromFile = readImage(withIptc, {.unassociatedAlpha = false});
+  ASSERT_TRUE(fromFile.ok()) << fromFile.error().message;
+  expectSameImage(*ours, *fromFile);
+  const Result<ImageData> fromMemory = readImageFromMemory(bytes, "iptc.jpg", {.unassociatedAlpha = false});
+  ASSERT_TRUE(fromMemory.ok()) << fromMemory.error().message;
+  expectSameImage(*ours, *fromMemory);
+}
+
 TEST_F(ImageFileTest, MemoryReadOfGarbageNamesTheImage) {
   std::vector<std::byte> bytes(100);
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::byte(i * 7919 & 0xff);
