@@ -38,12 +38,18 @@ std::string hazardsIn(const std::vector<std::string>& messages) {
   return hazards;
 }
 
+// The two buffers each hazard test copies between, 256 bytes each.
+struct CopyBuffers {
+  static constexpr VkBufferUsageFlags kUsage =
+      VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  Buffer src{gpu(), 256, kUsage, MemoryUsage::Upload, "hazard.src"};
+  Buffer dst{gpu(), 256, kUsage, MemoryUsage::DeviceLocal, "hazard.dst"};
+};
+
 TEST(SyncValidation, AMissingBarrierIsReportedExactlyWhenEnabled) {
   gpu().resetValidationMessages();
-  const VkBufferUsageFlags usage =
-      VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  Buffer src(gpu(), 256, usage, MemoryUsage::Upload, "hazard.src");
-  Buffer dst(gpu(), 256, usage, MemoryUsage::DeviceLocal, "hazard.dst");
+  const CopyBuffers buffers;
+  const Buffer &src = buffers.src, &dst = buffers.dst;
   Status s = gpu().submitAndWait([&](VkCommandBuffer cmd) {
     const VkBufferCopy region{.size = 256};
     vkCmdCopyBuffer(cmd, src.handle(), dst.handle(), 1, &region);
@@ -65,10 +71,8 @@ TEST(SyncValidation, AMissingBarrierIsReportedExactlyWhenEnabled) {
 // wait between them would order them for the layer too).
 TEST(SyncValidation, AHazardBetweenSubmissionsIsReportedExactlyWhenEnabled) {
   gpu().resetValidationMessages();
-  const VkBufferUsageFlags usage =
-      VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  Buffer src(gpu(), 256, usage, MemoryUsage::Upload, "hazard.src");
-  Buffer dst(gpu(), 256, usage, MemoryUsage::DeviceLocal, "hazard.dst");
+  const CopyBuffers buffers;
+  const Buffer &src = buffers.src, &dst = buffers.dst;
   const VkDevice device = gpu().device();
   VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
                                    .queueFamilyIndex = gpu().queueFamily()};
