@@ -31,6 +31,7 @@ add_executable(wrinkle-cpu-tests
   scene/test_shapes.cpp
   scene/test_height.cpp
   image/test_image_data.cpp
+  image/test_jpeg_io.cpp
   image/test_image_compare.cpp
   gltf/test_gltf_import.cpp
   gltf/test_gltf_extensions.cpp
@@ -44,12 +45,13 @@ add_executable(wrinkle-cpu-tests
 )
 # gpu/mip_chain_reference.cpp, a frozen copy of engine code, includes the engine's private headers.
 target_include_directories(wrinkle-cpu-tests PRIVATE support ${PROJECT_SOURCE_DIR}/engine/private)
-target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG GTest::gtest_main)
+target_link_libraries(wrinkle-cpu-tests PRIVATE wrinkle::engine PNG::PNG JPEG::JPEG GTest::gtest_main)
 target_compile_definitions(wrinkle-cpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_ORACLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/oracle"
   WRINKLE_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/validator"
   WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
+  WRINKLE_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 # A library whose relocation waits for the test (core/test_workers.cpp): a dlopen in progress.
 add_library(wrinkle-test-slow-relocation MODULE support/slow_relocation.cpp)
@@ -83,6 +85,7 @@ target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
+  WRINKLE_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 # One process (one instance and device) for all GPU tests: lavapipe start-up is not free.
 add_test(NAME gpu.all COMMAND wrinkle-gpu-tests)

@@ -206,58 +206,6 @@ std::array<std::byte, 8> fileSignature(const fs::path& path) {
   return head;
 }
 
-// A file name whose extension matches the bytes' signature; "memory" (no extension) otherwise.
-std::string signatureName(std::span<const std::byte> bytes) {
-  auto starts = [&](std::initializer_list<unsigned char> magic) {
-    if (bytes.size() < magic.size()) return false;
-    std::size_t i = 0;
-    for (unsigned char m : magic) {
-      if (std::to_integer<unsigned char>(bytes[i++]) != m) return false;
-    }
-    return true;
-  };
-  if (starts({0x89, 'P', 'N', 'G'})) return "memory.png";
-  if (starts({0xFF, 0xD8, 0xFF})) return "memory.jpg";
-  if (starts({'B', 'M'})) return "memory.bmp";
-  if (starts({'G', 'I', 'F'})) return "memory.gif";
-  return "memory";
-}
-
-// A JPEG's bytes without its APP13 segments (Photoshop's IPTC records), for OpenImageIO: its 2.4
-// IPTC parser reads past the end of a malformed record (a heap overflow that fuzz_image found;
-// its input is tests/fuzz/regressions/fuzz_image/oiio-iptc-overflow.jpg), and wrinkle reads no
-// IPTC metadata. The segments are walked up to the scan as libjpeg finds markers (stray bytes
-// and fill bytes before a marker skipped); what does not parse as a segment is kept as it is.
-std::vector<std::byte> withoutIptc(std::span<const std::byte> bytes) {
-  const std::size_t n = bytes.size();
-  const auto at = [&](std::size_t k) { return std::to_integer<std::size_t>(bytes[k]); };
-  const auto copy = [&](std::vector<std::byte>& out, std::size_t from, std::size_t to) {
-    out.insert(out.end(), bytes.begin() + std::ptrdiff_t(from), bytes.begin() + std::ptrdiff_t(to));
-  };
-  std::size_t i = std::min<std::size_t>(2, n);  // after SOI
-  std::vector<std::byte> out;
-  copy(out, 0, i);
-  for (;;) {
-    std::size_t j = i;  // the next marker: a 0xFF after any stray bytes, past fill 0xFFs
-    while (j < n && at(j) != 0xFF) ++j;
-    while (j + 1 < n && at(j + 1) == 0xFF) ++j;
-    if (j + 4 > n) break;
-    const std::size_t marker = at(j + 1);
-    if (marker == 0xDA || marker == 0xD9 || marker == 0x00) break;  // the scan, the end, no marker
-    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {      // standalone: no length
-      copy(out, i, j + 2);
-      i = j + 2;
-      continue;
-    }
-    const std::size_t length = (at(j + 2) << 8) | at(j + 3);
-    if (length < 2 || j + 2 + length > n) break;
-    copy(out, i, marker == 0xED ? j : j + 2 + length);
-    i = j + 2 + length;
-  }
-  copy(out, i, n);
-  return out;
-}
-
 // The first bytes of a file, enough for a PNG's IHDR or a JPEG's frame header after its metadata.
 std::vector<std::byte> fileHead(const fs::path& path) {
   std::vector<std::byte> head(std::size_t{256} << 10);
@@ -325,6 +273,11 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options) {
   if (bytes.empty()) return Error{nameForErrors + ": no image data (0 bytes)"};
+  const std::optional<ImageFormat> format = sniffImageFormat(bytes);
+  if (!format) {  // glTF's two formats; OIIO would otherwise try every reader it has on them
+    return Error{nameForErrors + ": the bytes are neither PNG nor JPEG (the formats an image held "
+                                 "in memory may have)"};
+  }
   if (Status s = checkImageClaim(bytes, nameForErrors); !s) return s.error();
   if (Decoder decode = nativeDecoder(bytes, options)) {
     Result<ImageData> image = decode(bytes);
@@ -333,14 +286,18 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
   }
   const Module& m = module();
   if (!m.read) return Error{nameForErrors + ": " + m.error};
-  // OIIO reads from memory through an IOProxy but picks the reader by the name's extension, so
-  // the name handed to it is made from the file signature (glTF allows PNG and JPEG).
+  // OIIO reads from memory through an IOProxy but picks the reader by the name's extension.
+  const bool png = *format == ImageFormat::Png;
   std::vector<std::byte> stripped;
-  if (sniffImageFormat(bytes) == ImageFormat::Jpeg) stripped = withoutIptc(bytes);
+  if (!png) {
+    Result<std::vector<std::byte>> without = jpeg::withoutIptc(bytes);
+    if (!without) return Error{nameForErrors + ": " + without.error().message};
+    stripped = std::move(*without);
+  }
   const std::span<const std::byte> read = stripped.empty() ? bytes : std::span<const std::byte>(stripped);
   ImageData image;
   std::string error;
-  if (!m.read(signatureName(read).c_str(), read.data(), read.size(),
+  if (!m.read(png ? "memory.png" : "memory.jpg", read.data(), read.size(),
               options.unassociatedAlpha ? 1 : 0, &image, &error)) {
     return Error{nameForErrors + ": " + error};
   }

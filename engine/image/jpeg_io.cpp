@@ -4,10 +4,12 @@
 #include "image/jpeg_io.h"
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 // jpeglib.h needs size_t and FILE declared first, jerror.h jpeglib.h.
 #include <jpeglib.h>
@@ -62,7 +64,77 @@ bool readRows(jpeg_decompress_struct* info, Errors* errors, ImageData* image) {
   return true;
 }
 
+// What withoutIptc's marker processor needs: where the bytes lie, and what it found.
+struct MarkerScan {
+  Errors errors;
+  std::span<const std::byte> bytes;
+  std::vector<std::size_t> codes;  // offsets of the APP13 marker codes libjpeg read
+  bool lost = false;               // an APP13 whose code is not where the source says
+};
+
+bool nextByte(j_decompress_ptr info, unsigned* out) {
+  jpeg_source_mgr* src = info->src;
+  if (src->bytes_in_buffer == 0 && !src->fill_input_buffer(info)) return false;
+  --src->bytes_in_buffer;
+  *out = *src->next_input_byte++;
+  return true;
+}
+
+// libjpeg's processor for APP13, called right after it read the marker's code: notes where the
+// code lies and skips the segment as libjpeg's own reader of a saved marker does (a length below
+// 2 skips only the length itself). The source is the bytes themselves (jpeg_mem_src) until they
+// run out, then libjpeg's two-byte end marker, which never holds an APP13 code.
+boolean skipApp13(j_decompress_ptr info) {
+  MarkerScan& scan = *static_cast<MarkerScan*>(info->client_data);
+  const auto begin = reinterpret_cast<std::uintptr_t>(scan.bytes.data());
+  const auto at = reinterpret_cast<std::uintptr_t>(info->src->next_input_byte);
+  if (at >= begin + 2 && at <= begin + scan.bytes.size() &&
+      std::to_integer<unsigned>(scan.bytes[at - begin - 1]) == JPEG_APP0 + 13) {
+    scan.codes.push_back(at - begin - 1);
+  } else {
+    scan.lost = true;
+  }
+  unsigned high = 0, low = 0;
+  if (!nextByte(info, &high) || !nextByte(info, &low)) return FALSE;
+  const long length = long(high << 8 | low) - 2;
+  if (length > 0) info->src->skip_input_data(info, length);
+  return TRUE;
+}
+
+// The steps OpenImageIO 2.4's JPEG reader takes before it parses the saved markers (the header,
+// CMYK asked for as CMYK, the decompressor started, which reads every scan of a progressive file),
+// with APP13 going to skipApp13. Warnings do not stop it, so it reads at least as far as OIIO.
+void scanMarkers(jpeg_decompress_struct* info, MarkerScan* scan) {
+  if (setjmp(scan->errors.jump)) return;
+  jpeg_create_decompress(info);
+  jpeg_mem_src(info, reinterpret_cast<const unsigned char*>(scan->bytes.data()),
+               static_cast<unsigned long>(scan->bytes.size()));
+  jpeg_set_marker_processor(info, JPEG_APP0 + 13, skipApp13);
+  if (jpeg_read_header(info, FALSE) != JPEG_HEADER_OK) return;
+  if (info->jpeg_color_space == JCS_CMYK || info->jpeg_color_space == JCS_YCCK)
+    info->out_color_space = JCS_CMYK;
+  jpeg_start_decompress(info);
+}
+
 }  // namespace
+
+Result<std::vector<std::byte>> withoutIptc(std::span<const std::byte> bytes) {
+  jpeg_decompress_struct info{};
+  MarkerScan scan;
+  scan.bytes = bytes;
+  info.err = jpeg_std_error(&scan.errors.base);
+  scan.errors.base.error_exit = onError;
+  scan.errors.base.emit_message = onMessage;
+  info.client_data = &scan;
+  scanMarkers(&info, &scan);
+  jpeg_destroy_decompress(&info);
+  if (scan.lost) return Error{"a JPEG APP13 segment could not be located to remove"};
+  std::vector<std::byte> out;
+  if (scan.codes.empty()) return out;
+  out.assign(bytes.begin(), bytes.end());
+  for (std::size_t code : scan.codes) out[code] = std::byte{JPEG_APP0 + 15};
+  return out;
+}
 
 bool decodable(std::span<const std::byte> bytes) {
   const std::optional<ImageHeader> h = readImageHeader(bytes);

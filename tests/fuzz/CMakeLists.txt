@@ -17,9 +17,11 @@ target_include_directories(fuzz_playground PRIVATE ${_src}/samples/playground ${
 
 set(WRINKLE_FUZZ_TARGETS fuzz_gltf fuzz_image fuzz_golden_manifest fuzz_playground)
 add_custom_target(fuzz_all DEPENDS ${WRINKLE_FUZZ_TARGETS})
-# Each target for a short budget from its seed corpus: keeps them building and running in CI.
+# Each target for a short budget from its seed corpus: keeps them building and running in CI. The
+# mutations come from a fixed seed, so a failure in CI replays on any machine (run.sh --seed 1);
+# run.sh alone draws a new seed each run, to look further.
 foreach(target ${WRINKLE_FUZZ_TARGETS})
   add_test(NAME fuzz.${target}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh --seconds 10 --build ${PROJECT_BINARY_DIR} ${target})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh --seconds 10 --seed 1 --build ${PROJECT_BINARY_DIR} ${target})
   set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endforeach()

@@ -1,6 +1,7 @@
-// libFuzzer target: the engine's image decode entry point (readImageFromMemory: PNG, JPEG, EXR and
-// whatever OpenImageIO recognises from the bytes) and the header reader `wrinkle info` uses. An
-// input must give pixels or an Error; a header claiming more than the budget is refused unread.
+// libFuzzer target: the engine's image decode entry point for embedded images (readImageFromMemory:
+// PNG and JPEG through libpng and libjpeg, the JPEGs libjpeg is not given through OpenImageIO, any
+// other bytes refused) and the header reader `wrinkle info` uses. An input must give pixels or an
+// Error; a header claiming more than the budget is refused unread.
 #include <cstddef>
 #include <cstdint>
 #include <span>

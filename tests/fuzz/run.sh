@@ -2,15 +2,18 @@
 # Runs the libFuzzer targets of the `fuzz` preset for a budget each and fails on any crash, leak,
 # timeout or out-of-memory (libFuzzer then writes the input under BUILD/fuzz-artifacts/TARGET/:
 # add it to tests/fuzz/regressions/TARGET/ with the fix). Prints executions and coverage per target.
-# Usage: tests/fuzz/run.sh [--seconds N] [--build DIR] [TARGET...]
-#   default: 60 s each, build-fuzz/, every target (fuzz_gltf fuzz_image fuzz_golden_manifest
-#   fuzz_playground). First: cmake --preset fuzz && cmake --build --preset fuzz
+# Usage: tests/fuzz/run.sh [--seconds N] [--seed N] [--build DIR] [TARGET...]
+#   default: 60 s each, a seed libFuzzer draws (printed with a failure: --seed replays its
+#   mutations), build-fuzz/, every target (fuzz_gltf fuzz_image fuzz_golden_manifest
+#   fuzz_playground). ctest runs each for 10 s with seed 1, so that a CI failure replays here.
+#   First: cmake --preset fuzz && cmake --build --preset fuzz
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-seconds=60 build=$here/../../build-fuzz targets=()
+seconds=60 seed=0 build=$here/../../build-fuzz targets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --seconds) seconds=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -34,7 +37,7 @@ for t in "${targets[@]}"; do
   # each: these targets are checked for leaks once, by LeakSanitizer at the end of the run.
   per_input_leaks=1; case $t in fuzz_image|fuzz_gltf) per_input_leaks=0 ;; esac
   log=$build/fuzz-$t.log
-  "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=$max_len \
+  "$bin" -max_total_time="$seconds" -seed="$seed" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=$max_len \
          -detect_leaks=$per_input_leaks \
          -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "$seeds" >"$log" 2>&1
   rc=$?
@@ -43,7 +46,8 @@ for t in "${targets[@]}"; do
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$')
   line=$(printf '%-22s %4ss  executions %-9s cov %-6s ft %-6s' "$t" "$seconds" "${runs:-?}" "${cov:-?}" "${ft:-?}")
   if [ $rc -ne 0 ]; then
-    echo "FAIL $line (exit $rc; log $log):"; grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5
+    drawn=$(grep -o 'Seed: [0-9]*' "$log" | head -1 | grep -o '[0-9]*$')
+    echo "FAIL $line (exit $rc, seed ${drawn:-?}; log $log):"; grep -E 'ERROR|SUMMARY|Test unit written' "$log" | head -5
     failed=1
   fi
   summary+=("$line")

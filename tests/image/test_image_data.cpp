@@ -538,8 +538,9 @@ TEST_F(ImageFileTest, JpegReadsMatchOpenImageIo) {
 }
 
 // A JPEG with an APP13 segment (Photoshop's IPTC records) after stray bytes reaches OpenImageIO
-// without it (OIIO 2.4's IPTC parser overflows on a malformed record:
-// tests/fuzz/regressions/fuzz_image) and reads as the same picture, from a file and from memory.
+// with it made APP15 (OIIO 2.4's IPTC parser overflows on a malformed record:
+// tests/fuzz/regressions/fuzz_image; test_jpeg_io.cpp checks the bytes) and reads as the same
+// picture, from a file and from memory.
 TEST_F(ImageFileTest, JpegWithIptcReadsThroughOpenImageIo) {
   const fs::path plain = dir_ / "plain.jpg";
   ASSERT_TRUE(writeImage(plain, pattern<std::uint8_t>(29, 17, 3, PixelType::U8, [](int i) {
@@ -575,6 +576,15 @@ TEST_F(ImageFileTest, MemoryReadOfGarbageNamesTheImage) {
   const Result<ImageData> read = readImageFromMemory(bytes, "scene.glb: images[3]");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().message.rfind("scene.glb: images[3]: ", 0), 0u) << read.error().message;
+  EXPECT_TRUE(contains(read.error().message, "neither PNG nor JPEG")) << read.error().message;
+  // A real image of another format too: from a file it reads, from memory OIIO never sees it.
+  const fs::path exr = dir_ / "f.exr";
+  ASSERT_TRUE(writeImage(exr, pattern<float>(4, 4, 3, PixelType::F32, [](int i) { return float(i); })).ok());
+  ASSERT_TRUE(readImage(exr).ok());
+  const Result<ImageData> other = readImageFromMemory(fileBytes(exr), "scene.glb: images[5]");
+  ASSERT_FALSE(other.ok());
+  EXPECT_TRUE(contains(other.error().message, "scene.glb: images[5]: the bytes are neither PNG nor JPEG"))
+      << other.error().message;
   // A PNG signature over a truncated file: the PNG reader's own error, still named.
   const fs::path path = dir_ / "t.png";
   ASSERT_TRUE(writeImage(path, pattern<std::uint8_t>(

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "image/image_data.h"
 
@@ -22,5 +23,14 @@ bool decodable(std::span<const std::byte> bytes);
 /// (libjpeg would fill the rest with grey and only warn); other warnings are dropped. Errors are
 /// one line without a name: the caller starts the message with the file's or image's name.
 Result<ImageData> decode(std::span<const std::byte> bytes);
+
+/// The bytes for OpenImageIO's JPEG reader with every APP13 segment (Photoshop's IPTC records)
+/// turned into APP15, which OIIO saves but never parses: OIIO 2.4's IPTC parser reads past the end
+/// of a malformed record (a heap overflow fuzz_image found; tests/fuzz/regressions/fuzz_image).
+/// The APP13 segments are the ones libjpeg itself finds, read the way OIIO's reader reads (stray
+/// bytes, fill bytes and false markers between segments included); only each marker's code byte
+/// changes, so libjpeg walks the new bytes segment for segment as the old. Empty when there is no
+/// APP13 (use the bytes as they are); an Error in the one case the code cannot be placed.
+Result<std::vector<std::byte>> withoutIptc(std::span<const std::byte> bytes);
 
 }  // namespace wrinkle::jpeg

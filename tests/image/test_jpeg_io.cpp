@@ -1,0 +1,234 @@
+// jpeg::withoutIptc (engine/image/jpeg_io.cpp) against libjpeg itself: the segments OpenImageIO's
+// JPEG reader would save from the new bytes are the ones it would save from the old, each APP13
+// turned into APP15 with the same contents, in every way libjpeg finds a marker.
+#include <csetjmp>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+// jpeglib.h needs size_t and FILE declared first.
+#include <jpeglib.h>
+
+#include "image/image_data.h"
+#include "image/jpeg_io.h"
+
+namespace wrinkle {
+namespace {
+
+using Bytes = std::vector<std::byte>;
+
+struct Jump {
+  jpeg_error_mgr base;
+  std::jmp_buf jump;
+};
+
+[[noreturn]] void jumpOnError(j_common_ptr info) {
+  std::longjmp(reinterpret_cast<Jump*>(info->err)->jump, 1);
+}
+void quiet(j_common_ptr, int) {}
+
+// A 48x40 RGB pattern encoded by libjpeg, baseline or progressive (several scans).
+bool encodeSteps(jpeg_compress_struct* info, Jump* errors, bool progressive, unsigned char** out,
+                 unsigned long* size) {
+  if (setjmp(errors->jump)) return false;
+  jpeg_create_compress(info);
+  jpeg_mem_dest(info, out, size);
+  info->image_width = 48;
+  info->image_height = 40;
+  info->input_components = 3;
+  info->in_color_space = JCS_RGB;
+  jpeg_set_defaults(info);
+  if (progressive) jpeg_simple_progression(info);
+  jpeg_start_compress(info, TRUE);
+  unsigned char row[48 * 3];
+  while (info->next_scanline < info->image_height) {
+    for (int i = 0; i < 48 * 3; ++i)
+      row[i] = static_cast<unsigned char>((i * 7 + int(info->next_scanline) * 13) & 0xFF);
+    JSAMPROW rows[1] = {row};
+    jpeg_write_scanlines(info, rows, 1);
+  }
+  jpeg_finish_compress(info);
+  return true;
+}
+
+Bytes encode(bool progressive) {
+  jpeg_compress_struct info{};
+  Jump errors;
+  info.err = jpeg_std_error(&errors.base);
+  errors.base.error_exit = jumpOnError;
+  unsigned char* data = nullptr;
+  unsigned long size = 0;
+  const bool ok = encodeSteps(&info, &errors, progressive, &data, &size);
+  jpeg_destroy_compress(&info);
+  Bytes bytes;
+  if (ok)
+    bytes.assign(reinterpret_cast<std::byte*>(data), reinterpret_cast<std::byte*>(data) + size);
+  std::free(data);
+  return bytes;
+}
+
+// What OpenImageIO 2.4's reader has libjpeg save before it parses them: every APPn and COM, read
+// through the header and the start of decompression (every scan of a progressive file).
+using Markers = std::vector<std::pair<int, std::vector<unsigned char>>>;
+
+void readSteps(jpeg_decompress_struct* info, Jump* errors, const Bytes& bytes) {
+  if (setjmp(errors->jump)) return;
+  jpeg_create_decompress(info);
+  jpeg_mem_src(info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  for (int n = 0; n < 16; ++n) jpeg_save_markers(info, JPEG_APP0 + n, 0xFFFF);
+  jpeg_save_markers(info, JPEG_COM, 0xFFFF);
+  if (jpeg_read_header(info, FALSE) != JPEG_HEADER_OK) return;
+  jpeg_start_decompress(info);
+}
+
+Markers savedMarkers(const Bytes& bytes) {
+  jpeg_decompress_struct info{};
+  Jump errors;
+  info.err = jpeg_std_error(&errors.base);
+  errors.base.error_exit = jumpOnError;
+  errors.base.emit_message = quiet;
+  readSteps(&info, &errors, bytes);
+  Markers markers;
+  for (jpeg_saved_marker_ptr m = info.marker_list; m; m = m->next)
+    markers.emplace_back(m->marker, std::vector<unsigned char>(m->data, m->data + m->data_length));
+  jpeg_destroy_decompress(&info);
+  return markers;
+}
+
+int count(const Markers& markers, int marker) {
+  int n = 0;
+  for (const auto& m : markers) n += m.first == marker;
+  return n;
+}
+
+Bytes bytesOf(std::initializer_list<int> values) {
+  Bytes out;
+  for (int v : values) out.push_back(std::byte(v));
+  return out;
+}
+
+// APP13 holding a Photoshop IPTC record whose length runs past the segment (what overflowed OIIO).
+Bytes app13() {
+  Bytes out = bytesOf({0xFF, 0xED, 0x00, 0x16});
+  for (char c : std::string("Photoshop 3.0")) out.push_back(std::byte(c));
+  const Bytes record = bytesOf({0x00, '8', 'B', 'I', 'M', 0x04, 0x04, 0x00, 0x00});
+  out.insert(out.end(), record.begin(), record.end());
+  return out;
+}
+
+Bytes joined(std::initializer_list<Bytes> parts) {
+  Bytes out;
+  for (const Bytes& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+// Where the first segment after SOI ends (libjpeg's writer puts JFIF's APP0 there).
+std::size_t afterFirstSegment(const Bytes& jpeg) {
+  return 4 + (std::to_integer<std::size_t>(jpeg[4]) << 8 | std::to_integer<std::size_t>(jpeg[5]));
+}
+
+// Where the second SOS marker of a progressive file starts (between its first two scans).
+std::size_t secondScan(const Bytes& jpeg) {
+  int seen = 0;
+  for (std::size_t i = 0; i + 1 < jpeg.size(); ++i)
+    if (jpeg[i] == std::byte{0xFF} && jpeg[i + 1] == std::byte{0xDA} && ++seen == 2) return i;
+  return 0;
+}
+
+// The property, for one input: only APP13 codes change, and libjpeg saves from the new bytes the
+// old segments with APP15 for APP13, none of them APP13.
+void expectIptcNeutralised(const Bytes& input, int app13s) {
+  const Markers before = savedMarkers(input);
+  ASSERT_EQ(count(before, JPEG_APP0 + 13), app13s) << "the input holds the APP13 the case means";
+  const Result<Bytes> without = jpeg::withoutIptc(input);
+  ASSERT_TRUE(without.ok()) << without.error().message;
+  ASSERT_EQ(without->size(), input.size());
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    if ((*without)[i] != input[i]) {
+      EXPECT_EQ(input[i], std::byte{0xED}) << "at " << i;
+      EXPECT_EQ((*without)[i], std::byte{0xEF}) << "at " << i;
+    }
+  }
+  Markers expected = before;
+  for (auto& m : expected)
+    if (m.first == JPEG_APP0 + 13) m.first = JPEG_APP0 + 15;
+  EXPECT_EQ(savedMarkers(*without), expected);
+}
+
+TEST(JpegIptcTest, EveryApp13LibjpegFindsBecomesApp15) {
+  const Bytes plain = encode(false);
+  ASSERT_FALSE(plain.empty());
+  const auto head = plain.begin() + std::ptrdiff_t(afterFirstSegment(plain));
+  const Bytes start(plain.begin(), head), rest(head, plain.end());
+  struct Case {
+    const char* name;
+    Bytes between;  // what stands between the first segment and the rest of the file
+    int app13s;
+  };
+  const Case cases[] = {
+      {"after the first segment", app13(), 1},
+      {"after stray bytes", joined({bytesOf({0x00, 0x00}), app13()}), 1},
+      // FF 00 is no marker: libjpeg goes on looking (the input fuzz_image found after 6fea093).
+      {"after a false marker among stray bytes",
+       joined({bytesOf({0x12, 0xFF, 0x00, 0x34}), app13()}), 1},
+      {"after fill bytes", joined({bytesOf({0xFF, 0xFF, 0xFF}), app13()}), 1},
+      // A length below 2 skips only the length: the next marker is looked for right after it.
+      {"after one with a length of 0", joined({bytesOf({0xFF, 0xED, 0x00, 0x00}), app13()}), 1},
+      {"twice", joined({app13(), app13()}), 2},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    expectIptcNeutralised(joined({start, c.between, rest}), c.app13s);
+  }
+}
+
+// A progressive file's later scans are read when decompression starts, before OIIO parses the
+// saved markers, so an APP13 between scans reaches it too.
+TEST(JpegIptcTest, AnApp13BetweenProgressiveScansBecomesApp15) {
+  const Bytes progressive = encode(true);
+  const std::size_t at = secondScan(progressive);
+  ASSERT_GT(at, 0u);
+  const auto cut = progressive.begin() + std::ptrdiff_t(at);
+  expectIptcNeutralised(
+      joined({Bytes(progressive.begin(), cut), app13(), Bytes(cut, progressive.end())}), 1);
+}
+
+TEST(JpegIptcTest, WithoutApp13TheBytesAreUsedAsTheyAre) {
+  const Result<Bytes> without = jpeg::withoutIptc(encode(false));
+  ASSERT_TRUE(without.ok());
+  EXPECT_TRUE(without->empty());
+}
+
+// Every input that once crashed OIIO's IPTC parser (tests/fuzz/regressions/fuzz_image) leaves no
+// APP13 for it, and reads as an Error or an image without crashing.
+TEST(JpegIptcTest, TheFuzzRegressionsLeaveNoApp13) {
+  const std::filesystem::path dir =
+      std::filesystem::path(WRINKLE_FUZZ_REGRESSIONS_DIR) / "fuzz_image";
+  int jpegs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".jpg") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    std::ifstream in(entry.path(), std::ios::binary);
+    Bytes bytes;
+    for (std::istreambuf_iterator<char> it(in), end; it != end; ++it)
+      bytes.push_back(std::byte(*it));
+    ASSERT_GT(count(savedMarkers(bytes), JPEG_APP0 + 13), 0) << "the input still holds an APP13";
+    const Result<Bytes> without = jpeg::withoutIptc(bytes);
+    ASSERT_TRUE(without.ok()) << without.error().message;
+    EXPECT_EQ(count(savedMarkers(*without), JPEG_APP0 + 13), 0);
+    (void)readImageFromMemory(bytes, "regression", {.unassociatedAlpha = false});
+    ++jpegs;
+  }
+  EXPECT_GE(jpegs, 2);
+}
+
+}  // namespace
+}  // namespace wrinkle
