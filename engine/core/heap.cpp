@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 
@@ -32,17 +33,20 @@ bool preferHugePageHeap(std::size_t padBytes) {
   // is where the top starts, and malloc wrote the top's header after its end (a trim later keeps
   // the pad).
   constexpr std::size_t kProbe = std::size_t{8} << 20;
+  // Below the heap's end now its pages may have been touched (4 KiB pages), up to the end's own
+  // huge page, which the free top may reach into from below.
+  const auto heapEnd = reinterpret_cast<std::uintptr_t>(sbrk(0));
   void* probe = std::malloc(kProbe);
   if (probe == nullptr) return false;
   const auto top = reinterpret_cast<std::uintptr_t>(probe);
-  // The huge page that holds the top's start may have 4 KiB pages already (blocks below it),
-  // which faults there would keep using. So the probe shrinks in place (glibc splits it, and the
-  // rest goes back into the top) to a block that is never freed and covers the rest of that huge
-  // page: the next blocks start on a huge page of their own. Its memory is never touched but for
-  // its header, and the top's new header lands just below that huge page.
+  // The huge pages that hold the top's start and the heap's old end may have 4 KiB pages already
+  // (blocks below them, and freed blocks the top took back), which faults there would keep using.
+  // So the probe shrinks in place (glibc splits it, and the rest goes back into the top) to a
+  // block that is never freed and covers the rest of those: the next blocks start on a huge page
+  // of their own. Its memory is never touched but for its header, and the top's new header lands
+  // just below that huge page.
   constexpr std::uintptr_t kHeader = 16;  // glibc's chunk header, before each block
-  std::uintptr_t begin = (top + kHuge - 1) & ~(kHuge - 1);
-  if (begin - top < 4 * kHeader) begin += kHuge;
+  const std::uintptr_t begin = (std::max(top + 4 * kHeader, heapEnd) + kHuge - 1) & ~(kHuge - 1);
   heapFiller = std::realloc(probe, begin - top - 2 * kHeader);
   if (heapFiller != probe) return false;  // moved: not glibc's in-place split
   // From now on blocks below 1 MiB come from the heap, not a fresh mmap each; larger ones keep

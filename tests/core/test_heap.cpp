@@ -54,16 +54,40 @@ ThreadAllocation allocateOnAThread(std::uintptr_t oldBreak) {
   return out;
 }
 
-// In a child process, whose malloc settings are its own; faults -2 where the heap was not advised.
-ThreadAllocation allocateInAChild(bool hugeHeap) {
+// Leaves the heap as ASLR leaves it now and then: its free top starting below a 2 MiB boundary
+// and the heap's end above it, with the pages on both sides touched (a block written and freed,
+// which the top took back). Whether it got there.
+bool endTheHeapPastAHugePageBoundary() {
+  constexpr std::size_t kBlock = std::size_t{64} << 10;  // from the heap (below 128 KiB)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  for (int i = 0; i < 256; ++i) {
+    void* block = std::malloc(kBlock);
+    const auto at = reinterpret_cast<std::uintptr_t>(block);
+    const std::uintptr_t boundary = (at + kBlock) & ~(kHuge - 1);
+    if (at < boundary && at + kBlock > boundary) {
+      std::memset(block, 1, kBlock);
+      std::free(block);  // the last block: back into the top, which now starts at it
+      void* again = std::malloc(64);
+      const bool topBelow = reinterpret_cast<std::uintptr_t>(again) < boundary;
+      std::free(again);
+      return topBelow && reinterpret_cast<std::uintptr_t>(sbrk(0)) > boundary;
+    }
+  }
+  return false;
+}
+
+// In a child process, whose malloc settings are its own; faults -2 where the heap was not advised,
+// -3 where `straddle` asked for endTheHeapPastAHugePageBoundary() first and it did not get there.
+ThreadAllocation allocateInAChild(bool hugeHeap, bool straddle = false) {
   ThreadAllocation out;
   int pipeEnds[2];
   if (pipe(pipeEnds) != 0) return out;
   const pid_t child = fork();
   if (child == 0) {
     ThreadAllocation seen{.faults = -2};
+    if (straddle && !endTheHeapPastAHugePageBoundary()) seen.faults = -3;
     const auto oldBreak = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    if (!hugeHeap || preferHugePageHeap()) seen = allocateOnAThread(oldBreak);
+    if (seen.faults == -2 && (!hugeHeap || preferHugePageHeap())) seen = allocateOnAThread(oldBreak);
     (void)!write(pipeEnds[1], &seen, sizeof seen);
     _exit(0);
   }
@@ -98,6 +122,21 @@ TEST(HugePageHeap, AThreadsFreshBlocksComeFromTheMainHeapOnHugePages) {
   EXPECT_FALSE(plain.smallBlockInMainHeap) << "glibc gives a new thread an arena of its own";
   EXPECT_TRUE(huge.smallBlockInMainHeap);
   EXPECT_GE(plain.faults, 800) << "3.6 MB of fresh 4 KiB pages: one fault each";
+  EXPECT_LE(huge.faults, 16) << "3.6 MB on 2 MiB pages: a few faults";
+}
+
+// The heap's huge part starts past the huge page that holds the heap's old end, whose 4 KiB pages
+// were touched: the free top reaching below it (about 5% of processes, by where ASLR put the heap)
+// once left a thread's first fresh megabyte on 4 KiB pages (285 faults).
+TEST(HugePageHeap, FreshBlocksAreOnHugePagesWhenTheHeapEndedPastAHugePageBoundary) {
+  if (!test::hugePagePlacementTestable()) GTEST_SKIP() << "transparent huge pages are off on this machine (or malloc is not glibc's: ASan)";
+  if (const int threads = threadsOfThisProcess(); threads != 1)
+    GTEST_SKIP() << "this process has " << threads << " threads, whose malloc arenas a forked child would reuse: "
+                 << "run this test alone (ctest does)";
+  const ThreadAllocation huge = allocateInAChild(true, true);
+  ASSERT_NE(huge.faults, -3) << "the heap could not be brought to end past a 2 MiB boundary";
+  ASSERT_NE(huge.faults, -2) << "preferHugePageHeap() found no heap to advise";
+  ASSERT_GE(huge.faults, 0);
   EXPECT_LE(huge.faults, 16) << "3.6 MB on 2 MiB pages: a few faults";
 }
 
