@@ -6,6 +6,7 @@
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
+#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -88,11 +89,14 @@ boolean skipApp13(j_decompress_ptr info) {
   MarkerScan& scan = *static_cast<MarkerScan*>(info->client_data);
   const auto begin = reinterpret_cast<std::uintptr_t>(scan.bytes.data());
   const auto at = reinterpret_cast<std::uintptr_t>(info->src->next_input_byte);
-  if (at >= begin + 2 && at <= begin + scan.bytes.size() &&
-      std::to_integer<unsigned>(scan.bytes[at - begin - 1]) == JPEG_APP0 + 13) {
-    scan.codes.push_back(at - begin - 1);
-  } else {
-    scan.lost = true;
+  scan.lost |= !(at >= begin + 2 && at <= begin + scan.bytes.size() &&
+                 std::to_integer<unsigned>(scan.bytes[at - begin - 1]) == JPEG_APP0 + 13);
+  if (!scan.lost) {
+    try {  // no exception may cross libjpeg's C frames
+      scan.codes.push_back(at - begin - 1);
+    } catch (const std::bad_alloc&) {
+      scan.lost = true;
+    }
   }
   unsigned high = 0, low = 0;
   if (!nextByte(info, &high) || !nextByte(info, &low)) return FALSE;
@@ -102,8 +106,9 @@ boolean skipApp13(j_decompress_ptr info) {
 }
 
 // The steps OpenImageIO 2.4's JPEG reader takes before it parses the saved markers (the header,
-// CMYK asked for as CMYK, the decompressor started, which reads every scan of a progressive file),
-// with APP13 going to skipApp13. Warnings do not stop it, so it reads at least as far as OIIO.
+// CMYK asked for as CMYK, the decompressor started, which reads every scan of a multi-scan file),
+// with APP13 going to skipApp13. Warnings stop neither (both fuzz regressions warn before their
+// APP13), so it reads exactly as far as OIIO does.
 void scanMarkers(jpeg_decompress_struct* info, MarkerScan* scan) {
   if (setjmp(scan->errors.jump)) return;
   jpeg_create_decompress(info);
@@ -119,6 +124,12 @@ void scanMarkers(jpeg_decompress_struct* info, MarkerScan* scan) {
 }  // namespace
 
 Result<std::vector<std::byte>> withoutIptc(std::span<const std::byte> bytes) {
+  // An APP13 code is an 0xED right after an 0xFF (fill bytes included): without that pair there is
+  // none, and no pass of libjpeg (which decodes every scan of a progressive file) is needed.
+  bool pair = false;
+  for (std::size_t i = 1; i < bytes.size() && !pair; ++i)
+    pair = bytes[i] == std::byte{0xED} && bytes[i - 1] == std::byte{0xFF};
+  if (!pair) return std::vector<std::byte>{};
   jpeg_decompress_struct info{};
   MarkerScan scan;
   scan.bytes = bytes;

@@ -34,22 +34,32 @@ struct Jump {
 }
 void quiet(j_common_ptr, int) {}
 
-// A 48x40 RGB pattern encoded by libjpeg, baseline or progressive (several scans).
-bool encodeSteps(jpeg_compress_struct* info, Jump* errors, bool progressive, unsigned char** out,
+// How the test's JPEGs are encoded: every way libjpeg reads a file's markers differently.
+struct Encoding {
+  bool progressive = false;  // several scans, read when decompression starts
+  bool arithmetic = false;   // arithmetic coding: its own decoder finds markers in scan data
+  int restartInterval = 0;   // RSTn markers in the scan data, in MCUs
+  bool cmyk = false;         // 4 components (the JPEGs OIIO is still given), Adobe APP14
+};
+
+// A 48x40 pattern encoded by libjpeg.
+bool encodeSteps(jpeg_compress_struct* info, Jump* errors, const Encoding& e, unsigned char** out,
                  unsigned long* size) {
   if (setjmp(errors->jump)) return false;
   jpeg_create_compress(info);
   jpeg_mem_dest(info, out, size);
   info->image_width = 48;
   info->image_height = 40;
-  info->input_components = 3;
-  info->in_color_space = JCS_RGB;
+  info->input_components = e.cmyk ? 4 : 3;
+  info->in_color_space = e.cmyk ? JCS_CMYK : JCS_RGB;
   jpeg_set_defaults(info);
-  if (progressive) jpeg_simple_progression(info);
+  info->arith_code = e.arithmetic ? TRUE : FALSE;
+  info->restart_interval = static_cast<unsigned>(e.restartInterval);
+  if (e.progressive) jpeg_simple_progression(info);
   jpeg_start_compress(info, TRUE);
-  unsigned char row[48 * 3];
+  unsigned char row[48 * 4];
   while (info->next_scanline < info->image_height) {
-    for (int i = 0; i < 48 * 3; ++i)
+    for (int i = 0; i < 48 * info->input_components; ++i)
       row[i] = static_cast<unsigned char>((i * 7 + int(info->next_scanline) * 13) & 0xFF);
     JSAMPROW rows[1] = {row};
     jpeg_write_scanlines(info, rows, 1);
@@ -58,14 +68,14 @@ bool encodeSteps(jpeg_compress_struct* info, Jump* errors, bool progressive, uns
   return true;
 }
 
-Bytes encode(bool progressive) {
+Bytes encode(const Encoding& e = {}) {
   jpeg_compress_struct info{};
   Jump errors;
   info.err = jpeg_std_error(&errors.base);
   errors.base.error_exit = jumpOnError;
   unsigned char* data = nullptr;
   unsigned long size = 0;
-  const bool ok = encodeSteps(&info, &errors, progressive, &data, &size);
+  const bool ok = encodeSteps(&info, &errors, e, &data, &size);
   jpeg_destroy_compress(&info);
   Bytes bytes;
   if (ok)
@@ -103,6 +113,37 @@ Markers savedMarkers(const Bytes& bytes) {
   return markers;
 }
 
+// The pixels libjpeg decodes (as stored: RGB, or CMYK), however damaged the file; an error ends
+// them where it happened.
+void decodeSteps(jpeg_decompress_struct* info, Jump* errors, const Bytes& bytes,
+                 std::vector<unsigned char>* pixels) {
+  if (setjmp(errors->jump)) return;
+  jpeg_create_decompress(info);
+  jpeg_mem_src(info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  if (jpeg_read_header(info, FALSE) != JPEG_HEADER_OK) return;
+  jpeg_start_decompress(info);
+  std::vector<unsigned char> row(std::size_t(info->output_width) *
+                                 std::size_t(info->output_components));
+  while (info->output_scanline < info->output_height) {
+    JSAMPROW rows[1] = {row.data()};
+    jpeg_read_scanlines(info, rows, 1);
+    pixels->insert(pixels->end(), row.begin(), row.end());
+  }
+}
+
+std::vector<unsigned char> decodedPixels(const Bytes& bytes) {
+  jpeg_decompress_struct info{};
+  Jump errors;
+  info.err = jpeg_std_error(&errors.base);
+  errors.base.error_exit = jumpOnError;
+  errors.base.emit_message = quiet;
+  std::vector<unsigned char> pixels;
+  decodeSteps(&info, &errors, bytes, &pixels);
+  jpeg_destroy_decompress(&info);
+  return pixels;
+}
+
 int count(const Markers& markers, int marker) {
   int n = 0;
   for (const auto& m : markers) n += m.first == marker;
@@ -135,74 +176,131 @@ std::size_t afterFirstSegment(const Bytes& jpeg) {
   return 4 + (std::to_integer<std::size_t>(jpeg[4]) << 8 | std::to_integer<std::size_t>(jpeg[5]));
 }
 
-// Where the second SOS marker of a progressive file starts (between its first two scans).
-std::size_t secondScan(const Bytes& jpeg) {
-  int seen = 0;
-  for (std::size_t i = 0; i + 1 < jpeg.size(); ++i)
-    if (jpeg[i] == std::byte{0xFF} && jpeg[i + 1] == std::byte{0xDA} && ++seen == 2) return i;
-  return 0;
-}
-
-// The property, for one input: only APP13 codes change, and libjpeg saves from the new bytes the
-// old segments with APP15 for APP13, none of them APP13.
-void expectIptcNeutralised(const Bytes& input, int app13s) {
+// The property, for one input: exactly `codes` bytes change, each the 0xED after an 0xFF of an
+// APP13 libjpeg reads (`saved` of them hold data OIIO would parse; a length below 2 saves
+// nothing); libjpeg saves from the new bytes the old segments with APP15 for APP13, and decodes
+// the same pixels.
+void expectIptcNeutralised(const Bytes& input, int codes, int saved) {
   const Markers before = savedMarkers(input);
-  ASSERT_EQ(count(before, JPEG_APP0 + 13), app13s) << "the input holds the APP13 the case means";
+  ASSERT_EQ(count(before, JPEG_APP0 + 13), saved) << "the input holds the APP13 the case means";
   const Result<Bytes> without = jpeg::withoutIptc(input);
   ASSERT_TRUE(without.ok()) << without.error().message;
   ASSERT_EQ(without->size(), input.size());
+  int changed = 0;
   for (std::size_t i = 0; i < input.size(); ++i) {
-    if ((*without)[i] != input[i]) {
-      EXPECT_EQ(input[i], std::byte{0xED}) << "at " << i;
-      EXPECT_EQ((*without)[i], std::byte{0xEF}) << "at " << i;
-    }
+    if ((*without)[i] == input[i]) continue;
+    ++changed;
+    EXPECT_EQ(input[i], std::byte{0xED}) << "at " << i;
+    EXPECT_EQ((*without)[i], std::byte{0xEF}) << "at " << i;
+    EXPECT_TRUE(i > 0 && input[i - 1] == std::byte{0xFF}) << "at " << i << ": not a marker's code";
   }
+  EXPECT_EQ(changed, codes);
   Markers expected = before;
   for (auto& m : expected)
     if (m.first == JPEG_APP0 + 13) m.first = JPEG_APP0 + 15;
   EXPECT_EQ(savedMarkers(*without), expected);
+  const std::vector<unsigned char> pixels = decodedPixels(input);
+  EXPECT_FALSE(pixels.empty());
+  EXPECT_TRUE(decodedPixels(*without) == pixels) << "the new bytes decode to other pixels";
+}
+
+// `jpeg` with `inserted` put in at `at`.
+Bytes insertedAt(const Bytes& jpeg, std::size_t at, const Bytes& inserted) {
+  const auto cut = jpeg.begin() + std::ptrdiff_t(at);
+  return joined({Bytes(jpeg.begin(), cut), inserted, Bytes(cut, jpeg.end())});
+}
+
+// Where the n-th marker `code` starts (from 1), 0 if there is none.
+std::size_t nthMarker(const Bytes& jpeg, int code, int n) {
+  int seen = 0;
+  for (std::size_t i = 0; i + 1 < jpeg.size(); ++i)
+    if (jpeg[i] == std::byte{0xFF} && std::to_integer<int>(jpeg[i + 1]) == code && ++seen == n)
+      return i;
+  return 0;
 }
 
 TEST(JpegIptcTest, EveryApp13LibjpegFindsBecomesApp15) {
-  const Bytes plain = encode(false);
+  const Bytes plain = encode();
   ASSERT_FALSE(plain.empty());
-  const auto head = plain.begin() + std::ptrdiff_t(afterFirstSegment(plain));
-  const Bytes start(plain.begin(), head), rest(head, plain.end());
+  const std::size_t first = afterFirstSegment(plain);
   struct Case {
     const char* name;
     Bytes between;  // what stands between the first segment and the rest of the file
-    int app13s;
+    int codes, saved;
   };
   const Case cases[] = {
-      {"after the first segment", app13(), 1},
-      {"after stray bytes", joined({bytesOf({0x00, 0x00}), app13()}), 1},
+      {"after the first segment", app13(), 1, 1},
+      {"after stray bytes", joined({bytesOf({0x00, 0x00}), app13()}), 1, 1},
       // FF 00 is no marker: libjpeg goes on looking (the input fuzz_image found after 6fea093).
       {"after a false marker among stray bytes",
-       joined({bytesOf({0x12, 0xFF, 0x00, 0x34}), app13()}), 1},
-      {"after fill bytes", joined({bytesOf({0xFF, 0xFF, 0xFF}), app13()}), 1},
-      // A length below 2 skips only the length: the next marker is looked for right after it.
-      {"after one with a length of 0", joined({bytesOf({0xFF, 0xED, 0x00, 0x00}), app13()}), 1},
-      {"twice", joined({app13(), app13()}), 2},
+       joined({bytesOf({0x12, 0xFF, 0x00, 0x34}), app13()}), 1, 1},
+      {"after fill bytes", joined({bytesOf({0xFF, 0xFF, 0xFF}), app13()}), 1, 1},
+      // A length below 2 skips only the length, and saves nothing: the next marker is looked for
+      // right after it. A length of 2 saves an APP13 without data.
+      {"after one with a length of 0", joined({bytesOf({0xFF, 0xED, 0x00, 0x00}), app13()}), 2, 1},
+      {"after one with a length of 1", joined({bytesOf({0xFF, 0xED, 0x00, 0x01}), app13()}), 2, 1},
+      {"after one with a length of 2", joined({bytesOf({0xFF, 0xED, 0x00, 0x02}), app13()}), 2, 2},
+      {"twice", joined({app13(), app13()}), 2, 2},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    expectIptcNeutralised(joined({start, c.between, rest}), c.app13s);
+    expectIptcNeutralised(insertedAt(plain, first, c.between), c.codes, c.saved);
+  }
+  // An APP13 whose length runs past the end of the file: libjpeg reads it to its end-of-data
+  // marker, then drops every saved marker with the header (jpeg_abort), so OIIO parses none; the
+  // code is rewritten all the same.
+  SCOPED_TRACE("cut off");
+  Bytes cut(plain.begin(), plain.begin() + std::ptrdiff_t(first));
+  const Bytes tail = bytesOf({0xFF, 0xED, 0xFF, 0xFF, 0x50});
+  cut.insert(cut.end(), tail.begin(), tail.end());
+  EXPECT_TRUE(savedMarkers(cut).empty());
+  const Result<Bytes> without = jpeg::withoutIptc(cut);
+  ASSERT_TRUE(without.ok()) << without.error().message;
+  Bytes expected = cut;
+  expected[first + 1] = std::byte{0xEF};
+  EXPECT_TRUE(*without == expected);
+}
+
+// A multi-scan file's later scans are read when decompression starts, before OIIO parses the
+// saved markers, so an APP13 between scans, in a scan's data (the entropy decoder ends the scan
+// there) or beside a restart marker reaches it too; and CMYK, the files OIIO is still given.
+TEST(JpegIptcTest, App13sInAndBetweenScansBecomeApp15) {
+  const Bytes progressive = encode({.progressive = true});
+  const std::size_t secondScan = nthMarker(progressive, 0xDA, 2);
+  ASSERT_GT(secondScan, 0u);
+  {
+    SCOPED_TRACE("between progressive scans");
+    expectIptcNeutralised(insertedAt(progressive, secondScan, app13()), 1, 1);
+  }
+  {
+    SCOPED_TRACE("inside a progressive scan's data");
+    const std::size_t firstScan = nthMarker(progressive, 0xDA, 1);
+    ASSERT_GT(secondScan - firstScan, 60u);
+    expectIptcNeutralised(insertedAt(progressive, firstScan + 40, app13()), 1, 1);
+  }
+  {
+    SCOPED_TRACE("between arithmetic-coded progressive scans");
+    const Bytes arithmetic = encode({.progressive = true, .arithmetic = true});
+    const std::size_t at = nthMarker(arithmetic, 0xDA, 3);
+    ASSERT_GT(at, 0u);
+    expectIptcNeutralised(insertedAt(arithmetic, at, app13()), 1, 1);
+  }
+  {
+    SCOPED_TRACE("before a restart marker");
+    const Bytes restarts = encode({.progressive = true, .restartInterval = 1});
+    const std::size_t at = nthMarker(restarts, 0xD2, 1);
+    ASSERT_GT(at, 0u);
+    expectIptcNeutralised(insertedAt(restarts, at, app13()), 1, 1);
+  }
+  {
+    SCOPED_TRACE("CMYK");
+    const Bytes cmyk = encode({.cmyk = true});
+    expectIptcNeutralised(insertedAt(cmyk, afterFirstSegment(cmyk), app13()), 1, 1);
   }
 }
 
-// A progressive file's later scans are read when decompression starts, before OIIO parses the
-// saved markers, so an APP13 between scans reaches it too.
-TEST(JpegIptcTest, AnApp13BetweenProgressiveScansBecomesApp15) {
-  const Bytes progressive = encode(true);
-  const std::size_t at = secondScan(progressive);
-  ASSERT_GT(at, 0u);
-  const auto cut = progressive.begin() + std::ptrdiff_t(at);
-  expectIptcNeutralised(
-      joined({Bytes(progressive.begin(), cut), app13(), Bytes(cut, progressive.end())}), 1);
-}
-
 TEST(JpegIptcTest, WithoutApp13TheBytesAreUsedAsTheyAre) {
-  const Result<Bytes> without = jpeg::withoutIptc(encode(false));
+  const Result<Bytes> without = jpeg::withoutIptc(encode());
   ASSERT_TRUE(without.ok());
   EXPECT_TRUE(without->empty());
 }

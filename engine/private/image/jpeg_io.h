@@ -28,9 +28,10 @@ Result<ImageData> decode(std::span<const std::byte> bytes);
 /// turned into APP15, which OIIO saves but never parses: OIIO 2.4's IPTC parser reads past the end
 /// of a malformed record (a heap overflow fuzz_image found; tests/fuzz/regressions/fuzz_image).
 /// The APP13 segments are the ones libjpeg itself finds, read the way OIIO's reader reads (stray
-/// bytes, fill bytes and false markers between segments included); only each marker's code byte
-/// changes, so libjpeg walks the new bytes segment for segment as the old. Empty when there is no
-/// APP13 (use the bytes as they are); an Error in the one case the code cannot be placed.
+/// bytes, fill bytes and false markers between segments, markers in and between scans included);
+/// only each marker's code byte changes, so libjpeg walks the new bytes segment for segment as the
+/// old. Empty when there is no APP13 (use the bytes as they are); an Error where a code could not
+/// be placed (never seen: a guard).
 Result<std::vector<std::byte>> withoutIptc(std::span<const std::byte> bytes);
 
 }  // namespace wrinkle::jpeg
