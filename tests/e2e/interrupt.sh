@@ -135,11 +135,13 @@ check "golden --bless, a case fails: says no golden was written ($(cat "$work/ge
 check "golden --bless, a case fails: c1's old golden intact, no c5" bash -c "cmp -s '$work/g/c1.png' '$work/old' && test ! -e '$work/g/c5.png'"
 check "golden --bless, a case fails: no temporary left" test "$(strays)" -eq 0
 
-# bench: SIGINT once the second scene has started; the report holds the first scene's cases.
+# bench: SIGINT once the second scene has started; the report holds the first scene's cases. 40
+# frames a case make the plane's cases last about a second, ten times the poll: with 2 frames an
+# idle machine finished them before the signal came (the plane's rows were then rightly kept).
 spawn bench --methods flat,normal-map --shapes sphere,plane --heights bumps --sizes 128x128 --precisions fp32 \
-  --frames 2 --warmup 1 --out-dir "$work/bench" >"$work/bout" 2>"$work/berr"
+  --frames 40 --warmup 1 --out-dir "$work/bench" >"$work/bout" 2>"$work/berr"
 pid=$!
-for _ in $(seq 600); do grep -q 'references, plane' "$work/berr" && break; sleep 0.1; done
+for _ in $(seq 1200); do grep -q 'references, plane' "$work/berr" && break; sleep 0.05; done
 kill -INT "$pid"; wait "$pid"; rc=$?
 check "bench SIGINT: exit 130 (rc $rc: $(tail -c 300 "$work/berr"))" test "$rc" -eq 130
 check "bench SIGINT: results.csv holds the sphere's cases" grep -q ',sphere,' "$work/bench/results.csv"
