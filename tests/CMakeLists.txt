@@ -85,7 +85,6 @@ target_link_libraries(wrinkle-gpu-tests PRIVATE wrinkle::engine GTest::gtest)
 target_compile_definitions(wrinkle-gpu-tests PRIVATE
   WRINKLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WRINKLE_GLTFPACK_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack"
-  WRINKLE_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions"
   WRINKLE_ASSETS_DIR="${WRINKLE_ASSETS_DIR}")
 # One process (one instance and device) for all GPU tests: lavapipe start-up is not free.
 add_test(NAME gpu.all COMMAND wrinkle-gpu-tests)

@@ -99,8 +99,8 @@ bool decodingNeedsImageIo(std::span<const std::byte> head);
 Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions options = {});
 
 /// The same from encoded bytes in memory (a glTF data URI or bufferView image), which must be PNG
-/// or JPEG (glTF's formats; found from the bytes, anything else is an Error before OpenImageIO). `nameForErrors` (e.g. "scene.glb: images[2]") starts
-/// every message.
+/// or JPEG (glTF's formats, found from the bytes; anything else is an Error before OpenImageIO).
+/// `nameForErrors` (e.g. "scene.glb: images[2]") starts every message.
 Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options = {});
