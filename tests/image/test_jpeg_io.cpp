@@ -299,6 +299,21 @@ TEST(JpegIptcTest, App13sInAndBetweenScansBecomeApp15) {
   }
 }
 
+// The whole path a user's file takes: a CMYK JPEG with Photoshop's IPTC record (what Photoshop
+// writes), embedded in a scene, goes to OpenImageIO and reads as the same RGB picture as the file
+// without its APP13.
+TEST(JpegIptcTest, ACmykJpegWithIptcReadsFromMemoryAsWithout) {
+  const Bytes cmyk = encode({.cmyk = true});
+  const Bytes withIptc = insertedAt(cmyk, afterFirstSegment(cmyk), app13());
+  const Result<ImageData> plain = readImageFromMemory(cmyk, "scene.glb: images[0]");
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  const Result<ImageData> read = readImageFromMemory(withIptc, "scene.glb: images[0]");
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(read->channels, 3);
+  EXPECT_EQ(read->width, 48);
+  EXPECT_TRUE(read->pixels == plain->pixels);
+}
+
 TEST(JpegIptcTest, WithoutApp13TheBytesAreUsedAsTheyAre) {
   const Result<Bytes> without = jpeg::withoutIptc(encode());
   ASSERT_TRUE(without.ok());
