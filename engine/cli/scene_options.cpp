@@ -294,7 +294,9 @@ Result<Scene> buildScene(const SceneOptions& o, std::vector<std::string>* warnin
     scene = makeProceduralScene(o.procedural, bakes);
   } else {
     GltfLoadReport report;
-    scene = loadGltf(o.gltfPath, {.aspect = o.procedural.aspect}, &report);
+    scene = loadGltf(
+        o.gltfPath, {.aspect = o.procedural.aspect, .decodeImagesAtUpload = o.decodeImagesAtUpload},
+        &report);
     if (warnings) warnings->insert(warnings->end(), report.warnings.begin(), report.warnings.end());
     if (gltfReport) *gltfReport = report;
   }

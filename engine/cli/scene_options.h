@@ -94,6 +94,9 @@ struct SceneOptions {
   bool samplingGiven = false;  // --sampling was on the command line (it then replaces a file's samplers)
   float normalScale = 1.0f;
   bool normalScaleGiven = false;  // --normal-scale was given (it then replaces a file's normalTexture.scale)
+  /// Not an option: a front end that reads a glTF scene's images only through textures sets it
+  /// (GltfLoadOptions::decodeImagesAtUpload).
+  bool decodeImagesAtUpload = false;
   /// Options that change nothing in this run, and combinations that work badly: for the front end
   /// to print (buildScene adds them to its warnings).
   std::vector<std::string> warnings;

@@ -12,6 +12,9 @@ namespace wrinkle {
 
 struct Error {
   std::string message;
+  /// The input's fault found late, where the work that reads it runs (an image whose decoding was
+  /// left for its texture's upload, and fails there): front ends exit as for bad input (2).
+  bool badInput = false;
 };
 
 /// Either a value or an Error. A small stand-in for C++23 std::expected.

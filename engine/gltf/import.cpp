@@ -135,6 +135,7 @@ class SceneBuilder {
   Result<ImageData> decodeImage(int index, const std::string& usedBy);
   Result<ImageData> readImageData(int index) const;
   bool needsImageIo(int index) const;
+  bool defersDecode(int index) const;
   void prefetchImages(const std::vector<int>& roots);
   Result<MaterialInfo> material(int index);
   Status addPrimitives(int nodeIndex, const glm::mat4& world, Scene& scene);
@@ -186,8 +187,31 @@ bool SceneBuilder::needsImageIo(int index) const {
   return decodingNeedsImageIo(fileHead(s_.dir / gltf::uriToPath(image.uri), 70000));
 }
 
-// The image's pixels; errors name the image, decodeImage adds who uses it. Reads the Source only,
-// so that prefetchImages may run it on several threads.
+// Whether readImageData leaves the image's decoding to its texture (decodeImagesAtUpload): an
+// 8-bit RGB JPEG, found from its embedded bytes or the first of its file.
+bool SceneBuilder::defersDecode(int index) const {
+  if (!options_.decodeImagesAtUpload || options_.flipNormalMapGreen) return false;
+  const auto& bytes = s_.embeddedImages[std::size_t(index)];
+  if (!bytes.empty()) return decodeCanBeDeferred(bytes);
+  const tinygltf::Image& image = s_.model.images[std::size_t(index)];
+  if (image.bufferView >= 0 || image.uri.empty() || image.uri.rfind("data:", 0) == 0) return false;
+  return decodeCanBeDeferred(fileHead(s_.dir / gltf::uriToPath(image.uri), 70000));
+}
+
+// The whole file, for a deferred decode (which keeps the bytes).
+std::optional<std::vector<std::byte>> fileBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return std::nullopt;
+  std::vector<std::byte> bytes(std::size_t(std::max<std::streamoff>(in.tellg(), 0)));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+    return std::nullopt;
+  return bytes;
+}
+
+// The image's pixels (or, where defersDecode, its bytes for the texture to decode); errors name
+// the image, decodeImage adds who uses it. Reads the Source only, so that prefetchImages may run
+// it on several threads.
 Result<ImageData> SceneBuilder::readImageData(int index) const {
   const tinygltf::Image& image = s_.model.images[std::size_t(index)];
   const std::string p = "images[" + std::to_string(index) + "]";
@@ -204,6 +228,11 @@ Result<ImageData> SceneBuilder::readImageData(int index) const {
   if (!bytes.empty()) {
     const std::string where = image.bufferView >= 0 ? p : p + ".uri";
     if (auto why = notPngOrJpeg(bytes)) return fail(s_, where, *why);
+    if (defersDecode(index)) {
+      Result<std::optional<ImageData>> deferred = deferImageDecode(bytes, s_.name + ": " + where);
+      if (!deferred) return deferred.error();
+      if (*deferred) return std::move(**deferred);
+    }
     decoded = readImageFromMemory(bytes, s_.name + ": " + where);
   } else if (image.bufferView >= 0) {
     return fail(s_, p + ".bufferView", "the image's bufferView is empty");
@@ -218,6 +247,14 @@ Result<ImageData> SceneBuilder::readImageData(int index) const {
     }
     if (auto why = notPngOrJpeg(fileHead(file))) {
       return fail(s_, p + ".uri", "'" + image.uri + "': " + *why);
+    }
+    if (defersDecode(index)) {
+      const std::string name = s_.name + ": " + p + ": " + file.string();
+      if (const std::optional<std::vector<std::byte>> whole = fileBytes(file)) {
+        Result<std::optional<ImageData>> deferred = deferImageDecode(*whole, name);
+        if (!deferred) return deferred.error();
+        if (*deferred) return std::move(**deferred);
+      }
     }
     decoded = readImage(file);
     if (!decoded) return fail(s_, p, decoded.error().message);
@@ -261,6 +298,11 @@ void SceneBuilder::prefetchImages(const std::vector<int>& roots) {
       addTexture(m.normalTexture.index);
     }
   });
+  // Those whose decoding waits for their textures (defersDecode) are read when a material asks.
+  const auto deferred =
+      std::remove_if(images.begin(), images.end(), [&](int i) { return defersDecode(i); });
+  report_.imagesDeferred = int(images.end() - deferred);
+  images.erase(deferred, images.end());
   if (images.empty()) return;
 
   // OpenImageIO's load (~0.4 s of dynamic linking), when an image needs it (PNG and JPEG do

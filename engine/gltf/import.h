@@ -19,6 +19,12 @@ struct GltfLoadOptions {
   bool ignoreSuppliedTangents = false;
   // Debug switch for tests: flip the normal map's green channel (DirectX convention by mistake).
   bool flipNormalMapGreen = false;
+  // 8-bit RGB JPEG images (embedded or files) are not decoded here: the scene's ImageData keeps
+  // their bytes (ImageData::encoded) and Texture::create decodes them straight into the texture's
+  // memory, all at once when the upload is submitted. For a renderer that reads the scene's
+  // images only through textures (`wrinkle render`): a 2048^2 map then touches its memory once.
+  // A JPEG that does not decode is an Error of the upload (Error::badInput), not of the load.
+  bool decodeImagesAtUpload = false;
 };
 
 struct GltfLoadReport {
@@ -27,6 +33,7 @@ struct GltfLoadReport {
   int generatedTangentPrimitives = 0;  // primitives whose tangents wrinkle generated
   int suppliedTangentPrimitives = 0;   // primitives that used the file's TANGENT
   int imagesDecoded = 0;               // images the drawn materials sample, decoded in parallel
+  int imagesDeferred = 0;              // left for their textures to decode (decodeImagesAtUpload)
   double imageDecodeWallMs = 0;        // the parallel decode, start to end
   double imageDecodeSumMs = 0;         // each image's decode time, summed (one core's worth)
   double imageDecodeCpuMs = 0;         // the CPU time of those decodes (threadCpuMs), summed

@@ -4,7 +4,9 @@
 #include <cstring>
 #include <utility>
 
+#include "core/clock.h"
 #include "core/huge_pages.h"
+#include "core/workers.h"
 #include "gpu/context.h"
 #include "gpu/huge_page_memory.h"
 #include "gpu/texture.h"
@@ -108,7 +110,26 @@ void UploadBatch::hostWrittenImage(VkImage image, std::uint32_t mipLevels) {
   hostWritten_.emplace_back(image, mipLevels);
 }
 
+void UploadBatch::fill(std::function<Status(FillTimes&)> work) {
+  fills_.push_back(std::move(work));
+}
+
 Status UploadBatch::submit() {
+  if (!fills_.empty()) {
+    std::vector<Status> done(fills_.size());
+    std::vector<FillTimes> times(fills_.size());
+    const auto start = Clock::now();
+    forEachInParallel(fills_.size(), [&](std::size_t i) { done[i] = fills_[i](times[i]); });
+    fillReport_.wallMs += msSince(start);
+    for (const FillTimes& t : times) {
+      fillReport_.decodes += t.decodeMs > 0 ? 1 : 0;
+      fillReport_.decodeSumMs += t.decodeMs;
+      fillReport_.decodeCpuMs += t.decodeCpuMs;
+    }
+    fills_.clear();
+    for (Status& s : done)
+      if (!s) return s;
+  }
   if (buffers_.empty() && images_.empty() && hostWritten_.empty()) return {};
   Status s = ctx_.submitAndWait([&](VkCommandBuffer cmd) {
     for (const PendingBuffer& b : buffers_) {

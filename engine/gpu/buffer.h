@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 #include <utility>
@@ -79,7 +80,24 @@ class UploadBatch {
   /// submit() moves its `mipLevels` levels to SHADER_READ_ONLY_OPTIMAL.
   void hostWrittenImage(VkImage image, std::uint32_t mipLevels);
 
-  /// Records every copy into one command buffer, submits it and waits. Staging is freed after.
+  /// What a fill() item measured of its work: the time its image decode took (wall and CPU).
+  struct FillTimes {
+    double decodeMs = 0, decodeCpuMs = 0;
+  };
+  /// Host work that writes memory handed out above (a texture's level 0 decoded into its own
+  /// memory, then its mip chain): submit() runs every item at once, on the process's workers
+  /// (core/workers.h), before it records anything, and returns the first item's Error.
+  void fill(std::function<Status(FillTimes&)> work);
+  /// The fill items' figures once submit() has run them: how many decoded an image, their decode
+  /// times summed (one core's worth, wall and CPU), and the fill's wall time, start to end.
+  struct FillReport {
+    int decodes = 0;
+    double decodeSumMs = 0, decodeCpuMs = 0, wallMs = 0;
+  };
+  const FillReport& fillReport() const { return fillReport_; }
+
+  /// Runs the fill() items, then records every copy into one command buffer, submits it and
+  /// waits. Staging is freed after.
   Status submit();
 
  private:
@@ -100,6 +118,8 @@ class UploadBatch {
   std::vector<PendingBuffer> buffers_;
   std::vector<PendingImage> images_;
   std::vector<std::pair<VkImage, std::uint32_t>> hostWritten_;  // image, mip levels
+  std::vector<std::function<Status(FillTimes&)>> fills_;
+  FillReport fillReport_;
 };
 
 /// A device-local buffer filled with `bytes` through a staging buffer (one submit, waited on).

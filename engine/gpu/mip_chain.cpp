@@ -138,6 +138,25 @@ struct Encoder {
   }
 };
 
+// The texels the chain is made from, tight rows with channels interleaved: an ImageData's pixels,
+// or level 0 as already written into the texture's memory (writeMipLevelsBelow0).
+struct Pixels {
+  int width, height, channels;
+  PixelType type;
+  const std::byte* bytes;
+  // Samples from one texel to the next: `channels`, but 4 for RGB held as RGBA with alpha 1 (a
+  // level 0 decoded into place), which only the 8-bit loops of 3-channel sources read.
+  int stride = channels;
+  template <class T>
+  const T* data() const {
+    return reinterpret_cast<const T*>(bytes);
+  }
+};
+Pixels pixelsOf(const ImageData& image) {
+  return {image.width, image.height,        image.channels,
+          image.type,  image.pixels.data(), image.channels};
+}
+
 // Where a level's rows go: row y at base + y * pitch.
 struct Rows {
   std::byte* base;
@@ -151,10 +170,10 @@ Rows rowsOf(const MipChainLayout& layout, std::size_t m, std::span<std::byte> ou
 // Level 0's texel bytes for `count` texels from texel `first` of `src`, written to `out`: widens
 // RGB to RGBA (alpha = 1), converts float to half where the format holds half floats. Same
 // channel count and an integer type: one copy.
-void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first, std::size_t count,
+void writeTexels0(const Pixels& src, const FormatInfo& fi, std::size_t first, std::size_t count,
                   std::byte* out) {
   if (src.channels == fi.channels && fi.type != PixelType::F32) {
-    std::memcpy(out, src.pixels.data() + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
+    std::memcpy(out, src.bytes + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
     return;
   }
   if (src.channels == 3 && fi.channels == 4 && fi.type == PixelType::U8) {  // most colour maps
@@ -180,7 +199,7 @@ void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first,
         one.store(1.0f, c, dst);
         continue;
       }
-      const std::byte* s = src.pixels.data() + ((first + i) * src.channels + c) * size;
+      const std::byte* s = src.bytes + ((first + i) * src.channels + c) * size;
       if (fi.type == PixelType::F32 && one.channelBytes() == 2) {
         float f;
         std::memcpy(&f, s, 4);
@@ -193,7 +212,7 @@ void writeTexels0(const ImageData& src, const FormatInfo& fi, std::size_t first,
   }
 }
 
-void writeLevel0(const ImageData& src, const FormatInfo& fi, const Rows& rows) {
+void writeLevel0(const Pixels& src, const FormatInfo& fi, const Rows& rows) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   forRowBands(h, std::size_t(w) * h, [&](std::uint32_t y0, std::uint32_t y1) {
     for (std::uint32_t y = y0; y < y1; ++y)
@@ -240,7 +259,7 @@ Level downsample(const Level& src) {
 
 // Channel c of source texel i as the float level 0 holds it: 8/16-bit normalized (8-bit sRGB
 // colour decoded to linear), float as is, a missing alpha 1.
-float sourceValue(const ImageData& src, std::size_t i, int c, bool srgb) {
+float sourceValue(const Pixels& src, std::size_t i, int c, bool srgb) {
   if (c >= src.channels) return 1.0f;
   const std::size_t k = i * std::size_t(src.channels) + std::size_t(c);
   if (src.type == PixelType::U8) {
@@ -267,7 +286,7 @@ std::array<const float*, 4> byteTablesFor(int channels, bool srgb, bool normal) 
 // fn(value) with value(i, c) = sourceValue(src, i, c, srgb) (normal: 2 v - 1), for 8-bit
 // sources one table look-up per channel.
 template <class Fn>
-void withSourceValues(const ImageData& src, bool srgb, bool normal, const Fn& fn) {
+void withSourceValues(const Pixels& src, bool srgb, bool normal, const Fn& fn) {
   if (src.type != PixelType::U8) {
     fn([&](std::size_t i, int c) {
       const float v = sourceValue(src, i, c, srgb);
@@ -345,14 +364,14 @@ std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) 
 // Row y of level 1 from an 8-bit source of SC channels (w x h): each channel's box mean of the
 // decoded values, the four added in sourceBlock()'s order from 0 and times 0.25 as downsample()
 // does, so the same bits as the general path, without its per-channel indirection.
-template <int SC>
+template <int SC, int ST = SC>
 void boxRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
              std::uint32_t y, const std::array<const float*, 4>& table, float* row) {
-  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * SC;
-  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * SC;
+  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * ST;
+  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * ST;
   for (std::uint32_t x = 0; x < w1; ++x) {
-    const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * SC;
-    const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * SC;
+    const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * ST;
+    const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * ST;
     for (int c = 0; c < SC; ++c) {
       const float* t = table[std::size_t(c)];
       float sum = 0;
@@ -390,20 +409,25 @@ StoreRgba8 storeRgba8For(int channels, const Encoder& enc) {
 
 // Levels 1 and 2 (firstTwoLevels) of an 8-bit source of SC channels into RGBA8.
 template <int SC, class Reduce>
-void firstTwoLevels8(const ImageData& src, bool srgb, std::uint32_t w1, std::uint32_t h1,
-                     bool level2, const Rows& rows1, StoreRgba8 store, const Reduce& reduce) {
+void firstTwoLevels8(const Pixels& src, bool srgb, std::uint32_t w1, std::uint32_t h1, bool level2,
+                     const Rows& rows1, StoreRgba8 store, const Reduce& reduce) {
   const std::array<const float*, 4> table = byteTablesFor(SC, srgb, false);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const std::uint8_t* p = src.data<std::uint8_t>();
   firstTwoLevels<float>(
       w1, h1, std::size_t(w1) * SC, level2,
-      [&](std::uint32_t y, float* row) { boxRow8<SC>(p, w, h, w1, y, table, row); },
+      [&](std::uint32_t y, float* row) {
+        if (SC == 3 && src.stride == 4)
+          boxRow8<SC, 4>(p, w, h, w1, y, table, row);
+        else
+          boxRow8<SC>(p, w, h, w1, y, table, row);
+      },
       [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); }, reduce);
 }
 
 // The levels below 0 of a box-filtered texture: each level's channels as the source holds them
 // (a missing alpha is 1 everywhere), the box mean of the level above, rounded once when stored.
-void writeBoxLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
+void writeBoxLevels(const Pixels& src, const Encoder& enc, const MipChainLayout& layout,
                     std::span<std::byte> out) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels,
@@ -504,11 +528,11 @@ void blockMeanNormals(float* x, float* y, float* z, std::size_t count) {
 // Row y of a normal map's level 1 from an 8-bit source of SC channels for a target of TC
 // channels: firstNormal() and the box alpha (alpha held where both have 4), the same operations
 // in the same order, the renormalizing a block of texels at a time (blockMeanNormals).
-template <int SC, int TC>
+template <int SC, int TC, int ST = SC>
 void normalRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
                 std::uint32_t y, const std::array<const float*, 4>& table, NormalTexel* row) {
-  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * SC;
-  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * SC;
+  const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * ST;
+  const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * ST;
   const float* unorm = byteTables().unorm;
   constexpr std::uint32_t kBlock = 64;
   float sx[kBlock], sy[kBlock], sz[kBlock];
@@ -516,8 +540,8 @@ void normalRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::
     const std::uint32_t count = std::min(kBlock, w1 - x0);
     for (std::uint32_t i = 0; i < count; ++i) {
       const std::uint32_t x = x0 + i;
-      const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * SC;
-      const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * SC;
+      const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * ST;
+      const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * ST;
       glm::vec3 sum(0.0f);
       float alphaSum = 0;
       for (const std::uint8_t* t : {r0 + a, r0 + b, r1 + a, r1 + b}) {
@@ -551,14 +575,19 @@ void storeNormals8(const NormalTexel* row, std::uint32_t count, std::byte* to) {
 // Levels 1 and 2 (firstTwoLevels) of a normal map from an 8-bit source of SC channels into
 // TC-channel UNORM8.
 template <int SC, int TC, class Reduce>
-void firstTwoNormalLevels8(const ImageData& src, std::uint32_t w1, std::uint32_t h1, bool level2,
+void firstTwoNormalLevels8(const Pixels& src, std::uint32_t w1, std::uint32_t h1, bool level2,
                            const Rows& rows1, const Reduce& reduce) {
   const std::array<const float*, 4> table = byteTablesFor(SC, false, true);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const std::uint8_t* p = src.data<std::uint8_t>();
   firstTwoLevels<NormalTexel>(
       w1, h1, w1, level2,
-      [&](std::uint32_t y, NormalTexel* row) { normalRow8<SC, TC>(p, w, h, w1, y, table, row); },
+      [&](std::uint32_t y, NormalTexel* row) {
+        if (SC == 3 && src.stride == 4)
+          normalRow8<SC, TC, 4>(p, w, h, w1, y, table, row);
+        else
+          normalRow8<SC, TC>(p, w, h, w1, y, table, row);
+      },
       [&](std::uint32_t y, const NormalTexel* row) { storeNormals8<TC>(row, w1, rows1.row(y)); },
       reduce);
 }
@@ -566,7 +595,7 @@ void firstTwoNormalLevels8(const ImageData& src, std::uint32_t w1, std::uint32_t
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
 // (downsampleNormals(); x, y for two channels), alpha its box average (1 where the source has
 // none).
-void writeNormalLevels(const ImageData& src, const Encoder& enc, const MipChainLayout& layout,
+void writeNormalLevels(const Pixels& src, const Encoder& enc, const MipChainLayout& layout,
                        std::span<std::byte> out) {
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const int channels = enc.fi.channels, bytes = enc.channelBytes();
@@ -653,18 +682,50 @@ MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkForma
   return layout;
 }
 
+namespace {
+
+void writeLevelsBelow0(const Pixels& src, const FormatInfo& fi, const TextureDesc& desc,
+                       const MipChainLayout& layout, std::span<std::byte> out) {
+  if (layout.regions.size() < 2) return;
+  const Encoder enc{fi, desc.format == VK_FORMAT_R8G8B8A8_SRGB};
+  if (desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2) {
+    writeNormalLevels(src, enc, layout, out);
+  } else {
+    writeBoxLevels(src, enc, layout, out);
+  }
+}
+
+}  // namespace
+
 void writeMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
                    std::span<std::byte> out) {
   FormatInfo fi{};
   formatInfo(desc.format, fi);
-  writeLevel0(pixels, fi, rowsOf(layout, 0, out));  // as stored (bit-exact)
-  if (layout.regions.size() < 2) return;
-  const Encoder enc{fi, desc.format == VK_FORMAT_R8G8B8A8_SRGB};
-  if (desc.mipFilter == MipFilter::NormalMap && fi.channels >= 2) {
-    writeNormalLevels(pixels, enc, layout, out);
-  } else {
-    writeBoxLevels(pixels, enc, layout, out);
-  }
+  writeLevel0(pixelsOf(pixels), fi, rowsOf(layout, 0, out));  // as stored (bit-exact)
+  writeLevelsBelow0(pixelsOf(pixels), fi, desc, layout, out);
+}
+
+bool mipLevelsFromWidenedLevel0(const TextureDesc& desc, const MipChainLayout& layout) {
+  FormatInfo fi{};
+  formatInfo(desc.format, fi);
+  // The 8-bit loops of an RGB source (the only ones that read a stride): RGBA8 UNORM or sRGB
+  // colour, UNORM normal maps.
+  const bool rgba8 = fi.type == PixelType::U8 && fi.channels == 4;
+  const bool srgb = desc.format == VK_FORMAT_R8G8B8A8_SRGB;
+  return rgba8 && !(srgb && desc.mipFilter == MipFilter::NormalMap) &&
+         layout.rowPitches[0] == VkDeviceSize(layout.regions[0].width) * 4;
+}
+
+void writeMipLevelsFromWidenedLevel0(const TextureDesc& desc, const MipChainLayout& layout,
+                                     std::span<std::byte> out) {
+  FormatInfo fi{};
+  formatInfo(desc.format, fi);
+  const UploadBatch::ImageRegion& level0 = layout.regions[0];
+  // Level 0 read where it lies, as the RGB image it widens (alpha is 1 everywhere): the 3-channel
+  // loops writeMipChain takes for that image, so the same bytes.
+  const Pixels rgb{int(level0.width), int(level0.height),         3,
+                   PixelType::U8,     out.data() + level0.offset, 4};
+  writeLevelsBelow0(rgb, fi, desc, layout, out);
 }
 
 }  // namespace wrinkle

@@ -4,12 +4,13 @@
 #include <bit>
 #include <utility>
 
+#include "core/clock.h"
 #include "gpu/buffer.h"
 #include "gpu/context.h"
-#include "gpu/huge_page_memory.h"
 #include "gpu/device_handle.h"
-#include "gpu/vk_check.h"
+#include "gpu/huge_page_memory.h"
 #include "gpu/texture_format.h"
+#include "gpu/vk_check.h"
 
 namespace wrinkle {
 VkImageAspectFlags Image::aspect() const {
@@ -197,20 +198,48 @@ void Texture::writeTexels(UploadBatch& batch, const Context& ctx, const ImageDat
                        .mipLevels = mips,
                        .name = desc.name,
                        .hostWritten = inPlace});
+  MipChainLayout layout;
+  std::span<std::byte> out;
   if (inPlace) {  // no staging memory and no copy: the texels go where the sampler reads them
     FormatInfo fi{};
     formatInfo(desc.format, fi);
-    const MipChainLayout layout = linearLayout(ctx, image_, fi);
+    layout = linearLayout(ctx, image_, fi);
     if (layout.size > image_.mappedSize())
       throw VulkanError(VK_ERROR_UNKNOWN, desc.name + ": the image's levels lie beyond its memory");
-    writeMipChain(pixels, desc, layout, {image_.mapped(), std::size_t(layout.size)});
+    out = {image_.mapped(), std::size_t(layout.size)};
     batch.hostWrittenImage(image_.handle(), mips);
+  } else {  // written straight into the staging memory: no copy of the texels on the way
+    layout = mipChainLayout(width, height, desc.format, desc.mipmaps);
+    out = batch.image(image_.handle(), mips, layout.size, layout.regions, desc.name);
+  }
+  if (!pixels.encoded) {
+    writeMipChain(pixels, desc, layout, out);
     return;
   }
-  // Written straight into the staging memory: no copy of the texels on the way.
-  const MipChainLayout layout = mipChainLayout(width, height, desc.format, desc.mipmaps);
-  const std::span<std::byte> staging = batch.image(image_.handle(), mips, layout.size, layout.regions, desc.name);
-  writeMipChain(pixels, desc, layout, staging);
+  // Decoded into level 0 where it lies, then the levels below from it, when the batch is
+  // submitted: all the batch's images at once, each touching its memory once (the decoded RGB,
+  // 12 MB of fresh memory for a 2048^2 map, and the widening copy are not made).
+  batch.fill([image = pixels, desc, layout, out](UploadBatch::FillTimes& t) -> Status {
+    const auto t0 = Clock::now();
+    const double cpu0 = threadCpuMs();
+    const bool fromLevel0 = mipLevelsFromWidenedLevel0(desc, layout);
+    Status decoded;
+    Result<ImageData> rgb = Error{};
+    if (fromLevel0) {
+      decoded = decodeInto(image, out.data() + layout.regions[0].offset,
+                           std::size_t(layout.rowPitches[0]));
+    } else if (rgb = decodeImage(image); !rgb) {  // rows the mip chain cannot read where they lie
+      decoded = rgb.error();
+    }
+    t.decodeMs = msSince(t0);
+    t.decodeCpuMs = threadCpuMs() - cpu0;
+    if (!decoded) return Error{decoded.error().message, true};
+    if (fromLevel0)
+      writeMipLevelsFromWidenedLevel0(desc, layout, out);
+    else
+      writeMipChain(*rgb, desc, layout, out);
+    return {};
+  });
 }
 
 Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const TextureDesc& desc) {
@@ -232,7 +261,8 @@ Result<Texture> Texture::create(UploadBatch& batch, const Context& ctx, const Im
                  pixelTypeName(pixels.type) + " pixels do not fit the texture format " +
                  std::to_string(desc.format)};
   if (pixels.width <= 0 || pixels.height <= 0) return Error{desc.name + ": empty image"};
-  if (pixels.pixels.size() < pixels.byteSize()) return Error{desc.name + ": pixel data is truncated"};
+  if (!pixels.encoded && pixels.pixels.size() < pixels.byteSize())
+    return Error{desc.name + ": pixel data is truncated"};
 
   const auto width = static_cast<std::uint32_t>(pixels.width);
   const auto height = static_cast<std::uint32_t>(pixels.height);

@@ -123,6 +123,14 @@ MipChainLayout mipChainLayout(std::uint32_t width, std::uint32_t height, VkForma
 void writeMipChain(const ImageData& pixels, const TextureDesc& desc, const MipChainLayout& layout,
                    std::span<std::byte> out);
 
+/// For a texture whose level 0 was decoded into place (decodeInto: an RGB image widened to RGBA8,
+/// alpha 255): the levels below 0 made from level 0 as it lies in `out`, the same bytes
+/// writeMipChain writes from the RGB image. Only where mipLevelsFromWidenedLevel0() says (RGBA8
+/// colour or UNORM normal maps, level 0's rows tight).
+bool mipLevelsFromWidenedLevel0(const TextureDesc& desc, const MipChainLayout& layout);
+void writeMipLevelsFromWidenedLevel0(const TextureDesc& desc, const MipChainLayout& layout,
+                                     std::span<std::byte> out);
+
 class Texture {
  public:
   Texture() = default;
@@ -136,7 +144,11 @@ class Texture {
   /// combination is an Error naming both. On a CPU device the chain is written straight into a
   /// mapped LINEAR image where the format allows (hostWritten()), else into staging memory whose
   /// copy is recorded into `batch`; either way the texture is ready once batch.submit() has
-  /// returned (which moves a host-written image to SHADER_READ_ONLY_OPTIMAL).
+  /// returned (which moves a host-written image to SHADER_READ_ONLY_OPTIMAL). An image still
+  /// encoded (ImageData::encoded: an 8-bit RGB JPEG, into RGBA8) is decoded by batch.submit(),
+  /// straight into level 0 where the levels are written, and its levels made from there
+  /// (UploadBatch::fill; the same texels as from the decoded image); a JPEG that does not decode
+  /// fails that submit with an Error naming the image, marked Error::badInput.
   static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
                                 const TextureDesc& desc);
   /// The same, submitted and waited on at once.

@@ -304,6 +304,50 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
   return image;
 }
 
+bool decodeCanBeDeferred(std::span<const std::byte> head) {
+  const std::optional<ImageHeader> h = readImageHeader(head);
+  return h && h->format == ImageFormat::Jpeg && h->bits == 8 && h->channels == 3 &&
+         jpeg::decodable(head);
+}
+
+Result<std::optional<ImageData>> deferImageDecode(std::span<const std::byte> bytes,
+                                                  const std::string& nameForErrors) {
+  const std::optional<ImageHeader> h = readImageHeader(bytes);
+  if (!h || !decodeCanBeDeferred(bytes)) return std::optional<ImageData>{};
+  if (Status s = checkImageClaim(bytes, nameForErrors); !s) return s.error();
+  ImageData image;
+  image.width = h->width;
+  image.height = h->height;
+  image.channels = 3;
+  image.type = PixelType::U8;
+  image.encoded = std::make_shared<const EncodedImage>(
+      EncodedImage{{bytes.begin(), bytes.end()}, nameForErrors});
+  return std::optional<ImageData>(std::move(image));
+}
+
+Status decodeInto(const ImageData& image, std::byte* rows, std::size_t pitch) {
+  if (!image.encoded) return Error{"decodeInto: the image is decoded already"};
+  const EncodedImage& e = *image.encoded;
+  if (pitch < std::size_t(image.width) * 4)
+    return Error{e.nameForErrors + ": rows of " + std::to_string(pitch) + " bytes cannot hold " +
+                 std::to_string(image.width) + " RGBA texels"};
+  if (Status s = jpeg::decodeRgba(e.bytes, image.width, image.height, rows, pitch); !s)
+    return Error{e.nameForErrors + ": " + s.error().message};
+  return {};
+}
+
+Result<ImageData> decodeImage(const ImageData& image) {
+  if (!image.encoded) return image;
+  Result<ImageData> decoded =
+      readImageFromMemory(image.encoded->bytes, image.encoded->nameForErrors);
+  if (decoded && (decoded->width != image.width || decoded->height != image.height ||
+                  decoded->channels != image.channels || decoded->type != image.type))
+    return Error{image.encoded->nameForErrors + ": the image does not decode to the " +
+                 std::to_string(image.width) + "x" + std::to_string(image.height) +
+                 " RGB its header describes"};
+  return decoded;
+}
+
 Status writeImage(const fs::path& path, const ImageData& image) {
   const std::string name = path.string();
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +34,13 @@ inline std::size_t pixelTypeSize(PixelType type) {
 /// "8-bit", "16-bit" or "32-bit float", for messages.
 const char* pixelTypeName(PixelType type);
 
+/// An image still encoded: what deferImageDecode() keeps for decodeInto() (the bytes of an 8-bit
+/// RGB JPEG) and the name its errors start with.
+struct EncodedImage {
+  std::vector<std::byte> bytes;
+  std::string nameForErrors;
+};
+
 /// Tightly packed pixels, row 0 at the top of the image, channels interleaved.
 struct ImageData {
   int width = 0;
@@ -39,6 +48,10 @@ struct ImageData {
   int channels = 0;
   PixelType type = PixelType::U8;
   std::vector<std::byte> pixels;
+  /// Set when the pixels are not decoded yet (deferImageDecode): `pixels` is then empty, and
+  /// width, height, channels and type are what the file's header says the decode gives. Only
+  /// decodeInto() and decodeImage() read such an image.
+  std::shared_ptr<const EncodedImage> encoded;
 
   std::size_t rowBytes() const { return std::size_t(width) * channels * pixelTypeSize(type); }
   std::size_t byteSize() const { return rowBytes() * std::size_t(height); }
@@ -104,6 +117,26 @@ Result<ImageData> readImage(const std::filesystem::path& path, ImageReadOptions 
 Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options = {});
+
+/// The image of `bytes` (a glTF image in memory, named as readImageFromMemory names it) with its
+/// decoding left for later, where the pixels can go straight into their destination (a texture's
+/// own memory: Texture::create, through decodeInto): a copy of the bytes and the header's size.
+/// Only for 8-bit RGB JPEG (libjpeg's path of readImageFromMemory); nullopt for anything else,
+/// which the caller decodes now. A header past the memory budget or the size limits is an Error,
+/// as readImageFromMemory's.
+/// Whether deferImageDecode() defers an image that starts with `head` (up to its frame header).
+bool decodeCanBeDeferred(std::span<const std::byte> head);
+
+Result<std::optional<ImageData>> deferImageDecode(std::span<const std::byte> bytes,
+                                                  const std::string& nameForErrors);
+
+/// Decodes a deferred image (ImageData::encoded) as RGBA8 with alpha 255 into `rows` (row y at
+/// y * pitch, pitch >= 4 * width): the texels readImageFromMemory would give, widened. The errors
+/// are readImageFromMemory's (a corrupt or truncated JPEG), naming the image.
+Status decodeInto(const ImageData& image, std::byte* rows, std::size_t pitch);
+
+/// `image`'s pixels: itself where decoded, else decoded now as readImageFromMemory would.
+Result<ImageData> decodeImage(const ImageData& image);
 
 /// Writes by extension (.png for U8/U16 through libpng, .exr for F32, others as OpenImageIO allows). The data goes
 /// to a temporary name in the same folder first, then is renamed, so a failure never leaves a

@@ -54,11 +54,27 @@ bool start(jpeg_decompress_struct* info, Errors* errors, std::span<const std::by
   return true;
 }
 
-bool readRows(jpeg_decompress_struct* info, Errors* errors, ImageData* image) {
+// The header only, for decodeRgba's choice of output.
+bool readHeader(jpeg_decompress_struct* info, Errors* errors, std::span<const std::byte> bytes) {
+  if (setjmp(errors->jump)) return false;
+  jpeg_create_decompress(info);
+  jpeg_mem_src(info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(info, TRUE);
+  return true;
+}
+
+bool startDecompress(jpeg_decompress_struct* info, Errors* errors) {
+  if (setjmp(errors->jump)) return false;
+  jpeg_start_decompress(info);
+  return true;
+}
+
+// Every row of the output into `rows`, row y at y * pitch.
+bool readRows(jpeg_decompress_struct* info, Errors* errors, std::byte* rows, std::size_t pitch) {
   if (setjmp(errors->jump)) return false;
   while (info->output_scanline < info->output_height) {
-    JSAMPROW row = reinterpret_cast<JSAMPROW>(
-        image->pixels.data() + std::size_t(info->output_scanline) * image->rowBytes());
+    JSAMPROW row = reinterpret_cast<JSAMPROW>(rows + std::size_t(info->output_scanline) * pitch);
     jpeg_read_scanlines(info, &row, 1);
   }
   jpeg_finish_decompress(info);
@@ -167,13 +183,43 @@ Result<ImageData> decode(std::span<const std::byte> bytes) {
   } else {
     ImageData image = makeImageOnHugePages(int(info.output_width), int(info.output_height),
                                            info.output_components, PixelType::U8);
-    if (!readRows(&info, &errors, &image)) {
+    if (!readRows(&info, &errors, image.pixels.data(), image.rowBytes())) {
       out = Error{std::string("cannot decode JPEG: ") + errors.message};
     } else if (errors.endedEarly) {
       out =
           Error{"truncated JPEG (the data ends after " + std::to_string(bytes.size()) + " bytes)"};
     } else {
       out = std::move(image);
+    }
+  }
+  jpeg_destroy_decompress(&info);
+  return out;
+}
+
+Status decodeRgba(std::span<const std::byte> bytes, int width, int height, std::byte* rows,
+                  std::size_t pitch) {
+  jpeg_decompress_struct info{};
+  Errors errors;
+  info.err = jpeg_std_error(&errors.base);
+  errors.base.error_exit = onError;
+  errors.base.emit_message = onMessage;
+  Status out;
+  if (!readHeader(&info, &errors, bytes)) {
+    out = Error{std::string("cannot decode JPEG: ") + errors.message};
+  } else if (info.num_components != 3 || int(info.image_width) != width ||
+             int(info.image_height) != height) {
+    out = Error{"the JPEG is not the " + std::to_string(width) + "x" + std::to_string(height) +
+                " colour image its header was read as"};
+  } else if (info.jpeg_color_space != JCS_YCbCr && info.jpeg_color_space != JCS_RGB) {
+    // libjpeg takes every 3-component file for one of the two (jdapimin.c); a guard.
+    out = Error{"the JPEG's colour space is neither YCbCr nor RGB"};
+  } else {
+    info.out_color_space = JCS_EXT_RGBA;  // JCS_RGB's conversion, with alpha 255 after each texel
+    if (!startDecompress(&info, &errors) || !readRows(&info, &errors, rows, pitch)) {
+      out = Error{std::string("cannot decode JPEG: ") + errors.message};
+    } else if (errors.endedEarly) {
+      out =
+          Error{"truncated JPEG (the data ends after " + std::to_string(bytes.size()) + " bytes)"};
     }
   }
   jpeg_destroy_decompress(&info);

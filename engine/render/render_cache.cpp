@@ -1,6 +1,7 @@
 #include "render/render_cache.h"
 
 #include <cstring>
+#include <span>
 
 namespace wrinkle {
 namespace {
@@ -20,10 +21,18 @@ std::uint64_t hashBytes(const std::byte* data, std::size_t size, std::uint64_t h
   return h ^ (h >> 32);
 }
 
+// What an image's texture is made from: its pixels, or its encoded bytes where the decoding waits
+// for the texture (ImageData::encoded; such an image is not matched with a decoded one).
+std::span<const std::byte> contentOf(const ImageData& image) {
+  return image.encoded ? std::span<const std::byte>(image.encoded->bytes)
+                       : std::span<const std::byte>(image.pixels);
+}
+
 bool samePixels(const ImageData& a, const ImageData& b) {
+  const std::span<const std::byte> ca = contentOf(a), cb = contentOf(b);
   return a.width == b.width && a.height == b.height && a.channels == b.channels &&
-         a.type == b.type && a.pixels.size() == b.pixels.size() &&
-         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size()) == 0;
+         a.type == b.type && bool(a.encoded) == bool(b.encoded) && ca.size() == cb.size() &&
+         std::memcmp(ca.data(), cb.data(), ca.size()) == 0;
 }
 
 }  // namespace
@@ -47,7 +56,10 @@ Result<std::shared_ptr<const Texture>> RenderCache::texture(
     const std::function<Result<Texture>()>& make) {
   const std::string key = recipe + "|" + std::to_string(source->width) + "x" + std::to_string(source->height) +
                           "x" + std::to_string(source->channels) + "/" + std::to_string(int(source->type));
-  const auto hashOf = [](const ImageData& image) { return hashBytes(image.pixels.data(), image.pixels.size(), 0); };
+  const auto hashOf = [](const ImageData& image) {
+    const std::span<const std::byte> content = contentOf(image);
+    return hashBytes(content.data(), content.size(), image.encoded ? 1 : 0);
+  };
   std::optional<std::uint64_t> h;
   for (auto [it, end] = textures_.equal_range(key); it != end; ++it) {
     TextureEntry& e = it->second;

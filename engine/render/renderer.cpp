@@ -448,10 +448,16 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
   const auto t0 = Clock::now();
   if (Status s = upload.submit(); !s) {
     shared.discardPending();
+    if (s.error().badInput) return s.error();  // an image that does not decode: it names itself
     return Error{"scene upload: " + s.error().message};
   }
   shared.commitPending();
   gs->times_.uploadMs += msSince(t0);
+  const UploadBatch::FillReport& fills = upload.fillReport();
+  gs->times_.imagesDecoded += fills.decodes;
+  gs->times_.imageDecodeSumMs += fills.decodeSumMs;
+  gs->times_.imageDecodeCpuMs += fills.decodeCpuMs;
+  gs->times_.textureFillMs += fills.wallMs;
   gs->updateUniforms(scene.camera, scene.light);
   return gs;
 }

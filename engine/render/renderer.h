@@ -30,6 +30,11 @@ struct StageTimes {
   double shaderCompileMs = 0;
   double pipelineMs = 0;
   double uploadMs = 0;
+  // Of the upload: the images decoded straight into their textures (ImageData::encoded), their
+  // decode times summed (one core's worth, wall and CPU), and the fill of those textures (decode
+  // and mip chain, all at once on the workers), start to end.
+  int imagesDecoded = 0;
+  double imageDecodeSumMs = 0, imageDecodeCpuMs = 0, textureFillMs = 0;
   double drawMs = 0;
   double readbackMs = 0;
   int shadersCompiled = 0;  // glslang runs

@@ -92,6 +92,35 @@ TEST_P(GltfImages, DecodeLikeTheImageFiles) {
   EXPECT_EQ(report.generatedTangentPrimitives, kNormalMapped);
 }
 
+// With the JPEG's decoding left for its texture (decodeImagesAtUpload, as `wrinkle render` loads):
+// the JPEG alone waits, by every way it reaches the engine (its bytes kept, no pixels yet), as
+// normal texture and base colour; decoded, it holds the file's texels. The PNGs are decoded at
+// once, as without the option.
+TEST_P(GltfImages, OnlyTheJpegWaitsForItsTextureAndDecodesLikeTheFile) {
+  GltfLoadReport report;
+  Result<Scene> scene = loadGltf(kImages / GetParam(), {.decodeImagesAtUpload = true}, &report);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  ASSERT_EQ(scene->objects.size(), 5u);
+  EXPECT_EQ(report.imagesDeferred, 1);
+  EXPECT_EQ(report.imagesDecoded, 4);
+  for (int i = 0; i < 5; ++i) {
+    SCOPED_TRACE(kImageFiles[i]);
+    const bool jpeg = fs::path(kImageFiles[i]).extension() == ".jpg";
+    const SceneObject* o = objectNamed(*scene, kImageFiles[i]);
+    ASSERT_NE(o, nullptr);
+    const Result<ImageData> file = readImage(kImages / kImageFiles[i]);
+    ASSERT_TRUE(file.ok()) << file.error().message;
+    for (const auto& image : {o->material.baseColorTexture, o->material.normalMap}) {
+      if (!image) continue;
+      EXPECT_EQ(bool(image->encoded), jpeg);
+      EXPECT_EQ(image->pixels.empty(), jpeg);
+      const Result<ImageData> decoded = decodeImage(*image);
+      ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+      expectTexelsOf(*decoded, *file, image == o->material.baseColorTexture);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryWay, GltfImages,
                          ::testing::Values("external.gltf", "datauri.gltf", "bufferview.gltf",
                                            "embedded.glb"),

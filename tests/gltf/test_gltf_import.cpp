@@ -348,6 +348,7 @@ const BadCase kBadCases[] = {
     {"min_version_2_1.gltf", "asset.minVersion", "2.1"},
     {"image_data_uri_not_base64.gltf", "images[0].uri", "not base64"},
     {"image_not_png_or_jpeg.gltf", "images[0]", "neither PNG nor JPEG", false},
+    {"image_jpeg_cut_short.gltf", "images[0]", "truncated JPEG", false},
 };
 
 TEST(GltfImport, BadCorpusGivesErrorsWithFileAndPath) {
@@ -387,12 +388,13 @@ int validatorErrors(const fs::path& file) {
 }
 
 // Files the validator accepts although wrinkle refuses them: valid glTF that wrinkle cannot draw,
-// and a meshopt stream that does not decode: glTF-Validator 2.0.0-dev.3.10 does not implement
+// a meshopt stream that does not decode: glTF-Validator 2.0.0-dev.3.10 does not implement
 // EXT_meshopt_compression (it reports UNSUPPORTED_EXTENSION, an info, and reads no compressed
-// data), so it cannot see that the stream is broken.
+// data), so it cannot see that the stream is broken; and a JPEG cut off in its scan data, as the
+// validator reads an image's header only (its size and format, for IMAGE_* issues).
 bool validatorCallsValid(const std::string& name) {
   return name == "lines_mode.gltf" || name == "required_extension.gltf" ||
-         name == "meshopt_does_not_decode.gltf";
+         name == "meshopt_does_not_decode.gltf" || name == "image_jpeg_cut_short.gltf";
 }
 
 TEST(GltfValidator, JudgesCorpusAndAssets) {

@@ -134,5 +134,73 @@ TEST(MipChainIdentityTest, LargeMapsAreTheReferenceBytes) {
                   "2048x1024 two-channel normal map");
 }
 
+// A texture whose level 0 was decoded into place (decodeInto: RGB widened to RGBA8, alpha 255)
+// gets its levels below from that level 0 where it lies: the same bytes, every level, as
+// writeMipChain writes from the RGB image, in a staging layout and in a linear image's (rows
+// 64-byte aligned, the row pitch of a width that is a multiple of 16).
+void expectSameChainFromWidenedLevel0(const ImageData& rgb, const TextureDesc& desc,
+                                      const std::string& what) {
+  ASSERT_EQ(rgb.channels, 3);
+  const MipChainLayout layout =
+      mipChainLayout(std::uint32_t(rgb.width), std::uint32_t(rgb.height), desc.format, true);
+  ASSERT_TRUE(mipLevelsFromWidenedLevel0(desc, layout)) << what;
+  std::vector<std::byte> expected(layout.size, std::byte(0xcd)),
+      actual(layout.size, std::byte(0xcd));
+  writeMipChain(rgb, desc, layout, expected);
+  // Level 0 as decodeInto writes it; the levels below still the fill bytes.
+  std::byte* level0 = actual.data() + layout.regions[0].offset;
+  for (std::size_t i = 0; i < std::size_t(rgb.width) * rgb.height; ++i) {
+    std::memcpy(level0 + 4 * i, rgb.pixels.data() + 3 * i, 3);
+    level0[4 * i + 3] = std::byte(0xff);
+  }
+  writeMipLevelsFromWidenedLevel0(desc, layout, actual);
+  for (std::size_t m = 0; m < layout.regions.size(); ++m) {
+    const std::size_t begin = layout.regions[m].offset;
+    const std::size_t end =
+        m + 1 < layout.regions.size() ? layout.regions[m + 1].offset : layout.size;
+    ASSERT_EQ(0, std::memcmp(expected.data() + begin, actual.data() + begin, end - begin))
+        << what << ": level " << m << " (" << layout.regions[m].width << "x"
+        << layout.regions[m].height << ") differs";
+  }
+}
+
+TEST(MipChainIdentityTest, LevelsFromAWidenedLevel0AreThoseOfTheRgbImage) {
+  std::uint32_t seed = 2000;
+  for (const auto& side : kSides) {
+    const std::string size = std::to_string(side[0]) + "x" + std::to_string(side[1]);
+    for (VkFormat format : {VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM})
+      expectSameChainFromWidenedLevel0(randomImage(side[0], side[1], 3, PixelType::U8, ++seed),
+                                       {.format = format},
+                                       "colour " + std::to_string(format) + ", " + size);
+    expectSameChainFromWidenedLevel0(
+        normalImage(side[0], side[1], 3, ++seed),
+        {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipFilter = MipFilter::NormalMap},
+        "normal map, " + size);
+  }
+  // The sizes of the row bands, as a load's base colour and normal map.
+  expectSameChainFromWidenedLevel0(randomImage(2048, 2048, 3, PixelType::U8, 11u),
+                                   {.format = VK_FORMAT_R8G8B8A8_SRGB}, "2048^2 sRGB");
+  expectSameChainFromWidenedLevel0(
+      normalImage(2048, 1024, 3, 12u),
+      {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipFilter = MipFilter::NormalMap},
+      "2048x1024 normal map");
+}
+
+TEST(MipChainIdentityTest, LevelsFromAWidenedLevel0NeedTightRowsAndAnRgba8Format) {
+  const MipChainLayout tight = mipChainLayout(64, 32, VK_FORMAT_R8G8B8A8_UNORM, true);
+  EXPECT_TRUE(mipLevelsFromWidenedLevel0({.format = VK_FORMAT_R8G8B8A8_UNORM}, tight));
+  MipChainLayout padded = tight;
+  padded.rowPitches[0] += 64;  // a linear image's rows with room after them
+  EXPECT_FALSE(mipLevelsFromWidenedLevel0({.format = VK_FORMAT_R8G8B8A8_UNORM}, padded));
+  const MipChainLayout rg = mipChainLayout(64, 32, VK_FORMAT_R8G8_UNORM, true);
+  EXPECT_FALSE(mipLevelsFromWidenedLevel0(
+      {.format = VK_FORMAT_R8G8_UNORM, .mipFilter = MipFilter::NormalMap}, rg));
+  const MipChainLayout half = mipChainLayout(64, 32, VK_FORMAT_R16G16B16A16_SFLOAT, true);
+  EXPECT_FALSE(mipLevelsFromWidenedLevel0({.format = VK_FORMAT_R16G16B16A16_SFLOAT}, half));
+  // An sRGB normal map takes writeMipChain's general path, which reads no stride.
+  EXPECT_FALSE(mipLevelsFromWidenedLevel0(
+      {.format = VK_FORMAT_R8G8B8A8_SRGB, .mipFilter = MipFilter::NormalMap}, tight));
+}
+
 }  // namespace
 }  // namespace wrinkle

@@ -6,6 +6,8 @@
 // (ContextOptions::stagedBuffers), the same bytes either way.
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +18,7 @@
 #include "gpu_test.h"
 #include "render/renderer.h"
 #include "scene/procedural_scene.h"
+#include "temp_dir.h"
 
 namespace wrinkle::test {
 namespace {
@@ -204,6 +207,97 @@ TEST_F(TextureUpload, CpuDeviceWritesBuffersInPlaceAndStagedContextCopies) {
       EXPECT_TRUE(readBuffer(*ctx, buffer, size) ==
                   std::vector<std::byte>(data.begin(), data.end()))
           << size << " bytes" << (inPlace ? " (in place)" : " (staged)");
+    }
+  }
+}
+
+RenderResult renderOn(Context& ctx, const Scene& scene, std::uint32_t size);
+
+// `pixels` as a JPEG file's bytes (written through writeImage).
+std::vector<std::byte> jpegBytes(const ImageData& pixels) {
+  TempDir dir;
+  const std::filesystem::path path = dir.path() / "texture.jpg";
+  const Status written = writeImage(path, pixels);
+  EXPECT_TRUE(written) << written.error().message;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::byte> bytes;
+  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) bytes.push_back(std::byte(*it));
+  return bytes;
+}
+
+// A JPEG whose decoding waited for its texture (ImageData::encoded, as `wrinkle render` loads
+// one): decoded into level 0 where it lies and its levels made from there when the batch is
+// submitted, written in place (lavapipe) and staged, at a size whose linear rows are tight and at
+// sizes whose rows lavapipe pads (decoded apart first): every level reads back as the texture of
+// the decoded image, and the batch reports one decode per image.
+TEST_F(TextureUpload, AJpegDecodedIntoItsTextureIsTheTextureOfItsPixels) {
+  const int sides[][2] = {{64, 32}, {67, 33}, {1, 1}, {2048, 1024}};
+  const TextureDesc descs[] = {
+      {.format = VK_FORMAT_R8G8B8A8_SRGB, .name = "test.colour"},
+      {.format = VK_FORMAT_R8G8B8A8_UNORM,
+       .mipFilter = MipFilter::NormalMap,
+       .name = "test.normal"},
+      {.format = VK_FORMAT_R8G8B8A8_UNORM, .mipmaps = false, .name = "test.noMips"},
+  };
+  for (const auto& side : sides) {
+    const std::vector<std::byte> bytes = jpegBytes(noise(side[0], side[1], 3, PixelType::U8, 9));
+    const Result<std::optional<ImageData>> deferred = deferImageDecode(bytes, "test.jpg");
+    ASSERT_TRUE(deferred && deferred->has_value());
+    const Result<ImageData> decoded = readImageFromMemory(bytes, "test.jpg");
+    ASSERT_TRUE(decoded) << decoded.error().message;
+    for (const TextureDesc& desc : descs)
+      for (Context* ctx : {&gpu(), &staged()}) {
+        const std::string what = std::to_string(side[0]) + "x" + std::to_string(side[1]) + " " +
+                                 desc.name + (ctx == &staged() ? " (staged)" : " (in place)");
+        UploadBatch batch(*ctx);
+        auto fromJpeg = Texture::create(batch, *ctx, **deferred, desc);
+        ASSERT_TRUE(fromJpeg) << fromJpeg.error().message;
+        const Status submitted = batch.submit();
+        ASSERT_TRUE(submitted) << submitted.error().message;
+        EXPECT_EQ(batch.fillReport().decodes, 1) << what;
+        auto fromPixels = Texture::create(*ctx, *decoded, desc);
+        ASSERT_TRUE(fromPixels) << fromPixels.error().message;
+        const MipChainLayout layout = mipChainLayout(std::uint32_t(side[0]), std::uint32_t(side[1]),
+                                                     desc.format, desc.mipmaps);
+        EXPECT_TRUE(readLevels(*ctx, *fromJpeg, layout) == readLevels(*ctx, *fromPixels, layout))
+            << what;
+      }
+  }
+}
+
+// A deferred JPEG that does not decode fails the batch's submit with an Error that names the
+// image and says it is the input's fault (Error::badInput: `wrinkle render` exits 2).
+TEST_F(TextureUpload, AJpegThatDoesNotDecodeFailsTheUploadAsBadInput) {
+  std::vector<std::byte> bytes = jpegBytes(noise(64, 32, 3, PixelType::U8, 3));
+  bytes.resize(bytes.size() / 2);
+  const Result<std::optional<ImageData>> deferred = deferImageDecode(bytes, "scene.glb: images[4]");
+  ASSERT_TRUE(deferred && deferred->has_value());
+  UploadBatch batch(gpu());
+  auto tex = Texture::create(batch, gpu(), **deferred, {.name = "test.cut"});
+  ASSERT_TRUE(tex) << tex.error().message;
+  const Status s = batch.submit();
+  ASSERT_FALSE(s);
+  EXPECT_TRUE(s.error().badInput);
+  EXPECT_NE(s.error().message.find("scene.glb: images[4]: truncated JPEG"), std::string::npos)
+      << s.error().message;
+}
+
+// A glTF scene whose JPEGs wait for their textures (tests/data/gltf-images: the JPEG as base
+// colour and normal map) renders exactly as the scene decoded at load.
+TEST_F(TextureUpload, ASceneWhoseJpegsWaitRendersAsOneDecodedAtLoad) {
+  for (const char* file : {"embedded.glb", "external.gltf"}) {
+    const std::string path = std::string(WRINKLE_TEST_DATA_DIR) + "/gltf-images/" + file;
+    auto now = loadGltf(path);
+    GltfLoadReport report;
+    auto later = loadGltf(path, {.decodeImagesAtUpload = true}, &report);
+    ASSERT_TRUE(now && later) << (now ? later.error().message : now.error().message);
+    EXPECT_EQ(report.imagesDeferred, 1) << file;
+    for (Context* ctx : {&gpu(), &staged()}) {
+      const RenderResult a = renderOn(*ctx, *now, 96), b = renderOn(*ctx, *later, 96);
+      ASSERT_FALSE(a.color.pixels.empty());
+      EXPECT_EQ(a.color.pixels, b.color.pixels) << file;
+      EXPECT_EQ(a.normals.pixels, b.normals.pixels) << file;
+      EXPECT_EQ(b.times.imagesDecoded, 2) << file;  // the JPEG as base colour and as normal map
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +41,9 @@ struct Encoding {
   bool arithmetic = false;   // arithmetic coding: its own decoder finds markers in scan data
   int restartInterval = 0;   // RSTn markers in the scan data, in MCUs
   bool cmyk = false;         // 4 components (the JPEGs OIIO is still given), Adobe APP14
+  bool grey = false;         // 1 component
+  bool storedAsRgb = false;  // RGB components, not YCbCr (Adobe APP14, transform 0)
+  bool subsampled = true;    // libjpeg's default 2x2 chroma; false: every component full size
 };
 
 // A 48x40 pattern encoded by libjpeg.
@@ -50,9 +54,13 @@ bool encodeSteps(jpeg_compress_struct* info, Jump* errors, const Encoding& e, un
   jpeg_mem_dest(info, out, size);
   info->image_width = 48;
   info->image_height = 40;
-  info->input_components = e.cmyk ? 4 : 3;
-  info->in_color_space = e.cmyk ? JCS_CMYK : JCS_RGB;
+  info->input_components = e.cmyk ? 4 : e.grey ? 1 : 3;
+  info->in_color_space = e.cmyk ? JCS_CMYK : e.grey ? JCS_GRAYSCALE : JCS_RGB;
   jpeg_set_defaults(info);
+  if (e.storedAsRgb) jpeg_set_colorspace(info, JCS_RGB);
+  if (!e.subsampled)
+    for (int c = 0; c < info->num_components; ++c)
+      info->comp_info[c].h_samp_factor = info->comp_info[c].v_samp_factor = 1;
   info->arith_code = e.arithmetic ? TRUE : FALSE;
   info->restart_interval = static_cast<unsigned>(e.restartInterval);
   if (e.progressive) jpeg_simple_progression(info);
@@ -312,6 +320,121 @@ TEST(JpegIptcTest, ACmykJpegWithIptcReadsFromMemoryAsWithout) {
   EXPECT_EQ(read->channels, 3);
   EXPECT_EQ(read->width, 48);
   EXPECT_TRUE(read->pixels == plain->pixels);
+}
+
+// A glTF image whose decoding waits for its texture (deferImageDecode, decodeInto: wrinkle
+// render) gives the texels readImageFromMemory gives, widened to RGBA with alpha 255, at the row
+// pitch asked for, in every way a colour JPEG is coded; the bytes between rows are left alone.
+TEST(JpegDeferredDecodeTest, DecodesIntoRowsAsTheMemoryReadWidened) {
+  const std::pair<const char*, Encoding> cases[] = {
+      {"baseline 4:2:0", {}},
+      {"4:4:4", {.subsampled = false}},
+      {"progressive", {.progressive = true}},
+      {"arithmetic", {.arithmetic = true}},
+      {"restart markers", {.restartInterval = 2}},
+      {"stored as RGB", {.storedAsRgb = true}},
+  };
+  for (const auto& [what, encoding] : cases) {
+    SCOPED_TRACE(what);
+    const Bytes bytes = encode(encoding);
+    const Result<ImageData> read = readImageFromMemory(bytes, "scene.glb: images[0]");
+    ASSERT_TRUE(read.ok()) << read.error().message;
+    ASSERT_EQ(read->channels, 3);
+    const Result<std::optional<ImageData>> deferred =
+        deferImageDecode(bytes, "scene.glb: images[0]");
+    ASSERT_TRUE(deferred.ok()) << deferred.error().message;
+    ASSERT_TRUE(deferred->has_value());
+    const ImageData& image = **deferred;
+    EXPECT_TRUE(image.pixels.empty());
+    ASSERT_TRUE(image.encoded);
+    EXPECT_EQ(image.width, 48);
+    EXPECT_EQ(image.height, 40);
+    EXPECT_EQ(image.channels, 3);
+    EXPECT_EQ(image.type, PixelType::U8);
+
+    const std::size_t pitch = 48 * 4 + 12;
+    std::vector<std::byte> rows(pitch * 40, std::byte{0x5a});
+    const Status s = decodeInto(image, rows.data(), pitch);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 48; ++x)
+        for (int c = 0; c < 4; ++c) {
+          const std::byte expected =
+              c < 3 ? read->pixels[std::size_t(y * 48 + x) * 3 + std::size_t(c)] : std::byte{0xff};
+          ASSERT_EQ(rows[std::size_t(y) * pitch + std::size_t(x * 4 + c)], expected)
+              << "texel " << x << "," << y << " channel " << c;
+        }
+    for (int y = 0; y < 40; ++y)
+      for (std::size_t i = 48 * 4; i < pitch; ++i)
+        ASSERT_EQ(rows[std::size_t(y) * pitch + i], std::byte{0x5a});
+
+    const Result<ImageData> decoded = decodeImage(image);
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    EXPECT_TRUE(decoded->pixels == read->pixels);
+    EXPECT_FALSE(decoded->encoded);
+  }
+}
+
+// Only 8-bit colour JPEG waits: grey, CMYK (OpenImageIO's) and PNG are decoded at once, and the
+// header's claims are checked at once, as readImageFromMemory checks them.
+TEST(JpegDeferredDecodeTest, OnlyColourJpegsWait) {
+  for (const Encoding& e : {Encoding{.grey = true}, Encoding{.cmyk = true}}) {
+    const Result<std::optional<ImageData>> deferred =
+        deferImageDecode(encode(e), "scene.glb: images[0]");
+    ASSERT_TRUE(deferred.ok()) << deferred.error().message;
+    EXPECT_FALSE(deferred->has_value());
+  }
+  const Bytes png = bytesOf({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'});
+  const Result<std::optional<ImageData>> notJpeg = deferImageDecode(png, "scene.glb: images[0]");
+  ASSERT_TRUE(notJpeg.ok());
+  EXPECT_FALSE(notJpeg->has_value());
+  EXPECT_TRUE(decodeCanBeDeferred(encode()));
+  EXPECT_FALSE(decodeCanBeDeferred(encode({.grey = true})));
+  // A frame header of 60000 x 60000 texels: refused now, not when its texture is made.
+  Bytes huge = encode();
+  const std::size_t sof = nthMarker(huge, 0xC0, 1);
+  ASSERT_GT(sof, 0u);
+  huge[sof + 5] = huge[sof + 7] = std::byte{0xEA};
+  huge[sof + 6] = huge[sof + 8] = std::byte{0x60};
+  const Result<std::optional<ImageData>> refused = deferImageDecode(huge, "scene.glb: images[3]");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("scene.glb: images[3]"), std::string::npos)
+      << refused.error().message;
+}
+
+// A deferred JPEG that does not decode is an Error naming the image where the texture is filled:
+// cut short (not a picture completed in grey) or damaged in its scan data.
+TEST(JpegDeferredDecodeTest, AJpegThatDoesNotDecodeIsAnErrorNamingTheImage) {
+  Bytes cut = encode();
+  cut.resize(cut.size() * 2 / 3);
+  const Result<std::optional<ImageData>> deferred = deferImageDecode(cut, "scene.glb: images[1]");
+  ASSERT_TRUE(deferred.ok() && deferred->has_value());
+  std::vector<std::byte> rows(48 * 4 * 40);
+  const Status s = decodeInto(**deferred, rows.data(), 48 * 4);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("scene.glb: images[1]: truncated JPEG"), std::string::npos)
+      << s.error().message;
+  const Result<ImageData> decoded = decodeImage(**deferred);
+  ASSERT_FALSE(decoded.ok());
+  EXPECT_NE(decoded.error().message.find("scene.glb: images[1]: truncated JPEG"),
+            std::string::npos);
+
+  // The scan names a component the frame does not have.
+  Bytes damaged = encode();
+  const std::size_t sos = nthMarker(damaged, 0xDA, 1);
+  ASSERT_GT(sos, 0u);
+  damaged[sos + 5] = std::byte{0x09};
+  const Result<std::optional<ImageData>> bad = deferImageDecode(damaged, "scene.glb: images[2]");
+  ASSERT_TRUE(bad.ok() && bad->has_value());
+  const Status e = decodeInto(**bad, rows.data(), 48 * 4);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("scene.glb: images[2]: cannot decode JPEG: "), std::string::npos)
+      << e.error().message;
+  EXPECT_FALSE(readImageFromMemory(damaged, "scene.glb: images[2]").ok());
+  // Rows too short for RGBA texels.
+  const Result<std::optional<ImageData>> good = deferImageDecode(encode(), "scene.glb: images[0]");
+  ASSERT_TRUE(good.ok() && good->has_value());
+  EXPECT_FALSE(decodeInto(**good, rows.data(), 48 * 4 - 1).ok());
 }
 
 TEST(JpegIptcTest, WithoutApp13TheBytesAreUsedAsTheyAre) {

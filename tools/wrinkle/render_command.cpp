@@ -147,9 +147,17 @@ void printStageTable(const RenderArgs& a, const SceneOptions& o, const Scene& sc
               st.shadersCompiled, st.shadersCached);
   std::printf("  %-22s %8.2f ms\n", "pipeline creation", st.pipelineMs);
   std::printf("  %-22s %8.2f ms\n", "upload", st.uploadMs);
-  if (t.gltf.imagesDecoded > 0)  // issue 10's load figure: the textures' decode is its floor
+  if (st.imagesDecoded > 0)
+    std::printf(
+        "  %-22s %8.2f ms  (%d images into their textures, with their mips, in parallel; decode "
+        "%.2f ms one after another, %.2f ms of CPU)\n",
+        "  texture fill", st.textureFillMs, st.imagesDecoded, st.imageDecodeSumMs,
+        st.imageDecodeCpuMs);
+  // Issue 10's load figure: the textures' decode, wherever it ran, is its floor.
+  const double decodeMs = t.gltf.imageDecodeSumMs + st.imageDecodeSumMs;
+  if (t.gltf.imagesDecoded + st.imagesDecoded > 0)
     std::printf("  (scene + upload %.2f ms: %.2fx the images' decode one after another)\n",
-                t.sceneMs + st.uploadMs, (t.sceneMs + st.uploadMs) / std::max(t.gltf.imageDecodeSumMs, 1e-3));
+                t.sceneMs + st.uploadMs, (t.sceneMs + st.uploadMs) / std::max(decodeMs, 1e-3));
   std::printf("  %-22s %8.2f ms\n", "draw (submit + wait)", st.drawMs);
   std::printf("  %-22s %8.2f ms\n", "readback", st.readbackMs);
   std::printf("  %-22s %8.2f ms\n", "file write | teardown", t.finishMs);
@@ -165,6 +173,9 @@ int runRender(const RenderArgs& a) {
   preferHugePageHeap();  // before any thread: see core/heap.h
   auto options = checkArgs(a);
   if (!options) return fail(options.error().message);
+  // A render reads the scene's images only through its textures: JPEGs are decoded straight into
+  // them (GltfLoadOptions::decodeImagesAtUpload).
+  options->decodeImagesAtUpload = true;
   const SceneOptions& o = *options;
   times.parseMs = msSince(times.start);
 
@@ -206,7 +217,8 @@ int runRender(const RenderArgs& a) {
                                  .height = o.height,
                                  .normalAov = !a.normalsOut.empty() || angleError,
                                  .timeout = std::chrono::milliseconds(a.timeoutMs)});
-  if (!result) return fail(result.error().message, kExitFailure);
+  if (!result)
+    return fail(result.error().message, result.error().badInput ? kExitBadInput : kExitFailure);
 
   // The images are in host memory now: Vulkan's teardown (device, instance, the driver's threads)
   // runs on a thread of its own while they are encoded and written (a PNG's deflate and the

@@ -24,6 +24,12 @@ bool decodable(std::span<const std::byte> bytes);
 /// one line without a name: the caller starts the message with the file's or image's name.
 Result<ImageData> decode(std::span<const std::byte> bytes);
 
+/// The same texels as decode() of a 3-component JPEG, as RGBA with alpha 255, written into `rows`
+/// (row y at y * pitch) for an image of width x height (its frame header's, which the decode
+/// checks), through libjpeg-turbo's RGBA output (the same colour conversion as its RGB output).
+Status decodeRgba(std::span<const std::byte> bytes, int width, int height, std::byte* rows,
+                  std::size_t pitch);
+
 /// The bytes for OpenImageIO's JPEG reader with every APP13 segment (Photoshop's IPTC records)
 /// turned into APP15, which OIIO saves but never parses: OIIO 2.4's IPTC parser reads past the end
 /// of a malformed record (a heap overflow fuzz_image found; tests/fuzz/regressions/fuzz_image).

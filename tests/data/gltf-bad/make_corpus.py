@@ -168,6 +168,23 @@ def main():
     doc["meshes"][0]["primitives"][0]["material"] = 0
     write_json("image_not_png_or_jpeg.gltf", doc)
 
+    # A normal map in a bufferView: a JPEG (../gltf-images/rgb8.jpg, from make_images.py) cut off
+    # in its scan data. Its header is whole, so `wrinkle render`, which decodes JPEGs into their
+    # textures, finds the cut at the upload: it must still be bad input naming images[0].
+    with open(os.path.join(HERE, "..", "gltf-images", "rgb8.jpg"), "rb") as f:
+        cut = f.read()
+    sos = cut.index(b"\xff\xda")
+    scan = sos + 2 + struct.unpack(">H", cut[sos + 2:sos + 4])[0]  # where the scan data starts
+    cut = cut[:scan + (len(cut) - scan) // 2]
+    with_image = data + cut
+    doc = triangle_gltf(with_image)
+    doc["bufferViews"].append({"buffer": 0, "byteOffset": len(data), "byteLength": len(cut)})
+    doc["materials"] = [{"normalTexture": {"index": 0}}]
+    doc["textures"] = [{"source": 0}]
+    doc["images"] = [{"bufferView": 4, "mimeType": "image/jpeg"}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    write_json("image_jpeg_cut_short.gltf", doc)
+
     with open(os.path.join(HERE, "not_json.gltf"), "w") as f:
         f.write("this is not JSON { \"asset\": \n")
 
