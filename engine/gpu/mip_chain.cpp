@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -172,6 +173,7 @@ Rows rowsOf(const MipChainLayout& layout, std::size_t m, std::span<std::byte> ou
 // channel count and an integer type: one copy.
 void writeTexels0(const Pixels& src, const FormatInfo& fi, std::size_t first, std::size_t count,
                   std::byte* out) {
+  assert(src.stride == src.channels);
   if (src.channels == fi.channels && fi.type != PixelType::F32) {
     std::memcpy(out, src.bytes + first * fi.bytesPerTexel, count * fi.bytesPerTexel);
     return;
@@ -260,6 +262,7 @@ Level downsample(const Level& src) {
 // Channel c of source texel i as the float level 0 holds it: 8/16-bit normalized (8-bit sRGB
 // colour decoded to linear), float as is, a missing alpha 1.
 float sourceValue(const Pixels& src, std::size_t i, int c, bool srgb) {
+  assert(src.stride == src.channels);  // only the 8-bit loops read a widened level 0
   if (c >= src.channels) return 1.0f;
   const std::size_t k = i * std::size_t(src.channels) + std::size_t(c);
   if (src.type == PixelType::U8) {
@@ -287,6 +290,7 @@ std::array<const float*, 4> byteTablesFor(int channels, bool srgb, bool normal) 
 // sources one table look-up per channel.
 template <class Fn>
 void withSourceValues(const Pixels& src, bool srgb, bool normal, const Fn& fn) {
+  assert(src.stride == src.channels);
   if (src.type != PixelType::U8) {
     fn([&](std::size_t i, int c) {
       const float v = sourceValue(src, i, c, srgb);

@@ -216,13 +216,15 @@ void Texture::writeTexels(UploadBatch& batch, const Context& ctx, const ImageDat
     writeMipChain(pixels, desc, layout, out);
     return;
   }
-  // Decoded into level 0 where it lies, then the levels below from it, when the batch is
-  // submitted: all the batch's images at once, each touching its memory once (the decoded RGB,
-  // 12 MB of fresh memory for a 2048^2 map, and the widening copy are not made).
-  batch.fill([image = pixels, desc, layout, out](UploadBatch::FillTimes& t) -> Status {
+  // Decoded when the batch is submitted, all the batch's images at once. In place (a CPU device's
+  // host memory) straight into level 0 and the levels below made from it: each byte of the
+  // texture touched once (the decoded RGB, 12 MB of fresh memory for a 2048^2 map, and the
+  // widening copy are not made). Staging memory is only written, never read back (on a discrete
+  // GPU it is write-combined, slow to read): decoded apart first.
+  batch.fill([image = pixels, desc, layout, out, inPlace](UploadBatch::FillTimes& t) -> Status {
     const auto t0 = Clock::now();
     const double cpu0 = threadCpuMs();
-    const bool fromLevel0 = mipLevelsFromWidenedLevel0(desc, layout);
+    const bool fromLevel0 = inPlace && mipLevelsFromWidenedLevel0(desc, layout);
     Status decoded;
     Result<ImageData> rgb = Error{};
     if (fromLevel0) {
@@ -246,7 +248,7 @@ Result<Texture> Texture::create(Context& ctx, const ImageData& pixels, const Tex
   UploadBatch batch(ctx);
   auto tex = create(batch, ctx, pixels, desc);
   if (!tex) return tex;
-  if (Status s = batch.submit(); !s) return Error{desc.name + ": upload: " + s.error().message};
+  if (Status s = batch.submit(); !s) return Error{desc.name + ": upload: " + s.error().message, s.error().badInput};
   return tex;
 }
 

@@ -148,7 +148,8 @@ class Texture {
   /// encoded (ImageData::encoded: an 8-bit RGB JPEG, into RGBA8) is decoded by batch.submit(),
   /// straight into level 0 where the levels are written, and its levels made from there
   /// (UploadBatch::fill; the same texels as from the decoded image); a JPEG that does not decode
-  /// fails that submit with an Error naming the image, marked Error::badInput.
+  /// fails that submit with an Error naming the image, marked Error::badInput. The Texture must
+  /// then outlive that submit (its fill writes the Texture's memory or the batch's staging).
   static Result<Texture> create(UploadBatch& batch, const Context& ctx, const ImageData& pixels,
                                 const TextureDesc& desc);
   /// The same, submitted and waited on at once.

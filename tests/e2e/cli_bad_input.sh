@@ -69,6 +69,10 @@ for file in "$corpus"/*.gltf "$corpus"/*.glb; do
     echo "FAIL corpus $name: the message does not name the file"; failures=$((failures + 1))
   fi
 done
+# Its JPEG is cut off in the scan data: render decodes it into its texture at the upload, and it
+# is still bad input there, naming the image.
+expect_says "JPEG cut off at the upload" "image_jpeg_cut_short.gltf: images[0]: truncated JPEG" \
+  render --scene "$corpus/image_jpeg_cut_short.gltf" --out a.png
 expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png

@@ -28,4 +28,22 @@ mean=$(oiiotool "$work/gltf.png" "$work/jpeg.png" --diff 2>&1 | sed -n 's/.*Mean
 echo "JPEG .glb against the PNG render: mean error $mean"
 python3 -c "import sys; m = float('$mean'); sys.exit(0 if m < 0.01 else 1)"
 echo "ok   embedded JPEG .glb renders the same picture (mean error $mean < 0.01)"
+
+# `wrinkle render` and `wrinkle golden` decode the JPEGs straight into their textures. A golden run
+# of the same view, twice (the second case reuses the first's textures: the cache matches a
+# JPEG not yet decoded by its bytes), passes against the render with no code of slack.
+cat >"$work/golden.json" <<JSON
+{"cases": [
+  {"name": "a", "render": {"scene": "$work/ntt-jpeg.glb", "size": "256x256"}, "golden": "$work/jpeg.png",
+   "tolerance": {"max_codes": 0, "max_fraction": 0}},
+  {"name": "b", "render": {"scene": "$work/ntt-jpeg.glb", "size": "256x256"}, "golden": "$work/jpeg.png",
+   "tolerance": {"max_codes": 0, "max_fraction": 0}}
+]}
+JSON
+wrinkle golden "$work/golden.json" --validation >"$work/golden.txt" 2>&1 ||
+  { cat "$work/golden.txt"; echo "FAIL golden of the JPEG .glb against its render"; exit 1; }
+grep -q "golden: 2 passed, 0 failed" "$work/golden.txt" || { cat "$work/golden.txt"; exit 1; }
+grep -q "created [0-9]* pipelines, 2 textures" "$work/golden.txt" &&
+  grep -q "reused [0-9]*, 2, " "$work/golden.txt" || { cat "$work/golden.txt"; echo "FAIL the second case made its textures again"; exit 1; }
+echo "ok   wrinkle golden renders the JPEG .glb as wrinkle render does, reusing its textures"
 if [ -n "${WRINKLE_KEEP_RENDERS:-}" ]; then cp "$work"/*.png "$WRINKLE_KEEP_RENDERS"/; fi

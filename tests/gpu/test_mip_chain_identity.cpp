@@ -136,8 +136,8 @@ TEST(MipChainIdentityTest, LargeMapsAreTheReferenceBytes) {
 
 // A texture whose level 0 was decoded into place (decodeInto: RGB widened to RGBA8, alpha 255)
 // gets its levels below from that level 0 where it lies: the same bytes, every level, as
-// writeMipChain writes from the RGB image, in a staging layout and in a linear image's (rows
-// 64-byte aligned, the row pitch of a width that is a multiple of 16).
+// writeMipChain writes from the RGB image (tight rows, as lavapipe lays out a linear image whose
+// width is a multiple of 16; tests/gpu/test_texture_upload.cpp reads back lavapipe's own).
 void expectSameChainFromWidenedLevel0(const ImageData& rgb, const TextureDesc& desc,
                                       const std::string& what) {
   ASSERT_EQ(rgb.channels, 3);

@@ -4,6 +4,7 @@
 // same texels either way, at the driver's own row pitches, and a render must not change by a bit.
 // Buffers likewise (UploadBatch::buffer): written in place on a CPU device, or staged
 // (ContextOptions::stagedBuffers), the same bytes either way.
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -259,8 +260,15 @@ TEST_F(TextureUpload, AJpegDecodedIntoItsTextureIsTheTextureOfItsPixels) {
         ASSERT_TRUE(fromPixels) << fromPixels.error().message;
         const MipChainLayout layout = mipChainLayout(std::uint32_t(side[0]), std::uint32_t(side[1]),
                                                      desc.format, desc.mipmaps);
-        EXPECT_TRUE(readLevels(*ctx, *fromJpeg, layout) == readLevels(*ctx, *fromPixels, layout))
-            << what;
+        const std::vector<std::byte> a = readLevels(*ctx, *fromJpeg, layout),
+                                     b = readLevels(*ctx, *fromPixels, layout);
+        // Level by level: the bytes between levels (alignment) belong to none.
+        for (std::size_t m = 0; m < layout.regions.size(); ++m) {
+          const auto from = std::ptrdiff_t(layout.regions[m].offset),
+                     size = std::ptrdiff_t(layout.rowPitches[m] * layout.regions[m].height);
+          EXPECT_TRUE(std::equal(a.begin() + from, a.begin() + from + size, b.begin() + from))
+              << what << ", level " << m;
+        }
       }
   }
 }

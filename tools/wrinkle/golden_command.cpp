@@ -97,6 +97,7 @@ Result<SceneOptions> caseOptions(const GoldenCase& c, const fs::path& manifest) 
   if (Status s = parseArguments(app, argv); !s) return Error{where + ".render: " + s.error().message};
   auto options = checkSceneOptions(values);
   if (!options) return Error{where + ".render: " + options.error().message};
+  options->decodeImagesAtUpload = true;  // as `wrinkle render`: a case reads its images through textures only
   return options;
 }
 
