@@ -44,17 +44,7 @@ void onMessage(j_common_ptr info, int level) {
     reinterpret_cast<Errors*>(info->err)->endedEarly = true;
 }
 
-bool start(jpeg_decompress_struct* info, Errors* errors, std::span<const std::byte> bytes) {
-  if (setjmp(errors->jump)) return false;
-  jpeg_create_decompress(info);
-  jpeg_mem_src(info, reinterpret_cast<const unsigned char*>(bytes.data()),
-               static_cast<unsigned long>(bytes.size()));
-  jpeg_read_header(info, TRUE);
-  jpeg_start_decompress(info);
-  return true;
-}
-
-// The header only, for decodeRgba's choice of output.
+// The header, read from the bytes (before the output is chosen: decodeRgba asks for RGBA).
 bool readHeader(jpeg_decompress_struct* info, Errors* errors, std::span<const std::byte> bytes) {
   if (setjmp(errors->jump)) return false;
   jpeg_create_decompress(info);
@@ -68,6 +58,11 @@ bool startDecompress(jpeg_decompress_struct* info, Errors* errors) {
   if (setjmp(errors->jump)) return false;
   jpeg_start_decompress(info);
   return true;
+}
+
+// The header and the decompressor's start, with libjpeg's default output (grey or RGB).
+bool start(jpeg_decompress_struct* info, Errors* errors, std::span<const std::byte> bytes) {
+  return readHeader(info, errors, bytes) && startDecompress(info, errors);
 }
 
 // Every row of the output into `rows`, row y at y * pitch.

@@ -46,14 +46,10 @@ ImageData normalImage(int width, int height, int channels, std::uint32_t seed) {
   return image;
 }
 
-// Compares writeMipChain's whole output with the reference's; names the first differing level.
-void expectSameChain(const ImageData& image, const TextureDesc& desc, const std::string& what) {
-  const MipChainLayout layout =
-      mipChainLayout(std::uint32_t(image.width), std::uint32_t(image.height), desc.format, true);
-  std::vector<std::byte> expected(layout.size, std::byte(0xcd)),
-      actual(layout.size, std::byte(0xcd));
-  reference::referenceWriteMipChain(image, desc, layout, expected);
-  writeMipChain(image, desc, layout, actual);
+// The two chains' bytes, level by level (with the alignment between levels, which both leave as
+// filled); names the first differing level.
+void expectSameLevels(const std::vector<std::byte>& expected, const std::vector<std::byte>& actual,
+                      const MipChainLayout& layout, const std::string& what) {
   for (std::size_t m = 0; m < layout.regions.size(); ++m) {
     const std::size_t begin = layout.regions[m].offset;
     const std::size_t end =
@@ -62,6 +58,17 @@ void expectSameChain(const ImageData& image, const TextureDesc& desc, const std:
         << what << ": level " << m << " (" << layout.regions[m].width << "x"
         << layout.regions[m].height << ") differs";
   }
+}
+
+// Compares writeMipChain's whole output with the reference's; names the first differing level.
+void expectSameChain(const ImageData& image, const TextureDesc& desc, const std::string& what) {
+  const MipChainLayout layout =
+      mipChainLayout(std::uint32_t(image.width), std::uint32_t(image.height), desc.format, true);
+  std::vector<std::byte> expected(layout.size, std::byte(0xcd)),
+      actual(layout.size, std::byte(0xcd));
+  reference::referenceWriteMipChain(image, desc, layout, expected);
+  writeMipChain(image, desc, layout, actual);
+  expectSameLevels(expected, actual, layout, what);
 }
 
 struct FormatCase {
@@ -154,14 +161,7 @@ void expectSameChainFromWidenedLevel0(const ImageData& rgb, const TextureDesc& d
     level0[4 * i + 3] = std::byte(0xff);
   }
   writeMipLevelsFromWidenedLevel0(desc, layout, actual);
-  for (std::size_t m = 0; m < layout.regions.size(); ++m) {
-    const std::size_t begin = layout.regions[m].offset;
-    const std::size_t end =
-        m + 1 < layout.regions.size() ? layout.regions[m + 1].offset : layout.size;
-    ASSERT_EQ(0, std::memcmp(expected.data() + begin, actual.data() + begin, end - begin))
-        << what << ": level " << m << " (" << layout.regions[m].width << "x"
-        << layout.regions[m].height << ") differs";
-  }
+  expectSameLevels(expected, actual, layout, what);
 }
 
 TEST(MipChainIdentityTest, LevelsFromAWidenedLevel0AreThoseOfTheRgbImage) {
