@@ -273,6 +273,11 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
     decoded = readImageData(index);
   }
   if (!decoded) return Error{decoded.error().message + " (used by " + usedBy + ")"};
+  if (decoded->encoded) {  // its decode's errors, at the upload, say who uses it too
+    EncodedImage named = *decoded->encoded;
+    named.usedBy = usedBy;
+    decoded->encoded = std::make_shared<const EncodedImage>(std::move(named));
+  }
   return decoded;
 }
 

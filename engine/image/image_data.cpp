@@ -304,6 +304,14 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
   return image;
 }
 
+namespace {
+
+std::string usedBySuffix(const EncodedImage& e) {
+  return e.usedBy.empty() ? std::string() : " (used by " + e.usedBy + ")";
+}
+
+}  // namespace
+
 bool decodeCanBeDeferred(std::span<const std::byte> head) {
   const std::optional<ImageHeader> h = readImageHeader(head);
   return h && h->format == ImageFormat::Jpeg && h->bits == 8 && h->channels == 3 &&
@@ -332,7 +340,7 @@ Status decodeInto(const ImageData& image, std::byte* rows, std::size_t pitch) {
     return Error{e.nameForErrors + ": rows of " + std::to_string(pitch) + " bytes cannot hold " +
                  std::to_string(image.width) + " RGBA texels"};
   if (Status s = jpeg::decodeRgba(e.bytes, image.width, image.height, rows, pitch); !s)
-    return Error{e.nameForErrors + ": " + s.error().message};
+    return Error{e.nameForErrors + ": " + s.error().message + usedBySuffix(e)};
   return {};
 }
 
@@ -340,11 +348,12 @@ Result<ImageData> decodeImage(const ImageData& image) {
   if (!image.encoded) return image;
   Result<ImageData> decoded =
       readImageFromMemory(image.encoded->bytes, image.encoded->nameForErrors);
-  if (decoded && (decoded->width != image.width || decoded->height != image.height ||
-                  decoded->channels != image.channels || decoded->type != image.type))
+  if (!decoded) return Error{decoded.error().message + usedBySuffix(*image.encoded)};
+  if (decoded->width != image.width || decoded->height != image.height ||
+      decoded->channels != image.channels || decoded->type != image.type)
     return Error{image.encoded->nameForErrors + ": the image does not decode to the " +
                  std::to_string(image.width) + "x" + std::to_string(image.height) +
-                 " RGB its header describes"};
+                 " RGB its header describes" + usedBySuffix(*image.encoded)};
   return decoded;
 }
 

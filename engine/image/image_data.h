@@ -35,10 +35,12 @@ inline std::size_t pixelTypeSize(PixelType type) {
 const char* pixelTypeName(PixelType type);
 
 /// An image still encoded: what deferImageDecode() keeps for decodeInto() (the bytes of an 8-bit
-/// RGB JPEG) and the name its errors start with.
+/// RGB JPEG), the name its errors start with and, where set, who uses it (a glTF material's
+/// texture: "materials[0].normalTexture"), which they end with.
 struct EncodedImage {
   std::vector<std::byte> bytes;
   std::string nameForErrors;
+  std::string usedBy;
 };
 
 /// Tightly packed pixels, row 0 at the top of the image, channels interleaved.

@@ -73,6 +73,8 @@ done
 # is still bad input there, naming the image.
 expect_says "JPEG cut off at the upload" "image_jpeg_cut_short.gltf: images[0]: truncated JPEG" \
   render --scene "$corpus/image_jpeg_cut_short.gltf" --out a.png
+expect_says "  ... naming who uses it" "(used by materials[0].normalTexture)" \
+  render --scene "$corpus/image_jpeg_cut_short.gltf" --out a.png
 expect_refused "bad vector"            render --eye 1,2 --out a.png
 expect_refused "missing normal map"    render --normal-map missing.png --out a.png
 expect_refused "bad device"            render --device no-such-gpu --out a.png

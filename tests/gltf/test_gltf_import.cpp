@@ -19,6 +19,7 @@
 #include "temp_dir.h"
 
 #include "gltf/import.h"
+#include "image/image_data.h"
 
 namespace wrinkle {
 namespace {
@@ -366,6 +367,22 @@ TEST(GltfImport, BadCorpusGivesErrorsWithFileAndPath) {
     Status st = writeGltfWithTangents(kBad / c.file, dir.path() / "out.glb");
     EXPECT_EQ(st.ok(), !c.writerFails) << (st.ok() ? "" : st.error().message);
   }
+}
+
+// Loaded as `wrinkle render` loads it, the cut-off JPEG waits for its texture; its decode's
+// Error then says what the load's would: the file, the image, and who uses it.
+TEST(GltfImport, ACutOffJpegLeftForItsTextureFailsThereAsAtLoad) {
+  Result<Scene> scene = loadGltf(kBad / "image_jpeg_cut_short.gltf", {.decodeImagesAtUpload = true});
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  ASSERT_EQ(scene->objects.size(), 1u);
+  const auto& normalMap = scene->objects[0].material.normalMap;
+  ASSERT_TRUE(normalMap && normalMap->encoded);
+  const Result<ImageData> decoded = decodeImage(*normalMap);
+  ASSERT_FALSE(decoded.ok());
+  const std::string& m = decoded.error().message;
+  EXPECT_EQ(m.rfind("image_jpeg_cut_short.gltf: images[0]: truncated JPEG", 0), 0u) << m;
+  EXPECT_TRUE(contains(m, "(used by materials[0].normalTexture)")) << m;
+  EXPECT_EQ(m, loadGltf(kBad / "image_jpeg_cut_short.gltf").error().message);
 }
 
 TEST(GltfImport, MissingFile) {
