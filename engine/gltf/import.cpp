@@ -133,7 +133,7 @@ class SceneBuilder {
 
   Result<Texture> texture(int index, const std::string& usedBy, bool normalMap);
   Result<ImageData> decodeImage(int index, const std::string& usedBy);
-  Result<ImageData> readImageData(int index) const;
+  Result<ImageData> readImageData(int index, const std::string& usedBy = "") const;
   bool needsImageIo(int index) const;
   bool defersDecode(int index) const;
   void prefetchImages(const std::vector<int>& roots);
@@ -209,10 +209,10 @@ std::optional<std::vector<std::byte>> fileBytes(const fs::path& file) {
   return bytes;
 }
 
-// The image's pixels (or, where defersDecode, its bytes for the texture to decode); errors name
-// the image, decodeImage adds who uses it. Reads the Source only, so that prefetchImages may run
-// it on several threads.
-Result<ImageData> SceneBuilder::readImageData(int index) const {
+// The image's pixels (or, where defersDecode, its bytes for the texture to decode, keeping
+// `usedBy` for that decode's errors); errors name the image, decodeImage adds who uses it. Reads
+// the Source only, so that prefetchImages may run it on several threads.
+Result<ImageData> SceneBuilder::readImageData(int index, const std::string& usedBy) const {
   const tinygltf::Image& image = s_.model.images[std::size_t(index)];
   const std::string p = "images[" + std::to_string(index) + "]";
   const auto& bytes = s_.embeddedImages[std::size_t(index)];
@@ -229,7 +229,7 @@ Result<ImageData> SceneBuilder::readImageData(int index) const {
     const std::string where = image.bufferView >= 0 ? p : p + ".uri";
     if (auto why = notPngOrJpeg(bytes)) return fail(s_, where, *why);
     if (defersDecode(index)) {
-      Result<std::optional<ImageData>> deferred = deferImageDecode(bytes, s_.name + ": " + where);
+      Result<std::optional<ImageData>> deferred = deferImageDecode(bytes, s_.name + ": " + where, usedBy);
       if (!deferred) return deferred.error();
       if (*deferred) return std::move(**deferred);
     }
@@ -251,7 +251,7 @@ Result<ImageData> SceneBuilder::readImageData(int index) const {
     if (defersDecode(index)) {
       const std::string name = s_.name + ": " + p + ": " + file.string();
       if (const std::optional<std::vector<std::byte>> whole = fileBytes(file)) {
-        Result<std::optional<ImageData>> deferred = deferImageDecode(*whole, name);
+        Result<std::optional<ImageData>> deferred = deferImageDecode(*whole, name, usedBy);
         if (!deferred) return deferred.error();
         if (*deferred) return std::move(**deferred);
       }
@@ -270,14 +270,9 @@ Result<ImageData> SceneBuilder::decodeImage(int index, const std::string& usedBy
     decoded = std::move(it->second);  // taken once; a second use (rare) decodes again
     prefetched_.erase(it);
   } else {
-    decoded = readImageData(index);
+    decoded = readImageData(index, usedBy);  // a deferred image's errors say who uses it
   }
   if (!decoded) return Error{decoded.error().message + " (used by " + usedBy + ")"};
-  if (decoded->encoded) {  // its decode's errors, at the upload, say who uses it too
-    EncodedImage named = *decoded->encoded;
-    named.usedBy = usedBy;
-    decoded->encoded = std::make_shared<const EncodedImage>(std::move(named));
-  }
   return decoded;
 }
 

@@ -140,7 +140,7 @@ struct Encoder {
 };
 
 // The texels the chain is made from, tight rows with channels interleaved: an ImageData's pixels,
-// or level 0 as already written into the texture's memory (writeMipLevelsBelow0).
+// or level 0 as already written into the texture's memory (writeMipLevelsFromWidenedLevel0).
 struct Pixels {
   int width, height, channels;
   PixelType type;

@@ -310,18 +310,20 @@ std::string usedBySuffix(const EncodedImage& e) {
   return e.usedBy.empty() ? std::string() : " (used by " + e.usedBy + ")";
 }
 
-}  // namespace
-
-bool decodeCanBeDeferred(std::span<const std::byte> head) {
-  const std::optional<ImageHeader> h = readImageHeader(head);
-  return h && h->format == ImageFormat::Jpeg && h->bits == 8 && h->channels == 3 &&
-         jpeg::decodable(head);
+// An 8-bit RGB JPEG: one of jpeg::decodable's (libjpeg's path), and one that decodeInto widens.
+bool deferrable(const std::optional<ImageHeader>& h) {
+  return h && h->format == ImageFormat::Jpeg && h->bits == 8 && h->channels == 3;
 }
 
+}  // namespace
+
+bool decodeCanBeDeferred(std::span<const std::byte> head) { return deferrable(readImageHeader(head)); }
+
 Result<std::optional<ImageData>> deferImageDecode(std::span<const std::byte> bytes,
-                                                  const std::string& nameForErrors) {
+                                                  const std::string& nameForErrors,
+                                                  const std::string& usedBy) {
   const std::optional<ImageHeader> h = readImageHeader(bytes);
-  if (!h || !decodeCanBeDeferred(bytes)) return std::optional<ImageData>{};
+  if (!deferrable(h)) return std::optional<ImageData>{};
   if (Status s = checkImageClaim(bytes, nameForErrors); !s) return s.error();
   ImageData image;
   image.width = h->width;
@@ -329,7 +331,7 @@ Result<std::optional<ImageData>> deferImageDecode(std::span<const std::byte> byt
   image.channels = 3;
   image.type = PixelType::U8;
   image.encoded = std::make_shared<const EncodedImage>(
-      EncodedImage{{bytes.begin(), bytes.end()}, nameForErrors});
+      EncodedImage{{bytes.begin(), bytes.end()}, nameForErrors, usedBy});
   return std::optional<ImageData>(std::move(image));
 }
 

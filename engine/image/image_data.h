@@ -120,17 +120,19 @@ Result<ImageData> readImageFromMemory(std::span<const std::byte> bytes,
                                       const std::string& nameForErrors,
                                       ImageReadOptions options = {});
 
+/// Whether deferImageDecode() defers an image that starts with `head` (up to its frame header):
+/// an 8-bit RGB JPEG.
+bool decodeCanBeDeferred(std::span<const std::byte> head);
+
 /// The image of `bytes` (a glTF image in memory, named as readImageFromMemory names it) with its
 /// decoding left for later, where the pixels can go straight into their destination (a texture's
 /// own memory: Texture::create, through decodeInto): a copy of the bytes and the header's size.
 /// Only for 8-bit RGB JPEG (libjpeg's path of readImageFromMemory); nullopt for anything else,
 /// which the caller decodes now. A header past the memory budget or the size limits is an Error,
-/// as readImageFromMemory's.
-/// Whether deferImageDecode() defers an image that starts with `head` (up to its frame header).
-bool decodeCanBeDeferred(std::span<const std::byte> head);
-
+/// as readImageFromMemory's. `usedBy` (EncodedImage::usedBy) ends the decode's errors.
 Result<std::optional<ImageData>> deferImageDecode(std::span<const std::byte> bytes,
-                                                  const std::string& nameForErrors);
+                                                  const std::string& nameForErrors,
+                                                  const std::string& usedBy = "");
 
 /// Decodes a deferred image (ImageData::encoded) as RGBA8 with alpha 255 into `rows` (row y at
 /// y * pitch, pitch >= 4 * width): the texels readImageFromMemory would give, widened. The errors
