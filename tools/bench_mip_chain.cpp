@@ -1,7 +1,9 @@
 // Prints the CPU time (all threads) and wall time of writeMipChain for 2048^2 8-bit maps on warm
 // memory (the output buffer is written once before timing), alternating runs of the current code
 // and of the frozen pre-fast-path copy (tests/gpu/mip_chain_reference.cpp), and checks that both
-// write the same bytes. Usage: wrinkle-bench-mip-chain [runs] [side] [case]
+// write the same bytes; then, where a render makes them so (lavapipe), the levels below 0 alone
+// from an RGB level 0 decoded into the texture ("below0"). Usage:
+// wrinkle-bench-mip-chain [runs] [side] [case]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -89,6 +91,34 @@ int main(int argc, char** argv) {
           which == 1 ? (same ? "  (bytes identical)" : "  (BYTES DIFFER)") : "");
     }
     if (!same) return 1;
+    // The render's path on lavapipe: level 0 already decoded into the texture (RGB widened to
+    // RGBA8), the levels below made from it where it lies; the same bytes as writeMipChain's.
+    if (c.image.channels == 3 && mipLevelsFromWidenedLevel0(c.desc, layout)) {
+      std::vector<std::byte> inPlace(layout.size);
+      std::byte* level0 = inPlace.data() + layout.regions[0].offset;
+      for (std::size_t i = 0; i < std::size_t(side) * side; ++i) {
+        std::memcpy(level0 + 4 * i, c.image.pixels.data() + 3 * i, 3);
+        level0[4 * i + 3] = std::byte(0xff);
+      }
+      writeMipLevelsFromWidenedLevel0(c.desc, layout, inPlace);  // warms the buffer
+      std::vector<double> inPlaceCpu, inPlaceWall;
+      for (int r = 0; r < runs; ++r) {
+        const double c0 = now(CLOCK_PROCESS_CPUTIME_ID), w0 = now(CLOCK_MONOTONIC);
+        writeMipLevelsFromWidenedLevel0(c.desc, layout, inPlace);
+        inPlaceCpu.push_back(now(CLOCK_PROCESS_CPUTIME_ID) - c0);
+        inPlaceWall.push_back(now(CLOCK_MONOTONIC) - w0);
+      }
+      std::sort(inPlaceCpu.begin(), inPlaceCpu.end());
+      std::sort(inPlaceWall.begin(), inPlaceWall.end());
+      const bool sameInPlace = inPlace == after;
+      std::printf(
+          "%-12s %-6s cpu ms min %.1f median %.1f max %.1f | wall ms min %.1f median %.1f%s\n",
+          c.name, "below0", inPlaceCpu.front(), inPlaceCpu[inPlaceCpu.size() / 2],
+          inPlaceCpu.back(), inPlaceWall.front(), inPlaceWall[inPlaceWall.size() / 2],
+          sameInPlace ? "  (the levels below 0 from level 0 in place; bytes identical)"
+                      : "  (the levels below 0 from level 0 in place; BYTES DIFFER)");
+      if (!sameInPlace) return 1;
+    }
   }
   return 0;
 }

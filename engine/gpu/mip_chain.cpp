@@ -2,8 +2,10 @@
 // stored, each level below from the one above in float, rounded once. Each level's rows are
 // written once, at the layout's row pitch (a staging buffer's tight rows or a linear image's
 // rowPitch), in one row band per core where the level is large. The common maps (8-bit RGB or
-// RGBA colour into RGBA8, 8-bit normal maps into UNORM8) take straight loops that write the same
-// bytes as the general path (tests/gpu/test_mip_chain_identity.cpp).
+// RGBA colour into RGBA8, 8-bit normal maps into UNORM8) take straight loops over levels held as
+// planes (one channel's values after another's, per row), which the compiler vectorises where no
+// table is read; they write the same bytes as the general path
+// (tests/gpu/test_mip_chain_identity.cpp).
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include <glm/gtc/packing.hpp>
@@ -56,8 +59,11 @@ struct ByteTables {
   float normalDecode[256], normalUnorm[256];  // 2 v - 1 of each
   float threshold[256];                       // [255]: +infinity, which no value reaches
   std::uint32_t firstKey = 0;
-  std::vector<std::uint8_t> start;     // per key (float bits >> 16) from firstKey's
-  std::vector<std::uint8_t> fromZero;  // the same per key from 0 (+0.0) to 1.0's
+  std::vector<std::uint8_t> start;  // per key (float bits >> 16) from firstKey's
+  static constexpr std::uint32_t kOneBits = 0x3f800000;  // 1.0f
+  // The same per key from 0 (+0.0) to 1.0's; an array, not a vector, so that the encode's loops
+  // need not reload where it lies after each store.
+  std::array<std::uint8_t, (kOneBits >> 16) + 1> fromZero{};
 
   ByteTables() {
     for (int i = 0; i < 256; ++i) decode[i] = srgbToLinear(float(i) / 255.0f);
@@ -75,20 +81,22 @@ struct ByteTables {
     threshold[255] = std::numeric_limits<float>::infinity();
     for (std::uint32_t key = 0; key <= kOneBits >> 16; ++key) {
       const float lowest = std::bit_cast<float>(key << 16);
-      fromZero.push_back(
-          std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold));
+      fromZero[key] =
+          std::uint8_t(std::upper_bound(threshold, threshold + 255, lowest) - threshold);
     }
+    // encodeSrgbUnit takes one step from its bucket's code: no bucket holds two thresholds (one
+    // spans 0.44 of a code at most, near 1). Checked here, as the tables are made.
+    for (std::size_t key = 0; key + 1 < fromZero.size(); ++key)
+      if (fromZero[key + 1] - fromZero[key] > 1)
+        throw std::logic_error("mip chain: an sRGB encode bucket holds two thresholds");
   }
-  static constexpr std::uint32_t kOneBits = 0x3f800000;  // 1.0f
   // encodeSrgb(linear) with fewer steps for linear in [+0, 1] (a box mean of decoded values):
   // the count of thresholds at or below it, from its bucket's, where threshold[255] stops it.
   std::uint8_t encodeSrgbUnit(float linear) const {
     const auto bits = std::bit_cast<std::uint32_t>(linear);
     if (bits > kOneBits) return encodeSrgb(linear);  // above 1, negative (-0 too) or NaN
-    std::uint32_t code = fromZero[bits >> 16];
-    code += threshold[code] <= linear ? 1u : 0u;
-    while (threshold[code] <= linear) ++code;  // as in encodeSrgb, never taken
-    return std::uint8_t(code);
+    const std::uint32_t code = fromZero[bits >> 16];
+    return std::uint8_t(code + (threshold[code] <= linear ? 1u : 0u));
   }
   // The first threshold above `linear`: 0 below the first, 255 from the last on (and for NaN).
   std::uint8_t encodeSrgb(float linear) const {
@@ -365,9 +373,99 @@ std::array<std::uint32_t, 2> pairColumns(std::uint32_t x, std::uint32_t width1) 
   return {std::min(2 * x, width1 - 1), std::min(2 * x + 1, width1 - 1)};
 }
 
-// Row y of level 1 from an 8-bit source of SC channels (w x h): each channel's box mean of the
-// decoded values, the four added in sourceBlock()'s order from 0 and times 0.25 as downsample()
-// does, so the same bits as the general path, without its per-channel indirection.
+// roundUnorm(v, 255) in int, which the compiler vectorises (no unsigned conversion): the same
+// byte for every v but NaN, which the fast paths never hold (means of table values and their
+// renormalized vectors are finite).
+inline std::uint32_t roundUnorm8(float v) {
+  const float x = std::clamp(v, 0.0f, 1.0f) * 255.0f;
+  const auto r = static_cast<std::int32_t>(x);
+  return std::uint32_t(r + (x - float(r) >= 0.5f ? 1 : 0));
+}
+
+// Four bytes as one RGBA8 texel in memory order, whatever the host's byte order.
+inline std::uint32_t packBytes(std::uint32_t r, std::uint32_t g, std::uint32_t b, std::uint32_t a) {
+  if constexpr (std::endian::native == std::endian::little)
+    return r | g << 8 | b << 16 | a << 24;
+  else
+    return r << 24 | g << 16 | b << 8 | a;
+}
+
+// A level below 0 of the 8-bit fast paths as planes: plane p of row y holds `width` values from
+// row(y) + p * width (a colour map's channels; a normal map's x, y, z and alpha), so that the
+// loops over a row's texels are straight loops over floats, which the compiler vectorises.
+struct Planes {
+  std::uint32_t width = 0, height = 0;
+  int planes = 0;
+  HugeVector<float> values;  // not zero-filled: every value is written
+  Planes(std::uint32_t w, std::uint32_t h, int p) : width(w), height(h), planes(p) {
+    values.resize(std::size_t(w) * h * std::size_t(p));
+  }
+  float* row(std::uint32_t y) { return values.data() + std::size_t(y) * width * planes; }
+  const float* row(std::uint32_t y) const {
+    return values.data() + std::size_t(y) * width * planes;
+  }
+};
+
+// Each plane's 2 x 2 sums of the planar rows a and b (the same row twice at a clamped border) of
+// `width` texels into the row `out` of outWidth = max(1, width / 2) texels, added in
+// downsample()'s order (a's two columns, then b's, from 0): 2 x + 1 < width but for a width of
+// 1, whose one column is read twice.
+void sumPlaneRows(const float* a, const float* b, std::uint32_t width, int planes,
+                  std::uint32_t outWidth, float* out) {
+  for (int p = 0; p < planes; ++p) {
+    const float *pa = a + std::size_t(p) * width, *pb = b + std::size_t(p) * width;
+    float* o = out + std::size_t(p) * outWidth;
+    if (width == 1) {
+      o[0] = 0.0f + pa[0] + pa[0] + pb[0] + pb[0];
+      continue;
+    }
+    for (std::uint32_t x = 0; x < outWidth; ++x) {
+      float sum = 0;
+      sum += pa[2 * x];
+      sum += pa[2 * x + 1];
+      sum += pb[2 * x];
+      sum += pb[2 * x + 1];
+      o[x] = sum;
+    }
+  }
+}
+
+// `count` values times 0.25: the mean of sums of four.
+void quarter(float* values, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) values[i] *= 0.25f;
+}
+
+// The level below `src`: sumPlaneRows() of each pair of its rows, then finish(row, width) on
+// each new row (the box mean, or the renormalized mean of a normal map).
+template <class Finish>
+Planes downsamplePlanes(const Planes& src, const Finish& finish) {
+  Planes dst(std::max(1u, src.width / 2), std::max(1u, src.height / 2), src.planes);
+  forRowBands(dst.height, std::size_t(dst.width) * dst.height,
+              [&](std::uint32_t y0, std::uint32_t y1) {
+                for (std::uint32_t y = y0; y < y1; ++y) {
+                  sumPlaneRows(src.row(std::min(2 * y, src.height - 1)),
+                               src.row(std::min(2 * y + 1, src.height - 1)), src.width, src.planes,
+                               dst.width, dst.row(y));
+                  finish(dst.row(y), dst.width);
+                }
+              });
+  return dst;
+}
+
+// store(row, width, to) for each row of a planar level.
+template <class Store>
+void storePlanes(const Planes& level, const Rows& rows, const Store& store) {
+  forRowBands(level.height, std::size_t(level.width) * level.height,
+              [&](std::uint32_t y0, std::uint32_t y1) {
+                for (std::uint32_t y = y0; y < y1; ++y)
+                  store(level.row(y), level.width, rows.row(y));
+              });
+}
+
+// Level 1's row y (SC planes of w1 values) from an 8-bit source of SC channels, ST bytes from one
+// texel to the next (w x h): each channel's box mean of the decoded values, the four added in
+// sourceBlock()'s order from 0 and times 0.25 as downsample() does, so the same bits as the
+// general path, without its per-channel indirection.
 template <int SC, int ST = SC>
 void boxRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
              std::uint32_t y, const std::array<const float*, 4>& table, float* row) {
@@ -383,41 +481,56 @@ void boxRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uin
       sum += t[r0[b + c]];
       sum += t[r1[a + c]];
       sum += t[r1[b + c]];
-      row[x * SC + c] = sum * 0.25f;
+      row[std::size_t(c) * w1 + x] = sum * 0.25f;
     }
   }
 }
 
-// `count` texels of SC linear channels stored as RGBA8 (sRGB colour or UNORM), as Encoder::store
-// rounds them; alpha 1 where SC is 3.
+// A planar row of `count` texels of SC linear channels as RGBA8 (sRGB colour or UNORM), rounded
+// as Encoder::store rounds them; alpha 1 where SC is 3. Each channel's codes a block at a time,
+// then whole texels.
 template <int SC, bool Srgb>
-void storeRgba8(const float* from, std::uint32_t count, std::byte* to) {
+void storeRgba8Row(const float* row, std::uint32_t count, std::byte* to) {
   const ByteTables& t = byteTables();
-  auto* out = reinterpret_cast<std::uint8_t*>(to);
-  for (std::uint32_t x = 0; x < count; ++x, from += SC, out += 4) {
-    for (int c = 0; c < 3; ++c)
-      out[c] = Srgb ? t.encodeSrgbUnit(from[c]) : std::uint8_t(roundUnorm(from[c], 255.0f));
-    out[3] = SC == 4 ? std::uint8_t(roundUnorm(from[3], 255.0f)) : std::uint8_t(255);
+  constexpr std::uint32_t kBlock = 256;
+  std::uint32_t codes[4][kBlock];
+  std::uint32_t texels[kBlock];
+  for (std::uint32_t x0 = 0; x0 < count; x0 += kBlock) {
+    const std::uint32_t n = std::min(kBlock, count - x0);
+    for (int c = 0; c < 3; ++c) {
+      const float* from = row + std::size_t(c) * count + x0;
+      std::uint32_t* code = codes[c];
+      if constexpr (Srgb) {
+        for (std::uint32_t i = 0; i < n; ++i) code[i] = t.encodeSrgbUnit(from[i]);
+      } else {
+        for (std::uint32_t i = 0; i < n; ++i) code[i] = roundUnorm8(from[i]);
+      }
+    }
+    if constexpr (SC == 4) {
+      const float* from = row + 3 * std::size_t(count) + x0;
+      for (std::uint32_t i = 0; i < n; ++i) codes[3][i] = roundUnorm8(from[i]);
+    } else {
+      for (std::uint32_t i = 0; i < n; ++i) codes[3][i] = 255;
+    }
+    for (std::uint32_t i = 0; i < n; ++i)
+      texels[i] = packBytes(codes[0][i], codes[1][i], codes[2][i], codes[3][i]);
+    std::memcpy(to + std::size_t(x0) * 4, texels, std::size_t(n) * 4);
   }
 }
 
-// storeRgba8 for `channels` linear channels into RGBA8 (sRGB or UNORM), or null where the
-// target is not RGBA8 or the channels are not 3 or 4.
-using StoreRgba8 = void (*)(const float* from, std::uint32_t count, std::byte* to);
-StoreRgba8 storeRgba8For(int channels, const Encoder& enc) {
-  if (enc.fi.type != PixelType::U8 || enc.fi.channels != 4) return nullptr;
-  if (channels == 3) return enc.srgb ? storeRgba8<3, true> : storeRgba8<3, false>;
-  if (channels == 4) return enc.srgb ? storeRgba8<4, true> : storeRgba8<4, false>;
-  return nullptr;
-}
-
-// Levels 1 and 2 (firstTwoLevels) of an 8-bit source of SC channels into RGBA8.
-template <int SC, class Reduce>
-void firstTwoLevels8(const Pixels& src, bool srgb, std::uint32_t w1, std::uint32_t h1, bool level2,
-                     const Rows& rows1, StoreRgba8 store, const Reduce& reduce) {
-  const std::array<const float*, 4> table = byteTablesFor(SC, srgb, false);
+// The levels below 0 of an 8-bit colour map of SC channels into RGBA8 (sRGB or UNORM): level 1
+// made two rows at a time and stored (firstTwoLevels), level 2 reduced from those rows, each
+// level below from the one above, all as planes; the same bytes as the general path.
+template <int SC, bool Srgb>
+void writeBoxLevels8(const Pixels& src, const MipChainLayout& layout, std::span<std::byte> out) {
+  const std::array<const float*, 4> table = byteTablesFor(SC, Srgb, false);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const std::uint8_t* p = src.data<std::uint8_t>();
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  Planes below(level2 ? std::max(1u, w1 / 2) : 0, level2 ? std::max(1u, h1 / 2) : 0, SC);
+  const auto mean = [](float* row, std::uint32_t width) { quarter(row, std::size_t(width) * SC); };
+  const Rows rows1 = rowsOf(layout, 1, out);
   firstTwoLevels<float>(
       w1, h1, std::size_t(w1) * SC, level2,
       [&](std::uint32_t y, float* row) {
@@ -426,16 +539,33 @@ void firstTwoLevels8(const Pixels& src, bool srgb, std::uint32_t w1, std::uint32
         else
           boxRow8<SC>(p, w, h, w1, y, table, row);
       },
-      [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); }, reduce);
+      [&](std::uint32_t y, const float* row) { storeRgba8Row<SC, Srgb>(row, w1, rows1.row(y)); },
+      [&](std::uint32_t y, const float* a, const float* b) {
+        sumPlaneRows(a, b, w1, SC, below.width, below.row(y));
+        mean(below.row(y), below.width);
+      });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) below = downsamplePlanes(below, mean);
+    storePlanes(below, rowsOf(layout, m, out), storeRgba8Row<SC, Srgb>);
+  }
 }
 
 // The levels below 0 of a box-filtered texture: each level's channels as the source holds them
 // (a missing alpha is 1 everywhere), the box mean of the level above, rounded once when stored.
 void writeBoxLevels(const Pixels& src, const Encoder& enc, const MipChainLayout& layout,
                     std::span<std::byte> out) {
-  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const int n = std::min(enc.fi.channels, src.channels), channels = enc.fi.channels,
             bytes = enc.channelBytes();
+  // The common colour maps (8-bit RGB or RGBA into RGBA8) by straight loops, the same bits.
+  if (src.type == PixelType::U8 && enc.fi.type == PixelType::U8 && channels == 4) {
+    if (n == 3)
+      return enc.srgb ? writeBoxLevels8<3, true>(src, layout, out)
+                      : writeBoxLevels8<3, false>(src, layout, out);
+    if (n == 4)
+      return enc.srgb ? writeBoxLevels8<4, true>(src, layout, out)
+                      : writeBoxLevels8<4, false>(src, layout, out);
+  }
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
   const bool level2 = layout.regions.size() > 2;
   Level level{std::max(1u, w1 / 2), std::max(1u, h1 / 2), n, {}};
@@ -453,45 +583,28 @@ void writeBoxLevels(const Pixels& src, const Encoder& enc, const MipChainLayout&
       }
     }
   };
-  // The common colour maps (8-bit RGB or RGBA into RGBA8) by straight loops, the same bits.
-  const StoreRgba8 store8 = storeRgba8For(n, enc);
-  if (store8 && src.type == PixelType::U8 && n == 3) {
-    firstTwoLevels8<3>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
-  } else if (store8 && src.type == PixelType::U8 && n == 4) {
-    firstTwoLevels8<4>(src, enc.srgb, w1, h1, level2, rows1, store8, reduce);
-  } else {
-    withSourceValues(src, enc.srgb, false, [&](const auto& value) {
-      const auto make = [&](std::uint32_t y, float* row) {
-        for (std::uint32_t x = 0; x < w1; ++x) {
-          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-          for (int c = 0; c < n; ++c) {
-            float sum = 0;
-            for (std::size_t i : block) sum += value(i, c);
-            row[x * n + c] = sum * 0.25f;
-          }
+  withSourceValues(src, enc.srgb, false, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, float* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        for (int c = 0; c < n; ++c) {
+          float sum = 0;
+          for (std::size_t i : block) sum += value(i, c);
+          row[x * n + c] = sum * 0.25f;
         }
-      };
-      const auto store = [&](std::uint32_t y, const float* row) {
-        std::byte* to = rows1.row(y);
-        for (std::uint32_t x = 0; x < w1; ++x)
-          for (int c = 0; c < channels; ++c, to += bytes)
-            enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
-      };
-      firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
-    });
-  }
+      }
+    };
+    const auto store = [&](std::uint32_t y, const float* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < n ? row[x * n + c] : 1.0f, c, to);
+    };
+    firstTwoLevels<float>(w1, h1, std::size_t(w1) * n, level2, make, store, reduce);
+  });
   for (std::size_t m = 2; m < layout.regions.size(); ++m) {
     if (m > 2) level = downsample(level);
-    const Rows rows = rowsOf(layout, m, out);
-    if (store8) {
-      const std::size_t rowItems = std::size_t(level.width) * n;
-      forRowBands(level.height, level.texels.size() / n, [&](std::uint32_t y0, std::uint32_t y1) {
-        for (std::uint32_t y = y0; y < y1; ++y)
-          store8(&level.texels[y * rowItems], level.width, rows.row(y));
-      });
-      continue;
-    }
-    encodeLevel(level.width, level.height, enc, rows, [&](std::size_t i, int c) {
+    encodeLevel(level.width, level.height, enc, rowsOf(layout, m, out), [&](std::size_t i, int c) {
       return c < n ? level.texels[i * std::size_t(n) + std::size_t(c)] : 1.0f;
     });
   }
@@ -529,71 +642,114 @@ void blockMeanNormals(float* x, float* y, float* z, std::size_t count) {
   }
 }
 
-// Row y of a normal map's level 1 from an 8-bit source of SC channels for a target of TC
-// channels: firstNormal() and the box alpha (alpha held where both have 4), the same operations
-// in the same order, the renormalizing a block of texels at a time (blockMeanNormals).
+// Level 1's row y (planes of w1 values) from an 8-bit source of SC channels (ST bytes apart) for
+// a target of TC channels: firstNormal() of each 2 x 2 block, x, y and z added in sourceBlock()'s
+// order from 0 (z rebuilt as the shader does for two channels), renormalized as blockMeanNormal()
+// does (blockMeanNormals); the box alpha where both have 4 channels.
 template <int SC, int TC, int ST = SC>
 void normalRow8(const std::uint8_t* src, std::uint32_t w, std::uint32_t h, std::uint32_t w1,
-                std::uint32_t y, const std::array<const float*, 4>& table, NormalTexel* row) {
+                std::uint32_t y, const std::array<const float*, 4>& table, float* row) {
   const std::uint8_t* r0 = src + std::size_t(std::min(2 * y, h - 1)) * w * ST;
   const std::uint8_t* r1 = src + std::size_t(std::min(2 * y + 1, h - 1)) * w * ST;
   const float* unorm = byteTables().unorm;
-  constexpr std::uint32_t kBlock = 64;
-  float sx[kBlock], sy[kBlock], sz[kBlock];
-  for (std::uint32_t x0 = 0; x0 < w1; x0 += kBlock) {
-    const std::uint32_t count = std::min(kBlock, w1 - x0);
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const std::uint32_t x = x0 + i;
-      const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * ST;
-      const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * ST;
-      glm::vec3 sum(0.0f);
-      float alphaSum = 0;
-      for (const std::uint8_t* t : {r0 + a, r0 + b, r1 + a, r1 + b}) {
-        glm::vec3 n(table[0][t[0]], table[1][t[1]], 0.0f);
-        if constexpr (TC == 2)
-          n.z = std::sqrt(std::max(0.0f, 1.0f - n.x * n.x - n.y * n.y));
-        else
-          n.z = table[2][t[2]];
-        sum += n;
-        if constexpr (SC == 4 && TC == 4) alphaSum += unorm[t[3]];
-      }
-      sx[i] = sum.x, sy[i] = sum.y, sz[i] = sum.z;
-      row[x].alpha = SC == 4 && TC == 4 ? alphaSum * 0.25f : 1.0f;
+  float *sx = row, *sy = row + w1, *sz = row + 2 * std::size_t(w1), *sa = row + 3 * std::size_t(w1);
+  for (std::uint32_t x = 0; x < w1; ++x) {
+    const std::size_t a = std::size_t(std::min(2 * x, w - 1)) * ST;
+    const std::size_t b = std::size_t(std::min(2 * x + 1, w - 1)) * ST;
+    float nx = 0, ny = 0, nz = 0, alphaSum = 0;
+    for (const std::uint8_t* t : {r0 + a, r0 + b, r1 + a, r1 + b}) {
+      const float tx = table[0][t[0]], ty = table[1][t[1]];
+      nx += tx, ny += ty;
+      if constexpr (TC == 2)
+        nz += std::sqrt(std::max(0.0f, 1.0f - tx * tx - ty * ty));
+      else
+        nz += table[2][t[2]];
+      if constexpr (SC == 4 && TC == 4) alphaSum += unorm[t[3]];
     }
-    blockMeanNormals(sx, sy, sz, count);
-    for (std::uint32_t i = 0; i < count; ++i) row[x0 + i].n = glm::vec3(sx[i], sy[i], sz[i]);
+    sx[x] = nx, sy[x] = ny, sz[x] = nz;
+    if constexpr (SC == 4 && TC == 4) sa[x] = alphaSum * 0.25f;
   }
+  blockMeanNormals(sx, sy, sz, w1);
 }
 
-// Level 1's row as TC-channel UNORM8 texels (Encoder::store's rounding of 0.5 n + 0.5, alpha).
+// A planar row of `count` texels (x, y, z and alpha planes) as TC-channel UNORM8: Encoder::store's
+// rounding of 0.5 n + 0.5 and of the alpha (255 where none is held), whole texels a block at a
+// time.
 template <int TC>
-void storeNormals8(const NormalTexel* row, std::uint32_t count, std::byte* to) {
-  auto* out = reinterpret_cast<std::uint8_t*>(to);
-  for (std::uint32_t x = 0; x < count; ++x, out += TC) {
-    for (int c = 0; c < std::min(TC, 3); ++c)
-      out[c] = std::uint8_t(roundUnorm(0.5f * row[x].n[c] + 0.5f, 255.0f));
-    if constexpr (TC == 4) out[3] = std::uint8_t(roundUnorm(row[x].alpha, 255.0f));
+void storeNormalRow8(const float* row, std::uint32_t count, bool alphaHeld, std::byte* to) {
+  const float *nx = row, *ny = row + count, *nz = row + 2 * std::size_t(count),
+              *na = row + 3 * std::size_t(count);
+  using Texel = std::conditional_t<TC == 4, std::uint32_t, std::uint16_t>;
+  constexpr std::uint32_t kBlock = 256;
+  Texel texels[kBlock];
+  for (std::uint32_t x0 = 0; x0 < count; x0 += kBlock) {
+    const std::uint32_t n = std::min(kBlock, count - x0);
+    const float *bx = nx + x0, *by = ny + x0, *bz = nz + x0, *ba = na + x0;
+    if constexpr (TC == 4) {
+      if (alphaHeld) {
+        for (std::uint32_t i = 0; i < n; ++i)
+          texels[i] = packBytes(roundUnorm8(0.5f * bx[i] + 0.5f), roundUnorm8(0.5f * by[i] + 0.5f),
+                                roundUnorm8(0.5f * bz[i] + 0.5f), roundUnorm8(ba[i]));
+      } else {
+        for (std::uint32_t i = 0; i < n; ++i)
+          texels[i] = packBytes(roundUnorm8(0.5f * bx[i] + 0.5f), roundUnorm8(0.5f * by[i] + 0.5f),
+                                roundUnorm8(0.5f * bz[i] + 0.5f), 255);
+      }
+    } else {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint8_t pair[2] = {std::uint8_t(roundUnorm8(0.5f * bx[i] + 0.5f)),
+                                      std::uint8_t(roundUnorm8(0.5f * by[i] + 0.5f))};
+        std::memcpy(&texels[i], pair, 2);
+      }
+    }
+    std::memcpy(to + std::size_t(x0) * TC, texels, std::size_t(n) * TC);
   }
 }
 
-// Levels 1 and 2 (firstTwoLevels) of a normal map from an 8-bit source of SC channels into
-// TC-channel UNORM8.
-template <int SC, int TC, class Reduce>
-void firstTwoNormalLevels8(const Pixels& src, std::uint32_t w1, std::uint32_t h1, bool level2,
-                           const Rows& rows1, const Reduce& reduce) {
+// blockMeanNormal() of a planar row's sums (x, y, z) and the box mean of its alpha sums.
+void meanNormalRow(float* row, std::uint32_t width, int planes) {
+  blockMeanNormals(row, row + width, row + 2 * std::size_t(width), width);
+  if (planes == 4) quarter(row + 3 * std::size_t(width), width);
+}
+
+// The levels below 0 of an 8-bit normal map of SC channels into TC-channel UNORM8 (RGB or RGBA
+// into RGBA8, RG into RG8): level 1 made two rows at a time and stored (firstTwoLevels), level 2
+// reduced from those rows, each level below from the one above, all as planes (x, y, z and
+// alpha where held); the same bytes as the general path.
+template <int SC, int TC>
+void writeNormalLevels8(const Pixels& src, const MipChainLayout& layout, std::span<std::byte> out) {
   const std::array<const float*, 4> table = byteTablesFor(SC, false, true);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const std::uint8_t* p = src.data<std::uint8_t>();
-  firstTwoLevels<NormalTexel>(
-      w1, h1, w1, level2,
-      [&](std::uint32_t y, NormalTexel* row) {
+  const bool alphaHeld = SC == 4 && TC == 4;
+  const int planes = alphaHeld ? 4 : 3;
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  Planes below(level2 ? std::max(1u, w1 / 2) : 0, level2 ? std::max(1u, h1 / 2) : 0, planes);
+  const auto mean = [planes](float* row, std::uint32_t width) {
+    meanNormalRow(row, width, planes);
+  };
+  const auto store = [alphaHeld](const float* row, std::uint32_t width, std::byte* to) {
+    storeNormalRow8<TC>(row, width, alphaHeld, to);
+  };
+  const Rows rows1 = rowsOf(layout, 1, out);
+  firstTwoLevels<float>(
+      w1, h1, std::size_t(w1) * planes, level2,
+      [&](std::uint32_t y, float* row) {
         if (SC == 3 && src.stride == 4)
           normalRow8<SC, TC, 4>(p, w, h, w1, y, table, row);
         else
           normalRow8<SC, TC>(p, w, h, w1, y, table, row);
       },
-      [&](std::uint32_t y, const NormalTexel* row) { storeNormals8<TC>(row, w1, rows1.row(y)); },
-      reduce);
+      [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); },
+      [&](std::uint32_t y, const float* a, const float* b) {
+        sumPlaneRows(a, b, w1, planes, below.width, below.row(y));
+        mean(below.row(y), below.width);
+      });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) below = downsamplePlanes(below, mean);
+    storePlanes(below, rowsOf(layout, m, out), store);
+  }
 }
 
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
@@ -601,8 +757,16 @@ void firstTwoNormalLevels8(const Pixels& src, std::uint32_t w1, std::uint32_t h1
 // none).
 void writeNormalLevels(const Pixels& src, const Encoder& enc, const MipChainLayout& layout,
                        std::span<std::byte> out) {
-  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const int channels = enc.fi.channels, bytes = enc.channelBytes();
+  // 8-bit normal maps into UNORM8 (RGB or RGBA into RGBA8, RG into RG8) by straight loops.
+  const bool bytes8 = src.type == PixelType::U8 && enc.fi.type == PixelType::U8 && !enc.srgb;
+  if (bytes8 && channels == 4 && src.channels == 3)
+    return writeNormalLevels8<3, 4>(src, layout, out);
+  if (bytes8 && channels == 4 && src.channels == 4)
+    return writeNormalLevels8<4, 4>(src, layout, out);
+  if (bytes8 && channels == 2 && src.channels == 2)
+    return writeNormalLevels8<2, 2>(src, layout, out);
+  const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
   const bool alphaHeld = channels == 4 && src.channels == 4;
   const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
   const bool level2 = layout.regions.size() > 2;
@@ -626,34 +790,24 @@ void writeNormalLevels(const Pixels& src, const Encoder& enc, const MipChainLayo
       if (alphaHeld) alpha.texels[i] = alphaSum * 0.25f;
     }
   };
-  // 8-bit normal maps into UNORM8 (RGB or RGBA into RGBA8, RG into RG8) by straight loops.
-  const bool bytes8 = src.type == PixelType::U8 && enc.fi.type == PixelType::U8 && !enc.srgb;
-  if (bytes8 && channels == 4 && src.channels == 3) {
-    firstTwoNormalLevels8<3, 4>(src, w1, h1, level2, rows1, reduce);
-  } else if (bytes8 && channels == 4 && src.channels == 4) {
-    firstTwoNormalLevels8<4, 4>(src, w1, h1, level2, rows1, reduce);
-  } else if (bytes8 && channels == 2 && src.channels == 2) {
-    firstTwoNormalLevels8<2, 2>(src, w1, h1, level2, rows1, reduce);
-  } else {
-    withSourceValues(src, enc.srgb, true, [&](const auto& value) {
-      const auto make = [&](std::uint32_t y, NormalTexel* row) {
-        for (std::uint32_t x = 0; x < w1; ++x) {
-          const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
-          float sum = 0;
-          if (alphaHeld)
-            for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
-          row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
-        }
-      };
-      const auto store = [&](std::uint32_t y, const NormalTexel* row) {
-        std::byte* to = rows1.row(y);
-        for (std::uint32_t x = 0; x < w1; ++x)
-          for (int c = 0; c < channels; ++c, to += bytes)
-            enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
-      };
-      firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
-    });
-  }
+  withSourceValues(src, enc.srgb, true, [&](const auto& value) {
+    const auto make = [&](std::uint32_t y, NormalTexel* row) {
+      for (std::uint32_t x = 0; x < w1; ++x) {
+        const std::array<std::size_t, 4> block = sourceBlock(x, y, w, h);
+        float sum = 0;
+        if (alphaHeld)
+          for (std::size_t i : block) sum += sourceValue(src, i, 3, enc.srgb);
+        row[x] = {firstNormal(value, block, channels), alphaHeld ? sum * 0.25f : 1.0f};
+      }
+    };
+    const auto store = [&](std::uint32_t y, const NormalTexel* row) {
+      std::byte* to = rows1.row(y);
+      for (std::uint32_t x = 0; x < w1; ++x)
+        for (int c = 0; c < channels; ++c, to += bytes)
+          enc.store(c < 3 ? 0.5f * row[x].n[c] + 0.5f : row[x].alpha, c, to);
+    };
+    firstTwoLevels<NormalTexel>(w1, h1, w1, level2, make, store, reduce);
+  });
   for (std::size_t m = 2; m < layout.regions.size(); ++m) {
     if (m > 2) {
       alpha = downsample(alpha);
