@@ -3,10 +3,19 @@
 embedded 2048x2048 JPEGs (base colour, normal, metallic-roughness, occlusion, emissive: wrinkle
 uses the first two) on a 121x120-vertex grid (14,520 vertices, 28,560 triangles).
 
-usage: make_load_asset.py ASSETS_DIR OUT.glb [--quality 90]
+usage: make_load_asset.py ASSETS_DIR OUT.glb [--quality 90] [--content flat|photo]
 
-ASSETS_DIR is the shared assets folder (its Khronos NormalTangentTest and NormalTangentMirrorTest
-PNGs are re-encoded as the JPEGs); oiiotool (openimageio-tools) does the encoding.
+ASSETS_DIR is the test assets folder (tests/assets). oiiotool (openimageio-tools) does the
+encoding. What the two used textures hold:
+  flat   (the default) the Khronos NormalTangentTest base colour and normal map, re-encoded: drawn
+         art with large flat areas, so each 2048^2 JPEG is ~0.1 MB and decodes in a few ms, the
+         cheapest decode a 2048^2 map has and so the hardest case for issue 10's 2x;
+  photo  the content of a real asset's maps: the CC0 photographed crate texture
+         (textures/crate01_color.png, 512^2) tiled 4 x 4 as the base colour, and a normal map
+         made from the terrain height map (textures/terrain_height_r16.png, 1024^2, tiled 2 x 2):
+         ~1 MB JPEGs that decode in ~20 ms each, as the JPEGs of the asset the issue measured
+         (40 ms each in OpenImageIO).
+The other three textures (which wrinkle does not sample) are the Khronos PNGs either way.
 """
 import argparse
 import math
@@ -53,11 +62,39 @@ def jpeg(path, quality, tmp):
         return f.read()
 
 
+def photo_maps(assets, tmp):
+    """The photo content's base colour and normal map, as 2048^2 PNGs in tmp."""
+    textures = os.path.join(assets, "textures")
+    colour, height = os.path.join(tmp, "photo_colour.png"), os.path.join(tmp, "height.exr")
+    crate = os.path.join(textures, "crate01_color.png")
+    subprocess.run(["oiiotool"] + [crate] * 16 + ["--mosaic", "4x4", "-d", "uint8", "-o", colour],
+                   check=True)
+    terrain = os.path.join(textures, "terrain_height_r16.png")
+    subprocess.run(["oiiotool"] + [terrain] * 4 + ["--mosaic", "2x2", "-d", "float", "-o", height],
+                   check=True)
+    # n = normalize(-k dh/dx, k dh/dy, 1) by central differences (the image's rows run down and
+    # glTF's green points up the image), k = 100: the terrain's whole height range over 50 texels.
+    nx, ny = os.path.join(tmp, "nx.exr"), os.path.join(tmp, "ny.exr")
+    length, normal = os.path.join(tmp, "length.exr"), os.path.join(tmp, "photo_normal.png")
+    subprocess.run(["oiiotool", height, "--cshift", "-1+0", height, "--cshift", "+1+0", "--sub",
+                    "--mulc", "-100", "-o", nx], check=True)
+    subprocess.run(["oiiotool", height, "--cshift", "+0-1", height, "--cshift", "+0+1", "--sub",
+                    "--mulc", "100", "-o", ny], check=True)
+    subprocess.run(["oiiotool", nx, nx, "--mul", ny, ny, "--mul", "--add", "--addc", "1",
+                    "--powc", "0.5", "-o", length], check=True)
+    subprocess.run(["oiiotool", nx, length, "--div", ny, length, "--div", "--chappend",
+                    height, "--mulc", "0", "--addc", "1", length, "--div", "--chappend",
+                    "--mulc", "0.5", "--addc", "0.5", "--chnames", "R,G,B", "-d", "uint8",
+                    "-o", normal], check=True)
+    return colour, normal
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("assets")
     parser.add_argument("output")
     parser.add_argument("--quality", type=int, default=90)
+    parser.add_argument("--content", choices=["flat", "photo"], default="flat")
     args = parser.parse_args()
     ntt = os.path.join(args.assets, "gltf", "NormalTangentTest", "glTF", "NormalTangentTest_")
     mirror = os.path.join(args.assets, "gltf", "NormalTangentMirrorTest", "glTF",
@@ -83,11 +120,14 @@ def main():
     tex = view(b"".join(struct.pack("<2f", *t) for t in uvs), 34962)
     idx = view(struct.pack("<%dH" % len(indices), *indices), 34963)
     with tempfile.TemporaryDirectory() as tmp:
+        if args.content == "photo":
+            sources[0], sources[1] = photo_maps(args.assets, tmp)
         image_views = [view(jpeg(s, args.quality, tmp)) for s in sources]
     lo = [min(p[k] for p in positions) for k in range(3)]
     hi = [max(p[k] for p in positions) for k in range(3)]
     doc = {
-        "asset": {"version": "2.0", "generator": "wrinkle tests/support/make_load_asset.py"},
+        "asset": {"version": "2.0",
+                  "generator": "wrinkle tests/support/make_load_asset.py --content " + args.content},
         "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "name": "sheet"}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
                                     "indices": 3, "material": 0}]}],
