@@ -174,6 +174,12 @@ TEST_F(ImageFileTest, LargeDecodedImageLiesOnHugePagesFromItsFirstByte) {
   // glibc serves 4 MB with an mmap of its own below its threshold, which grows as large blocks are
   // freed (earlier tests in this process): pinned at its default, as in a fresh process.
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  // But a free block of the heap that is large enough serves it whatever the threshold: memory
+  // this process touched before, whose pages are no fresh faults. ctest runs each test in a
+  // process of its own; a whole run of the binary has freed large blocks in earlier tests.
+  if (const std::size_t free = mallinfo2().fordblks; free >= std::size_t{4} << 20)
+    GTEST_SKIP() << "the heap holds " << (free >> 20) << " MiB of blocks that earlier tests freed, "
+                 << "which glibc reuses for the image: run this test alone, as ctest does";
   const ImageData image = pattern<std::uint8_t>(1024, 1024, 4, PixelType::U8, [](int i) {
     return static_cast<std::uint8_t>(i % 4 == 3 ? 255 : (i / 4) % 251);
   });
