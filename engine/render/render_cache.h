@@ -63,6 +63,27 @@ class RenderCache {
   void commitPending();
   void discardPending();
 
+  /// Drops the entries still pending when it goes, unless commit() ran: GpuScene::create holds
+  /// one over a scene's upload, so that no way out of it (an Error, or an exception such as a
+  /// fill's bad_alloc) leaves a texture in the cache whose upload never ran.
+  class PendingScope {
+   public:
+    explicit PendingScope(RenderCache& cache) : cache_(cache) {}
+    PendingScope(const PendingScope&) = delete;
+    PendingScope& operator=(const PendingScope&) = delete;
+    ~PendingScope() {
+      if (!committed_) cache_.discardPending();
+    }
+    void commit() {
+      cache_.commitPending();
+      committed_ = true;
+    }
+
+   private:
+    RenderCache& cache_;
+    bool committed_ = false;
+  };
+
   /// An offscreen target of `desc`, the same one for every render of that size and attachments
   /// (each frame clears it). Shared: a frame that times out hands it to the context.
   std::shared_ptr<OffscreenTarget> target(const Context& ctx, const OffscreenDesc& desc);

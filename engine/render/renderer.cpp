@@ -438,20 +438,18 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(Context& ctx, ShaderCompiler&
   gs->pool_ = DescriptorPool(ctx, pool, 3, "scene.descriptorPool");
   RenderCache own;  // this scene's alone: equal textures of its objects uploaded once
   RenderCache& shared = cache ? *cache : own;
+  // Textures recorded below stay in the cache only once their upload has run.
+  RenderCache::PendingScope pending(shared);
   UploadBatch upload(ctx);  // every buffer and texture of the scene in one submit
   Builder builder{*gs, ctx, compiler, formats, upload, shared};
   for (const SceneObject& obj : scene.objects)
-    if (Status s = builder.addObject(obj); !s) {
-      shared.discardPending();  // textures whose copies were never submitted
-      return s.error();
-    }
+    if (Status s = builder.addObject(obj); !s) return s.error();
   const auto t0 = Clock::now();
   if (Status s = upload.submit(); !s) {
-    shared.discardPending();
     if (s.error().badInput) return s.error();  // an image that does not decode: it names itself
     return Error{"scene upload: " + s.error().message};
   }
-  shared.commitPending();
+  pending.commit();
   gs->times_.uploadMs += msSince(t0);
   const UploadBatch::FillReport& fills = upload.fillReport();
   gs->times_.imagesDecoded += fills.decodes;

@@ -3,6 +3,7 @@
 // leaves no texture behind whose upload never ran.
 #include <cstring>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,48 @@ TEST_F(RenderCacheTest, AFailedSceneLeavesNoUnuploadedTexture) {
   EXPECT_EQ(cache.stats().texturesCreated, 2) << "the failed scene's texture was reused";
   EXPECT_EQ(cache.stats().texturesReused, 0);
   EXPECT_TRUE(sameImage(batched.color, render(c, nullptr).color));
+}
+
+// An exception on the way from recording a texture to its upload (a fill's bad_alloc, say) leaves
+// the texture out of the cache, as an Error does (PendingScope, which GpuScene::create holds): the
+// next request for the same pixels makes it again.
+TEST_F(RenderCacheTest, AnExceptionBeforeTheUploadLeavesNoUnuploadedTexture) {
+  auto source = std::make_shared<ImageData>(ImageData::make(16, 16, 4, PixelType::U8));
+  for (std::size_t i = 0; i < source->pixels.size(); ++i) source->pixels[i] = std::byte(i * 7);
+  const TextureDesc desc{.format = VK_FORMAT_R8G8B8A8_UNORM, .name = "cache-test"};
+  RenderCache cache;
+  int made = 0;
+  const auto request = [&](UploadBatch& batch) {
+    auto texture = cache.texture(source, "recipe", [&]() -> Result<Texture> {
+      ++made;
+      return Texture::create(batch, gpu(), *source, desc);
+    });
+    ASSERT_TRUE(texture) << texture.error().message;
+  };
+  try {
+    RenderCache::PendingScope pending(cache);
+    UploadBatch batch(gpu());
+    request(batch);
+    throw std::runtime_error("out of memory before the submit");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(made, 1);
+  {
+    RenderCache::PendingScope pending(cache);
+    UploadBatch batch(gpu());
+    request(batch);
+    ASSERT_TRUE(batch.submit());
+    pending.commit();
+  }
+  EXPECT_EQ(made, 2) << "the texture whose upload never ran was handed out";
+  {  // committed: now it is reused
+    RenderCache::PendingScope pending(cache);
+    UploadBatch batch(gpu());
+    request(batch);
+    pending.commit();
+  }
+  EXPECT_EQ(made, 2);
+  EXPECT_EQ(cache.stats().texturesReused, 1);
 }
 
 }  // namespace
