@@ -462,6 +462,30 @@ void storePlanes(const Planes& level, const Rows& rows, const Store& store) {
               });
 }
 
+// The levels below 0 of an 8-bit fast path, every level held as `planes` planes: level 1 made
+// (make(y, row)) two rows at a time and stored (store(row, width, to)), level 2 summed from those
+// rows (sumPlaneRows) and finished (finish(row, width): the box mean or the renormalized mean),
+// each level below from the one above in the same way.
+template <class Make, class Store, class Finish>
+void writePlanarLevels(const MipChainLayout& layout, std::span<std::byte> out, int planes,
+                       const Make& make, const Store& store, const Finish& finish) {
+  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
+  const bool level2 = layout.regions.size() > 2;
+  Planes below(level2 ? std::max(1u, w1 / 2) : 0, level2 ? std::max(1u, h1 / 2) : 0, planes);
+  const Rows rows1 = rowsOf(layout, 1, out);
+  firstTwoLevels<float>(
+      w1, h1, std::size_t(w1) * planes, level2, make,
+      [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); },
+      [&](std::uint32_t y, const float* a, const float* b) {
+        sumPlaneRows(a, b, w1, planes, below.width, below.row(y));
+        finish(below.row(y), below.width);
+      });
+  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
+    if (m > 2) below = downsamplePlanes(below, finish);
+    storePlanes(below, rowsOf(layout, m, out), store);
+  }
+}
+
 // Level 1's row y (SC planes of w1 values) from an 8-bit source of SC channels, ST bytes from one
 // texel to the next (w x h): each channel's box mean of the decoded values, the four added in
 // sourceBlock()'s order from 0 and times 0.25 as downsample() does, so the same bits as the
@@ -518,36 +542,24 @@ void storeRgba8Row(const float* row, std::uint32_t count, std::byte* to) {
   }
 }
 
-// The levels below 0 of an 8-bit colour map of SC channels into RGBA8 (sRGB or UNORM): level 1
-// made two rows at a time and stored (firstTwoLevels), level 2 reduced from those rows, each
-// level below from the one above, all as planes; the same bytes as the general path.
+// The levels below 0 of an 8-bit colour map of SC channels into RGBA8 (sRGB or UNORM), as planes
+// (writePlanarLevels); the same bytes as the general path.
 template <int SC, bool Srgb>
 void writeBoxLevels8(const Pixels& src, const MipChainLayout& layout, std::span<std::byte> out) {
   const std::array<const float*, 4> table = byteTablesFor(SC, Srgb, false);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const std::uint32_t w1 = layout.regions[1].width;
   const std::uint8_t* p = src.data<std::uint8_t>();
-  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
-  const bool level2 = layout.regions.size() > 2;
-  Planes below(level2 ? std::max(1u, w1 / 2) : 0, level2 ? std::max(1u, h1 / 2) : 0, SC);
-  const auto mean = [](float* row, std::uint32_t width) { quarter(row, std::size_t(width) * SC); };
-  const Rows rows1 = rowsOf(layout, 1, out);
-  firstTwoLevels<float>(
-      w1, h1, std::size_t(w1) * SC, level2,
+  writePlanarLevels(
+      layout, out, SC,
       [&](std::uint32_t y, float* row) {
         if (SC == 3 && src.stride == 4)
           boxRow8<SC, 4>(p, w, h, w1, y, table, row);
         else
           boxRow8<SC>(p, w, h, w1, y, table, row);
       },
-      [&](std::uint32_t y, const float* row) { storeRgba8Row<SC, Srgb>(row, w1, rows1.row(y)); },
-      [&](std::uint32_t y, const float* a, const float* b) {
-        sumPlaneRows(a, b, w1, SC, below.width, below.row(y));
-        mean(below.row(y), below.width);
-      });
-  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
-    if (m > 2) below = downsamplePlanes(below, mean);
-    storePlanes(below, rowsOf(layout, m, out), storeRgba8Row<SC, Srgb>);
-  }
+      storeRgba8Row<SC, Srgb>,
+      [](float* row, std::uint32_t width) { quarter(row, std::size_t(width) * SC); });
 }
 
 // The levels below 0 of a box-filtered texture: each level's channels as the source holds them
@@ -713,43 +725,28 @@ void meanNormalRow(float* row, std::uint32_t width, int planes) {
 }
 
 // The levels below 0 of an 8-bit normal map of SC channels into TC-channel UNORM8 (RGB or RGBA
-// into RGBA8, RG into RG8): level 1 made two rows at a time and stored (firstTwoLevels), level 2
-// reduced from those rows, each level below from the one above, all as planes (x, y, z and
-// alpha where held); the same bytes as the general path.
+// into RGBA8, RG into RG8), as planes (writePlanarLevels: x, y, z and alpha where held); the same
+// bytes as the general path.
 template <int SC, int TC>
 void writeNormalLevels8(const Pixels& src, const MipChainLayout& layout, std::span<std::byte> out) {
   const std::array<const float*, 4> table = byteTablesFor(SC, false, true);
   const auto w = std::uint32_t(src.width), h = std::uint32_t(src.height);
+  const std::uint32_t w1 = layout.regions[1].width;
   const std::uint8_t* p = src.data<std::uint8_t>();
-  const bool alphaHeld = SC == 4 && TC == 4;
-  const int planes = alphaHeld ? 4 : 3;
-  const std::uint32_t w1 = layout.regions[1].width, h1 = layout.regions[1].height;
-  const bool level2 = layout.regions.size() > 2;
-  Planes below(level2 ? std::max(1u, w1 / 2) : 0, level2 ? std::max(1u, h1 / 2) : 0, planes);
-  const auto mean = [planes](float* row, std::uint32_t width) {
-    meanNormalRow(row, width, planes);
-  };
-  const auto store = [alphaHeld](const float* row, std::uint32_t width, std::byte* to) {
-    storeNormalRow8<TC>(row, width, alphaHeld, to);
-  };
-  const Rows rows1 = rowsOf(layout, 1, out);
-  firstTwoLevels<float>(
-      w1, h1, std::size_t(w1) * planes, level2,
+  constexpr bool kAlphaHeld = SC == 4 && TC == 4;
+  constexpr int kPlanes = kAlphaHeld ? 4 : 3;
+  writePlanarLevels(
+      layout, out, kPlanes,
       [&](std::uint32_t y, float* row) {
         if (SC == 3 && src.stride == 4)
           normalRow8<SC, TC, 4>(p, w, h, w1, y, table, row);
         else
           normalRow8<SC, TC>(p, w, h, w1, y, table, row);
       },
-      [&](std::uint32_t y, const float* row) { store(row, w1, rows1.row(y)); },
-      [&](std::uint32_t y, const float* a, const float* b) {
-        sumPlaneRows(a, b, w1, planes, below.width, below.row(y));
-        mean(below.row(y), below.width);
-      });
-  for (std::size_t m = 2; m < layout.regions.size(); ++m) {
-    if (m > 2) below = downsamplePlanes(below, mean);
-    storePlanes(below, rowsOf(layout, m, out), store);
-  }
+      [](const float* row, std::uint32_t width, std::byte* to) {
+        storeNormalRow8<TC>(row, width, kAlphaHeld, to);
+      },
+      [](float* row, std::uint32_t width) { meanNormalRow(row, width, kPlanes); });
 }
 
 // The levels below 0 of a normal map: rgb = 0.5 n + 0.5 of the renormalized means
